@@ -1,0 +1,54 @@
+cmake_minimum_required(VERSION 3.25)
+project(tandem VERSION 0.1.0 LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(TANDEM_BUILD_DDS "Build the Fast DDS participants" ON)
+option(TANDEM_BUILD_TESTS "Build tests" ON)
+option(TANDEM_BUILD_BENCHMARKS "Build benchmarks" ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(spdlog REQUIRED)
+
+if(TANDEM_BUILD_DDS)
+  find_package(fastcdr REQUIRED)
+  find_package(fastrtps REQUIRED)
+  find_package(Boost REQUIRED)
+  add_subdirectory(idl)
+  add_subdirectory(common/dds)
+endif()
+
+add_subdirectory(common/core)
+add_subdirectory(common/io)
+# Each process folder builds its pure *_logic library always and its DDS node when TANDEM_BUILD_DDS.
+add_subdirectory(base_uav)
+add_subdirectory(tool_uav)
+add_subdirectory(cable_sim)
+add_subdirectory(common/sim)
+add_subdirectory(ground_station)
+add_subdirectory(common/tools)
+
+# The core must stay free of middleware: fail the configure step if anyone links it.
+get_target_property(_core_libs tandem_core LINK_LIBRARIES)
+foreach(_lib IN LISTS _core_libs)
+  if(_lib MATCHES "fastrtps|fastcdr|spdlog|yaml")
+    message(FATAL_ERROR "tandem_core must link Eigen only, found ${_lib}")
+  endif()
+endforeach()
+
+if(TANDEM_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()

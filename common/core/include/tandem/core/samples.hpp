@@ -1,0 +1,86 @@
+#pragma once
+/// @file samples.hpp
+/// What the components exchange at each step, in core types. The DDS layer converts these to and from
+/// the IDL topics (idl/); the in-process runner passes them directly. Every sample carries the step
+/// number k and the simulation time t_k = k * control_period.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "tandem/core/cable.hpp"
+#include "tandem/core/catenary.hpp"
+#include "tandem/core/disturbance.hpp"
+#include "tandem/core/trajectory.hpp"
+#include "tandem/core/types.hpp"
+
+namespace tandem::core {
+
+enum class VehicleId : std::uint8_t { kBase = 0, kTool = 1 };
+
+/// Rigid-body state of one vehicle at step k.
+struct VehicleSample {
+  std::int64_t step{0};
+  double t_s{0.0};
+  VehicleId vehicle{VehicleId::kTool};
+  Vec2 p_m{Vec2::Zero()};
+  Vec2 v_mps{Vec2::Zero()};
+  double beta_rad{0.0};
+  double omega_radps{0.0};
+};
+
+/// The cable's forces at step k (held by the vehicles over [t_k, t_k+1)) and its node positions.
+struct CableSample {
+  std::int64_t step{0};
+  double t_s{0.0};
+  Vec2 force_on_base_n{Vec2::Zero()};
+  Vec2 force_on_tool_n{Vec2::Zero()};
+  CableStatus status{CableStatus::kOk};
+  std::vector<Vec2> nodes_m;  ///< N+1 nodes, base first
+};
+
+/// What the tool's controller computed at step k.
+struct ToolTelemetry {
+  std::int64_t step{0};
+  double t_s{0.0};
+  Vec2 p_desired_m{Vec2::Zero()};
+  double beta_c_rad{0.0};
+  double thrust_n{0.0};
+  double torque_nm{0.0};
+  Vec2 sigma_true_mps2{Vec2::Zero()};   ///< (T - T^c)/M with the true cable force
+  Vec2 sigma_hat_mps2{Vec2::Zero()};    ///< estimate used by the law (0 for SF)
+  double sigma_beta_hat_radps2{0.0};
+  Vec2 velocity_error_hat_mps{Vec2::Zero()};
+  Vec2 catenary_tension_n{Vec2::Zero()};  ///< T^c (paper convention: -catenary force on the tool)
+  CatenaryStatus catenary_status{CatenaryStatus::kOk};
+  Vec2 base_position_used_m{Vec2::Zero()};  ///< base position the controller received for step k
+};
+
+/// Per-axis disturbance command for the base UAV (replaces what that axis was doing).
+struct DisturbanceCommand {
+  std::uint64_t command_id{0};
+  int axis{0};  ///< 0 = x, 1 = y
+  AxisDisturbance disturbance{};
+};
+
+/// New waypoints appended after the current plan (or, with hold, the pending segments dropped).
+struct TrajectoryCommand {
+  std::uint64_t command_id{0};
+  bool hold{false};
+  std::vector<Waypoint> waypoints;
+};
+
+/// Answer to a command: accepted, or refused with a reason.
+struct CommandResult {
+  bool accepted{false};
+  std::string reason;
+};
+
+/// Everything about one step, as recorded.
+struct StepRecord {
+  VehicleSample tool;
+  VehicleSample base;
+  CableSample cable;
+  ToolTelemetry telemetry;
+};
+
+}  // namespace tandem::core

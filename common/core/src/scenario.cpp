@@ -1,0 +1,81 @@
+#include "tandem/core/scenario.hpp"
+
+#include <cmath>
+#include <string>
+
+#include "validate_util.hpp"
+
+namespace tandem::core {
+
+const char* to_string(BaseMode m) { return m == BaseMode::kKinematic ? "kinematic" : "dynamic"; }
+
+long long Scenario::steps() const { return std::llround(duration_s / control_period_s); }
+
+ControllerParams Scenario::tool_controller_params() const {
+  ControllerParams p;
+  p.mass_kg = tool.body.mass_kg;
+  p.inertia_kgm2 = tool.body.inertia_kgm2;
+  p.g_mps2 = g_mps2;
+  p.period_s = control_period_s;
+  p.max_tilt_rad = M_PI / 2.0 - guard.tilt_margin_rad;
+  p.gains = tool.gains;
+  p.ehgo = tool.ehgo;
+  return p;
+}
+
+CatenaryParams Scenario::catenary() const { return CatenaryParams{cable.length_m, cable.lambda_kgpm, cable.g_mps2}; }
+
+Vec2 initial_base_position(const Scenario& s) {
+  Vec2 p = s.base.hover_position_m;
+  if (s.base.mode == BaseMode::kKinematic) p += s.base.disturbance.value(0.0);
+  return p;
+}
+
+namespace {
+void require_point(const std::string& path, const Vec2& p) {
+  if (!std::isfinite(p.x())) detail::fail(path + "[0]", p.x(), "must be finite");
+  if (!std::isfinite(p.y())) detail::fail(path + "[1]", p.y(), "must be finite");
+}
+}  // namespace
+
+void validate(const Scenario& s) {
+  using detail::fail;
+  detail::require_positive("scenario", "duration_s", s.duration_s);
+  detail::require_positive("scenario", "control_period_s", s.control_period_s);
+  if (s.control_period_s > 0.1) fail("scenario.control_period_s", s.control_period_s, "must be <= 0.1");
+  if (s.duration_s / s.control_period_s > 1e9) fail("scenario.duration_s", s.duration_s, "gives more than 1e9 steps");
+  detail::require_positive("scenario", "g_mps2", s.g_mps2);
+  validate(s.cable, "scenario.cable");
+  if (s.cable.g_mps2 != s.g_mps2) fail("scenario.cable.g_mps2", s.cable.g_mps2, "must equal scenario.g_mps2");
+  if (!std::isfinite(s.cable.axial_stiffness_n))
+    fail("scenario.cable.axial_stiffness_n", s.cable.axial_stiffness_n, "must be finite for the dynamic cable");
+
+  detail::require_positive("scenario.guard", "max_distance_m", s.guard.max_distance_m);
+  if (!(s.guard.max_distance_m < s.cable.length_m))
+    fail("scenario.guard.max_distance_m", s.guard.max_distance_m, "must be < cable.length_m");
+  detail::require_positive("scenario.guard", "tilt_margin_rad", s.guard.tilt_margin_rad);
+  if (!(s.guard.tilt_margin_rad < M_PI / 2.0))
+    fail("scenario.guard.tilt_margin_rad", s.guard.tilt_margin_rad, "must be < pi/2");
+
+  validate(s.tool.body, "scenario.tool");
+  validate(s.tool.gains, "scenario.tool.gains");
+  validate(s.tool.ehgo, "scenario.tool.ehgo");
+  require_point("scenario.tool.initial_position_m", s.tool.initial_position_m);
+  for (std::size_t i = 0; i < s.tool.waypoints.size(); ++i) {
+    const std::string path = "scenario.tool.waypoints[" + std::to_string(i) + "]";
+    require_point(path + ".position_m", s.tool.waypoints[i].p_m);
+    detail::require_positive(path.c_str(), "duration_s", s.tool.waypoints[i].duration_s);
+  }
+
+  require_point("scenario.base.hover_position_m", s.base.hover_position_m);
+  validate(s.base.body, "scenario.base");
+  validate(s.base.gains, "scenario.base.gains");
+  validate(s.base.disturbance.axis[0], "scenario.base.disturbance.x");
+  validate(s.base.disturbance.axis[1], "scenario.base.disturbance.y");
+
+  const double d0 = (s.tool.initial_position_m - initial_base_position(s)).norm();
+  if (!(d0 < s.guard.max_distance_m))
+    fail("scenario.tool.initial_position_m", d0, "distance to the base must be < guard.max_distance_m");
+}
+
+}  // namespace tandem::core

@@ -1,0 +1,111 @@
+// tandem-sim: runs base, tool and cable in one process by direct calls (deterministic; the reference
+// for the distributed run) and writes a run folder.
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "tandem/io/recorder.hpp"
+#include "tandem/io/scenario_yaml.hpp"
+#include "tandem/sim/lockstep.hpp"
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: tandem-sim SCENARIO [--controller sf|ehgo|both] [--out DIR]\n"
+    "\n"
+    "Runs the base UAV, the tool UAV and the lumped-mass cable of SCENARIO (YAML) in one process, in the\n"
+    "same step order as the distributed lockstep run, and writes into DIR (default runs/sim-<name>):\n"
+    "  tool.csv, base.csv, cable.csv   one row per control step\n"
+    "  summary.json                    tracking metrics per controller and every parameter used\n"
+    "  tracking.png                    x, y tracking and the tracking errors (needs gnuplot)\n"
+    "With --controller both, the SF and EHGO runs go into DIR/sf and DIR/ehgo.\n"
+    "Without --controller, the scenario's tool.controller runs.\n";
+
+int usage_error(const std::string& msg) {
+  std::cerr << "tandem-sim: " << msg << "\n\n" << kUsage;
+  return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace tandem;
+  std::string scenario_path, controller, out_dir;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--help" || a == "-h") {
+      std::cout << kUsage;
+      return 0;
+    } else if (a == "--controller" || a == "--out") {
+      if (i + 1 >= argc) return usage_error(a + " needs a value");
+      (a == "--controller" ? controller : out_dir) = argv[++i];
+    } else if (!a.empty() && a[0] == '-') {
+      return usage_error("unknown option '" + a + "'");
+    } else if (scenario_path.empty()) {
+      scenario_path = a;
+    } else {
+      return usage_error("more than one scenario given ('" + a + "')");
+    }
+  }
+  if (scenario_path.empty()) return usage_error("no scenario given");
+
+  core::Scenario scenario;
+  try {
+    scenario = io::load_scenario(scenario_path);
+  } catch (const std::exception& e) {
+    std::cerr << "tandem-sim: " << e.what() << "\n";
+    return 1;
+  }
+
+  std::vector<core::ControllerKind> kinds;
+  if (controller.empty()) kinds = {scenario.tool.controller};
+  else if (controller == "sf") kinds = {core::ControllerKind::kStateFeedback};
+  else if (controller == "ehgo") kinds = {core::ControllerKind::kEhgo};
+  else if (controller == "both") kinds = {core::ControllerKind::kStateFeedback, core::ControllerKind::kEhgo};
+  else return usage_error("--controller = '" + controller + "': must be sf, ehgo or both");
+
+  const std::filesystem::path out =
+      out_dir.empty() ? std::filesystem::path("runs") / ("sim-" + scenario.name) : std::filesystem::path(out_dir);
+  std::map<std::string, io::TrackingMetrics> metrics;
+  std::map<std::string, std::filesystem::path> run_dirs;
+  nlohmann::json extra = {{"runner", "tandem-sim"}, {"mode", "in-process"}};
+  int status = 0;
+  try {
+    for (const core::ControllerKind kind : kinds) {
+      const std::string name = core::to_string(kind);
+      const std::filesystem::path dir = kinds.size() > 1 ? out / name : out;
+      io::RunRecorder rec(dir, scenario);
+      const auto t0 = std::chrono::steady_clock::now();
+      const sim::RunResult r = sim::run_in_process(scenario, kind, [&](const core::StepRecord& s) { rec.record(s); });
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      rec.flush();
+      metrics[name] = rec.metrics();
+      run_dirs[name] = dir;
+      extra["runs"][name] = {{"steps", r.steps}, {"ok", r.ok}, {"error", r.error}, {"wall_time_s", wall}};
+      if (!r.ok) {
+        std::cerr << "tandem-sim: " << name << " run stopped: " << r.error << "\n";
+        status = 1;
+      }
+    }
+    write_summary(out, scenario, metrics, extra);
+  } catch (const std::exception& e) {
+    std::cerr << "tandem-sim: " << e.what() << "\n";
+    return 1;
+  }
+  std::string why;
+  if (!io::write_tracking_plot(out / "tracking.png", run_dirs, &why)) std::cerr << "tandem-sim: no figure: " << why << "\n";
+
+  std::printf("scenario %s (%s), %lld steps of %g s\n", scenario.name.c_str(), io::scenario_hash(scenario).c_str(),
+              scenario.steps(), scenario.control_period_s);
+  for (const auto& [name, m] : metrics) {
+    std::printf("  %-4s rms %.5f m  max %.5f m  rms(5-10 s) %.5f m  final %.5f m\n", name.c_str(), m.rms_error_m,
+                m.max_error_m, m.rms_error_5_10_m, m.final_error_m);
+  }
+  std::printf("results in %s\n", std::filesystem::absolute(out).string().c_str());
+  return status;
+}

@@ -1,0 +1,19 @@
+include(GoogleTest)
+
+# Unit tests mirror common/core: every tests/unit/test_*.cpp joins one executable.
+file(GLOB TANDEM_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_*.cpp)
+if(TANDEM_UNIT_TESTS)
+  add_executable(tandem_unit_tests ${TANDEM_UNIT_TESTS})
+  target_link_libraries(tandem_unit_tests PRIVATE tandem_core tandem_io tandem_sim GTest::gtest_main)
+  target_compile_definitions(tandem_unit_tests PRIVATE
+    TANDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TANDEM_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+  gtest_discover_tests(tandem_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+endif()
+
+add_subdirectory(integration)
+if(TANDEM_BUILD_DDS)
+  add_subdirectory(dds)
+endif()
+if(TANDEM_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()

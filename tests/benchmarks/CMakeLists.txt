@@ -1,0 +1,15 @@
+find_package(benchmark REQUIRED)
+# Every tests/benchmarks/bench_*.cpp becomes build/bin/tandem-bench-<name>. Benchmarks are not tests:
+# they are run by hand or by tests/benchmarks/run.sh, never by ctest.
+file(GLOB TANDEM_BENCHES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
+foreach(src IN LISTS TANDEM_BENCHES)
+  get_filename_component(name ${src} NAME_WE)
+  string(REPLACE "bench_" "" short ${name})
+  string(REPLACE "_" "-" short ${short})
+  add_executable(tandem-bench-${short} ${src})
+  target_link_libraries(tandem-bench-${short} PRIVATE tandem_core tandem_io tandem_sim benchmark::benchmark)
+  target_compile_definitions(tandem-bench-${short} PRIVATE TANDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endforeach()
+if(TANDEM_BUILD_DDS)
+  add_subdirectory(barrier)
+endif()

@@ -1,0 +1,9 @@
+# In-process closed loop and tool-level tests.
+file(GLOB TANDEM_INTEGRATION_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+if(TANDEM_INTEGRATION_TESTS)
+  add_executable(tandem_integration_tests ${TANDEM_INTEGRATION_TESTS})
+  target_link_libraries(tandem_integration_tests PRIVATE tandem_core tandem_io tandem_sim nlohmann_json::nlohmann_json GTest::gtest_main)
+  target_compile_definitions(tandem_integration_tests PRIVATE
+    TANDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TANDEM_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+  gtest_discover_tests(tandem_integration_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration)
+endif()

@@ -1,0 +1,50 @@
+#pragma once
+/// @file tool_logic.hpp
+/// The tool UAV as a pure component: its plant (eq. 2), its trajectory with the domain guards of
+/// Section IV-A, and its controller (SF or EHGO). The controller sees only the measured position and
+/// attitude, the base position it was sent, and (SF only) the true rates; the plant alone sees the true
+/// cable force.
+#include <memory>
+
+#include "tandem/core/controller.hpp"
+#include "tandem/core/samples.hpp"
+#include "tandem/core/scenario.hpp"
+
+namespace tandem::tool_uav {
+
+class ToolUavLogic {
+ public:
+  /// The scenario must have been validated. Starts at rest at the scenario's initial position in trim
+  /// (beta = beta^c for the catenary at the initial base position). The scenario's waypoints are
+  /// loaded through the same guard as live commands; refusal throws std::invalid_argument with the reason.
+  ToolUavLogic(const core::Scenario& scenario, core::ControllerKind kind);
+
+  core::VehicleSample sample() const;
+
+  /// Guards (distance < L* to base_position_m along the new segments, predicted |beta^c| < pi/2 - delta)
+  /// then appends the waypoints (or, with hold, drops pending segments). A refused command leaves the
+  /// current plan untouched.
+  core::CommandResult apply(const core::TrajectoryCommand& cmd, const core::Vec2& base_position_m);
+
+  /// Step k: control from the measurements of step k and base_k; then the plant advances to k+1 with
+  /// cable_k's force on the tool held over the period. Returns what the controller computed at k.
+  core::ToolTelemetry advance(const core::VehicleSample& base_k, const core::CableSample& cable_k);
+
+  std::int64_t step() const { return step_; }
+  const core::Trajectory& trajectory() const { return trajectory_; }
+  core::ControllerKind kind() const { return controller_->kind(); }
+
+ private:
+  core::ControlInput control_input(const core::Vec2& base_position_m, core::CatenaryStatus* status);
+
+  core::Scenario scenario_;
+  core::ControllerParams cparams_;
+  core::CatenaryParams catenary_;
+  core::Trajectory trajectory_;
+  std::unique_ptr<core::Controller> controller_;
+  core::PlanarUavState state_{};
+  core::Vec2 last_catenary_tension_n_{core::Vec2::Zero()};
+  std::int64_t step_{0};
+};
+
+}  // namespace tandem::tool_uav

@@ -1,0 +1,156 @@
+#include "tandem/tool_uav/tool_logic.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "tandem/core/catenary.hpp"
+
+namespace tandem::tool_uav {
+
+using core::Vec2;
+
+namespace {
+std::string fmt_point(const Vec2& p) {
+  std::ostringstream os;
+  os << "(" << p.x() << ", " << p.y() << ")";
+  return os.str();
+}
+}  // namespace
+
+ToolUavLogic::ToolUavLogic(const core::Scenario& scenario, core::ControllerKind kind)
+    : scenario_(scenario),
+      cparams_(scenario.tool_controller_params()),
+      catenary_(scenario.catenary()),
+      trajectory_(scenario.tool.initial_position_m),
+      controller_(core::make_controller(kind, cparams_)) {
+  state_.p_m = scenario_.tool.initial_position_m;
+  const Vec2 base0 = core::initial_base_position(scenario_);
+  if (!scenario_.tool.waypoints.empty()) {
+    core::TrajectoryCommand cmd;
+    cmd.waypoints = scenario_.tool.waypoints;
+    const core::CommandResult r = apply(cmd, base0);
+    if (!r.accepted) throw std::invalid_argument("scenario.tool.waypoints: " + r.reason);
+  }
+  // Trim: at rest with beta = beta^c for the catenary at the initial configuration.
+  core::CatenaryStatus st;
+  core::ControlInput in = control_input(base0, &st);
+  if (st != core::CatenaryStatus::kOk) throw std::invalid_argument("scenario.tool.initial_position_m: cable is taut");
+  state_.beta_rad =
+      std::clamp(core::commanded_tilt(core::commanded_force(cparams_, in, Vec2::Zero(), Vec2::Zero())),
+                 -cparams_.max_tilt_rad, cparams_.max_tilt_rad);
+  in.beta_rad = state_.beta_rad;
+  controller_->reset(in);
+}
+
+core::VehicleSample ToolUavLogic::sample() const {
+  core::VehicleSample s;
+  s.step = step_;
+  s.t_s = static_cast<double>(step_) * scenario_.control_period_s;
+  s.vehicle = core::VehicleId::kTool;
+  s.p_m = state_.p_m;
+  s.v_mps = state_.v_mps;
+  s.beta_rad = state_.beta_rad;
+  s.omega_radps = state_.omega_radps;
+  return s;
+}
+
+core::ControlInput ToolUavLogic::control_input(const Vec2& base_position_m, core::CatenaryStatus* status) {
+  core::ControlInput in;
+  in.t_s = static_cast<double>(step_) * scenario_.control_period_s;
+  in.p_m = state_.p_m;
+  in.beta_rad = state_.beta_rad;
+  in.v_mps = state_.v_mps;
+  in.omega_radps = state_.omega_radps;
+  in.desired = trajectory_.evaluate(in.t_s);
+  const core::CatenaryResult2 cat = core::solve_catenary(base_position_m, state_.p_m, catenary_);
+  *status = cat.status;
+  // Outside the catenary's domain (taut) the last valid tension is held: the guard keeps goals inside.
+  if (cat.status == core::CatenaryStatus::kOk) last_catenary_tension_n_ = -cat.force_on_tool_n;
+  in.catenary_tension_n = last_catenary_tension_n_;
+  return in;
+}
+
+core::CommandResult ToolUavLogic::apply(const core::TrajectoryCommand& cmd, const Vec2& base_position_m) {
+  const double t_now = static_cast<double>(step_) * scenario_.control_period_s;
+  if (cmd.hold) {
+    trajectory_.drop_pending(t_now);
+    return {true, ""};
+  }
+  if (cmd.waypoints.empty()) return {false, "waypoints: empty (send hold to stop)"};
+  if (!base_position_m.allFinite()) return {false, "base position unknown"};
+  const double l_star = scenario_.guard.max_distance_m;
+  const double max_tilt = cparams_.max_tilt_rad;
+  for (std::size_t i = 0; i < cmd.waypoints.size(); ++i) {
+    const core::Waypoint& w = cmd.waypoints[i];
+    const std::string name = "waypoint " + std::to_string(i) + " " + fmt_point(w.p_m);
+    if (!w.p_m.allFinite()) return {false, name + ": position must be finite"};
+    if (!std::isfinite(w.duration_s) || !(w.duration_s > 0.0) || w.duration_s > 1e6)
+      return {false, name + ": duration_s = " + std::to_string(w.duration_s) + ": must be in (0, 1e6]"};
+    const double d = (w.p_m - base_position_m).norm();
+    // Segments are straight lines: the distance to the base is largest at an end point.
+    if (!(d < l_star)) {
+      std::ostringstream os;
+      os << name << ": distance to the base " << d << " m reaches L* = " << l_star << " m";
+      return {false, os.str()};
+    }
+  }
+  core::Trajectory candidate = trajectory_;
+  const std::size_t first_new = candidate.segments().size();
+  candidate.append(cmd.waypoints, t_now);
+  // Predicted feed-forward tilt along each new segment, with the base where it is now.
+  for (std::size_t i = first_new; i < candidate.segments().size(); ++i) {
+    const auto& seg = candidate.segments()[i];
+    constexpr int kSamples = 64;
+    for (int j = 0; j <= kSamples; ++j) {
+      const double t = seg.t0_s + seg.duration_s * j / kSamples;
+      const core::FlatOutput d = candidate.evaluate(t);
+      const auto cat = core::solve_catenary(base_position_m, d.p_m, catenary_);
+      if (cat.status != core::CatenaryStatus::kOk) return {false, "segment to " + fmt_point(seg.to_m) + ": cable taut"};
+      Vec2 f = cparams_.mass_kg * d.a_mps2 - cat.force_on_tool_n;
+      f.y() += cparams_.mass_kg * cparams_.g_mps2;
+      const double tilt = core::commanded_tilt(f);
+      if (!(std::abs(tilt) < max_tilt)) {
+        std::ostringstream os;
+        os << "segment to " << fmt_point(seg.to_m) << ": commanded |beta^c| = " << std::abs(tilt)
+           << " rad reaches pi/2 - delta = " << max_tilt << " rad";
+        return {false, os.str()};
+      }
+    }
+  }
+  trajectory_ = std::move(candidate);
+  return {true, ""};
+}
+
+core::ToolTelemetry ToolUavLogic::advance(const core::VehicleSample& base_k, const core::CableSample& cable_k) {
+  core::CatenaryStatus st;
+  const core::ControlInput in = control_input(base_k.p_m, &st);
+  const core::ControlOutput u = controller_->update(in);
+
+  core::ToolTelemetry tel;
+  tel.step = step_;
+  tel.t_s = in.t_s;
+  tel.p_desired_m = in.desired.p_m;
+  tel.beta_c_rad = u.beta_c_rad;
+  tel.thrust_n = u.thrust_n;
+  tel.torque_nm = u.torque_nm;
+  const Vec2 true_tension = -cable_k.force_on_tool_n;
+  tel.sigma_true_mps2 = (true_tension - in.catenary_tension_n) / cparams_.mass_kg;
+  tel.sigma_hat_mps2 = u.sigma_hat_mps2;
+  tel.sigma_beta_hat_radps2 = u.sigma_beta_hat_radps2;
+  tel.velocity_error_hat_mps = u.velocity_error_hat_mps;
+  tel.catenary_tension_n = in.catenary_tension_n;
+  tel.catenary_status = st;
+  tel.base_position_used_m = base_k.p_m;
+
+  core::PlanarUavInput pin;
+  pin.thrust_n = u.thrust_n;
+  pin.torque_nm = u.torque_nm;
+  pin.external_force_n = cable_k.force_on_tool_n;
+  state_ = core::step_planar_uav(scenario_.tool.body, state_, pin, scenario_.control_period_s);
+  ++step_;
+  return tel;
+}
+
+}  // namespace tandem::tool_uav
