@@ -2,7 +2,7 @@
 # +2 m in x and y over 0-5 s (9th-order rest-to-rest polynomial) and holds until 10 s, while the base
 # is displaced by 0.1 sin(t) in x and y. Control at 1 kHz.
 # Parameters the paper does not give (M, I, gains, rho, epsilon) are those of ERRATA.md; cable stiffness
-# and damping are ours (see docs/ARCHITECTURE.md, "Parameters").
+# and damping are ours (see docs/MODEL.md, "Parameters").
 name: paper
 duration_s: 10.0
 control_period_s: 0.001

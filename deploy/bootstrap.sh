@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# Tandem bootstrap: installs what is missing (Debian 12 packages), builds, then
+#   run   runs the paper's scenario and prints where its results are;
+#   test  runs the whole test suite (this is what CI runs).
+# Usage: deploy/bootstrap.sh run|test [extra args for the runner]
+set -euo pipefail
+here=$(cd "$(dirname "$0")/.." && pwd)
+cd "$here"
+what=${1:-}
+case "$what" in
+  run|test) shift ;;
+  -h|--help|*) echo "usage: deploy/bootstrap.sh run|test"; [ "$what" = "-h" ] || [ "$what" = "--help" ]; exit $? ;;
+esac
+
+packages=(build-essential cmake pkg-config libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libspdlog-dev
+          libboost-dev libgtest-dev libgmock-dev libbenchmark-dev libfastrtps-dev fastddsgen fastdds-tools
+          gnuplot-nox iproute2 nftables openssl procps)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "bootstrap: installing ${missing[*]}"
+  sudo_cmd=""; [ "$(id -u)" -ne 0 ] && sudo_cmd="sudo"
+  $sudo_cmd env DEBIAN_FRONTEND=noninteractive apt-get update -qq
+  $sudo_cmd env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+jobs=$(nproc)
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build build -j"$jobs"
+
+if [ "$what" = test ]; then
+  cd build
+  exec ctest --output-on-failure -j"$jobs" --timeout 600 "$@"
+fi
+
+out="runs/paper-$(date +%Y%m%d-%H%M%S)"
+if [ -x deploy/launch.sh ] && [ -x build/bin/tandem-ground-station ]; then
+  exec deploy/launch.sh deploy/scenarios/paper.yaml --out "$out" "$@"
+fi
+exec build/bin/tandem-sim deploy/scenarios/paper.yaml --controller both --out "$out" "$@"

@@ -1,0 +1,74 @@
+// Controller steps and the whole in-process paper run (no file output): where the time goes.
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+
+#include "tandem/io/recorder.hpp"
+#include "tandem/io/scenario_yaml.hpp"
+#include "tandem/sim/lockstep.hpp"
+
+using namespace tandem;
+
+namespace {
+const core::Scenario& paper() {
+  static const core::Scenario s = io::load_scenario(std::string(TANDEM_SOURCE_DIR) + "/deploy/scenarios/paper.yaml");
+  return s;
+}
+
+void controller_step(benchmark::State& state, core::ControllerKind kind) {
+  const core::ControllerParams p = paper().tool_controller_params();
+  auto ctl = core::make_controller(kind, p);
+  core::ControlInput in;
+  in.p_m = core::Vec2(5.0, 0.0);
+  in.catenary_tension_n = core::Vec2(5.6, 24.5);
+  ctl->reset(in);
+  double t = 0.0;
+  for (auto _ : state) {
+    in.t_s = t;
+    in.p_m.x() = 5.0 + 1e-3 * std::sin(t);
+    const core::ControlOutput u = ctl->update(in);
+    benchmark::DoNotOptimize(u);
+    t += 1e-3;
+  }
+}
+}  // namespace
+
+static void BM_ControllerStepSf(benchmark::State& s) { controller_step(s, core::ControllerKind::kStateFeedback); }
+static void BM_ControllerStepEhgo(benchmark::State& s) { controller_step(s, core::ControllerKind::kEhgo); }
+BENCHMARK(BM_ControllerStepSf);
+BENCHMARK(BM_ControllerStepEhgo);
+
+// One tool step: catenary + EHGO update + plant RK4 (what tandem-tool-uav does per step).
+static void BM_ToolLogicStep(benchmark::State& state) {
+  tool_uav::ToolUavLogic tool(paper(), core::ControllerKind::kEhgo);
+  base_uav::BaseUavLogic base(paper());
+  cable_sim::CableSimLogic cable(paper());
+  const core::CableSample c = cable.step(base.sample(), tool.sample());
+  const core::VehicleSample b = base.sample();
+  for (auto _ : state) benchmark::DoNotOptimize(tool.advance(b, c));
+}
+BENCHMARK(BM_ToolLogicStep);
+
+// tandem-sim paper.yaml --controller ehgo without file output: 10 000 steps of 1 ms = 10 s simulated.
+static void BM_PaperRunEhgo(benchmark::State& state) {
+  for (auto _ : state) {
+    const sim::RunResult r = sim::run_in_process(paper(), core::ControllerKind::kEhgo, {});
+    benchmark::DoNotOptimize(r);
+  }
+  state.counters["sim_s_per_wall_s"] = benchmark::Counter(10.0 * state.iterations(), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_PaperRunEhgo)->Unit(benchmark::kMillisecond);
+
+// The same with the recorder writing the three CSV files (to a temporary folder).
+static void BM_PaperRunEhgoRecorded(benchmark::State& state) {
+  const auto dir = std::filesystem::temp_directory_path() / "tandem-bench-run";
+  for (auto _ : state) {
+    io::RunRecorder rec(dir, paper());
+    const sim::RunResult r = sim::run_in_process(paper(), core::ControllerKind::kEhgo, [&](const core::StepRecord& s) { rec.record(s); });
+    benchmark::DoNotOptimize(r);
+  }
+  std::filesystem::remove_all(dir);
+}
+BENCHMARK(BM_PaperRunEhgoRecorded)->Unit(benchmark::kMillisecond);
+
+BENCHMARK_MAIN();

@@ -1,0 +1,118 @@
+// The process components on their own: domain guards of the tool, disturbances of the base.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "tandem/base_uav/base_logic.hpp"
+#include "tandem/io/scenario_yaml.hpp"
+#include "tandem/tool_uav/tool_logic.hpp"
+
+using namespace tandem;
+
+namespace {
+core::Scenario paper() { return io::load_scenario(std::string(TANDEM_SOURCE_DIR) + "/deploy/scenarios/paper.yaml"); }
+}  // namespace
+
+TEST(ToolGuard, RefusesAGoalBeyondLStarAndKeepsThePlan) {
+  tool_uav::ToolUavLogic tool(paper(), core::ControllerKind::kEhgo);
+  const double end_before = tool.trajectory().end_time_s();
+  core::TrajectoryCommand cmd;
+  cmd.waypoints = {{core::Vec2(9.6, 0.0), 3.0}};  // 9.6 m from the base, L* = 9.5 m
+  const core::CommandResult r = tool.apply(cmd, core::Vec2(0, 0));
+  EXPECT_FALSE(r.accepted);
+  EXPECT_NE(r.reason.find("reaches L* = 9.5"), std::string::npos) << r.reason;
+  EXPECT_EQ(tool.trajectory().end_time_s(), end_before);
+  EXPECT_EQ(tool.trajectory().final_point_m(), core::Vec2(7, 2));
+}
+
+TEST(ToolGuard, RefusesAGoalThatNeedsTooMuchTilt) {
+  tool_uav::ToolUavLogic tool(paper(), core::ControllerKind::kEhgo);
+  core::TrajectoryCommand cmd;
+  cmd.waypoints = {{core::Vec2(3.0, 0.0), 0.2}};  // 4 m in 0.2 s: peak acceleration ~ 230 m/s^2
+  const core::CommandResult r = tool.apply(cmd, core::Vec2(0, 0));
+  EXPECT_FALSE(r.accepted);
+  EXPECT_NE(r.reason.find("beta^c"), std::string::npos) << r.reason;
+  EXPECT_EQ(tool.trajectory().segments().size(), 1u);
+}
+
+TEST(ToolGuard, AcceptsAReachableGoalAfterThePlan) {
+  tool_uav::ToolUavLogic tool(paper(), core::ControllerKind::kEhgo);
+  core::TrajectoryCommand cmd;
+  cmd.waypoints = {{core::Vec2(6.0, 3.0), 2.0}, {core::Vec2(4.0, -2.0), 3.0}};
+  const core::CommandResult r = tool.apply(cmd, core::Vec2(0, 0));
+  EXPECT_TRUE(r.accepted) << r.reason;
+  EXPECT_DOUBLE_EQ(tool.trajectory().end_time_s(), 10.0);
+  core::TrajectoryCommand bad;
+  bad.waypoints = {{core::Vec2(NAN, 0.0), 1.0}};
+  EXPECT_FALSE(tool.apply(bad, core::Vec2(0, 0)).accepted);
+  bad.waypoints = {{core::Vec2(1.0, 0.0), -1.0}};
+  EXPECT_NE(tool.apply(bad, core::Vec2(0, 0)).reason.find("duration_s"), std::string::npos);
+}
+
+TEST(ToolTrim, StartsAtRestWithBetaEqualToBetaC) {
+  const core::Scenario s = paper();
+  tool_uav::ToolUavLogic tool(s, core::ControllerKind::kEhgo);
+  const core::VehicleSample t0 = tool.sample();
+  // Independent: beta^c = atan2(-T_x, T_y + M g) with the catenary tension at (5, 0) from the origin.
+  const auto cat = core::solve_catenary(core::Vec2(0, 0), core::Vec2(5, 0), s.catenary());
+  const core::Vec2 T = -cat.force_on_tool_n;
+  EXPECT_NEAR(t0.beta_rad, std::atan2(-T.x(), T.y() + s.tool.body.mass_kg * s.g_mps2), 1e-14);
+  EXPECT_EQ(t0.v_mps, core::Vec2::Zero());
+}
+
+TEST(BaseDisturbance, KinematicBaseFollowsTheCommandedSinusoidAndStep) {
+  core::Scenario s = paper();
+  base_uav::BaseUavLogic base(s);
+  core::DisturbanceCommand step_y;
+  step_y.axis = 1;
+  step_y.disturbance = {core::DisturbanceKind::kStep, 0.3, 0.0, 0.0, 2.0};
+  ASSERT_TRUE(base.apply(step_y).accepted);
+  core::CableSample c;
+  core::VehicleSample tool;
+  for (int k = 0; k < 3000; ++k) {
+    const core::VehicleSample b = base.sample();
+    const double t = k * s.control_period_s;
+    ASSERT_NEAR(b.p_m.x(), 0.1 * std::sin(t), 1e-15);
+    ASSERT_NEAR(b.p_m.y(), t >= 2.0 ? 0.3 : 0.0, 1e-15) << t;
+    base.advance(c, tool);
+  }
+}
+
+TEST(BaseDisturbance, RefusesBadCommandsWithTheirName) {
+  base_uav::BaseUavLogic base(paper());
+  core::DisturbanceCommand d;
+  d.axis = 2;
+  EXPECT_NE(base.apply(d).reason.find("axis = 2"), std::string::npos);
+  d.axis = 0;
+  d.disturbance = {core::DisturbanceKind::kSinusoid, NAN, 1.0, 0.0, 0.0};
+  EXPECT_NE(base.apply(d).reason.find("disturbance.x.amplitude = nan"), std::string::npos) << base.apply(d).reason;
+  EXPECT_EQ(base.disturbance().axis[0].kind, core::DisturbanceKind::kSinusoid);
+  EXPECT_EQ(base.disturbance().axis[0].amplitude, 0.1);
+}
+
+TEST(BaseDynamic, HoversAgainstTheCableAndRejectsAForceStep) {
+  core::Scenario s = paper();
+  s.base.mode = core::BaseMode::kDynamic;
+  s.base.disturbance = {};
+  base_uav::BaseUavLogic base(s);
+  tool_uav::ToolUavLogic tool(s, core::ControllerKind::kEhgo);
+  core::DisturbanceCommand push;
+  push.axis = 0;
+  push.disturbance = {core::DisturbanceKind::kStep, 2.0, 0.0, 0.0, 1.0};  // 2 N from t = 1 s
+  ASSERT_TRUE(base.apply(push).accepted);
+  // A quasi-static cable: the force on the base is the catenary's for the current configuration.
+  core::CableSample c;
+  auto step = [&] {
+    c.force_on_base_n = core::solve_catenary(base.sample().p_m, tool.sample().p_m, s.catenary()).force_on_base_n;
+    base.advance(c, tool.sample());
+  };
+  double max_dev = 0.0;
+  for (int k = 0; k < 1000; ++k) {
+    max_dev = std::max(max_dev, base.sample().p_m.norm());
+    step();
+  }
+  EXPECT_LT(max_dev, 1e-9);  // catenary force cancelled exactly: no drift before the push
+  for (int k = 0; k < 15000; ++k) step();
+  // SF hover with an uncancelled 2 N: steady offset F / (M K1) (the sign of an applied +x force).
+  EXPECT_NEAR(base.sample().p_m.x(), 2.0 / (s.base.body.mass_kg * s.base.gains.k1), 2e-3);
+}
