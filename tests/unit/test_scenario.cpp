@@ -75,7 +75,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadField{"segments: 10", "segments: 2.5", "scenario.cable.segments = '2.5': must be an integer"},
         BadField{"segments: 10", "segments: 0", "scenario.cable.segments = 0"},
         BadField{"axial_stiffness_n: 1.0e5", "axial_stiffness_n: -3", "scenario.cable.axial_stiffness_n = -3"},
-        BadField{"damping_ratio: 0.05", "damping_ratio: -0.1", "scenario.cable.damping_ratio = -0.1"},
+        BadField{"damping_ratio: 0.5 ", "damping_ratio: -0.1 ", "scenario.cable.damping_ratio = -0.1"},
         BadField{"max_distance_m: 9.5", "max_distance_m: 10.5", "scenario.guard.max_distance_m = 10.5: must be < cable.length_m"},
         BadField{"tilt_margin_rad: 0.2", "tilt_margin_rad: 2", "scenario.guard.tilt_margin_rad = 2"},
         BadField{"mass_kg: 1.5", "mass_kg: .nan", "scenario.tool.mass_kg = nan"},
