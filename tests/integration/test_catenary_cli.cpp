@@ -254,7 +254,7 @@ TEST(CatenaryCli, BadLinesNeverStopTheStream) {
       {R"({"p_base":[0,0,0,0],"p_tool":[7,2],"length_m":10,"lambda_kgpm":0.5})", "p_base: expected an array"},
       {R"({"p_base":[0,0,0],"p_tool":[7,2],"length_m":10,"lambda_kgpm":0.5})", "same dimension"},
       {R"({"p_base":[0,0],"p_tool":[7,2],"length_m":10,"lambda_kgpm":0.5,"colour":"red"})", "unknown key \"colour\""},
-      {R"({"p_base":[0,0],"p_tool":[7,2],"length_m":1e999,"lambda_kgpm":0.5})", "length_m"},
+      {R"({"p_base":[0,0],"p_tool":[7,2],"length_m":1e999,"lambda_kgpm":0.5})", "parse error: number overflow"},
       {R"({"p_base":[0,0],"p_tool":[7,2],"length_m":10,"lambda_kgpm":0.5,"segments":2.5})", "segments = 2.5"},
       {R"({"p_base":[0,0],"p_tool":[7,2],"length_m":10,"lambda_kgpm":0.5,"segments":0})", "segments = 0"},
       {R"({"p_base":[0,0],"p_tool":[7,2],"length_m":10,"lambda_kgpm":0.5,"axial_stiffness_n":1e5})", "axial_stiffness_n"},

@@ -192,7 +192,11 @@ bool write_tracking_plot(const std::filesystem::path& png, const std::map<std::s
       if (why) *why = "cannot write " + script.string();
       return false;
     }
-    auto q = [](const std::filesystem::path& p) { return "'" + p.string() + "'"; };
+    auto q = [](const std::filesystem::path& p) {
+      std::string s(1, '\'');
+      s.append(p.string()).push_back('\'');
+      return s;
+    };
     const auto& first = runs.begin()->second / "tool.csv";
     g << "set terminal pngcairo size 1400,900 font 'sans,10'\n"
       << "set output " << q(png) << "\n"

@@ -1,0 +1,301 @@
+// tandem-catenary: JSON-lines calculator for the quasi-static catenary (tandem::core::solve_catenary) and
+// the lumped-mass cable's static equilibrium (tandem::core::solve_cable_statics).
+//
+// Thin adapter: read a line -> validate every key (naming it) -> convert -> call the core -> write a line.
+// One output line per input line, flushed, and a bad line never stops the stream.
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <iostream>
+#include <limits>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "tandem/core/cable.hpp"
+#include "tandem/core/catenary.hpp"
+
+namespace {
+
+using nlohmann::json;
+using nlohmann::ordered_json;
+using tandem::core::Vec2;
+using tandem::core::Vec3;
+
+constexpr const char* kUsage =
+    "usage: tandem-catenary [--help]\n"
+    "\n"
+    "Reads one JSON object per line on stdin and writes one JSON object per line on stdout (flushed).\n"
+    "\n"
+    "Input keys:\n"
+    "  p_base, p_tool       [x, y] (y up) or [x, y, z] (z up), metres; both of the same dimension\n"
+    "  length_m             cable length L > 0\n"
+    "  lambda_kgpm          mass per unit length > 0\n"
+    "  g_mps2               gravity > 0 (optional, default 9.81)\n"
+    "  segments             optional integer N >= 1: static equilibrium of the N-segment lumped-mass\n"
+    "                       cable instead of the catenary\n"
+    "  axial_stiffness_n    optional EA > 0 with segments (default: inextensible)\n"
+    "\n"
+    "Output:\n"
+    "  {\"status\":\"ok\", \"a_m\":a, \"horizontal_tension_n\":H, \"force_on_tool_n\":[..],\n"
+    "   \"force_on_base_n\":[..]}   plus \"vertex_m\" (2-D catenary) or \"segments\" and \"nodes_m\"\n"
+    "  {\"status\":\"taut\"|\"invalid\", \"error\":\"line N: ...\"}\n"
+    "Forces are those the cable exerts on each end (N, world frame). With segments, a_m = H / (lambda g).\n"
+    "\n"
+    "Example:\n"
+    "  echo '{\"p_base\":[0,0],\"p_tool\":[7,2],\"length_m\":10,\"lambda_kgpm\":0.5}' | tandem-catenary\n";
+
+// Shortest representation that round-trips (like the numbers nlohmann writes).
+std::string fmt(double v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof(buf), v);
+  return std::string(buf, r.ptr);
+}
+
+// A rejected line: the message names the key and the value.
+struct LineError : std::runtime_error {
+  const char* status;
+  LineError(const std::string& msg, const char* st = "invalid") : std::runtime_error(msg), status(st) {}
+};
+
+const char* type_name(const json& j) {
+  if (j.is_boolean()) return "boolean";
+  return j.type_name();
+}
+
+std::string value_text(const json& j) {
+  if (j.is_number_float()) return fmt(j.get<double>());
+  std::string s = j.dump();
+  if (s.size() > 40) s = s.substr(0, 37) + "...";
+  return s;
+}
+
+double get_positive(const json& obj, const char* key, std::optional<double> fallback) {
+  const auto it = obj.find(key);
+  if (it == obj.end()) {
+    if (fallback) return *fallback;
+    throw LineError(std::string("missing key ") + key);
+  }
+  if (!it->is_number()) {
+    throw LineError(std::string(key) + " = " + value_text(*it) + ": expected a number, got " + type_name(*it));
+  }
+  const double v = it->get<double>();
+  if (!std::isfinite(v)) throw LineError(std::string(key) + " = " + fmt(v) + ": must be finite");
+  if (!(v > 0.0)) throw LineError(std::string(key) + " = " + value_text(*it) + ": must be > 0");
+  return v;
+}
+
+std::vector<double> get_point(const json& obj, const char* key) {
+  const auto it = obj.find(key);
+  if (it == obj.end()) throw LineError(std::string("missing key ") + key);
+  const std::string expect = std::string(key) + ": expected an array of 2 or 3 numbers";
+  if (!it->is_array()) throw LineError(expect + ", got " + type_name(*it));
+  if (it->size() != 2 && it->size() != 3) {
+    throw LineError(expect + ", got " + std::to_string(it->size()) + " elements");
+  }
+  std::vector<double> p;
+  for (std::size_t i = 0; i < it->size(); ++i) {
+    const json& e = (*it)[i];
+    const std::string name = std::string(key) + "[" + std::to_string(i) + "]";
+    if (!e.is_number()) throw LineError(expect + "; " + name + " is a " + type_name(e));
+    const double v = e.get<double>();
+    if (!std::isfinite(v)) throw LineError(name + " = " + fmt(v) + ": must be finite");
+    p.push_back(v);
+  }
+  return p;
+}
+
+ordered_json vec_json(const Vec2& v) { return ordered_json::array({v.x(), v.y()}); }
+ordered_json vec_json(const Vec3& v) { return ordered_json::array({v.x(), v.y(), v.z()}); }
+
+const char* status_name(tandem::core::CableStatus s) {
+  using tandem::core::CableStatus;
+  if (s == CableStatus::kOk) return "ok";
+  if (s == CableStatus::kTaut) return "taut";
+  return "invalid";
+}
+
+// The lumped-mass statics in the vertical plane through both ends (planar solver), mapped back to 3-D.
+ordered_json solve_segments(const std::vector<double>& pb, const std::vector<double>& pt,
+                            const tandem::core::CableParams& cp) {
+  try {
+    tandem::core::validate(cp, "cable");
+  } catch (const std::invalid_argument& e) {
+    throw LineError(e.what());
+  }
+  const bool three_d = pb.size() == 3;
+  Vec2 base2;
+  Vec2 tool2;
+  double ux = 1.0;  // unit horizontal direction base -> tool (3-D)
+  double uy = 0.0;
+  if (three_d) {
+    const double dx = pt[0] - pb[0];
+    const double dy = pt[1] - pb[1];
+    const double rho = std::hypot(dx, dy);
+    if (rho > 0.0 && std::isfinite(rho)) {
+      ux = dx / rho;
+      uy = dy / rho;
+    }
+    base2 = Vec2(0.0, pb[2]);
+    tool2 = Vec2(std::isfinite(rho) ? rho : std::numeric_limits<double>::max(), pt[2]);
+  } else {
+    base2 = Vec2(pb[0], pb[1]);
+    tool2 = Vec2(pt[0], pt[1]);
+  }
+  tandem::core::CableStatics st;
+  try {
+    st = tandem::core::solve_cable_statics(cp, base2, tool2);
+  } catch (const std::exception& e) {
+    throw LineError(std::string("cable statics: ") + e.what());
+  }
+  if (st.status != tandem::core::CableStatus::kOk) {
+    throw LineError(std::string("cable statics: ") + tandem::core::to_string(st.status), status_name(st.status));
+  }
+  const double w = cp.lambda_kgpm * cp.g_mps2;
+  ordered_json out;
+  out["status"] = "ok";
+  out["a_m"] = std::fabs(st.force_on_tool_n.x()) / w;
+  out["horizontal_tension_n"] = std::fabs(st.force_on_tool_n.x());
+  ordered_json nodes = ordered_json::array();
+  if (three_d) {
+    const auto lift = [&](const Vec2& v2, double x0, double y0) {
+      return Vec3(x0 + v2.x() * ux, y0 + v2.x() * uy, v2.y());
+    };
+    out["force_on_tool_n"] = vec_json(lift(st.force_on_tool_n, 0.0, 0.0));
+    out["force_on_base_n"] = vec_json(lift(st.force_on_base_n, 0.0, 0.0));
+    for (const Vec2& n : st.nodes_m) nodes.push_back(vec_json(lift(n, pb[0], pb[1])));
+  } else {
+    out["force_on_tool_n"] = vec_json(st.force_on_tool_n);
+    out["force_on_base_n"] = vec_json(st.force_on_base_n);
+    for (const Vec2& n : st.nodes_m) nodes.push_back(vec_json(n));
+  }
+  out["segments"] = cp.segments;
+  out["nodes_m"] = std::move(nodes);
+  return out;
+}
+
+ordered_json solve_line(const json& in) {
+  if (!in.is_object()) throw LineError(std::string("expected a JSON object, got ") + type_name(in));
+  static constexpr std::string_view kKeys[] = {"p_base",   "p_tool",   "length_m",         "lambda_kgpm",
+                                               "g_mps2",   "segments", "axial_stiffness_n"};
+  for (const auto& item : in.items()) {
+    bool known = false;
+    for (const auto k : kKeys) known = known || item.key() == k;
+    if (!known) throw LineError("unknown key \"" + item.key() + "\"");
+  }
+  const std::vector<double> pb = get_point(in, "p_base");
+  const std::vector<double> pt = get_point(in, "p_tool");
+  if (pb.size() != pt.size()) {
+    throw LineError("p_base and p_tool must have the same dimension (" + std::to_string(pb.size()) + " vs " +
+                    std::to_string(pt.size()) + ")");
+  }
+  tandem::core::CatenaryParams prm;
+  prm.length_m = get_positive(in, "length_m", std::nullopt);
+  prm.lambda_kgpm = get_positive(in, "lambda_kgpm", std::nullopt);
+  prm.g_mps2 = get_positive(in, "g_mps2", 9.81);
+
+  const auto seg = in.find("segments");
+  if (seg != in.end()) {
+    if (!seg->is_number_integer() || seg->get<long long>() < 1 ||
+        seg->get<long long>() > std::numeric_limits<int>::max()) {
+      throw LineError("segments = " + value_text(*seg) + ": must be an integer >= 1");
+    }
+    tandem::core::CableParams cp;
+    cp.length_m = prm.length_m;
+    cp.lambda_kgpm = prm.lambda_kgpm;
+    cp.g_mps2 = prm.g_mps2;
+    cp.segments = static_cast<int>(seg->get<long long>());
+    cp.axial_stiffness_n = get_positive(in, "axial_stiffness_n", std::numeric_limits<double>::infinity());
+    return solve_segments(pb, pt, cp);
+  }
+  if (in.contains("axial_stiffness_n")) throw LineError("axial_stiffness_n is only used together with segments");
+
+  ordered_json out;
+  if (pb.size() == 2) {
+    const auto r = tandem::core::solve_catenary(Vec2(pb[0], pb[1]), Vec2(pt[0], pt[1]), prm);
+    if (r.status != tandem::core::CatenaryStatus::kOk) throw LineError(r.error, to_string(r.status));
+    out["status"] = "ok";
+    out["a_m"] = r.a_m;
+    out["horizontal_tension_n"] = r.horizontal_tension_n;
+    out["force_on_tool_n"] = vec_json(r.force_on_tool_n);
+    out["force_on_base_n"] = vec_json(r.force_on_base_n);
+    out["vertex_m"] = vec_json(r.vertex_m);
+  } else {
+    const auto r = tandem::core::solve_catenary(Vec3(pb[0], pb[1], pb[2]), Vec3(pt[0], pt[1], pt[2]), prm);
+    if (r.status != tandem::core::CatenaryStatus::kOk) throw LineError(r.error, to_string(r.status));
+    out["status"] = "ok";
+    out["a_m"] = r.a_m;
+    out["horizontal_tension_n"] = r.horizontal_tension_n;
+    out["force_on_tool_n"] = vec_json(r.force_on_tool_n);
+    out["force_on_base_n"] = vec_json(r.force_on_base_n);
+  }
+  return out;
+}
+
+// "parse error at column C: <reason>" from nlohmann's message.
+std::string parse_error_text(const json::parse_error& e) {
+  const std::string what = e.what();
+  std::string reason = what;
+  const auto col = what.find("column ");
+  if (col != std::string::npos) {
+    const auto colon = what.find(": ", col);
+    if (colon != std::string::npos) reason = what.substr(colon + 2);
+  }
+  return "parse error at column " + std::to_string(e.byte) + ": " + reason;
+}
+
+std::string process_line(std::string line, long long line_no) {
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  const std::string prefix = "line " + std::to_string(line_no) + ": ";
+  ordered_json out;
+  try {
+    if (line.find_first_not_of(" \t") == std::string::npos) throw LineError("empty line");
+    json in;
+    try {
+      in = json::parse(line);
+    } catch (const json::parse_error& e) {
+      throw LineError(parse_error_text(e));
+    } catch (const json::exception& e) {  // e.g. out_of_range.406: number overflow parsing '1e999'
+      const std::string what = e.what();
+      const auto close = what.find("] ");
+      throw LineError("parse error: " + (close == std::string::npos ? what : what.substr(close + 2)));
+    }
+    out = solve_line(in);
+  } catch (const LineError& e) {
+    out = ordered_json::object();
+    out["status"] = e.status;
+    out["error"] = prefix + e.what();
+  } catch (const std::exception& e) {  // anything unexpected still yields exactly one line
+    out = ordered_json::object();
+    out["status"] = "invalid";
+    out["error"] = prefix + "internal error: " + e.what();
+  }
+  // Invalid UTF-8 in an echoed key or value must not abort the stream: replace it.
+  return out.dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view a = argv[i];
+    if (a == "--help" || a == "-h") {
+      std::cout << kUsage;
+      return 0;
+    }
+    std::cerr << "tandem-catenary: unknown argument '" << a << "'\n\n" << kUsage;
+    return 2;
+  }
+  std::string line;
+  long long line_no = 0;
+  while (std::getline(std::cin, line)) {
+    ++line_no;
+    std::cout << process_line(std::move(line), line_no) << '\n' << std::flush;
+  }
+  return 0;
+}
