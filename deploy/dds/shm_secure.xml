@@ -1,0 +1,51 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!-- Tandem Fast DDS profile (SECURE: DDS-Security, see the end of the file; a template: make_profiles.sh with the options secure DIR and role ROLE fills in the paths): ONE HOST, shared memory only.
+     Use: TANDEM_DDS_PROFILE=FILE, or the option dds-profile of every tandem-* process
+     (XML comments cannot hold a double dash).
+     - Builtin transports off: they would send every sample over shared memory AND UDP.
+     - Lease 1.5 s, announcement every 0.4 s: a crashed peer is noticed within 2 s (default: 20 s).
+     - Discovery over shared memory too (multicast/UDP unused): processes in other network namespaces or
+       on other hosts are never seen. For several hosts use unicast.xml or discovery_server.xml.
+     Made to be edited by hand; make_profiles.sh copies it unchanged (the secure variant adds security). -->
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <transport_descriptors>
+      <transport_descriptor>
+        <transport_id>tandem_shm</transport_id>
+        <type>SHM</type>
+        <!-- 2 MB per participant: room for a burst of cable-state samples (<= 257 nodes, ~4.2 kB each). -->
+        <segment_size>2097152</segment_size>
+      </transport_descriptor>
+    </transport_descriptors>
+
+    <participant profile_name="tandem_participant" is_default_profile="true">
+      <rtps>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>1</sec><nanosec>500000000</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>0</sec><nanosec>400000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports>
+          <transport_id>tandem_shm</transport_id>
+        </userTransports>
+        <!-- DDS-Security: PKI-DH authentication, Access-Permissions, AES-GCM-GMAC encryption.
+             Files made by deploy/security/make_security.sh; governance and permissions are signed. -->
+        <propertiesPolicy>
+          <properties>
+            <property><name>dds.sec.auth.plugin</name><value>builtin.PKI-DH</value></property>
+            <property><name>dds.sec.auth.builtin.PKI-DH.identity_ca</name><value>file://@SECURITY_DIR@/identity_ca.pem</value></property>
+            <property><name>dds.sec.auth.builtin.PKI-DH.identity_certificate</name><value>file://@SECURITY_DIR@/@ROLE@/cert.pem</value></property>
+            <property><name>dds.sec.auth.builtin.PKI-DH.private_key</name><value>file://@SECURITY_DIR@/@ROLE@/key.pem</value></property>
+            <property><name>dds.sec.access.plugin</name><value>builtin.Access-Permissions</value></property>
+            <property><name>dds.sec.access.builtin.Access-Permissions.permissions_ca</name><value>file://@SECURITY_DIR@/permissions_ca.pem</value></property>
+            <property><name>dds.sec.access.builtin.Access-Permissions.governance</name><value>file://@SECURITY_DIR@/governance.p7s</value></property>
+            <property><name>dds.sec.access.builtin.Access-Permissions.permissions</name><value>file://@SECURITY_DIR@/@ROLE@/permissions.p7s</value></property>
+            <property><name>dds.sec.crypto.plugin</name><value>builtin.AES-GCM-GMAC</value></property>
+          </properties>
+        </propertiesPolicy>
+      </rtps>
+    </participant>
+  </profiles>
+</dds>

@@ -1,0 +1,149 @@
+# shellcheck shell=bash
+# Network-namespace harness for the multi-host tests (source it; needs root, iproute2, nftables).
+#
+#   netns_setup N [--loss PCT] [--allow-multicast]
+#       makes N "hosts": namespaces ${NETNS_PREFIX}h1..hN, each with one veth into a bridge that lives in
+#       its own namespace ${NETNS_PREFIX}br; host i has address ${NETNS_SUBNET}.$((10+i))/24 and lo up.
+#       Multicast is dropped inside every host (discovery must work without it) unless --allow-multicast.
+#       --loss PCT: nftables inside each host drops PCT % of the IPv4 packets it receives, at random
+#       (`numgen random mod 100 < PCT drop`; this kernel has no netem): every link loses PCT %.
+#   netns_host I        -> namespace name of host I          netns_addr I -> its address
+#   netns_exec I CMD... -> runs CMD inside host I
+#   netns_spawn I LOG CMD... -> starts CMD inside host I in the background, output to LOG; its PID (the
+#                       command's own, not a subshell's: safe to signal) is in NETNS_PID
+#   netns_loss I PCT    -> changes the loss of host I (0 removes it)
+#   netns_teardown      -> kills what still runs in the namespaces, deletes them (installed as EXIT trap)
+#
+# Names carry the caller's PID ($$) so that parallel runs never collide; the addresses exist only inside the
+# test's own namespaces. Everything is removed on exit, on failure and on Ctrl-C.
+
+NETNS_PREFIX=${NETNS_PREFIX:-tdm$$}
+NETNS_SUBNET=${NETNS_SUBNET:-10.77.$(( $$ % 250 + 1 ))}
+NETNS_N=0
+NETNS_CREATED=()
+NETNS_BR="${NETNS_PREFIX}br"
+
+netns_log() { echo "netns: $*" >&2; }
+
+netns_require() {
+  if [ "$(id -u)" -ne 0 ]; then netns_log "needs root (network namespaces)"; return 77; fi
+  local c
+  for c in ip nft; do
+    command -v "$c" >/dev/null || { netns_log "missing $c (apt-get install iproute2 nftables)"; return 77; }
+  done
+  # Probe once: some containers forbid namespaces even to root.
+  local t="${NETNS_PREFIX}probe"
+  if ! ip netns add "$t" 2>/dev/null; then netns_log "cannot create network namespaces here"; return 77; fi
+  ip netns del "$t"
+}
+
+netns_host() { echo "${NETNS_PREFIX}h$1"; }
+netns_addr() { echo "${NETNS_SUBNET}.$((10 + $1))"; }
+netns_exec() { local i=$1; shift; ip netns exec "$(netns_host "$i")" "$@"; }
+netns_spawn() {
+  local ns log=$2
+  ns=$(netns_host "$1"); shift 2
+  # A simple command in the background: $! is the forked child, which `ip netns exec` replaces by CMD.
+  ip netns exec "$ns" "$@" >"$log" 2>&1 &
+  NETNS_PID=$!
+}
+
+netns_teardown() {
+  local ns pid
+  for ns in "${NETNS_CREATED[@]}"; do
+    # Only the processes this test started live in its namespaces: stop them, then delete the namespace.
+    for pid in $(ip netns pids "$ns" 2>/dev/null); do kill -TERM "$pid" 2>/dev/null || true; done
+  done
+  for ns in "${NETNS_CREATED[@]}"; do
+    for _ in 1 2 3 4 5 6 7 8 9 10; do
+      [ -z "$(ip netns pids "$ns" 2>/dev/null)" ] && break
+      sleep 0.2
+    done
+    for pid in $(ip netns pids "$ns" 2>/dev/null); do kill -KILL "$pid" 2>/dev/null || true; done
+    ip netns del "$ns" 2>/dev/null || true
+  done
+  NETNS_CREATED=()
+}
+
+netns_loss() {
+  local i=$1 pct=$2 ns
+  ns=$(netns_host "$i")
+  ip netns exec "$ns" nft delete table inet tandem_loss 2>/dev/null || true
+  [ "$pct" -gt 0 ] || return 0
+  ip netns exec "$ns" nft -f - <<EOF
+table inet tandem_loss {
+  chain input {
+    type filter hook input priority 0; policy accept;
+    iif "lo" accept
+    meta nfproto ipv4 numgen random mod 100 < $pct counter drop
+  }
+}
+EOF
+}
+
+netns_setup() {
+  local n=$1; shift
+  local loss=0 allow_mc=0 i ns veth
+  while [ $# -gt 0 ]; do
+    case "$1" in
+      --loss) loss=$2; shift 2 ;;
+      --allow-multicast) allow_mc=1; shift ;;
+      *) netns_log "netns_setup: unknown option $1"; return 1 ;;
+    esac
+  done
+  trap netns_teardown EXIT
+  trap 'exit 130' INT
+  trap 'exit 143' TERM
+  NETNS_N=$n
+  ip netns add "$NETNS_BR"
+  NETNS_CREATED+=("$NETNS_BR")
+  ip -n "$NETNS_BR" link set lo up
+  ip -n "$NETNS_BR" link add br0 type bridge
+  # No IGMP snooping: the bridge floods multicast like a plain switch (multicast must still be unused).
+  ip -n "$NETNS_BR" link set br0 type bridge mcast_snooping 0 2>/dev/null || true
+  ip -n "$NETNS_BR" link set br0 up
+  for i in $(seq 1 "$n"); do
+    ns=$(netns_host "$i")
+    veth="v${NETNS_PREFIX#tdm}h$i"   # <= 15 characters: v<pid>h<i>
+    ip netns add "$ns"
+    NETNS_CREATED+=("$ns")
+    ip -n "$ns" link set lo up
+    ip link add "$veth" netns "$NETNS_BR" type veth peer name eth0 netns "$ns"
+    ip -n "$NETNS_BR" link set "$veth" master br0 up
+    ip -n "$ns" addr add "$(netns_addr "$i")/24" dev eth0
+    ip -n "$ns" link set eth0 up
+    # A multicast route, so that a profile that still tried multicast would send it (and the filter below
+    # would count and drop it) instead of failing with "network unreachable".
+    ip -n "$ns" route add 224.0.0.0/4 dev eth0
+    if [ $allow_mc = 0 ]; then
+      ip netns exec "$ns" nft -f - <<EOF
+table inet tandem_nomcast {
+  chain output {
+    type filter hook output priority 0; policy accept;
+    ip daddr 224.0.0.0/4 meta l4proto udp counter drop
+    ip daddr 224.0.0.0/4 drop
+  }
+  chain input {
+    type filter hook input priority 0; policy accept;
+    ip daddr 224.0.0.0/4 meta l4proto udp counter drop
+    ip daddr 224.0.0.0/4 drop
+  }
+}
+EOF
+    fi
+    if [ "$loss" -gt 0 ]; then netns_loss "$i" "$loss"; fi
+  done
+  netns_log "made $n hosts ${NETNS_PREFIX}h1..h$n on ${NETNS_SUBNET}.0/24 (loss ${loss} %, multicast $([ $allow_mc = 1 ] && echo allowed || echo dropped))"
+}
+
+# UDP multicast packets host I sent or received so far (dropped; RTPS discovery would be UDP): proves nobody
+# relied on multicast. (The kernel's own IGMP/MLD reports are dropped too but not counted.)
+netns_multicast_drops() {
+  { netns_exec "$1" nft list table inet tandem_nomcast 2>/dev/null || true; } |
+    awk '/udp counter/ {for (k=1;k<=NF;k++) if ($k=="packets") s+=$(k+1)} END {print s+0}'
+}
+# Packets dropped so far by the loss filter of host I.
+netns_loss_drops() {
+  { netns_exec "$1" nft list table inet tandem_loss 2>/dev/null || true; } |
+    awk '/counter/ {for (k=1;k<=NF;k++) if ($k=="packets") s+=$(k+1)} END {print s+0}'
+}

@@ -1,0 +1,94 @@
+#!/usr/bin/env bash
+# The paper's scenario in lockstep across four network namespaces (one per process, multicast dropped),
+# started by deploy/launch_hosts.sh through `ip netns exec {host}`: its tool.csv must be byte-identical to
+# the in-process run (tandem-sim), with or without random packet loss, with or without DDS-Security.
+#
+# Usage: tests/netns/test_paper_netns.sh [--loss PCT] [--secure] [--profile unicast|discovery_server]
+#                                        [--bin DIR] [--scenario FILE] [--max-wall S] [--keep]
+#   --loss PCT      random loss on every link (nftables), default 0
+#   --secure        DDS-Security (material made by the test)
+#   --security-via flag|profile   how the processes get it: "--security-dir" (flag, default) or the
+#                   secure XML profile (profile: works with executables that do not take --security-dir)
+#   --policy FILE   access policy for make_security.sh (default deploy/security/policy.conf)
+#   --max-wall S    fail if the distributed run takes longer than S seconds (stall detector; default 300)
+#   --keep          keep the work folder (run folder, logs)
+# Needs root and the four executables (default build/bin); exit 77 (skipped) without them or without netns.
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+repo=$(cd "$here/../.." && pwd)
+# shellcheck source=lib.sh
+. "$here/lib.sh"
+
+loss=0 secure=0 via=flag policy="" profile=unicast bin="$repo/build/bin" scenario="$repo/deploy/scenarios/paper.yaml" max_wall=300 keep=0
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --loss) loss=$2; shift 2 ;;
+    --secure) secure=1; shift ;;
+    --security-via) via=$2; shift 2 ;;
+    --policy) policy=$2; shift 2 ;;
+    --profile) profile=$2; shift 2 ;;
+    --bin) bin=$2; shift 2 ;;
+    --scenario) scenario=$2; shift 2 ;;
+    --max-wall) max_wall=$2; shift 2 ;;
+    --keep) keep=1; shift ;;
+    *) echo "test_paper_netns: unknown argument $1"; exit 2 ;;
+  esac
+done
+for e in tandem-sim tandem-base-uav tandem-tool-uav tandem-cable-sim tandem-ground-station; do
+  [ -x "$bin/$e" ] || { echo "test_paper_netns: $bin/$e not built: skipped"; exit 77; }
+done
+netns_require || exit $?
+
+work=$(mktemp -d "/tmp/tandem-paper-netns-$$-XXXX")
+cleanup() { netns_teardown; [ $keep = 1 ] && echo "kept $work" || rm -rf "$work"; }
+netns_setup 4 --loss "$loss"
+trap cleanup EXIT
+
+hosts="$work/hosts"
+cat >"$hosts" <<EOF
+ground_station    $(netns_host 1)  $(netns_addr 1)
+cable_sim         $(netns_host 2)  $(netns_addr 2)
+base_uav          $(netns_host 3)  $(netns_addr 3)
+tool_uav          $(netns_host 4)  $(netns_addr 4)
+discovery_server  $(netns_host 1)  $(netns_addr 1)
+EOF
+extra=()
+if [ $secure = 1 ]; then
+  "$repo/deploy/security/make_security.sh" ${policy:+--policy "$policy"} "$work/sec" >"$work/make_security.log" 2>&1
+  extra+=(--security-dir "$work/sec" --security-via "$via")
+fi
+
+"$bin/tandem-sim" "$scenario" --out "$work/ref" >"$work/sim.log" 2>&1 || { echo "tandem-sim failed"; cat "$work/sim.log"; exit 1; }
+
+domain=$(( $$ % 200 + 10 ))
+t0=$(date +%s%N)
+set +e
+"$repo/deploy/launch_hosts.sh" --hosts "$hosts" --scenario "$scenario" --mode lockstep --domain "$domain" \
+  --profile "$profile" --remote-shell 'ip netns exec {host}' --bin-dir "$bin" --out "$work/run" \
+  --timeout "$max_wall" "${extra[@]}" >"$work/launch.log" 2>&1
+s=$?
+set -e
+wall_ms=$(( ($(date +%s%N) - t0) / 1000000 ))
+label="profile $profile, loss $loss %"
+[ $secure = 0 ] || label+=", secure ($via)"
+dropped=0
+for i in 1 2 3 4; do dropped=$((dropped + $(netns_loss_drops "$i"))); done
+steps=$( (grep -c . "$work/run/tool.csv" 2>/dev/null || echo 1) | awk '{print $1 - 1}')
+echo "test_paper_netns ($label): launcher status $s, wall time ${wall_ms} ms, $steps steps" \
+     "($(awk -v n="$steps" -v ms="$wall_ms" 'BEGIN { printf "%.0f", (ms > 0 ? n * 1000 / ms : 0) }') steps/s" \
+     "including start-up), $dropped packets dropped by the loss filters"
+
+fail=0
+[ "$s" = 0 ] || { echo "FAIL - the run failed (status $s)"; fail=1; }
+if [ -f "$work/run/tool.csv" ] && cmp -s "$work/ref/tool.csv" "$work/run/tool.csv"; then
+  echo "ok   - tool.csv identical to the in-process run ($(wc -l <"$work/run/tool.csv") lines)"
+else
+  echo "FAIL - tool.csv differs from the in-process run (or is missing)"; fail=1
+fi
+[ "$wall_ms" -le $((max_wall * 1000)) ] || { echo "FAIL - slower than --max-wall $max_wall s"; fail=1; }
+if [ $fail = 1 ]; then
+  echo "--- launcher output"; cat "$work/launch.log"
+  for f in "$work"/run/logs/*.out; do echo "--- $f"; tail -20 "$f"; done
+  keep=1
+  exit 1
+fi
