@@ -1,0 +1,360 @@
+#include "base_node.hpp"
+
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/steady_timer.hpp>
+
+#include "tandem/dds/convert.hpp"
+#include "tandem/io/scenario_yaml.hpp"
+
+namespace tandem::base_uav {
+
+namespace td = tandem::dds;
+using Clock = std::chrono::steady_clock;
+
+BaseNode::BaseNode(const td::NodeOptions& opts, const core::Scenario& scenario, td::NodeSync& sync, spdlog::logger& log)
+    : opts_(opts), scenario_(scenario), hash_(io::scenario_hash(scenario)), sync_(sync), log_(log), logic_(scenario),
+      needs_tool_(scenario.base.mode == core::BaseMode::kDynamic) {
+  limits_.period_s = scenario.control_period_s;
+  td::ParticipantConfig cfg;
+  cfg.name = td::participant_name(td::Role::kBase);
+  cfg.domain = opts.domain;
+  cfg.profile_file = opts.dds_profile;
+  participant_ = std::make_unique<td::Participant>(cfg);
+  log_.info("DDS participant '{}' on domain {}; QoS: {}", cfg.name, cfg.domain, participant_->qos_origin());
+  session_ = std::make_unique<td::Session>(*participant_, td::Role::kBase, sync_.mu, sync_.cv, log_);
+  session_->set_identity(hash_, opts.mode, "");
+  state_writer_ = std::make_unique<td::Writer<msg::VehicleStatePubSubType>>(*participant_, td::kVehicleStateTopic,
+                                                                            td::step_writer_qos());
+  ack_writer_ = std::make_unique<td::Writer<msg::CommandAckPubSubType>>(*participant_, td::kCommandAckTopic,
+                                                                        td::command_writer_qos());
+  // The kinematic (paper) base ignores the tool's state: it does not subscribe to it, which takes one
+  // delivery per step off the lockstep exchange. The dynamic base needs it (catenary cancellation).
+  if (needs_tool_) {
+    vehicle_reader_ = std::make_unique<td::Reader<msg::VehicleStatePubSubType>>(
+        *participant_, td::kVehicleStateTopic, td::step_reader_qos(false),
+        [this](const msg::VehicleState& m) { on_vehicle(m); });
+  }
+  cable_reader_ = std::make_unique<td::Reader<msg::CableStatePubSubType>>(
+      *participant_, td::kCableStateTopic, td::step_reader_qos(false), [this](const msg::CableState& m) { on_cable(m); });
+  command_reader_ = std::make_unique<td::Reader<msg::DisturbanceCommandPubSubType>>(
+      *participant_, td::kDisturbanceCommandTopic, td::command_reader_qos(),
+      [this](const msg::DisturbanceCommand& m) { on_command(m); });
+  ack_msg_.responder_role(static_cast<std::uint8_t>(td::Role::kBase));
+}
+
+BaseNode::~BaseNode() {
+  // Readers first: their callbacks use this object.
+  command_reader_.reset();
+  cable_reader_.reset();
+  vehicle_reader_.reset();
+  ack_writer_.reset();
+  state_writer_.reset();
+  session_.reset();
+  participant_.reset();
+}
+
+// ---- DDS callbacks: convert, validate, queue, notify (no physics here) ----
+
+void BaseNode::on_vehicle(const msg::VehicleState& m) {
+  if (m.vehicle_id() == static_cast<std::uint8_t>(core::VehicleId::kBase)) return;  // our own, delivered locally
+  const core::VehicleSample s = td::from_msg(m);
+  bool wake = false;
+  {
+    std::lock_guard<std::mutex> lk(sync_.mu);
+    const td::Verdict v = td::check(s, core::VehicleId::kTool, limits_);
+    if (v != td::Verdict::kOk) {
+      drops_.count(v);
+      return;
+    }
+    if (opts_.mode == td::Mode::kRealtime) {
+      if (!latest_tool_ || s.step > latest_tool_->step) latest_tool_ = s;
+      else if (s.step == latest_tool_->step) ++drops_.duplicate;
+      else ++drops_.out_of_order;
+      return;
+    }
+    switch (tool_in_.put(s)) {
+      case td::PutResult::kNew: wake = ready_locked(); break;
+      case td::PutResult::kDuplicate: ++drops_.duplicate; break;
+      case td::PutResult::kStale: ++drops_.duplicate; break;  // a resend of a step already used
+      case td::PutResult::kAhead: ++drops_.ahead; break;
+    }
+  }
+  if (wake) sync_.cv.notify_one();
+}
+
+void BaseNode::on_cable(const msg::CableState& m) {
+  core::CableSample s;
+  td::from_msg(m, s);
+  bool wake = false;
+  {
+    std::lock_guard<std::mutex> lk(sync_.mu);
+    const td::Verdict v = td::check(s, limits_);
+    if (v != td::Verdict::kOk) {
+      drops_.count(v);
+      return;
+    }
+    if (opts_.mode == td::Mode::kRealtime) {
+      if (!latest_cable_ || s.step > latest_cable_->step) {
+        latest_cable_ = std::move(s);
+        wake = true;
+      } else if (s.step == latest_cable_->step) {
+        ++drops_.duplicate;
+      } else {
+        ++drops_.out_of_order;
+      }
+    } else {
+      switch (cable_in_.put(s)) {
+        case td::PutResult::kNew: wake = ready_locked(); break;
+        case td::PutResult::kDuplicate: ++drops_.duplicate; break;
+        case td::PutResult::kStale: ++drops_.duplicate; break;  // a resend of a step already used
+        case td::PutResult::kAhead: ++drops_.ahead; break;
+      }
+    }
+  }
+  if (wake) sync_.cv.notify_one();
+}
+
+void BaseNode::on_command(const msg::DisturbanceCommand& m) {
+  Pending p{m.command_id(), core::DisturbanceCommand{}, ""};
+  if (!td::from_msg(m, *p.cmd, &p.reason)) p.cmd.reset();
+  else if (std::string why = td::check(*p.cmd); !why.empty()) {
+    p.reason = why;
+    p.cmd.reset();
+  }
+  std::lock_guard<std::mutex> lk(sync_.mu);
+  commands_.push_back(std::move(p));
+}
+
+bool BaseNode::ready_locked() const { return cable_in_.has(k_) && (!needs_tool_ || tool_in_.has(k_)); }
+
+core::VehicleSample BaseNode::tool_input_locked(std::int64_t k) const {
+  if (needs_tool_) return *tool_in_.find(k);
+  core::VehicleSample unused;  // ignored by the kinematic base
+  unused.step = k;
+  return unused;
+}
+
+bool BaseNode::endpoints_matched() const {
+  // Counts include this participant's own endpoints on the same topic.
+  // Readers of our state: tool, cable, ground station (+ our own reader in dynamic mode).
+  const bool vehicles = needs_tool_ ? state_writer_->matched() >= 4 && vehicle_reader_->matched() >= 2
+                                    : state_writer_->matched() >= 3;
+  return vehicles && cable_reader_->matched() >= 1 && command_reader_->matched() >= 1 && ack_writer_->matched() >= 1;
+}
+
+// ---- worker side ----
+
+void BaseNode::publish_state(const core::VehicleSample& s) {
+  td::to_msg(s, out_msg_);
+  if (!state_writer_->write(out_msg_)) log_.warn("VehicleState {}: write timed out (recorder not keeping up?)", s.step);
+}
+
+void BaseNode::resend_latest() {
+  // The latest two (tandem/dds/lockstep.hpp): the kinematic base can be one step ahead of a tool that lost
+  // our previous state.
+  std::vector<core::VehicleSample> again;
+  {
+    std::lock_guard<std::mutex> lk(sync_.mu);
+    for (std::int64_t st : {k_ - 1, k_})
+      if (const auto* p = out_.find(st)) again.push_back(*p);
+    stats_.resends += again.size();
+  }
+  for (const auto& s : again) publish_state(s);
+}
+
+void BaseNode::apply_commands(std::int64_t step) {
+  std::deque<Pending> todo;
+  {
+    std::lock_guard<std::mutex> lk(sync_.mu);
+    todo.swap(commands_);
+  }
+  for (auto& p : todo) {
+    core::CommandResult r{false, p.reason};
+    if (p.cmd) r = logic_.apply(*p.cmd);
+    if (r.accepted) log_.info("command {} accepted at step {}: disturbance on axis {}", p.id, step, p.cmd->axis);
+    else log_.warn("command {} refused at step {}: {}", p.id, step, r.reason);
+    ack_msg_.command_id(p.id);
+    ack_msg_.step(step);
+    ack_msg_.t_s(static_cast<double>(step) * scenario_.control_period_s);
+    ack_msg_.accepted(r.accepted);
+    ack_msg_.reason(r.reason.substr(0, 250));
+    if (!ack_writer_->write(ack_msg_)) log_.warn("command {}: ack not sent", p.id);
+  }
+}
+
+std::string BaseNode::check_abort_locked() const {
+  if (sync_.interrupted.load()) return "interrupted";
+  if (session_->stop()) return "stopped by the ground station: " + session_->stop()->message().to_string();
+  return session_->lost_peer({td::Role::kCable, td::Role::kTool, td::Role::kGroundStation});
+}
+
+int BaseNode::run() {
+  return opts_.mode == td::Mode::kLockstep ? run_lockstep() : run_realtime();
+}
+
+int BaseNode::run_lockstep() {
+  std::unique_lock<std::mutex> lk(sync_.mu);
+  const td::JoinResult join = td::join_run(*session_, sync_, lk, [this] { return endpoints_matched(); }, hash_,
+                                           opts_.join_timeout_s, log_);
+  auto resend = [this] { resend_latest(); };
+  if (!join.ok) {
+    log_.error("{}", join.error);
+    td::finish_run(*session_, sync_, lk, false, join.error, stats_, 0.0, opts_.resend_interval_s, {}, log_);
+    return 1;
+  }
+  log_.info("run {} started (lockstep, {} steps)", join.run_id, scenario_.steps());
+  const auto t0 = Clock::now();
+  const td::BarrierTiming timing{std::chrono::duration<double>(opts_.resend_interval_s),
+                                 std::chrono::duration<double>(opts_.peer_timeout_s)};
+  const std::int64_t n = scenario_.steps();
+  std::string error;
+  {
+    const core::VehicleSample s0 = logic_.sample();
+    out_.keep(s0);
+    lk.unlock();
+    publish_state(s0);
+    lk.lock();
+  }
+  while (k_ < n) {
+    // Flow control: advancing to k_ + 1 needs the recording within the window.
+    auto flow_ok = [this] { return k_ + 1 < session_->recorded_steps() + td::kRecorderWindowSteps; };
+    const auto st = td::wait_step(
+        lk, sync_.cv, timing, [&] { return ready_locked() && flow_ok(); },
+        [this] { return !check_abort_locked().empty(); }, resend);
+    if (st == td::WaitStatus::kStopped) {
+      error = check_abort_locked();
+      break;
+    }
+    if (st == td::WaitStatus::kTimedOut) {
+      if (ready_locked()) {
+        error = "step " + std::to_string(k_) + ": the ground station recorded only " +
+                std::to_string(session_->recorded_steps()) + " steps within " + std::to_string(opts_.peer_timeout_s) + " s";
+        break;
+      }
+      error = "step " + std::to_string(k_) + ": no " +
+              std::string(!cable_in_.has(k_) ? "CableState from tandem-cable-sim" : "VehicleState from tandem-tool-uav") +
+              " within " + std::to_string(opts_.peer_timeout_s) + " s";
+      break;
+    }
+    const core::CableSample cable = *cable_in_.find(k_);
+    const core::VehicleSample tool = tool_input_locked(k_);
+    const std::int64_t k = k_;
+    lk.unlock();
+    apply_commands(k);  // a command takes effect at the next step this node processes
+    logic_.advance(cable, tool);
+    const core::VehicleSample next = logic_.sample();
+    lk.lock();
+    k_ = k + 1;
+    cable_in_.set_floor(k_);
+    tool_in_.set_floor(k_);
+    stats_.steps = k_;
+    if (cable.status != core::CableStatus::kOk) {
+      error = std::string("cable: ") + core::to_string(cable.status) + " at step " + std::to_string(k);
+      break;
+    }
+    if (k_ >= n) break;
+    if (!next.p_m.allFinite() || !next.v_mps.allFinite()) {
+      error = "non-finite base state at step " + std::to_string(k_);
+      break;
+    }
+    out_.keep(next);
+    lk.unlock();
+    publish_state(next);
+    lk.lock();
+  }
+  stats_.wall_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  stats_.dropped = drops_.dropped();
+  stats_.duplicates = drops_.duplicate;
+  if (!error.empty() && session_->stop() && session_->stop()->ok()) {  // the operator's stop: not a failure
+    log_.info("stopped by the ground station at step {}: {}", stats_.steps, session_->stop()->message().to_string());
+    error.clear();
+  }
+  const bool ok = error.empty();
+  if (ok) log_.info("done: {} steps in {:.3f} s ({:.0f} steps/s)", stats_.steps, stats_.wall_time_s,
+                    static_cast<double>(stats_.steps) / stats_.wall_time_s);
+  else log_.error("run failed: {}", error);
+  td::finish_run(*session_, sync_, lk, ok, ok ? "done" : error, stats_, opts_.join_timeout_s, opts_.resend_interval_s,
+                 resend, log_);
+  return ok ? 0 : 1;
+}
+
+int BaseNode::run_realtime() {
+  std::unique_lock<std::mutex> lk(sync_.mu);
+  const td::JoinResult join = td::join_run(*session_, sync_, lk, [this] { return endpoints_matched(); }, hash_,
+                                           opts_.join_timeout_s, log_);
+  if (!join.ok) {
+    log_.error("{}", join.error);
+    td::finish_run(*session_, sync_, lk, false, join.error, stats_, 0.0, opts_.resend_interval_s, {}, log_);
+    return 1;
+  }
+  const double dt = scenario_.control_period_s;
+  const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(dt));
+  const std::int64_t n = scenario_.steps();
+  log_.info("run {} started (real time, {} steps of {} s)", join.run_id, n, dt);
+  boost::asio::io_context io;
+  boost::asio::steady_timer timer(io);
+  const auto t0 = join.t0;  // the ground station's start time: the same instant for every participant
+  std::string error;
+  for (std::int64_t k = 0; k < n; ++k) {
+    lk.unlock();
+    timer.expires_at(t0 + k * period);
+    timer.wait();
+    const core::VehicleSample s = logic_.sample();
+    publish_state(s);
+    lk.lock();
+    if (k == 0) {  // the first cable sample needs our first state: wait for it once (bounded)
+      sync_.cv.wait_for(lk, std::chrono::duration<double>(opts_.peer_timeout_s),
+                        [this] { return (latest_cable_ && (latest_tool_ || !needs_tool_)) || !check_abort_locked().empty(); });
+    }
+    if (std::string why = check_abort_locked(); !why.empty()) {
+      error = why;
+      break;
+    }
+    if (!needs_tool_ && !latest_tool_) latest_tool_ = tool_input_locked(k);  // ignored by the kinematic base
+    if (!latest_cable_ || !latest_tool_) {
+      error = std::string("no ") + (!latest_cable_ ? "CableState from tandem-cable-sim" : "VehicleState from tandem-tool-uav") +
+              " within " + std::to_string(opts_.peer_timeout_s) + " s of the start";
+      break;
+    }
+    const double cable_age = td::sample_age_s(k, latest_cable_->step, dt);
+    if (!needs_tool_) latest_tool_->step = k;
+    const double tool_age = td::sample_age_s(k, latest_tool_->step, dt);
+    if (std::max(cable_age, tool_age) > opts_.peer_timeout_s) {
+      error = std::string("step ") + std::to_string(k) + ": " + (cable_age > tool_age ? "CableState" : "tool VehicleState") +
+              " older than " + std::to_string(opts_.peer_timeout_s) + " s";
+      break;
+    }
+    stats_.max_sample_age_s = std::max({stats_.max_sample_age_s, cable_age, tool_age});
+    stats_.sum_sample_age_s += cable_age + tool_age;
+    stats_.age_samples += 2;
+    const core::CableSample cable = *latest_cable_;
+    const core::VehicleSample tool = *latest_tool_;
+    lk.unlock();
+    apply_commands(k);
+    logic_.advance(cable, tool);
+    lk.lock();
+    ++stats_.ticks;
+    stats_.steps = k + 1;
+    const double late_s = std::chrono::duration<double>(Clock::now() - (t0 + (k + 1) * period)).count();
+    if (late_s > 0.0) {
+      ++stats_.deadline_misses;
+      stats_.max_overrun_s = std::max(stats_.max_overrun_s, late_s);
+    }
+  }
+  stats_.wall_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  stats_.dropped = drops_.dropped();
+  stats_.duplicates = drops_.duplicate;
+  if (!error.empty() && session_->stop() && session_->stop()->ok()) {  // the operator's stop: not a failure
+    log_.info("stopped by the ground station at step {}: {}", stats_.steps, session_->stop()->message().to_string());
+    error.clear();
+  }
+  const bool ok = error.empty();
+  if (ok) log_.info("done: {} ticks, {} deadline misses (worst {:.4f} s late), max sample age {:.4f} s", stats_.ticks,
+                    stats_.deadline_misses, stats_.max_overrun_s, stats_.max_sample_age_s);
+  else log_.error("run failed: {}", error);
+  td::finish_run(*session_, sync_, lk, ok, ok ? "done" : error, stats_, opts_.join_timeout_s, opts_.resend_interval_s,
+                 {}, log_);
+  return ok ? 0 : 1;
+}
+
+}  // namespace tandem::base_uav

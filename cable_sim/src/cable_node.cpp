@@ -1,0 +1,249 @@
+#include "cable_node.hpp"
+
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/steady_timer.hpp>
+
+#include "tandem/dds/convert.hpp"
+#include "tandem/io/scenario_yaml.hpp"
+
+namespace tandem::cable_sim {
+
+namespace td = tandem::dds;
+using Clock = std::chrono::steady_clock;
+
+CableNode::CableNode(const td::NodeOptions& opts, const core::Scenario& scenario, td::NodeSync& sync, spdlog::logger& log)
+    : opts_(opts), scenario_(scenario), hash_(io::scenario_hash(scenario)), sync_(sync), log_(log), logic_(scenario) {
+  limits_.period_s = scenario.control_period_s;
+  if (static_cast<std::size_t>(scenario.cable.segments) + 1 > td::kMaxCableNodes) {
+    throw std::invalid_argument("scenario.cable.segments = " + std::to_string(scenario.cable.segments) +
+                                ": CableState carries at most " + std::to_string(td::kMaxCableNodes - 1) + " segments");
+  }
+  td::ParticipantConfig cfg;
+  cfg.name = td::participant_name(td::Role::kCable);
+  cfg.domain = opts.domain;
+  cfg.profile_file = opts.dds_profile;
+  participant_ = std::make_unique<td::Participant>(cfg);
+  log_.info("DDS participant '{}' on domain {}; QoS: {}", cfg.name, cfg.domain, participant_->qos_origin());
+  session_ = std::make_unique<td::Session>(*participant_, td::Role::kCable, sync_.mu, sync_.cv, log_);
+  session_->set_identity(hash_, opts.mode, "");
+  cable_writer_ = std::make_unique<td::Writer<msg::CableStatePubSubType>>(*participant_, td::kCableStateTopic,
+                                                                          td::step_writer_qos());
+  vehicle_reader_ = std::make_unique<td::Reader<msg::VehicleStatePubSubType>>(
+      *participant_, td::kVehicleStateTopic, td::step_reader_qos(false), [this](const msg::VehicleState& m) { on_vehicle(m); });
+}
+
+CableNode::~CableNode() {
+  vehicle_reader_.reset();
+  cable_writer_.reset();
+  session_.reset();
+  participant_.reset();
+}
+
+void CableNode::on_vehicle(const msg::VehicleState& m) {
+  const core::VehicleSample s = td::from_msg(m);
+  bool wake = false;
+  {
+    std::lock_guard<std::mutex> lk(sync_.mu);
+    const td::Verdict v = td::check(s, m.vehicle_id() == 0 ? core::VehicleId::kBase : core::VehicleId::kTool, limits_);
+    if (v != td::Verdict::kOk || m.vehicle_id() > 1) {
+      drops_.count(v == td::Verdict::kOk ? td::Verdict::kBadId : v);
+      return;
+    }
+    const bool is_base = s.vehicle == core::VehicleId::kBase;
+    if (opts_.mode == td::Mode::kRealtime) {
+      auto& latest = is_base ? latest_base_ : latest_tool_;
+      if (!latest || s.step > latest->step) {
+        latest = s;
+        wake = true;
+      } else if (s.step == latest->step) {
+        ++drops_.duplicate;
+      } else {
+        ++drops_.out_of_order;
+      }
+    } else {
+      switch ((is_base ? base_in_ : tool_in_).put(s)) {
+        case td::PutResult::kNew: wake = ready_locked(); break;
+        case td::PutResult::kDuplicate: ++drops_.duplicate; break;
+        case td::PutResult::kStale: ++drops_.duplicate; break;  // a resend of a step already used
+        case td::PutResult::kAhead: ++drops_.ahead; break;
+      }
+    }
+  }
+  if (wake) sync_.cv.notify_one();
+}
+
+bool CableNode::endpoints_matched() const {
+  return cable_writer_->matched() >= 3 && vehicle_reader_->matched() >= 2;
+}
+
+void CableNode::publish(const core::CableSample& s) {
+  td::to_msg(s, out_msg_);
+  if (!cable_writer_->write(out_msg_)) log_.warn("CableState {}: write timed out (recorder not keeping up?)", s.step);
+}
+
+void CableNode::resend_latest() {
+  std::vector<core::CableSample> again;
+  {
+    std::lock_guard<std::mutex> lk(sync_.mu);
+    for (std::int64_t st : {k_ - 2, k_ - 1})
+      if (const auto* p = out_.find(st)) again.push_back(*p);
+    stats_.resends += again.size();
+  }
+  for (const auto& s : again) publish(s);
+}
+
+std::string CableNode::check_abort_locked() const {
+  if (sync_.interrupted.load()) return "interrupted";
+  if (session_->stop()) return "stopped by the ground station: " + session_->stop()->message().to_string();
+  return session_->lost_peer({td::Role::kBase, td::Role::kTool, td::Role::kGroundStation});
+}
+
+int CableNode::run() { return opts_.mode == td::Mode::kLockstep ? run_lockstep() : run_realtime(); }
+
+int CableNode::run_lockstep() {
+  std::unique_lock<std::mutex> lk(sync_.mu);
+  const td::JoinResult join = td::join_run(*session_, sync_, lk, [this] { return endpoints_matched(); }, hash_,
+                                           opts_.join_timeout_s, log_);
+  auto resend = [this] { resend_latest(); };
+  if (!join.ok) {
+    log_.error("{}", join.error);
+    td::finish_run(*session_, sync_, lk, false, join.error, stats_, 0.0, opts_.resend_interval_s, {}, log_);
+    return 1;
+  }
+  log_.info("run {} started (lockstep, {} steps)", join.run_id, scenario_.steps());
+  const auto t0 = Clock::now();
+  const td::BarrierTiming timing{std::chrono::duration<double>(opts_.resend_interval_s),
+                                 std::chrono::duration<double>(opts_.peer_timeout_s)};
+  const std::int64_t n = scenario_.steps();
+  std::string error;
+  while (k_ < n) {
+    const auto st = td::wait_step(
+        lk, sync_.cv, timing, [this] { return ready_locked(); }, [this] { return !check_abort_locked().empty(); },
+        resend);
+    if (st == td::WaitStatus::kStopped) {
+      error = check_abort_locked();
+      break;
+    }
+    if (st == td::WaitStatus::kTimedOut) {
+      error = "step " + std::to_string(k_) + ": no VehicleState from " +
+              std::string(!base_in_.has(k_) ? "tandem-base-uav" : "tandem-tool-uav") + " within " +
+              std::to_string(opts_.peer_timeout_s) + " s";
+      break;
+    }
+    const core::VehicleSample base = *base_in_.find(k_);
+    const core::VehicleSample tool = *tool_in_.find(k_);
+    const std::int64_t k = k_;
+    lk.unlock();
+    const core::CableSample out = logic_.step(base, tool);
+    lk.lock();
+    out_.keep(out);
+    k_ = k + 1;
+    base_in_.set_floor(k_);
+    tool_in_.set_floor(k_);
+    stats_.steps = k_;
+    lk.unlock();
+    publish(out);
+    lk.lock();
+    if (out.status != core::CableStatus::kOk) {
+      error = std::string("cable: ") + core::to_string(out.status) + " at step " + std::to_string(k);
+      break;
+    }
+  }
+  stats_.wall_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  stats_.dropped = drops_.dropped();
+  stats_.duplicates = drops_.duplicate;
+  if (!error.empty() && session_->stop() && session_->stop()->ok()) {  // the operator's stop: not a failure
+    log_.info("stopped by the ground station at step {}: {}", stats_.steps, session_->stop()->message().to_string());
+    error.clear();
+  }
+  const bool ok = error.empty();
+  if (ok) log_.info("done: {} steps in {:.3f} s ({:.0f} steps/s)", stats_.steps, stats_.wall_time_s,
+                    static_cast<double>(stats_.steps) / stats_.wall_time_s);
+  else log_.error("run failed: {}", error);
+  td::finish_run(*session_, sync_, lk, ok, ok ? "done" : error, stats_, opts_.join_timeout_s, opts_.resend_interval_s,
+                 resend, log_);
+  return ok ? 0 : 1;
+}
+
+int CableNode::run_realtime() {
+  std::unique_lock<std::mutex> lk(sync_.mu);
+  const td::JoinResult join = td::join_run(*session_, sync_, lk, [this] { return endpoints_matched(); }, hash_,
+                                           opts_.join_timeout_s, log_);
+  if (!join.ok) {
+    log_.error("{}", join.error);
+    td::finish_run(*session_, sync_, lk, false, join.error, stats_, 0.0, opts_.resend_interval_s, {}, log_);
+    return 1;
+  }
+  const double dt = scenario_.control_period_s;
+  const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(dt));
+  const std::int64_t n = scenario_.steps();
+  log_.info("run {} started (real time, {} steps of {} s)", join.run_id, n, dt);
+  boost::asio::io_context io;
+  boost::asio::steady_timer timer(io);
+  // Half a period after the vehicles: their state k has normally arrived when the cable steps k.
+  const auto t0 = join.t0 + period / 2;
+  std::string error;
+  for (std::int64_t k = 0; k < n; ++k) {
+    lk.unlock();
+    timer.expires_at(t0 + k * period);
+    timer.wait();
+    lk.lock();
+    if (k == 0) {
+      sync_.cv.wait_for(lk, std::chrono::duration<double>(opts_.peer_timeout_s),
+                        [this] { return (latest_base_ && latest_tool_) || !check_abort_locked().empty(); });
+    }
+    if (std::string why = check_abort_locked(); !why.empty()) {
+      error = why;
+      break;
+    }
+    if (!latest_base_ || !latest_tool_) {
+      error = std::string("no VehicleState from ") + (!latest_base_ ? "tandem-base-uav" : "tandem-tool-uav") +
+              " within " + std::to_string(opts_.peer_timeout_s) + " s of the start";
+      break;
+    }
+    const double base_age = td::sample_age_s(k, latest_base_->step, dt);
+    const double tool_age = td::sample_age_s(k, latest_tool_->step, dt);
+    if (std::max(base_age, tool_age) > opts_.peer_timeout_s) {
+      error = "step " + std::to_string(k) + ": VehicleState from " +
+              std::string(base_age > tool_age ? "tandem-base-uav" : "tandem-tool-uav") + " older than " +
+              std::to_string(opts_.peer_timeout_s) + " s";
+      break;
+    }
+    stats_.max_sample_age_s = std::max({stats_.max_sample_age_s, base_age, tool_age});
+    stats_.sum_sample_age_s += base_age + tool_age;
+    stats_.age_samples += 2;
+    const core::VehicleSample base = *latest_base_;
+    const core::VehicleSample tool = *latest_tool_;
+    lk.unlock();
+    const core::CableSample out = logic_.step(base, tool);
+    publish(out);
+    lk.lock();
+    ++stats_.ticks;
+    stats_.steps = k + 1;
+    const double late_s = std::chrono::duration<double>(Clock::now() - (t0 + (k + 1) * period)).count();
+    if (late_s > 0.0) {
+      ++stats_.deadline_misses;
+      stats_.max_overrun_s = std::max(stats_.max_overrun_s, late_s);
+    }
+    if (out.status != core::CableStatus::kOk) {
+      error = std::string("cable: ") + core::to_string(out.status) + " at step " + std::to_string(k);
+      break;
+    }
+  }
+  stats_.wall_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  stats_.dropped = drops_.dropped();
+  stats_.duplicates = drops_.duplicate;
+  if (!error.empty() && session_->stop() && session_->stop()->ok()) {  // the operator's stop: not a failure
+    log_.info("stopped by the ground station at step {}: {}", stats_.steps, session_->stop()->message().to_string());
+    error.clear();
+  }
+  const bool ok = error.empty();
+  if (ok) log_.info("done: {} ticks, {} deadline misses (worst {:.4f} s late), max sample age {:.4f} s", stats_.ticks,
+                    stats_.deadline_misses, stats_.max_overrun_s, stats_.max_sample_age_s);
+  else log_.error("run failed: {}", error);
+  td::finish_run(*session_, sync_, lk, ok, ok ? "done" : error, stats_, opts_.join_timeout_s, opts_.resend_interval_s,
+                 {}, log_);
+  return ok ? 0 : 1;
+}
+
+}  // namespace tandem::cable_sim

@@ -1,0 +1,57 @@
+#pragma once
+/// @file cable_node.hpp
+/// tandem-cable-sim's DDS adapter around CableSimLogic: the replier of the lockstep barrier. Reads both
+/// vehicles' VehicleState; once it holds both for step k it computes and writes CableState k.
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include <spdlog/logger.h>
+
+#include "tandem/cable_sim/cable_logic.hpp"
+#include "tandem/dds/lockstep.hpp"
+#include "tandem/dds/node.hpp"
+#include "tandem/dds/validate.hpp"
+
+namespace tandem::cable_sim {
+
+class CableNode {
+ public:
+  CableNode(const dds::NodeOptions& opts, const core::Scenario& scenario, dds::NodeSync& sync, spdlog::logger& log);
+  ~CableNode();
+  int run();
+
+ private:
+  void on_vehicle(const msg::VehicleState& m);
+  bool ready_locked() const { return base_in_.has(k_) && tool_in_.has(k_); }
+  bool endpoints_matched() const;
+  void publish(const core::CableSample& s);
+  void resend_latest();
+  int run_lockstep();
+  int run_realtime();
+  std::string check_abort_locked() const;
+
+  dds::NodeOptions opts_;
+  core::Scenario scenario_;
+  std::string hash_;
+  dds::NodeSync& sync_;
+  spdlog::logger& log_;
+  dds::SampleLimits limits_;
+  CableSimLogic logic_;
+
+  // Guarded by sync_.mu:
+  std::int64_t k_{0};
+  dds::StepRing<core::VehicleSample> base_in_, tool_in_;
+  dds::StepRing<core::CableSample, 4> out_;
+  std::optional<core::VehicleSample> latest_base_, latest_tool_;  // real time
+  dds::DropCounts drops_;
+  dds::NodeStats stats_;
+
+  msg::CableState out_msg_;  // worker thread only
+  std::unique_ptr<dds::Participant> participant_;
+  std::unique_ptr<dds::Session> session_;
+  std::unique_ptr<dds::Writer<msg::CableStatePubSubType>> cable_writer_;
+  std::unique_ptr<dds::Reader<msg::VehicleStatePubSubType>> vehicle_reader_;
+};
+
+}  // namespace tandem::cable_sim

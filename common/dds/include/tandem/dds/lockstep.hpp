@@ -1,0 +1,95 @@
+#pragma once
+/// @file lockstep.hpp
+/// The lockstep step barrier, transport-agnostic: step-keyed sample rings and the wait loop.
+///
+/// Protocol (docs/ARCHITECTURE.md, "Time model"): base and tool publish VehicleState k; the cable sim
+/// answers CableState k once it holds both; each vehicle advances once it holds CableState k and the other
+/// vehicle's state k, then publishes k+1. The peers read BEST_EFFORT, so a sample may be lost; recovery is
+/// keyed by step number and idempotent: a participant that waits longer than the resend interval
+/// re-publishes its latest two outputs (bit for bit, from a ring), and keeps doing so after its last step
+/// until the run is stopped. That suffices: no participant is more than one step ahead of a consumer of its
+/// output, so whatever a stuck participant misses is its producer's latest or previous output. (Answering
+/// stale samples with re-publications instead recovers one hop faster but sets off echo cascades that
+/// follow the run.) Receivers drop what they already hold. No progress for the peer timeout ends the wait
+/// with kTimedOut.
+#include <array>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <mutex>
+#include <optional>
+
+namespace tandem::dds {
+
+enum class PutResult { kNew, kDuplicate, kStale, kAhead };
+
+/// The samples of one stream for steps [floor, floor + N). Not thread-safe (guard with the node's mutex).
+template <class T, std::size_t N = 16>
+class StepRing {
+ public:
+  /// Stores s (s.step) unless it is older than the floor, beyond the window, or already held.
+  PutResult put(const T& s) {
+    if (s.step < floor_) return PutResult::kStale;
+    if (s.step >= floor_ + static_cast<std::int64_t>(N)) return PutResult::kAhead;
+    auto& slot = slots_[index(s.step)];
+    if (slot && slot->step == s.step) return PutResult::kDuplicate;
+    slot = s;
+    return PutResult::kNew;
+  }
+  /// Keeps an output whatever the floor (for re-publishing); the floor follows the newest step - N + 1.
+  void keep(const T& s) {
+    if (s.step >= floor_ + static_cast<std::int64_t>(N)) floor_ = s.step - static_cast<std::int64_t>(N) + 1;
+    slots_[index(s.step)] = s;
+  }
+  const T* find(std::int64_t step) const {
+    if (step < floor_) return nullptr;
+    const auto& slot = slots_[index(step)];
+    return slot && slot->step == step ? &*slot : nullptr;
+  }
+  bool has(std::int64_t step) const { return find(step) != nullptr; }
+  /// Forgets everything before `step`.
+  void set_floor(std::int64_t step) { floor_ = step; }
+  std::int64_t floor() const { return floor_; }
+
+ private:
+  static std::size_t index(std::int64_t step) { return static_cast<std::size_t>(step) % N; }
+  std::int64_t floor_{0};
+  std::array<std::optional<T>, N> slots_{};
+};
+
+struct BarrierTiming {
+  std::chrono::duration<double> resend_interval{0.02};  ///< re-publish the latest output after this wait
+  std::chrono::duration<double> peer_timeout{2.0};      ///< give up after this long without progress
+};
+
+enum class WaitStatus { kReady, kStopped, kTimedOut };
+
+/// Waits, with `lk` (the node's mutex) held on entry and on return, until ready(). While waiting, resend()
+/// runs (unlocked) every resend interval; stop() ends the wait; the peer timeout too. Writes happen
+/// unlocked because Fast DDS delivers to this participant's own readers synchronously, and their callbacks
+/// take the same mutex.
+template <class Ready, class Stop, class Resend>
+WaitStatus wait_step(std::unique_lock<std::mutex>& lk, std::condition_variable& cv, const BarrierTiming& t,
+                     Ready&& ready, Stop&& stop, Resend&& resend) {
+  using clock = std::chrono::steady_clock;
+  const auto start = clock::now();
+  const auto give_up = start + std::chrono::duration_cast<clock::duration>(t.peer_timeout);
+  const auto every = std::chrono::duration_cast<clock::duration>(t.resend_interval);
+  auto next_resend = start + every;
+  for (;;) {
+    if (ready()) return WaitStatus::kReady;
+    if (stop()) return WaitStatus::kStopped;
+    const auto now = clock::now();
+    if (now >= give_up) return WaitStatus::kTimedOut;
+    if (now >= next_resend) {
+      lk.unlock();
+      resend();
+      lk.lock();
+      next_resend = clock::now() + every;
+      continue;
+    }
+    cv.wait_until(lk, std::min(next_resend, give_up));
+  }
+}
+
+}  // namespace tandem::dds

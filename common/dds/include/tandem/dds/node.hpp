@@ -1,0 +1,191 @@
+#pragma once
+/// @file node.hpp
+/// What the four executables share: command line, logging, signals, and the run-control session
+/// (announce / ready / start / stop / done over the RunControl topic, peer discovery and loss).
+#include <atomic>
+#include <condition_variable>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <spdlog/logger.h>
+
+#include "tandem/dds/participant.hpp"
+#include "tandemPubSubTypes.h"
+
+namespace tandem::dds {
+
+enum class Role { kGroundStation = 0, kBase = 1, kTool = 2, kCable = 3 };
+/// Participant / executable name: "tandem-ground-station", "tandem-base-uav", "tandem-tool-uav", "tandem-cable-sim".
+const char* participant_name(Role r);
+std::optional<Role> role_from_name(const std::string& participant_name);
+
+enum class Mode { kLockstep, kRealtime };
+const char* to_string(Mode m);
+
+/// Command line shared by the four executables (each accepts the subset its usage lists).
+struct NodeOptions {
+  std::string scenario_path;
+  int domain{17};
+  Mode mode{Mode::kLockstep};
+  std::string controller;   ///< tool: "sf" / "ehgo" / "" (scenario's)
+  std::string log_dir;      ///< "" = console only
+  std::string dds_profile;  ///< resolved: --dds-profile, else $TANDEM_DDS_PROFILE
+  double peer_timeout_s{2.0};
+  double join_timeout_s{30.0};
+  double resend_interval_s{0.02};
+  int rt_priority{20};  ///< SCHED_FIFO priority of the process's threads (0 = normal scheduling)
+  // ground station only
+  std::string out_dir;
+  int command_port{0};
+  std::string commands_file;
+  bool read_stdin{true};
+};
+
+/// Parses argv. Returns std::nullopt after printing help (exit 0) or an error naming the problem
+/// (*exit_code = 2). `extra` lists the options this executable accepts beyond the common ones.
+std::optional<NodeOptions> parse_node_options(int argc, char** argv, Role role, const std::string& usage,
+                                              int* exit_code);
+
+/// Puts the calling thread — and so every thread it creates afterwards — under SCHED_FIFO `priority` (1..99);
+/// logs and goes on without it when not permitted; 0 leaves it alone. Call it first in main. Lockstep: the
+/// participants' threads run until they block, so a write to several readers is not preempted half-way by
+/// each woken reader (fewer context switches per step); real time: a period is not delayed by ordinary load.
+/// Nothing in the nodes busy-waits, and the kernel's real-time throttling still leaves time to others.
+void raise_thread_priority(int priority, spdlog::logger& log);
+
+/// Age [s] of an input sample of step `sample_step` used at step `step` (never negative: the processes'
+/// clocks start a fraction of a period apart).
+inline double sample_age_s(std::int64_t step, std::int64_t sample_step, double period_s) {
+  return step > sample_step ? static_cast<double>(step - sample_step) * period_s : 0.0;
+}
+
+/// Console (stderr) + <log_dir>/<name>.log when log_dir is set.
+std::shared_ptr<spdlog::logger> make_logger(const std::string& name, const std::string& log_dir);
+
+/// SIGINT / SIGTERM handling without globals: blocks both in every thread (construct it before any other
+/// thread, i.e. before the DDS participant) and waits for them on its own thread.
+class SignalWatcher {
+ public:
+  explicit SignalWatcher(std::function<void(int)> on_signal);
+  ~SignalWatcher();
+  SignalWatcher(const SignalWatcher&) = delete;
+  SignalWatcher& operator=(const SignalWatcher&) = delete;
+
+ private:
+  std::atomic<bool> quit_{false};
+  std::function<void(int)> cb_;
+  std::thread thread_;
+};
+
+/// Counters a node reports with RUN_DONE / RUN_ABORT (and the ground station puts in summary.json).
+struct NodeStats {
+  std::uint64_t dropped{0}, duplicates{0}, resends{0};
+  std::uint64_t deadline_misses{0}, ticks{0};
+  double max_overrun_s{0.0};
+  double max_sample_age_s{0.0}, sum_sample_age_s{0.0};
+  std::uint64_t age_samples{0};
+  double wall_time_s{0.0};
+  std::int64_t steps{0};
+};
+
+/// State of one peer as this participant knows it. Guarded by the session's mutex.
+struct PeerState {
+  bool discovered{false};
+  bool lost{false};
+  std::string lost_detail;
+  std::optional<msg::RunControl> last;  ///< latest RunControl sample from it
+  bool announced() const { return last.has_value(); }
+  bool in_state(msg::RunState s) const { return last && last->state() == s; }
+};
+
+/// RunControl endpoints and peer tracking (it installs itself as the participant's peer callback; destroy it
+/// before the participant). The node passes its own mutex and condition variable, so a
+/// single wait sees samples, run control and peer loss. Callbacks run on DDS threads and only record.
+class Session {
+ public:
+  Session(Participant& p, Role self, std::mutex& mu, std::condition_variable& cv, spdlog::logger& log);
+  ~Session();
+  Session(const Session&) = delete;
+  Session& operator=(const Session&) = delete;
+
+  /// Publishes this participant's state (call without holding the mutex).
+  void publish(msg::RunState state, const std::string& message, bool ok, const NodeStats* stats = nullptr);
+  /// Fields copied into every RunControl sample this participant writes.
+  void set_identity(const std::string& scenario_hash, Mode mode, const std::string& controller);
+  void set_run_id(const std::string& run_id);
+  void set_progress(std::int64_t step, double t_s);
+  /// Real time: the start time the ground station announces with RUN_START.
+  void set_start_time_ns(std::int64_t ns);
+
+  // Guarded by the node's mutex:
+  const PeerState& peer(Role r) const { return peers_[static_cast<int>(r)]; }
+  /// "tandem-base-uav: lease expired (no announcement)" for the first of `roles` that was lost, else "".
+  std::string lost_peer(const std::vector<Role>& roles) const;
+  /// The ground station's RUN_START or RUN_STOP once seen (first one wins).
+  const std::optional<msg::RunControl>& start() const { return start_; }
+  /// Steps the ground station reports as recorded (RUN_START samples carry its progress).
+  std::int64_t recorded_steps() const {
+    const auto& gs = peers_[static_cast<int>(Role::kGroundStation)].last;
+    return gs && gs->state() == msg::RUN_START ? gs->step() : 0;
+  }
+  const std::optional<msg::RunControl>& stop() const { return stop_; }
+
+ private:
+  void on_sample(const msg::RunControl& m);
+  void on_peer(const std::string& name, PeerEvent e, const std::string& detail);
+
+  Participant& p_;
+  Role self_;
+  std::mutex& mu_;
+  std::condition_variable& cv_;
+  spdlog::logger& log_;
+  PeerState peers_[4];
+  std::optional<msg::RunControl> start_, stop_;
+  std::atomic<bool> ending_{false};  // stop sent or received: peers leaving is expected
+  std::mutex out_mu_;  // guards out_ (publish may be called from several threads)
+  msg::RunControl out_;
+  std::unique_ptr<Writer<msg::RunControlPubSubType>> writer_;
+  std::unique_ptr<Reader<msg::RunControlPubSubType>> reader_;
+};
+
+/// Everything a node's thread waits on shares one mutex and one condition variable.
+struct NodeSync {
+  std::mutex mu;
+  std::condition_variable cv;
+  std::atomic<bool> interrupted{false};  ///< SIGINT / SIGTERM received
+};
+
+struct JoinResult {
+  bool ok{false};
+  std::string error;   ///< why the run could not start
+  std::string run_id;  ///< from the ground station's RUN_START
+  /// Real time: when step 0 runs (the ground station's start time, mapped onto the steady clock).
+  std::chrono::steady_clock::time_point t0{};
+};
+
+/// Maps a system-clock time [ns since the epoch] onto the steady clock.
+std::chrono::steady_clock::time_point steady_from_system_ns(std::int64_t system_ns);
+/// Now on the system clock [ns since the epoch].
+std::int64_t system_now_ns();
+
+/// Start-up of a vehicle or cable node: publishes RUN_ANNOUNCE, then RUN_READY once endpoints_matched()
+/// (called with lk held), then waits for the ground station's RUN_START with this scenario hash. Fails after
+/// join_timeout_s (naming the ground station), on RUN_STOP, on a lost ground station, or on interruption.
+JoinResult join_run(Session& session, NodeSync& sync, std::unique_lock<std::mutex>& lk,
+                    const std::function<bool()>& endpoints_matched, const std::string& scenario_hash,
+                    double join_timeout_s, spdlog::logger& log);
+
+/// End of a node's run: publishes RUN_DONE (ok) or RUN_ABORT with the statistics, then keeps calling
+/// resend() (unlocked; may be empty) every resend_interval_s — a lockstep peer may still miss our last
+/// output — until the ground station's RUN_STOP, its loss, an interruption, or linger_s.
+void finish_run(Session& session, NodeSync& sync, std::unique_lock<std::mutex>& lk, bool ok, const std::string& message,
+                const NodeStats& stats, double linger_s, double resend_interval_s, const std::function<void()>& resend,
+                spdlog::logger& log);
+
+}  // namespace tandem::dds

@@ -1,0 +1,176 @@
+#pragma once
+/// @file participant.hpp
+/// Thin RAII wrappers over a Fast DDS participant and its typed writers and readers.
+///
+/// Threading: reader callbacks run on Fast DDS's threads. They must stay short (convert, validate, queue,
+/// notify); the physics runs on the node's own thread. Peer discovery events come the same way.
+#include <atomic>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+
+#include "tandem/dds/safe_type.hpp"
+#include <stdexcept>
+#include <string>
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include "tandem/dds/qos.hpp"
+
+namespace tandem::dds {
+
+/// Topic names (one per IDL type).
+inline constexpr const char* kVehicleStateTopic = "tandem/vehicle_state";
+inline constexpr const char* kCableStateTopic = "tandem/cable_state";
+inline constexpr const char* kToolTelemetryTopic = "tandem/tool_telemetry";
+inline constexpr const char* kTrajectoryCommandTopic = "tandem/trajectory_command";
+inline constexpr const char* kDisturbanceCommandTopic = "tandem/disturbance_command";
+inline constexpr const char* kCommandAckTopic = "tandem/command_ack";
+inline constexpr const char* kRunControlTopic = "tandem/run_control";
+
+enum class PeerEvent { kDiscovered, kLost };
+/// Called on a Fast DDS thread with the remote participant's name.
+using PeerCallback = std::function<void(const std::string& name, PeerEvent event, const std::string& detail)>;
+
+class Participant {
+ public:
+  /// Creates the participant, one publisher and one subscriber. Throws std::runtime_error.
+  explicit Participant(const ParticipantConfig& cfg);
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  /// The topic for a generated PubSubType, created (and its type registered) on first use.
+  template <class PubSubT>
+  fdds::Topic* topic(const std::string& name) {
+    std::lock_guard<std::mutex> lk(mu_);
+    auto it = topics_.find(name);
+    if (it != topics_.end()) return it->second;
+    fdds::TypeSupport type(new SafeType<PubSubT>());
+    if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
+      throw std::runtime_error("cannot register type for topic " + name);
+    }
+    fdds::Topic* t = participant_->create_topic(name, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+    if (!t) throw std::runtime_error("cannot create topic " + name);
+    topics_[name] = t;
+    return t;
+  }
+
+  /// Replaces the peer discovery callback (empty: none). Thread-safe.
+  void set_peer_callback(PeerCallback cb);
+
+  fdds::Publisher* publisher() { return publisher_; }
+  fdds::Subscriber* subscriber() { return subscriber_; }
+  fdds::DomainParticipant* get() { return participant_; }
+  const std::string& qos_origin() const { return qos_origin_; }
+
+ private:
+  class Listener;
+  std::unique_ptr<Listener> listener_;
+  fdds::DomainParticipant* participant_{nullptr};
+  fdds::Publisher* publisher_{nullptr};
+  fdds::Subscriber* subscriber_{nullptr};
+  std::mutex mu_;
+  std::map<std::string, fdds::Topic*> topics_;
+  std::string qos_origin_;
+};
+
+/// A typed writer. write() retries while the (KEEP_ALL) history is full, up to `give_up_s`.
+template <class PubSubT>
+class Writer : public fdds::DataWriterListener {
+ public:
+  using Msg = typename PubSubT::type;
+  Writer(Participant& p, const std::string& topic, const fdds::DataWriterQos& qos) : p_(p) {
+    writer_ = p.publisher()->create_datawriter(p.topic<PubSubT>(topic), qos, this,
+                                               fdds::StatusMask::publication_matched());
+    if (!writer_) throw std::runtime_error("cannot create writer on " + topic);
+  }
+  ~Writer() override { p_.publisher()->delete_datawriter(writer_); }
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
+
+  /// Returns false if the sample could not be written (history full for longer than give_up_s).
+  bool write(const Msg& m, double give_up_s = 2.0) {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(give_up_s);
+    while (!writer_->write(const_cast<Msg*>(&m))) {
+      if (std::chrono::steady_clock::now() > deadline) return false;
+    }
+    return true;
+  }
+  /// Waits until every reliable reader acknowledged what was written (false on timeout).
+  bool wait_acked(double timeout_s) {
+    const auto ns = static_cast<std::int64_t>(timeout_s * 1e9);
+    return writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(
+               static_cast<std::int32_t>(ns / 1000000000), static_cast<std::uint32_t>(ns % 1000000000))) ==
+           ReturnCode_t::RETCODE_OK;
+  }
+  /// Matched readers (including this participant's own readers of the topic).
+  int matched() const { return matched_.load(); }
+
+  void on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& s) override {
+    matched_.store(s.current_count);
+  }
+
+ private:
+  Participant& p_;
+  fdds::DataWriter* writer_{nullptr};
+  std::atomic<int> matched_{0};
+};
+
+/// A typed reader calling `on_sample` (on a Fast DDS thread) for every valid sample taken.
+template <class PubSubT>
+class Reader : public fdds::DataReaderListener {
+ public:
+  using Msg = typename PubSubT::type;
+  using Callback = std::function<void(const Msg&)>;
+  Reader(Participant& p, const std::string& topic, const fdds::DataReaderQos& qos, Callback on_sample)
+      : p_(p), cb_(std::move(on_sample)) {
+    reader_ = p.subscriber()->create_datareader(
+        p.topic<PubSubT>(topic), qos, this, mask());
+    if (!reader_) throw std::runtime_error("cannot create reader on " + topic);
+  }
+  ~Reader() override {
+    reader_->set_listener(nullptr);
+    p_.subscriber()->delete_datareader(reader_);
+  }
+  Reader(const Reader&) = delete;
+  Reader& operator=(const Reader&) = delete;
+
+  int matched() const { return matched_.load(); }
+
+  static fdds::StatusMask mask() {
+    fdds::StatusMask m = fdds::StatusMask::data_available();
+    m << fdds::StatusMask::subscription_matched();
+    return m;
+  }
+
+  void on_data_available(fdds::DataReader* r) override {
+    // One reused sample object: constructing generated types is not free.
+    while (r->take_next_sample(&msg_, &info_) == ReturnCode_t::RETCODE_OK) {
+      if (info_.valid_data) cb_(msg_);
+    }
+  }
+  void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& s) override {
+    matched_.store(s.current_count);
+  }
+
+ private:
+  Participant& p_;
+  Callback cb_;
+  fdds::DataReader* reader_{nullptr};
+  Msg msg_;
+  fdds::SampleInfo info_;
+  std::atomic<int> matched_{0};
+};
+
+}  // namespace tandem::dds

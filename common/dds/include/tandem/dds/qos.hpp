@@ -1,0 +1,60 @@
+#pragma once
+/// @file qos.hpp
+/// Participant and per-topic QoS of the Tandem topics, in one place, so that the nodes and the bare
+/// barrier benchmark use exactly the same set-up (see docs/ARCHITECTURE.md, "Topics and QoS").
+///
+/// Why these values (measured on a 2-core host, shared/notes/fast-dds-2.9.md):
+/// - one host: shared-memory transport only (the builtin transports send every sample over SHM *and* UDP);
+/// - lease duration 1.5 s (announcements every 0.4 s): a crashed peer is noticed within ~2 s, not 20 s;
+/// - durability set explicitly on every endpoint (the 2.9 writer default is TRANSIENT_LOCAL);
+/// - step topics: the writer is RELIABLE + KEEP_LAST 1024 with a 5 ms heartbeat and zero response delays,
+///   so the ground station's RELIABLE reader records every step (in lockstep the vehicles never run more
+///   than kRecorderWindowSteps ahead of the recording); the barrier peers read BEST_EFFORT (no
+///   acknowledgement traffic on the critical path) and recover a lost sample by the step-keyed resend
+///   of the lockstep protocol (tandem/dds/lockstep.hpp).
+#include <cstdint>
+#include <string>
+
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+
+namespace tandem::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+
+/// Lockstep flow control: a vehicle does not advance to step k unless the ground station has recorded
+/// step k - kRecorderWindowSteps (it reports its progress every kRecorderProgressEvery steps).
+inline constexpr std::int64_t kRecorderWindowSteps = 128;
+inline constexpr std::int64_t kRecorderProgressEvery = 32;
+
+struct ParticipantConfig {
+  std::string name;          ///< participant name, e.g. "tandem-base-uav" (peers are recognised by it)
+  int domain{17};            ///< DDS domain id
+  std::string profile_file;  ///< optional Fast DDS XML profile file ("" = none)
+  double lease_duration_s{1.5};
+  double announcement_period_s{0.4};
+};
+
+/// Participant QoS. Without a profile: SHM transport only, short lease. With a profile file (XML), the
+/// participant QoS is the profile's — the profile named "tandem_participant" if the file has one, else the
+/// file's default participant profile — and the code changes nothing but the name, so that transport,
+/// discovery and security come from the file alone. Throws std::runtime_error if the file cannot be loaded.
+fdds::DomainParticipantQos participant_qos(const ParticipantConfig& cfg, std::string* origin);
+
+/// Resolves the profile file: --dds-profile if given, else $TANDEM_DDS_PROFILE, else "".
+std::string resolve_profile_file(const std::string& cli_value);
+
+/// Per-step stream writers (VehicleState, CableState, ToolTelemetry).
+fdds::DataWriterQos step_writer_qos();
+/// Readers of the step streams: best_effort for the lockstep peers, reliable for the recorder.
+fdds::DataReaderQos step_reader_qos(bool reliable);
+/// Commands (TrajectoryCommand, DisturbanceCommand) and their acknowledgements: reliable, volatile, keep all.
+fdds::DataWriterQos command_writer_qos();
+fdds::DataReaderQos command_reader_qos();
+/// RunControl: reliable, transient local, keep last 1 per role (each role's latest state; late joiners
+/// see it).
+fdds::DataWriterQos run_control_writer_qos();
+fdds::DataReaderQos run_control_reader_qos();
+
+}  // namespace tandem::dds

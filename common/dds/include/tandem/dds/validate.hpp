@@ -1,0 +1,51 @@
+#pragma once
+/// @file validate.hpp
+/// Validation of network input (house style, error layer 2): every sample is checked for finiteness,
+/// ranges, identity and time stamp before it can reach the logic; a bad one is dropped and counted, never
+/// thrown on a DDS thread. Pure functions on core types (testable, fuzzable without DDS).
+#include <cstdint>
+#include <string>
+
+#include "tandem/core/samples.hpp"
+
+namespace tandem::dds {
+
+enum class Verdict {
+  kOk,
+  kNonFinite,   ///< NaN or Inf in a field
+  kOutOfRange,  ///< finite but beyond a physical bound
+  kBadTime,     ///< negative step, or t_s != step * period
+  kBadId,       ///< wrong vehicle id for the stream
+};
+const char* to_string(Verdict v);
+
+struct SampleLimits {
+  double period_s{0.001};
+  double max_abs_position_m{1.0e4};
+  double max_abs_velocity_mps{1.0e3};
+  double max_abs_angle_rad{1.0e3};
+  double max_abs_rate_radps{1.0e4};
+  double max_abs_force_n{1.0e7};
+  std::size_t max_cable_nodes{257};
+};
+
+Verdict check(const core::VehicleSample& s, core::VehicleId expected, const SampleLimits& lim);
+Verdict check(const core::CableSample& s, const SampleLimits& lim);
+Verdict check(const core::ToolTelemetry& s, const SampleLimits& lim);
+
+/// Commands are not dropped silently: a problem comes back as a reason for the refusal ("" = fine).
+std::string check(const core::TrajectoryCommand& c, const SampleLimits& lim);
+std::string check(const core::DisturbanceCommand& c);
+
+/// What the validators and the step bookkeeping dropped, per node.
+struct DropCounts {
+  std::uint64_t non_finite{0}, out_of_range{0}, bad_time{0}, bad_id{0};
+  std::uint64_t stale{0};      ///< older than the step being waited for (not a resend request)
+  std::uint64_t ahead{0};      ///< too far ahead of the step being waited for
+  std::uint64_t out_of_order{0};  ///< real time: older than the latest sample held
+  std::uint64_t duplicate{0};  ///< same step seen before (resends): ignored, not an error
+  void count(Verdict v);
+  std::uint64_t dropped() const { return non_finite + out_of_range + bad_time + bad_id + stale + ahead + out_of_order; }
+};
+
+}  // namespace tandem::dds

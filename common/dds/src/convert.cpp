@@ -1,0 +1,156 @@
+#include "tandem/dds/convert.hpp"
+
+namespace tandem::dds {
+
+namespace {
+
+msg::Vec2 v(const core::Vec2& a) {
+  msg::Vec2 m;
+  m.x(a.x());
+  m.y(a.y());
+  return m;
+}
+core::Vec2 v(const msg::Vec2& m) { return core::Vec2(m.x(), m.y()); }
+
+}  // namespace
+
+void to_msg(const core::VehicleSample& in, msg::VehicleState& out) {
+  out.vehicle_id(static_cast<std::uint8_t>(in.vehicle));
+  out.step(in.step);
+  out.t_s(in.t_s);
+  out.p_m(v(in.p_m));
+  out.v_mps(v(in.v_mps));
+  out.beta_rad(in.beta_rad);
+  out.omega_radps(in.omega_radps);
+}
+
+core::VehicleSample from_msg(const msg::VehicleState& in) {
+  core::VehicleSample s;
+  s.vehicle = in.vehicle_id() == 0 ? core::VehicleId::kBase : core::VehicleId::kTool;
+  s.step = in.step();
+  s.t_s = in.t_s();
+  s.p_m = v(in.p_m());
+  s.v_mps = v(in.v_mps());
+  s.beta_rad = in.beta_rad();
+  s.omega_radps = in.omega_radps();
+  return s;
+}
+
+void to_msg(const core::CableSample& in, msg::CableState& out) {
+  out.step(in.step);
+  out.t_s(in.t_s);
+  out.force_on_base_n(v(in.force_on_base_n));
+  out.force_on_tool_n(v(in.force_on_tool_n));
+  out.status(static_cast<msg::CableStatusCode>(in.status));
+  auto& nodes = out.nodes_m();
+  const std::size_t n = std::min(in.nodes_m.size(), kMaxCableNodes);
+  nodes.resize(n);
+  for (std::size_t i = 0; i < n; ++i) nodes[i] = v(in.nodes_m[i]);
+}
+
+void from_msg(const msg::CableState& in, core::CableSample& out) {
+  out.step = in.step();
+  out.t_s = in.t_s();
+  out.force_on_base_n = v(in.force_on_base_n());
+  out.force_on_tool_n = v(in.force_on_tool_n());
+  const auto code = static_cast<std::uint32_t>(in.status());
+  out.status = code <= static_cast<std::uint32_t>(core::CableStatus::kNonFinite) ? static_cast<core::CableStatus>(code)
+                                                                                  : core::CableStatus::kInvalidInput;
+  out.nodes_m.resize(in.nodes_m().size());
+  for (std::size_t i = 0; i < in.nodes_m().size(); ++i) out.nodes_m[i] = v(in.nodes_m()[i]);
+}
+
+void to_msg(const core::ToolTelemetry& in, msg::ToolTelemetry& out) {
+  out.step(in.step);
+  out.t_s(in.t_s);
+  out.p_desired_m(v(in.p_desired_m));
+  out.beta_c_rad(in.beta_c_rad);
+  out.thrust_n(in.thrust_n);
+  out.torque_nm(in.torque_nm);
+  out.sigma_true_mps2(v(in.sigma_true_mps2));
+  out.sigma_hat_mps2(v(in.sigma_hat_mps2));
+  out.sigma_beta_hat_radps2(in.sigma_beta_hat_radps2);
+  out.velocity_error_hat_mps(v(in.velocity_error_hat_mps));
+  out.catenary_tension_n(v(in.catenary_tension_n));
+  out.catenary_status(static_cast<msg::CatenaryStatusCode>(in.catenary_status));
+  out.base_position_used_m(v(in.base_position_used_m));
+}
+
+core::ToolTelemetry from_msg(const msg::ToolTelemetry& in) {
+  core::ToolTelemetry t;
+  t.step = in.step();
+  t.t_s = in.t_s();
+  t.p_desired_m = v(in.p_desired_m());
+  t.beta_c_rad = in.beta_c_rad();
+  t.thrust_n = in.thrust_n();
+  t.torque_nm = in.torque_nm();
+  t.sigma_true_mps2 = v(in.sigma_true_mps2());
+  t.sigma_hat_mps2 = v(in.sigma_hat_mps2());
+  t.sigma_beta_hat_radps2 = in.sigma_beta_hat_radps2();
+  t.velocity_error_hat_mps = v(in.velocity_error_hat_mps());
+  t.catenary_tension_n = v(in.catenary_tension_n());
+  const auto code = static_cast<std::uint32_t>(in.catenary_status());
+  t.catenary_status = code <= static_cast<std::uint32_t>(core::CatenaryStatus::kInvalidInput)
+                          ? static_cast<core::CatenaryStatus>(code)
+                          : core::CatenaryStatus::kInvalidInput;
+  t.base_position_used_m = v(in.base_position_used_m());
+  return t;
+}
+
+void to_msg(const core::TrajectoryCommand& in, msg::TrajectoryCommand& out) {
+  out.command_id(in.command_id);
+  out.hold(in.hold);
+  auto& w = out.waypoints();
+  w.clear();
+  for (std::size_t i = 0; i < in.waypoints.size() && i < kMaxWaypoints; ++i) {
+    msg::Waypoint m;
+    m.p_m(v(in.waypoints[i].p_m));
+    m.duration_s(in.waypoints[i].duration_s);
+    w.push_back(m);
+  }
+}
+
+core::TrajectoryCommand from_msg(const msg::TrajectoryCommand& in) {
+  core::TrajectoryCommand c;
+  c.command_id = in.command_id();
+  c.hold = in.hold();
+  for (const auto& m : in.waypoints()) c.waypoints.push_back(core::Waypoint{v(m.p_m()), m.duration_s()});
+  return c;
+}
+
+void to_msg(const core::DisturbanceCommand& in, msg::DisturbanceCommand& out) {
+  out.command_id(in.command_id);
+  out.target_vehicle_id(0);
+  out.axis(static_cast<std::uint8_t>(in.axis));
+  out.kind(static_cast<msg::DisturbanceKindCode>(in.disturbance.kind));
+  out.amplitude(in.disturbance.amplitude);
+  out.angular_frequency_radps(in.disturbance.angular_frequency_radps);
+  out.phase_rad(in.disturbance.phase_rad);
+  out.start_s(in.disturbance.start_s);
+}
+
+bool from_msg(const msg::DisturbanceCommand& in, core::DisturbanceCommand& c, std::string* why) {
+  c.command_id = in.command_id();
+  c.axis = in.axis();
+  const auto code = static_cast<std::uint32_t>(in.kind());
+  if (code > static_cast<std::uint32_t>(core::DisturbanceKind::kStep)) {
+    *why = "kind = " + std::to_string(code) + ": unknown disturbance kind";
+    return false;
+  }
+  if (in.target_vehicle_id() != 0) {
+    *why = "target_vehicle_id = " + std::to_string(in.target_vehicle_id()) + ": this base UAV is 0";
+    return false;
+  }
+  if (in.axis() > 1) {
+    *why = "axis = " + std::to_string(in.axis()) + ": must be 0 (x) or 1 (y)";
+    return false;
+  }
+  c.disturbance.kind = static_cast<core::DisturbanceKind>(code);
+  c.disturbance.amplitude = in.amplitude();
+  c.disturbance.angular_frequency_radps = in.angular_frequency_radps();
+  c.disturbance.phase_rad = in.phase_rad();
+  c.disturbance.start_s = in.start_s();
+  return true;
+}
+
+}  // namespace tandem::dds

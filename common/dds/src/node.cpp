@@ -1,0 +1,374 @@
+#include "tandem/dds/node.hpp"
+
+#include <csignal>
+#include <cstring>
+#include <sched.h>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <pthread.h>
+#include <time.h>
+
+#include <spdlog/sinks/basic_file_sink.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+namespace tandem::dds {
+
+const char* participant_name(Role r) {
+  switch (r) {
+    case Role::kGroundStation: return "tandem-ground-station";
+    case Role::kBase: return "tandem-base-uav";
+    case Role::kTool: return "tandem-tool-uav";
+    case Role::kCable: return "tandem-cable-sim";
+  }
+  return "?";
+}
+
+std::optional<Role> role_from_name(const std::string& n) {
+  for (Role r : {Role::kGroundStation, Role::kBase, Role::kTool, Role::kCable})
+    if (n == participant_name(r)) return r;
+  return std::nullopt;
+}
+
+const char* to_string(Mode m) { return m == Mode::kLockstep ? "lockstep" : "realtime"; }
+
+namespace {
+
+bool parse_double(const std::string& s, double* out) {
+  char* end = nullptr;
+  *out = std::strtod(s.c_str(), &end);
+  return !s.empty() && end && *end == '\0' && std::isfinite(*out);
+}
+bool parse_int(const std::string& s, int* out) {
+  char* end = nullptr;
+  const long v = std::strtol(s.c_str(), &end, 10);
+  if (s.empty() || !end || *end != '\0' || v < -1000000 || v > 1000000) return false;
+  *out = static_cast<int>(v);
+  return true;
+}
+
+}  // namespace
+
+std::optional<NodeOptions> parse_node_options(int argc, char** argv, Role role, const std::string& usage,
+                                              int* exit_code) {
+  NodeOptions o;
+  const std::string prog = participant_name(role);
+  auto fail = [&](const std::string& msg) -> std::optional<NodeOptions> {
+    std::cerr << prog << ": " << msg << "\n\n" << usage;
+    *exit_code = 2;
+    return std::nullopt;
+  };
+  const bool gs = role == Role::kGroundStation;
+  std::string profile;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&](std::string* v) {
+      if (i + 1 >= argc) return false;
+      *v = argv[++i];
+      return true;
+    };
+    std::string v;
+    if (a == "--help" || a == "-h") {
+      std::cout << usage;
+      *exit_code = 0;
+      return std::nullopt;
+    }
+    if (a == "--no-stdin" && gs) {
+      o.read_stdin = false;
+      continue;
+    }
+    const bool known = a == "--scenario" || a == "--domain" || a == "--mode" || a == "--log-dir" ||
+                       a == "--dds-profile" || a == "--peer-timeout-s" || a == "--join-timeout-s" ||
+                       a == "--resend-interval-s" || (a == "--rt-priority" && !gs) || (a == "--controller" && role == Role::kTool) ||
+                       (gs && (a == "--out" || a == "--command-port" || a == "--commands"));
+    if (!known) return fail("unknown option '" + a + "'");
+    if (!value(&v)) return fail(a + " needs a value");
+    if (a == "--scenario") o.scenario_path = v;
+    else if (a == "--domain") {
+      if (!parse_int(v, &o.domain) || o.domain < 0 || o.domain > 232) return fail("--domain = '" + v + "': must be 0..232");
+    } else if (a == "--mode") {
+      if (v == "lockstep") o.mode = Mode::kLockstep;
+      else if (v == "realtime") o.mode = Mode::kRealtime;
+      else return fail("--mode = '" + v + "': must be lockstep or realtime");
+    } else if (a == "--controller") {
+      if (v != "sf" && v != "ehgo") return fail("--controller = '" + v + "': must be sf or ehgo");
+      o.controller = v;
+    } else if (a == "--log-dir") o.log_dir = v;
+    else if (a == "--dds-profile") profile = v;
+    else if (a == "--peer-timeout-s" || a == "--join-timeout-s" || a == "--resend-interval-s") {
+      double d = 0;
+      if (!parse_double(v, &d) || d <= 0) return fail(a + " = '" + v + "': must be a number > 0");
+      (a == "--peer-timeout-s" ? o.peer_timeout_s : a == "--join-timeout-s" ? o.join_timeout_s : o.resend_interval_s) = d;
+    } else if (a == "--rt-priority") {
+      if (!parse_int(v, &o.rt_priority) || o.rt_priority < 0 || o.rt_priority > 99)
+        return fail("--rt-priority = '" + v + "': must be 0..99");
+    } else if (a == "--out") o.out_dir = v;
+    else if (a == "--command-port") {
+      if (!parse_int(v, &o.command_port) || o.command_port < 0 || o.command_port > 65535)
+        return fail("--command-port = '" + v + "': must be 0..65535");
+    } else if (a == "--commands") o.commands_file = v;
+  }
+  if (o.scenario_path.empty()) return fail("--scenario FILE is required");
+  o.dds_profile = resolve_profile_file(profile);
+  return o;
+}
+
+void raise_thread_priority(int priority, spdlog::logger& log) {
+  if (priority <= 0) return;
+  sched_param sp{};
+  sp.sched_priority = priority;
+  if (const int e = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp); e != 0) {
+    log.warn("cannot use SCHED_FIFO priority {} ({}); running with normal scheduling", priority, std::strerror(e));
+  } else {
+    log.info("threads at SCHED_FIFO priority {}", priority);
+  }
+}
+
+std::shared_ptr<spdlog::logger> make_logger(const std::string& name, const std::string& log_dir) {
+  std::vector<spdlog::sink_ptr> sinks;
+  sinks.push_back(std::make_shared<spdlog::sinks::stderr_color_sink_mt>());
+  if (!log_dir.empty()) {
+    std::filesystem::create_directories(log_dir);
+    sinks.push_back(std::make_shared<spdlog::sinks::basic_file_sink_mt>(
+        (std::filesystem::path(log_dir) / (name + ".log")).string(), true));
+  }
+  auto log = std::make_shared<spdlog::logger>(name, sinks.begin(), sinks.end());
+  log->set_pattern("[%H:%M:%S.%e] [%n] [%l] %v");
+  log->set_level(spdlog::level::info);
+  log->flush_on(spdlog::level::info);
+  return log;
+}
+
+SignalWatcher::SignalWatcher(std::function<void(int)> on_signal) : cb_(std::move(on_signal)) {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  thread_ = std::thread([this, set] {
+    const timespec tick{0, 50'000'000};
+    while (!quit_.load()) {
+      const int sig = sigtimedwait(&set, nullptr, &tick);
+      if (sig > 0 && cb_) cb_(sig);
+    }
+  });
+}
+
+SignalWatcher::~SignalWatcher() {
+  quit_.store(true);
+  thread_.join();
+}
+
+// ---------------------------------------------------------------------------------------------------------
+
+Session::Session(Participant& p, Role self, std::mutex& mu, std::condition_variable& cv, spdlog::logger& log)
+    : p_(p), self_(self), mu_(mu), cv_(cv), log_(log) {
+  out_.role(static_cast<msg::RunRole>(self));
+  out_.ok(true);
+  writer_ = std::make_unique<Writer<msg::RunControlPubSubType>>(p, kRunControlTopic, run_control_writer_qos());
+  reader_ = std::make_unique<Reader<msg::RunControlPubSubType>>(
+      p, kRunControlTopic, run_control_reader_qos(), [this](const msg::RunControl& m) { on_sample(m); });
+  p_.set_peer_callback([this](const std::string& n, PeerEvent e, const std::string& d) { on_peer(n, e, d); });
+}
+
+Session::~Session() {
+  p_.set_peer_callback({});
+  reader_.reset();
+  writer_.reset();
+}
+
+void Session::set_identity(const std::string& scenario_hash, Mode mode, const std::string& controller) {
+  std::lock_guard<std::mutex> lk(out_mu_);
+  out_.scenario_hash(scenario_hash);
+  out_.mode(to_string(mode));
+  out_.controller(controller);
+}
+
+void Session::set_run_id(const std::string& run_id) {
+  std::lock_guard<std::mutex> lk(out_mu_);
+  out_.run_id(run_id);
+}
+
+void Session::set_start_time_ns(std::int64_t ns) {
+  std::lock_guard<std::mutex> lk(out_mu_);
+  out_.start_time_ns(ns);
+}
+
+std::int64_t system_now_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+std::chrono::steady_clock::time_point steady_from_system_ns(std::int64_t system_ns) {
+  const auto now_steady = std::chrono::steady_clock::now();
+  return now_steady + std::chrono::nanoseconds(system_ns - system_now_ns());
+}
+
+void Session::set_progress(std::int64_t step, double t_s) {
+  std::lock_guard<std::mutex> lk(out_mu_);
+  out_.step(step);
+  out_.t_s(t_s);
+}
+
+void Session::publish(msg::RunState state, const std::string& message, bool ok, const NodeStats* stats) {
+  std::lock_guard<std::mutex> lk(out_mu_);
+  if (state == msg::RUN_DONE || state == msg::RUN_ABORT || state == msg::RUN_STOP) ending_.store(true);
+  out_.state(state);
+  out_.message(message.substr(0, 500));
+  out_.ok(ok);
+  if (stats) {
+    out_.dropped_samples(stats->dropped);
+    out_.duplicate_samples(stats->duplicates);
+    out_.resends(stats->resends);
+    out_.deadline_misses(stats->deadline_misses);
+    out_.ticks(stats->ticks);
+    out_.max_overrun_s(stats->max_overrun_s);
+    out_.max_sample_age_s(stats->max_sample_age_s);
+    out_.mean_sample_age_s(stats->age_samples ? stats->sum_sample_age_s / static_cast<double>(stats->age_samples) : 0.0);
+    out_.wall_time_s(stats->wall_time_s);
+    out_.step(stats->steps);
+  }
+  if (!writer_->write(out_)) log_.warn("run control: could not publish state {}", static_cast<int>(state));
+  // Final words must reach the peers before this participant goes away.
+  if (state == msg::RUN_DONE || state == msg::RUN_ABORT || state == msg::RUN_STOP) writer_->wait_acked(1.0);
+}
+
+void Session::on_sample(const msg::RunControl& m) {
+  const auto r = static_cast<std::uint32_t>(m.role());
+  if (r > 3 || r == static_cast<std::uint32_t>(self_)) return;
+  {
+    std::lock_guard<std::mutex> lk(mu_);
+    peers_[r].last = m;
+    if (r == static_cast<std::uint32_t>(Role::kGroundStation)) {
+      if (m.state() == msg::RUN_START && !start_) start_ = m;
+      if (m.state() == msg::RUN_STOP && !stop_) {
+        stop_ = m;
+        ending_.store(true);
+      }
+    }
+  }
+  cv_.notify_all();
+}
+
+void Session::on_peer(const std::string& name, PeerEvent e, const std::string& detail) {
+  const auto role = role_from_name(name);
+  if (!role || *role == self_) return;
+  {
+    std::lock_guard<std::mutex> lk(mu_);
+    auto& p = peers_[static_cast<int>(*role)];
+    if (e == PeerEvent::kDiscovered) {
+      p.discovered = true;
+      p.lost = false;
+    } else {
+      p.lost = true;
+      p.lost_detail = detail;
+    }
+  }
+  if (e == PeerEvent::kLost) {
+    if (ending_.load()) log_.info("peer {} gone: {}", name, detail);  // the run is over: expected
+    else log_.warn("peer {} lost: {}", name, detail);
+  }
+  cv_.notify_all();
+}
+
+std::string Session::lost_peer(const std::vector<Role>& roles) const {
+  for (Role r : roles) {
+    const auto& p = peers_[static_cast<int>(r)];
+    if (p.lost) return std::string(participant_name(r)) + ": " + p.lost_detail;
+  }
+  return "";
+}
+
+}  // namespace tandem::dds
+
+namespace tandem::dds {
+
+JoinResult join_run(Session& session, NodeSync& sync, std::unique_lock<std::mutex>& lk,
+                    const std::function<bool()>& endpoints_matched, const std::string& scenario_hash,
+                    double join_timeout_s, spdlog::logger& log) {
+  using clock = std::chrono::steady_clock;
+  JoinResult r;
+  lk.unlock();
+  session.publish(msg::RUN_ANNOUNCE, "scenario loaded", true);
+  lk.lock();
+  const auto give_up = clock::now() + std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(join_timeout_s));
+  bool ready_sent = false;
+  const auto& gs = session.peer(Role::kGroundStation);
+  for (;;) {
+    if (sync.interrupted.load()) {
+      r.error = "interrupted before the run started";
+      return r;
+    }
+    if (session.stop()) {
+      r.error = "the ground station stopped the run before it started: " + session.stop()->message().to_string();
+      return r;
+    }
+    if (gs.lost) {
+      r.error = std::string("lost the ground station (") + participant_name(Role::kGroundStation) + "): " + gs.lost_detail;
+      return r;
+    }
+    if (!ready_sent && endpoints_matched()) {
+      ready_sent = true;
+      lk.unlock();
+      session.publish(msg::RUN_READY, "endpoints matched", true);
+      lk.lock();
+      log.info("ready: every peer matched; waiting for the ground station's start");
+      continue;
+    }
+    if (session.start()) {
+      const auto& s = *session.start();
+      if (s.scenario_hash().to_string() != scenario_hash) {
+        r.error = "the ground station runs scenario " + s.scenario_hash().to_string() + ", this node " + scenario_hash;
+        return r;
+      }
+      if (!ready_sent) {
+        // Started without our READY (cannot happen with a correct ground station): go on, resends recover.
+        log.warn("start received before this node was ready");
+      }
+      r.ok = true;
+      r.run_id = s.run_id().to_string();
+      r.t0 = s.start_time_ns() > 0 ? steady_from_system_ns(s.start_time_ns()) : std::chrono::steady_clock::now();
+      return r;
+    }
+    if (clock::now() >= give_up) {
+      r.error = ready_sent ? std::string("no start from ") + participant_name(Role::kGroundStation) + " within " +
+                                 std::to_string(join_timeout_s) + " s"
+                           : std::string("peers not all matched within ") + std::to_string(join_timeout_s) +
+                                 " s (is every participant running on this domain?)";
+      return r;
+    }
+    sync.cv.wait_for(lk, std::chrono::milliseconds(50));
+  }
+}
+
+void finish_run(Session& session, NodeSync& sync, std::unique_lock<std::mutex>& lk, bool ok, const std::string& message,
+                const NodeStats& stats, double linger_s, double resend_interval_s, const std::function<void()>& resend,
+                spdlog::logger& log) {
+  using clock = std::chrono::steady_clock;
+  lk.unlock();
+  session.set_progress(stats.steps, 0.0);
+  session.publish(ok ? msg::RUN_DONE : msg::RUN_ABORT, message, ok, &stats);
+  lk.lock();
+  const auto give_up = clock::now() + std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(linger_s));
+  const auto& gs = session.peer(Role::kGroundStation);
+  const auto every = std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(resend_interval_s));
+  auto next_resend = clock::now() + every;
+  for (;;) {
+    if (session.stop() || gs.lost || sync.interrupted.load()) break;
+    const auto now = clock::now();
+    if (now >= give_up) {
+      if (linger_s > 0) log.warn("no stop from the ground station within {} s; leaving", linger_s);
+      break;
+    }
+    if (resend && now >= next_resend) {
+      lk.unlock();
+      resend();
+      lk.lock();
+      next_resend = clock::now() + every;
+      continue;
+    }
+    sync.cv.wait_until(lk, std::min(give_up, resend ? next_resend : give_up));
+  }
+}
+
+}  // namespace tandem::dds

@@ -1,0 +1,51 @@
+#include "tandem/dds/participant.hpp"
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+
+namespace tandem::dds {
+
+class Participant::Listener : public fdds::DomainParticipantListener {
+ public:
+  void set(PeerCallback cb) {
+    std::lock_guard<std::mutex> lk(mu_);
+    cb_ = std::move(cb);
+  }
+  void on_participant_discovery(fdds::DomainParticipant*, eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+    using Status = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo::DISCOVERY_STATUS;
+    std::lock_guard<std::mutex> lk(mu_);
+    if (!cb_) return;
+    const std::string name = info.info.m_participantName.to_string();
+    switch (info.status) {
+      case Status::DISCOVERED_PARTICIPANT: cb_(name, PeerEvent::kDiscovered, "discovered"); break;
+      case Status::REMOVED_PARTICIPANT: cb_(name, PeerEvent::kLost, "left the domain"); break;
+      case Status::DROPPED_PARTICIPANT: cb_(name, PeerEvent::kLost, "lease expired (no announcement)"); break;
+      default: break;
+    }
+  }
+
+ private:
+  std::mutex mu_;
+  PeerCallback cb_;
+};
+
+Participant::Participant(const ParticipantConfig& cfg) : listener_(std::make_unique<Listener>()) {
+  const fdds::DomainParticipantQos qos = participant_qos(cfg, &qos_origin_);
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  // Status mask none: data callbacks stay on the readers; discovery callbacks are always delivered.
+  participant_ = factory->create_participant(cfg.domain, qos, listener_.get(), fdds::StatusMask::none());
+  if (!participant_) throw std::runtime_error("cannot create DDS participant on domain " + std::to_string(cfg.domain));
+  publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  if (!publisher_ || !subscriber_) throw std::runtime_error("cannot create DDS publisher/subscriber");
+}
+
+void Participant::set_peer_callback(PeerCallback cb) { listener_->set(std::move(cb)); }
+
+Participant::~Participant() {
+  if (!participant_) return;
+  participant_->set_listener(nullptr);
+  participant_->delete_contained_entities();
+  fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+}  // namespace tandem::dds

@@ -1,0 +1,151 @@
+#include "tandem/dds/qos.hpp"
+
+#include <cmath>
+#include <cstdlib>
+#include <memory>
+#include <stdexcept>
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+
+namespace tandem::dds {
+
+namespace {
+
+eprosima::fastrtps::Duration_t duration(double s) {
+  const auto sec = static_cast<std::int32_t>(std::floor(s));
+  const auto ns = static_cast<std::uint32_t>(std::llround((s - sec) * 1e9));
+  return eprosima::fastrtps::Duration_t(sec, ns);
+}
+
+constexpr double kHeartbeatPeriodS = 0.005;
+// Per instance. Must exceed the recorder's flow-control window (kRecorderWindowSteps) with margin: the
+// lockstep vehicles never run further ahead of the ground station's recording than that window, so a
+// KEEP_LAST history this deep still holds every sample the recorder may have to repair.
+constexpr int kStepHistorySamples = 1024;
+
+}  // namespace
+
+std::string resolve_profile_file(const std::string& cli_value) {
+  if (!cli_value.empty()) return cli_value;
+  const char* env = std::getenv("TANDEM_DDS_PROFILE");
+  return env ? std::string(env) : std::string();
+}
+
+fdds::DomainParticipantQos participant_qos(const ParticipantConfig& cfg, std::string* origin) {
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  fdds::DomainParticipantQos qos;
+  if (!cfg.profile_file.empty()) {
+    if (factory->load_XML_profiles_file(cfg.profile_file) != ReturnCode_t::RETCODE_OK) {
+      throw std::runtime_error("cannot load DDS profile file '" + cfg.profile_file + "'");
+    }
+    if (factory->get_participant_qos_from_profile("tandem_participant", qos) == ReturnCode_t::RETCODE_OK) {
+      if (origin) *origin = "profile 'tandem_participant' of " + cfg.profile_file;
+    } else {
+      factory->get_default_participant_qos(qos);
+      if (origin) *origin = "default participant profile of " + cfg.profile_file;
+    }
+    qos.name(cfg.name);
+    return qos;
+  }
+  factory->get_default_participant_qos(qos);
+  qos.name(cfg.name);
+  auto& disc = qos.wire_protocol().builtin.discovery_config;
+  disc.leaseDuration = duration(cfg.lease_duration_s);
+  disc.leaseDuration_announcementperiod = duration(cfg.announcement_period_s);
+  qos.transport().use_builtin_transports = false;
+  auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
+  // A full port drops messages (best effort) or forces repairs (reliable): room for the recorder's lag.
+  shm->port_queue_capacity(4096);
+  shm->segment_size(4 * 1024 * 1024);
+  qos.transport().user_transports.push_back(shm);
+  if (origin) *origin = "built-in: shared memory only, lease " + std::to_string(cfg.lease_duration_s) + " s";
+  return qos;
+}
+
+fdds::DataWriterQos step_writer_qos() {
+  fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
+  q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+  q.reliability().max_blocking_time = duration(0.05);
+  q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+  // KEEP_LAST, not KEEP_ALL: a writer never blocks on a slow or vanished recorder (with KEEP_ALL and
+  // thousands of unacknowledged samples, 2.9.1's periodic heartbeat spends its time in the history).
+  q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  q.history().depth = kStepHistorySamples;
+  q.resource_limits().max_samples = 2 * kStepHistorySamples;
+  q.resource_limits().max_instances = 2;
+  q.resource_limits().max_samples_per_instance = kStepHistorySamples;
+  q.resource_limits().allocated_samples = kStepHistorySamples;  // allocated up front, not mid-run
+  q.reliable_writer_qos().times.heartbeatPeriod = duration(kHeartbeatPeriodS);
+  q.reliable_writer_qos().times.nackResponseDelay = duration(0.0);
+  q.reliable_writer_qos().times.nackSupressionDuration = duration(0.0);
+  q.publish_mode().kind = fdds::SYNCHRONOUS_PUBLISH_MODE;
+  q.data_sharing().off();
+  return q;
+}
+
+fdds::DataReaderQos step_reader_qos(bool reliable) {
+  fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
+  q.reliability().kind = reliable ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
+  q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+  if (reliable) {
+    q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+    q.history().depth = kStepHistorySamples;
+    q.resource_limits().max_samples = 2 * kStepHistorySamples;
+    q.resource_limits().max_instances = 2;
+    q.resource_limits().max_samples_per_instance = kStepHistorySamples;
+    q.resource_limits().allocated_samples = kStepHistorySamples;  // allocated up front, not mid-run
+    q.reliable_reader_qos().times.heartbeatResponseDelay = duration(0.0);
+  } else {
+    q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+    q.history().depth = 16;
+  }
+  q.data_sharing().off();
+  return q;
+}
+
+fdds::DataWriterQos command_writer_qos() {
+  fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
+  q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+  q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+  q.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+  q.reliable_writer_qos().times.heartbeatPeriod = duration(0.05);
+  q.reliable_writer_qos().times.nackResponseDelay = duration(0.0);
+  q.data_sharing().off();
+  return q;
+}
+
+fdds::DataReaderQos command_reader_qos() {
+  fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
+  q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+  q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+  q.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+  q.reliable_reader_qos().times.heartbeatResponseDelay = duration(0.0);
+  q.data_sharing().off();
+  return q;
+}
+
+fdds::DataWriterQos run_control_writer_qos() {
+  fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
+  q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+  q.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
+  q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  q.history().depth = 1;
+  q.reliable_writer_qos().times.heartbeatPeriod = duration(0.05);
+  q.reliable_writer_qos().times.nackResponseDelay = duration(0.0);
+  q.data_sharing().off();
+  return q;
+}
+
+fdds::DataReaderQos run_control_reader_qos() {
+  fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
+  q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+  q.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
+  q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  q.history().depth = 8;
+  q.reliable_reader_qos().times.heartbeatResponseDelay = duration(0.0);
+  q.data_sharing().off();
+  return q;
+}
+
+}  // namespace tandem::dds

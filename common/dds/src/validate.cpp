@@ -1,0 +1,102 @@
+#include "tandem/dds/validate.hpp"
+
+#include <cmath>
+
+namespace tandem::dds {
+
+namespace {
+
+bool finite(const core::Vec2& v) { return std::isfinite(v.x()) && std::isfinite(v.y()); }
+bool within(const core::Vec2& v, double lim) { return std::abs(v.x()) <= lim && std::abs(v.y()) <= lim; }
+
+Verdict check_time(std::int64_t step, double t_s, const SampleLimits& lim) {
+  if (step < 0) return Verdict::kBadTime;
+  if (!std::isfinite(t_s)) return Verdict::kNonFinite;
+  const double expected = static_cast<double>(step) * lim.period_s;
+  if (std::abs(t_s - expected) > 1e-9 * (1.0 + std::abs(expected))) return Verdict::kBadTime;
+  return Verdict::kOk;
+}
+
+}  // namespace
+
+const char* to_string(Verdict v) {
+  switch (v) {
+    case Verdict::kOk: return "ok";
+    case Verdict::kNonFinite: return "non-finite";
+    case Verdict::kOutOfRange: return "out of range";
+    case Verdict::kBadTime: return "bad time stamp";
+    case Verdict::kBadId: return "wrong vehicle id";
+  }
+  return "?";
+}
+
+void DropCounts::count(Verdict v) {
+  switch (v) {
+    case Verdict::kOk: break;
+    case Verdict::kNonFinite: ++non_finite; break;
+    case Verdict::kOutOfRange: ++out_of_range; break;
+    case Verdict::kBadTime: ++bad_time; break;
+    case Verdict::kBadId: ++bad_id; break;
+  }
+}
+
+Verdict check(const core::VehicleSample& s, core::VehicleId expected, const SampleLimits& lim) {
+  if (s.vehicle != expected) return Verdict::kBadId;
+  if (!finite(s.p_m) || !finite(s.v_mps) || !std::isfinite(s.beta_rad) || !std::isfinite(s.omega_radps))
+    return Verdict::kNonFinite;
+  if (const Verdict t = check_time(s.step, s.t_s, lim); t != Verdict::kOk) return t;
+  if (!within(s.p_m, lim.max_abs_position_m) || !within(s.v_mps, lim.max_abs_velocity_mps) ||
+      std::abs(s.beta_rad) > lim.max_abs_angle_rad || std::abs(s.omega_radps) > lim.max_abs_rate_radps)
+    return Verdict::kOutOfRange;
+  return Verdict::kOk;
+}
+
+Verdict check(const core::CableSample& s, const SampleLimits& lim) {
+  if (!finite(s.force_on_base_n) || !finite(s.force_on_tool_n)) return Verdict::kNonFinite;
+  for (const auto& n : s.nodes_m)
+    if (!finite(n)) return Verdict::kNonFinite;
+  if (const Verdict t = check_time(s.step, s.t_s, lim); t != Verdict::kOk) return t;
+  if (!within(s.force_on_base_n, lim.max_abs_force_n) || !within(s.force_on_tool_n, lim.max_abs_force_n) ||
+      s.nodes_m.size() > lim.max_cable_nodes)
+    return Verdict::kOutOfRange;
+  for (const auto& n : s.nodes_m)
+    if (!within(n, lim.max_abs_position_m)) return Verdict::kOutOfRange;
+  return Verdict::kOk;
+}
+
+Verdict check(const core::ToolTelemetry& s, const SampleLimits& lim) {
+  // Telemetry is recorded, not fed to physics: non-finite estimates are worth recording (and are counted by
+  // the metrics), so only the identity and the time stamp are checked.
+  return check_time(s.step, s.t_s, lim);
+}
+
+std::string check(const core::TrajectoryCommand& c, const SampleLimits& lim) {
+  if (c.command_id == 0) return "command_id = 0: must be > 0";
+  if (!c.hold && c.waypoints.empty()) return "no waypoint given";
+  for (std::size_t i = 0; i < c.waypoints.size(); ++i) {
+    const auto& w = c.waypoints[i];
+    const std::string where = "waypoints[" + std::to_string(i) + "]";
+    if (!finite(w.p_m)) return where + ".position_m is not finite";
+    if (!within(w.p_m, lim.max_abs_position_m)) return where + ".position_m is out of range";
+    if (!std::isfinite(w.duration_s) || !(w.duration_s > 0.0))
+      return where + ".duration_s = " + std::to_string(w.duration_s) + ": must be > 0 and finite";
+  }
+  return "";
+}
+
+std::string check(const core::DisturbanceCommand& c) {
+  if (c.command_id == 0) return "command_id = 0: must be > 0";
+  const auto& d = c.disturbance;
+  if (!std::isfinite(d.amplitude) || !std::isfinite(d.angular_frequency_radps) || !std::isfinite(d.phase_rad) ||
+      !std::isfinite(d.start_s))
+    return "non-finite disturbance parameter";
+  if (c.axis != 0 && c.axis != 1) return "axis = " + std::to_string(c.axis) + ": must be 0 (x) or 1 (y)";
+  try {
+    core::validate(d, c.axis == 0 ? "disturbance.x" : "disturbance.y");
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace tandem::dds

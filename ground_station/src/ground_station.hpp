@@ -1,0 +1,103 @@
+#pragma once
+/// @file ground_station.hpp
+/// tandem-ground-station: waits for the three other participants, checks they run the same scenario,
+/// starts the run, records every step topic into a run folder with io::RunRecorder (the same files as
+/// tandem-sim), takes operator commands and reports their acknowledgements, stops the run and writes
+/// summary.json and tracking.png.
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <spdlog/logger.h>
+
+#include "commands.hpp"
+#include "tandem/dds/node.hpp"
+#include "tandem/dds/validate.hpp"
+#include "tandem/io/recorder.hpp"
+
+namespace tandem::ground_station {
+
+/// Where a command's answers go (stdout, a TCP connection). Called from any thread.
+using Reply = std::function<void(const std::string&)>;
+
+class GroundStation {
+ public:
+  GroundStation(const dds::NodeOptions& opts, const core::Scenario& scenario, dds::NodeSync& sync, spdlog::logger& log);
+  ~GroundStation();
+  GroundStation(const GroundStation&) = delete;
+  GroundStation& operator=(const GroundStation&) = delete;
+
+  /// The whole run; returns the exit status (0: completed, 1: failed).
+  int run();
+
+  /// One operator line (any thread): parsed, published with a fresh command id; `reply` gets the immediate
+  /// answer and, later, the acknowledgement.
+  void submit(const std::string& line, const Reply& reply);
+
+ private:
+  struct Partial {
+    std::optional<core::VehicleSample> tool, base;
+    std::optional<core::CableSample> cable;
+    std::optional<core::ToolTelemetry> telemetry;
+    bool complete() const { return tool && base && cable && telemetry; }
+  };
+  struct SentCommand {
+    std::string text;
+    std::string responder;
+    Reply reply;
+    nlohmann::json log;
+  };
+  enum class Phase { kWaiting, kRunning, kOver };
+
+  void on_vehicle(const msg::VehicleState& m);
+  void on_cable(const msg::CableState& m);
+  void on_telemetry(const msg::ToolTelemetry& m);
+  void on_ack(const msg::CommandAck& m);
+  /// Stores one part of step `step`'s record (lock held); returns true if the next record is now complete.
+  template <class T>
+  bool store_locked(std::int64_t step, std::optional<T> Partial::*field, const T& value);
+  bool endpoints_matched() const;
+  std::string wait_for_peers(std::unique_lock<std::mutex>& lk);
+  std::string record(std::unique_lock<std::mutex>& lk, bool* operator_stop);
+  std::string missing_for_locked(std::int64_t step) const;
+  void gather_reports(std::unique_lock<std::mutex>& lk);
+  nlohmann::json extras_locked(bool ok, const std::string& error, bool operator_stop) const;
+
+  dds::NodeOptions opts_;
+  core::Scenario scenario_;
+  std::string hash_;
+  dds::NodeSync& sync_;
+  spdlog::logger& log_;
+  dds::SampleLimits limits_;
+  std::string run_id_;
+  std::string controller_;
+  std::filesystem::path dir_;
+  std::unique_ptr<io::RunRecorder> recorder_;
+  double wall_time_s_{0.0};
+
+  // Guarded by sync_.mu:
+  Phase phase_{Phase::kWaiting};
+  std::map<std::int64_t, Partial> partial_;
+  std::int64_t next_{0};  // next step to record (written by the run thread only)
+  std::int64_t reported_{0};  // progress last published (run thread only)
+  double latest_t_s_{0.0};
+  bool stop_requested_{false};
+  dds::DropCounts drops_;
+  std::uint64_t next_command_id_{0};
+  std::map<std::uint64_t, SentCommand> commands_;
+
+  std::unique_ptr<dds::Participant> participant_;
+  std::unique_ptr<dds::Session> session_;
+  std::unique_ptr<dds::Writer<msg::TrajectoryCommandPubSubType>> trajectory_writer_;
+  std::unique_ptr<dds::Writer<msg::DisturbanceCommandPubSubType>> disturbance_writer_;
+  std::unique_ptr<dds::Reader<msg::VehicleStatePubSubType>> vehicle_reader_;
+  std::unique_ptr<dds::Reader<msg::CableStatePubSubType>> cable_reader_;
+  std::unique_ptr<dds::Reader<msg::ToolTelemetryPubSubType>> telemetry_reader_;
+  std::unique_ptr<dds::Reader<msg::CommandAckPubSubType>> ack_reader_;
+};
+
+}  // namespace tandem::ground_station

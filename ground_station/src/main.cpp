@@ -1,0 +1,82 @@
+// tandem-ground-station: starts, records and commands a distributed Tandem run (docs/ARCHITECTURE.md).
+#include <cstdio>
+#include <iostream>
+
+#include "command_server.hpp"
+#include "ground_station.hpp"
+#include "tandem/io/scenario_yaml.hpp"
+
+namespace {
+constexpr const char* kUsage =
+    "usage: tandem-ground-station --scenario FILE [options]\n"
+    "\n"
+    "Waits for tandem-base-uav, tandem-tool-uav and tandem-cable-sim (each announces its role and scenario\n"
+    "hash on RunControl), checks that all run the same scenario and mode, starts the run, records every step\n"
+    "into the run folder (tool.csv, base.csv, cable.csv, summary.json, tracking.png - the files of tandem-sim),\n"
+    "prints a summary and stops the others. While running it takes commands from its terminal and from the\n"
+    "command port; each is published with a command id and its acknowledgement is printed.\n"
+    "\n"
+    "options:\n"
+    "  --scenario FILE         scenario (YAML)\n"
+    "  --out DIR               run folder (default runs/<run id>)\n"
+    "  --domain N              DDS domain id (default 17)\n"
+    "  --mode lockstep|realtime  must match the other participants' (default lockstep)\n"
+    "  --command-port N        line-based command port on 127.0.0.1:N (0 = off, the default)\n"
+    "  --commands FILE         commands (one per line, as typed) published just before the start\n"
+    "  --no-stdin              do not read commands from the terminal\n"
+    "  --log-dir DIR           also log to DIR/tandem-ground-station.log\n"
+    "  --dds-profile FILE      Fast DDS XML profile for the participant (else $TANDEM_DDS_PROFILE)\n"
+    "  --join-timeout-s S      give up when a participant is not ready after S seconds (default 30);\n"
+    "                          the error names who is missing\n"
+    "  --peer-timeout-s S      peers' stall timeout; the ground station's own backstop is S + 1 s (default 2)\n"
+    "  --help                  this text\n"
+    "\n"
+    "commands (terminal / command port / commands file):\n"
+    "  waypoint X Y DURATION [X Y DURATION ...] | hold\n"
+    "  disturb x|y sin AMP FREQ_RADPS PHASE_RAD [START_S] | disturb x|y step AMP [START_S] | disturb x|y off\n"
+    "  status | stop | help\n"
+    "exit status: 0 run completed (or stopped by the operator), 1 run failed, 2 bad command line or scenario\n";
+}
+
+int main(int argc, char** argv) {
+  namespace td = tandem::dds;
+  namespace gs = tandem::ground_station;
+  int code = 0;
+  const auto opts = td::parse_node_options(argc, argv, td::Role::kGroundStation, kUsage, &code);
+  if (!opts) return code;
+  auto log = td::make_logger("tandem-ground-station", opts->log_dir);
+  tandem::core::Scenario scenario;
+  try {
+    scenario = tandem::io::load_scenario(opts->scenario_path);
+  } catch (const std::exception& e) {
+    log->error("{}", e.what());
+    return 2;
+  }
+  td::NodeSync sync;
+  td::SignalWatcher signals([&](int) {
+    sync.interrupted.store(true);
+    sync.cv.notify_all();
+  });
+  try {
+    gs::GroundStation station(*opts, scenario, sync, *log);
+    auto submit = [&station](const std::string& line, const std::function<void(const std::string&)>& reply) {
+      station.submit(line, reply);
+    };
+    std::unique_ptr<gs::CommandPort> port;
+    if (opts->command_port > 0) {
+      try {
+        port = std::make_unique<gs::CommandPort>(opts->command_port, submit);
+      } catch (const std::exception& e) {
+        log->error("command port 127.0.0.1:{}: {}", opts->command_port, e.what());
+        return 2;
+      }
+      log->info("command port listening on 127.0.0.1:{}", port->port());
+    }
+    std::unique_ptr<gs::StdinReader> terminal;
+    if (opts->read_stdin) terminal = std::make_unique<gs::StdinReader>(submit);
+    return station.run();
+  } catch (const std::exception& e) {
+    log->error("{}", e.what());
+    return 1;
+  }
+}

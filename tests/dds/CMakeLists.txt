@@ -1,0 +1,27 @@
+# Multiprocess DDS tests: each on its own DDS domain id (fixed here, 61-66; 60-79 reserved) so that parallel ctest runs
+# never cross-talk; they share one CPU lock because four participants already fill two cores.
+set(TANDEM_DDS_TEST_BIN ${CMAKE_BINARY_DIR}/bin)
+set(_dds_tests
+  lockstep_identical 61
+  disturbance 62
+  waypoint_refused 63
+  realtime 64
+  missing_peer 65
+  peer_lost 66)
+list(LENGTH _dds_tests _n)
+math(EXPR _last "${_n} - 1")
+foreach(i RANGE 0 ${_last} 2)
+  math(EXPR j "${i} + 1")
+  list(GET _dds_tests ${i} name)
+  list(GET _dds_tests ${j} domain)
+  add_test(NAME dds.${name}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_${name}.sh ${TANDEM_DDS_TEST_BIN} ${PROJECT_SOURCE_DIR} ${domain}
+            ${CMAKE_CURRENT_BINARY_DIR}/work/${name})
+  set_tests_properties(dds.${name} PROPERTIES LABELS dds TIMEOUT 150 RESOURCE_LOCK tandem_dds_cpu)
+endforeach()
+
+# Pure parts of the DDS layer (conversions, validators, step ring, command parser): no processes.
+add_executable(tandem_dds_unit_tests test_dds_units.cpp test_validate_fuzz.cpp ${PROJECT_SOURCE_DIR}/ground_station/src/commands.cpp)
+target_include_directories(tandem_dds_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/ground_station/src)
+target_link_libraries(tandem_dds_unit_tests PRIVATE tandem_dds GTest::gtest_main)
+gtest_discover_tests(tandem_dds_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dds)

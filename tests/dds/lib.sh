@@ -1,0 +1,51 @@
+# Shared helpers of the multiprocess DDS tests (sourced). Every test gets: BIN (binaries), SRC (repository),
+# DOMAIN (its own DDS domain id), WORK (a fresh folder). Processes started with `spawn` are stopped on exit.
+# Synchronisation is on process exit and on log lines / files, each with a timeout: never on sleeps.
+set -u
+BIN=${1:?bin dir}; SRC=${2:?source dir}; DOMAIN=${3:?domain}; WORK=${4:?work dir}
+rm -rf "$WORK"; mkdir -p "$WORK"
+PAPER="$SRC/deploy/scenarios/paper.yaml"
+SPAWNED=()
+
+fail() { echo "FAIL: $*" >&2; exit 1; }
+pass() { echo "PASS: $*"; exit 0; }
+
+cleanup() {
+  for p in "${SPAWNED[@]}"; do kill -TERM "$p" 2>/dev/null; done
+  for p in "${SPAWNED[@]}"; do wait "$p" 2>/dev/null; done
+}
+trap cleanup EXIT
+
+# spawn NAME CMD...: runs CMD in the background, output in $WORK/NAME.out; sets LAST_PID.
+spawn() {
+  local name=$1; shift
+  "$@" >"$WORK/$name.out" 2>&1 &
+  LAST_PID=$!
+  SPAWNED+=("$LAST_PID")
+}
+
+# wait_for_line FILE REGEX TIMEOUT_S: polls FILE (a log being written) until REGEX matches.
+wait_for_line() {
+  local file=$1 re=$2 timeout=$3 end=$((SECONDS + $3))
+  while [ $SECONDS -lt $end ]; do
+    grep -Eq -- "$re" "$file" 2>/dev/null && return 0
+    sleep 0.05  # poll period of the log check, not a synchronisation point
+  done
+  echo "timed out after ${timeout}s waiting for /$re/ in $file" >&2
+  return 1
+}
+
+# wait_pid PID TIMEOUT_S: waits for the process to exit, returns its status (124 on timeout, after killing it).
+wait_pid() {
+  local pid=$1 end=$((SECONDS + $2))
+  while kill -0 "$pid" 2>/dev/null; do
+    if [ $SECONDS -ge $end ]; then
+      kill -TERM "$pid" 2>/dev/null; wait "$pid" 2>/dev/null; return 124
+    fi
+    sleep 0.05  # poll period
+  done
+  wait "$pid"
+}
+
+# node NAME [args]: one of the four executables on this test's domain.
+node_cmd() { local n=$1; shift; echo "$BIN/$n" --domain "$DOMAIN" --log-dir "$WORK/logs" "$@"; }

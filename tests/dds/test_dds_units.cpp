@@ -1,0 +1,187 @@
+// Pure parts of the DDS layer: IDL <-> core conversions (bit-exact), validators, the lockstep step ring and
+// the ground station's command parser. No participant is created.
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#include <gtest/gtest.h>
+
+#include "commands.hpp"
+#include "tandem/dds/convert.hpp"
+#include "tandem/dds/lockstep.hpp"
+#include "tandem/dds/validate.hpp"
+
+namespace td = tandem::dds;
+namespace core = tandem::core;
+namespace gs = tandem::ground_station;
+
+namespace {
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+core::VehicleSample vehicle(std::int64_t k, core::VehicleId id = core::VehicleId::kTool) {
+  core::VehicleSample s;
+  s.step = k;
+  s.t_s = static_cast<double>(k) * 0.001;
+  s.vehicle = id;
+  s.p_m = core::Vec2(5.0 + 1e-17 * static_cast<double>(k), -0.1);
+  s.v_mps = core::Vec2(0.1, std::nextafter(0.2, 1.0));
+  s.beta_rad = -1.0 / 3.0;
+  s.omega_radps = 1e-300;
+  return s;
+}
+
+}  // namespace
+
+TEST(Convert, VehicleStateRoundTripIsBitExact) {
+  const core::VehicleSample in = vehicle(1234, core::VehicleId::kBase);
+  tandem::msg::VehicleState m;
+  td::to_msg(in, m);
+  EXPECT_EQ(m.vehicle_id(), 0);
+  const core::VehicleSample out = td::from_msg(m);
+  EXPECT_EQ(out.step, in.step);
+  EXPECT_EQ(out.vehicle, in.vehicle);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_TRUE(same_bits(out.p_m[i], in.p_m[i]));
+    EXPECT_TRUE(same_bits(out.v_mps[i], in.v_mps[i]));
+  }
+  EXPECT_TRUE(same_bits(out.beta_rad, in.beta_rad));
+  EXPECT_TRUE(same_bits(out.omega_radps, in.omega_radps));
+  EXPECT_TRUE(same_bits(out.t_s, in.t_s));
+}
+
+TEST(Convert, CableStateKeepsNodesAndStatus) {
+  core::CableSample in;
+  in.step = 7;
+  in.t_s = 0.007;
+  in.force_on_base_n = core::Vec2(9.6, -40.1);
+  in.force_on_tool_n = core::Vec2(-9.6, -8.9);
+  in.status = core::CableStatus::kTaut;
+  for (int i = 0; i < 11; ++i) in.nodes_m.emplace_back(0.5 * i, -0.1 * i * i);
+  tandem::msg::CableState m;
+  td::to_msg(in, m);
+  core::CableSample out;
+  td::from_msg(m, out);
+  EXPECT_EQ(out.status, core::CableStatus::kTaut);
+  ASSERT_EQ(out.nodes_m.size(), in.nodes_m.size());
+  for (std::size_t i = 0; i < in.nodes_m.size(); ++i) EXPECT_EQ(out.nodes_m[i], in.nodes_m[i]);
+  EXPECT_EQ(out.force_on_tool_n, in.force_on_tool_n);
+}
+
+TEST(Convert, DisturbanceCommandRejectsUnknownKindAndTarget) {
+  tandem::msg::DisturbanceCommand m;
+  m.command_id(3);
+  m.axis(1);
+  m.kind(tandem::msg::DISTURBANCE_SINUSOID);
+  m.amplitude(0.2);
+  core::DisturbanceCommand c;
+  std::string why;
+  ASSERT_TRUE(td::from_msg(m, c, &why)) << why;
+  EXPECT_EQ(c.disturbance.kind, core::DisturbanceKind::kSinusoid);
+  m.kind(static_cast<tandem::msg::DisturbanceKindCode>(7));
+  EXPECT_FALSE(td::from_msg(m, c, &why));
+  EXPECT_NE(why.find("kind = 7"), std::string::npos) << why;
+  m.kind(tandem::msg::DISTURBANCE_OFF);
+  m.target_vehicle_id(4);
+  EXPECT_FALSE(td::from_msg(m, c, &why));
+  EXPECT_NE(why.find("target_vehicle_id = 4"), std::string::npos) << why;
+}
+
+TEST(Validate, VehicleSampleChecks) {
+  td::SampleLimits lim;
+  EXPECT_EQ(td::check(vehicle(10), core::VehicleId::kTool, lim), td::Verdict::kOk);
+  EXPECT_EQ(td::check(vehicle(10), core::VehicleId::kBase, lim), td::Verdict::kBadId);
+  auto s = vehicle(10);
+  s.p_m.x() = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(td::check(s, core::VehicleId::kTool, lim), td::Verdict::kNonFinite);
+  s = vehicle(10);
+  s.v_mps.y() = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(td::check(s, core::VehicleId::kTool, lim), td::Verdict::kNonFinite);
+  s = vehicle(10);
+  s.p_m.y() = 1e6;
+  EXPECT_EQ(td::check(s, core::VehicleId::kTool, lim), td::Verdict::kOutOfRange);
+  s = vehicle(10);
+  s.t_s = 0.5;  // step 10 is t = 0.01 s
+  EXPECT_EQ(td::check(s, core::VehicleId::kTool, lim), td::Verdict::kBadTime);
+  s = vehicle(-1);
+  EXPECT_EQ(td::check(s, core::VehicleId::kTool, lim), td::Verdict::kBadTime);
+}
+
+TEST(Validate, CommandsGetReasons) {
+  td::SampleLimits lim;
+  core::TrajectoryCommand t;
+  t.command_id = 1;
+  EXPECT_EQ(td::check(t, lim), "no waypoint given");
+  t.waypoints.push_back({core::Vec2(1, 2), 0.0});
+  EXPECT_NE(td::check(t, lim).find("duration_s"), std::string::npos);
+  t.waypoints[0] = {core::Vec2(std::nan(""), 2), 1.0};
+  EXPECT_NE(td::check(t, lim).find("not finite"), std::string::npos);
+  t.waypoints[0] = {core::Vec2(1, 2), 1.0};
+  EXPECT_EQ(td::check(t, lim), "");
+  core::DisturbanceCommand d;
+  d.command_id = 2;
+  d.disturbance.amplitude = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(td::check(d), "non-finite disturbance parameter");
+}
+
+TEST(StepRing, NewDuplicateStaleAhead) {
+  td::StepRing<core::VehicleSample, 4> ring;
+  EXPECT_EQ(ring.put(vehicle(0)), td::PutResult::kNew);
+  EXPECT_EQ(ring.put(vehicle(0)), td::PutResult::kDuplicate);
+  EXPECT_EQ(ring.put(vehicle(3)), td::PutResult::kNew);
+  EXPECT_EQ(ring.put(vehicle(4)), td::PutResult::kAhead);
+  EXPECT_TRUE(ring.has(0));
+  ring.set_floor(1);
+  EXPECT_FALSE(ring.has(0));
+  EXPECT_EQ(ring.put(vehicle(0)), td::PutResult::kStale);
+  EXPECT_EQ(ring.put(vehicle(4)), td::PutResult::kNew);
+  EXPECT_EQ(ring.find(4)->step, 4);
+}
+
+TEST(StepRing, KeepFollowsTheNewestOutput) {
+  td::StepRing<core::VehicleSample, 4> out;
+  for (int k = 0; k < 10; ++k) out.keep(vehicle(k));
+  EXPECT_TRUE(out.has(9));
+  EXPECT_TRUE(out.has(6));
+  EXPECT_FALSE(out.has(5));
+}
+
+TEST(Commands, ParsesEveryForm) {
+  auto r = gs::parse_command("waypoint 7 2 5 8 1 2.5");
+  ASSERT_TRUE(r.command) << r.error;
+  const auto& t = std::get<core::TrajectoryCommand>(*r.command);
+  ASSERT_EQ(t.waypoints.size(), 2u);
+  EXPECT_EQ(t.waypoints[1].p_m, core::Vec2(8, 1));
+  EXPECT_EQ(t.waypoints[1].duration_s, 2.5);
+  r = gs::parse_command("hold");
+  EXPECT_TRUE(std::get<core::TrajectoryCommand>(*r.command).hold);
+  r = gs::parse_command("disturb y sin 0.3 6.28 0.5 2.0");
+  auto d = std::get<gs::DisturbanceRequest>(*r.command);
+  EXPECT_EQ(d.cmd.axis, 1);
+  EXPECT_EQ(d.cmd.disturbance.kind, core::DisturbanceKind::kSinusoid);
+  EXPECT_EQ(d.cmd.disturbance.angular_frequency_radps, 6.28);
+  EXPECT_TRUE(d.start_given);
+  EXPECT_EQ(d.cmd.disturbance.start_s, 2.0);
+  r = gs::parse_command("disturb x step -0.2");
+  d = std::get<gs::DisturbanceRequest>(*r.command);
+  EXPECT_EQ(d.cmd.disturbance.kind, core::DisturbanceKind::kStep);
+  EXPECT_FALSE(d.start_given);
+  r = gs::parse_command("disturb x off");
+  EXPECT_EQ(std::get<gs::DisturbanceRequest>(*r.command).cmd.disturbance.kind, core::DisturbanceKind::kOff);
+  EXPECT_TRUE(std::holds_alternative<gs::StopCommand>(*gs::parse_command("stop").command));
+  EXPECT_FALSE(gs::parse_command("   # only a comment").command);
+  EXPECT_TRUE(gs::parse_command("").error.empty());
+}
+
+TEST(Commands, ErrorsNameTheProblem) {
+  EXPECT_EQ(gs::parse_command("waypoint 1 two 3").error, "waypoint: Y = 'two' is not a finite number");
+  EXPECT_EQ(gs::parse_command("waypoint 1 2").error, "waypoint: expected X Y DURATION [X Y DURATION ...]");
+  EXPECT_EQ(gs::parse_command("waypoint 1 2 -1").error, "waypoint: DURATION = -1: must be > 0");
+  EXPECT_EQ(gs::parse_command("waypoint 1 2 nan").error, "waypoint: DURATION = 'nan' is not a finite number");
+  EXPECT_EQ(gs::parse_command("disturb z sin 1 1 0").error, "disturb: AXIS = 'z': must be x or y");
+  EXPECT_EQ(gs::parse_command("disturb x wobble").error, "disturb: KIND = 'wobble': must be sin, step or off");
+  EXPECT_EQ(gs::parse_command("disturb x sin 1 1").error, "disturb: missing PHASE_RAD");
+  EXPECT_EQ(gs::parse_command("disturb x step 1 2 3").error, "disturb: too many arguments");
+  EXPECT_EQ(gs::parse_command("fly away").error, "fly: unknown command (try 'help')");
+  EXPECT_EQ(gs::parse_command("stop now").error, "stop: takes no argument");
+}

@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# (1) The distributed lockstep run of paper.yaml (deploy/launch.sh, four processes) writes a tool.csv
+# byte-identical to tandem-sim's in-process run; base.csv and cable.csv too.
+source "$(dirname "$0")/lib.sh"
+"$BIN/tandem-sim" "$PAPER" --controller ehgo --out "$WORK/sim" >"$WORK/sim.out" 2>&1 || fail "tandem-sim failed: $(cat "$WORK/sim.out")"
+TANDEM_BIN_DIR="$BIN" timeout 120 "$SRC/deploy/launch.sh" "$PAPER" --domain "$DOMAIN" --peer-timeout-s 5 --out "$WORK/dist" --controller ehgo \
+  </dev/null >"$WORK/launch.out" 2>&1
+status=$?
+[ $status -eq 0 ] || fail "launch.sh exited $status: $(tail -20 "$WORK/launch.out")"
+for f in tool.csv base.csv cable.csv; do
+  cmp "$WORK/sim/$f" "$WORK/dist/$f" || fail "$f differs between tandem-sim and the distributed run"
+done
+for f in summary.json tracking.png logs/tandem-ground-station.log logs/tandem-base-uav.log logs/tandem-tool-uav.log logs/tandem-cable-sim.log; do
+  [ -s "$WORK/dist/$f" ] || fail "missing $f in the run folder"
+done
+grep -q "run complete" "$WORK/launch.out" || fail "no summary printed"
+pass "tool.csv, base.csv, cable.csv identical to tandem-sim ($(wc -l <"$WORK/dist/tool.csv") lines)"

@@ -1,0 +1,80 @@
+#pragma once
+/// @file tool_node.hpp
+/// tandem-tool-uav's DDS adapter around ToolUavLogic: read -> validate -> convert -> advance -> convert -> write.
+/// Reads CableState, the base's VehicleState and TrajectoryCommand; writes its VehicleState, ToolTelemetry and
+/// CommandAck. The controller sees the base only through the base's VehicleState; the plant sees the cable
+/// only through CableState.
+#include <deque>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include <spdlog/logger.h>
+
+#include "tandem/tool_uav/tool_logic.hpp"
+#include "tandem/dds/lockstep.hpp"
+#include "tandem/dds/node.hpp"
+#include "tandem/dds/validate.hpp"
+
+namespace tandem::tool_uav {
+
+class ToolNode {
+ public:
+  /// Creates the participant and endpoints. Throws std::runtime_error / std::invalid_argument.
+  ToolNode(const dds::NodeOptions& opts, const core::Scenario& scenario, core::ControllerKind kind, dds::NodeSync& sync,
+           spdlog::logger& log);
+  ~ToolNode();
+  /// Runs until the end of the run; returns the exit status (0 ok, 1 failed).
+  int run();
+
+ private:
+  struct Pending {
+    std::uint64_t id;
+    std::optional<core::TrajectoryCommand> cmd;  // empty: refused at conversion (reason)
+    std::string reason;
+  };
+  void on_vehicle(const msg::VehicleState& m);
+  void on_cable(const msg::CableState& m);
+  void on_command(const msg::TrajectoryCommand& m);
+  bool ready_locked() const;
+  bool endpoints_matched() const;
+  void publish_state(const core::VehicleSample& s);
+  void resend_latest();
+  void apply_commands(std::int64_t step, const core::Vec2& base_position_m);
+  void publish_telemetry(const core::ToolTelemetry& t);
+  int run_lockstep();
+  int run_realtime();
+  std::string check_abort_locked() const;
+
+  dds::NodeOptions opts_;
+  core::Scenario scenario_;
+  std::string hash_;
+  dds::NodeSync& sync_;
+  spdlog::logger& log_;
+  dds::SampleLimits limits_;
+  ToolUavLogic logic_;
+
+  // Guarded by sync_.mu:
+  std::int64_t k_{0};  // step being waited for
+  dds::StepRing<core::VehicleSample> base_in_, out_;
+  dds::StepRing<core::CableSample> cable_in_;
+  std::optional<core::VehicleSample> latest_base_;  // real time
+  std::optional<core::CableSample> latest_cable_;   // real time
+  std::deque<Pending> commands_;
+  dds::DropCounts drops_;
+  dds::NodeStats stats_;
+
+  msg::VehicleState out_msg_;  // worker thread only
+  msg::CommandAck ack_msg_;
+  msg::ToolTelemetry telemetry_msg_;
+  std::unique_ptr<dds::Participant> participant_;
+  std::unique_ptr<dds::Session> session_;
+  std::unique_ptr<dds::Writer<msg::VehicleStatePubSubType>> state_writer_;
+  std::unique_ptr<dds::Writer<msg::CommandAckPubSubType>> ack_writer_;
+  std::unique_ptr<dds::Writer<msg::ToolTelemetryPubSubType>> telemetry_writer_;
+  std::unique_ptr<dds::Reader<msg::VehicleStatePubSubType>> vehicle_reader_;
+  std::unique_ptr<dds::Reader<msg::CableStatePubSubType>> cable_reader_;
+  std::unique_ptr<dds::Reader<msg::TrajectoryCommandPubSubType>> command_reader_;
+};
+
+}  // namespace tandem::tool_uav
