@@ -19,11 +19,13 @@ BaseNode::BaseNode(const td::NodeOptions& opts, const core::Scenario& scenario, 
   cfg.name = td::participant_name(td::Role::kBase);
   cfg.domain = opts.domain;
   cfg.profile_file = opts.dds_profile;
+  cfg.security_dir = opts.security_dir;
+  cfg.security_role = td::security_role(td::Role::kBase);
   participant_ = std::make_unique<td::Participant>(cfg);
   log_.info("DDS participant '{}' on domain {}; QoS: {}", cfg.name, cfg.domain, participant_->qos_origin());
   session_ = std::make_unique<td::Session>(*participant_, td::Role::kBase, sync_.mu, sync_.cv, log_);
   session_->set_identity(hash_, opts.mode, "");
-  state_writer_ = std::make_unique<td::Writer<msg::VehicleStatePubSubType>>(*participant_, td::kVehicleStateTopic,
+  state_writer_ = std::make_unique<td::Writer<msg::VehicleStatePubSubType>>(*participant_, td::kVehicleStateBaseTopic,
                                                                             td::step_writer_qos());
   ack_writer_ = std::make_unique<td::Writer<msg::CommandAckPubSubType>>(*participant_, td::kCommandAckTopic,
                                                                         td::command_writer_qos());
@@ -31,7 +33,7 @@ BaseNode::BaseNode(const td::NodeOptions& opts, const core::Scenario& scenario, 
   // delivery per step off the lockstep exchange. The dynamic base needs it (catenary cancellation).
   if (needs_tool_) {
     vehicle_reader_ = std::make_unique<td::Reader<msg::VehicleStatePubSubType>>(
-        *participant_, td::kVehicleStateTopic, td::step_reader_qos(false),
+        *participant_, td::kVehicleStateToolTopic, td::step_reader_qos(false),
         [this](const msg::VehicleState& m) { on_vehicle(m); });
   }
   cable_reader_ = std::make_unique<td::Reader<msg::CableStatePubSubType>>(
@@ -56,12 +58,14 @@ BaseNode::~BaseNode() {
 // ---- DDS callbacks: convert, validate, queue, notify (no physics here) ----
 
 void BaseNode::on_vehicle(const msg::VehicleState& m) {
-  if (m.vehicle_id() == static_cast<std::uint8_t>(core::VehicleId::kBase)) return;  // our own, delivered locally
   const core::VehicleSample s = td::from_msg(m);
   bool wake = false;
   {
     std::lock_guard<std::mutex> lk(sync_.mu);
-    const td::Verdict v = td::check(s, core::VehicleId::kTool, limits_);
+    // tandem/vehicle_state/tool_uav carries vehicle id 1 only: anything else is dropped as a wrong id.
+    const td::Verdict v = m.vehicle_id() != static_cast<std::uint8_t>(core::VehicleId::kTool)
+                              ? td::Verdict::kBadId
+                              : td::check(s, core::VehicleId::kTool, limits_);
     if (v != td::Verdict::kOk) {
       drops_.count(v);
       return;
@@ -135,10 +139,9 @@ core::VehicleSample BaseNode::tool_input_locked(std::int64_t k) const {
 }
 
 bool BaseNode::endpoints_matched() const {
-  // Counts include this participant's own endpoints on the same topic.
-  // Readers of our state: tool, cable, ground station (+ our own reader in dynamic mode).
-  const bool vehicles = needs_tool_ ? state_writer_->matched() >= 4 && vehicle_reader_->matched() >= 2
-                                    : state_writer_->matched() >= 3;
+  // Readers of our state (tandem/vehicle_state/base_uav): tool, cable, ground station; in dynamic mode we
+  // also read the tool's topic (one writer).
+  const bool vehicles = state_writer_->matched() >= 3 && (!needs_tool_ || vehicle_reader_->matched() >= 1);
   return vehicles && cable_reader_->matched() >= 1 && command_reader_->matched() >= 1 && ack_writer_->matched() >= 1;
 }
 

@@ -22,31 +22,41 @@ CableNode::CableNode(const td::NodeOptions& opts, const core::Scenario& scenario
   cfg.name = td::participant_name(td::Role::kCable);
   cfg.domain = opts.domain;
   cfg.profile_file = opts.dds_profile;
+  cfg.security_dir = opts.security_dir;
+  cfg.security_role = td::security_role(td::Role::kCable);
   participant_ = std::make_unique<td::Participant>(cfg);
   log_.info("DDS participant '{}' on domain {}; QoS: {}", cfg.name, cfg.domain, participant_->qos_origin());
   session_ = std::make_unique<td::Session>(*participant_, td::Role::kCable, sync_.mu, sync_.cv, log_);
   session_->set_identity(hash_, opts.mode, "");
   cable_writer_ = std::make_unique<td::Writer<msg::CableStatePubSubType>>(*participant_, td::kCableStateTopic,
                                                                           td::step_writer_qos());
+  // One topic per vehicle (security grants are per topic); a sample whose id disagrees with its topic is dropped.
   vehicle_reader_ = std::make_unique<td::Reader<msg::VehicleStatePubSubType>>(
-      *participant_, td::kVehicleStateTopic, td::step_reader_qos(false), [this](const msg::VehicleState& m) { on_vehicle(m); });
+      *participant_, td::kVehicleStateBaseTopic, td::step_reader_qos(false),
+      [this](const msg::VehicleState& m) { on_vehicle(m, core::VehicleId::kBase); });
+  tool_vehicle_reader_ = std::make_unique<td::Reader<msg::VehicleStatePubSubType>>(
+      *participant_, td::kVehicleStateToolTopic, td::step_reader_qos(false),
+      [this](const msg::VehicleState& m) { on_vehicle(m, core::VehicleId::kTool); });
 }
 
 CableNode::~CableNode() {
+  tool_vehicle_reader_.reset();
   vehicle_reader_.reset();
   cable_writer_.reset();
   session_.reset();
   participant_.reset();
 }
 
-void CableNode::on_vehicle(const msg::VehicleState& m) {
+void CableNode::on_vehicle(const msg::VehicleState& m, core::VehicleId topic_vehicle) {
   const core::VehicleSample s = td::from_msg(m);
   bool wake = false;
   {
     std::lock_guard<std::mutex> lk(sync_.mu);
-    const td::Verdict v = td::check(s, m.vehicle_id() == 0 ? core::VehicleId::kBase : core::VehicleId::kTool, limits_);
-    if (v != td::Verdict::kOk || m.vehicle_id() > 1) {
-      drops_.count(v == td::Verdict::kOk ? td::Verdict::kBadId : v);
+    // check() also drops a sample whose vehicle id is not its topic's (kBadId).
+    const td::Verdict v = m.vehicle_id() != static_cast<std::uint8_t>(topic_vehicle) ? td::Verdict::kBadId
+                                                                                   : td::check(s, topic_vehicle, limits_);
+    if (v != td::Verdict::kOk) {
+      drops_.count(v);
       return;
     }
     const bool is_base = s.vehicle == core::VehicleId::kBase;
@@ -73,7 +83,7 @@ void CableNode::on_vehicle(const msg::VehicleState& m) {
 }
 
 bool CableNode::endpoints_matched() const {
-  return cable_writer_->matched() >= 3 && vehicle_reader_->matched() >= 2;
+  return cable_writer_->matched() >= 3 && vehicle_reader_->matched() >= 1 && tool_vehicle_reader_->matched() >= 1;
 }
 
 void CableNode::publish(const core::CableSample& s) {

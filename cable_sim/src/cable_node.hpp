@@ -22,7 +22,7 @@ class CableNode {
   int run();
 
  private:
-  void on_vehicle(const msg::VehicleState& m);
+  void on_vehicle(const msg::VehicleState& m, core::VehicleId topic_vehicle);
   bool ready_locked() const { return base_in_.has(k_) && tool_in_.has(k_); }
   bool endpoints_matched() const;
   void publish(const core::CableSample& s);
@@ -51,7 +51,8 @@ class CableNode {
   std::unique_ptr<dds::Participant> participant_;
   std::unique_ptr<dds::Session> session_;
   std::unique_ptr<dds::Writer<msg::CableStatePubSubType>> cable_writer_;
-  std::unique_ptr<dds::Reader<msg::VehicleStatePubSubType>> vehicle_reader_;
+  std::unique_ptr<dds::Reader<msg::VehicleStatePubSubType>> vehicle_reader_;       // tandem/vehicle_state/base_uav
+  std::unique_ptr<dds::Reader<msg::VehicleStatePubSubType>> tool_vehicle_reader_;  // tandem/vehicle_state/tool_uav
 };
 
 }  // namespace tandem::cable_sim

@@ -36,6 +36,8 @@ GroundStation::GroundStation(const td::NodeOptions& opts, const core::Scenario& 
   cfg.name = td::participant_name(td::Role::kGroundStation);
   cfg.domain = opts.domain;
   cfg.profile_file = opts.dds_profile;
+  cfg.security_dir = opts.security_dir;
+  cfg.security_role = td::security_role(td::Role::kGroundStation);
   participant_ = std::make_unique<td::Participant>(cfg);
   log_.info("DDS participant '{}' on domain {}; QoS: {}", cfg.name, cfg.domain, participant_->qos_origin());
   session_ = std::make_unique<td::Session>(*participant_, td::Role::kGroundStation, sync_.mu, sync_.cv, log_);
@@ -45,8 +47,13 @@ GroundStation::GroundStation(const td::NodeOptions& opts, const core::Scenario& 
   disturbance_writer_ = std::make_unique<td::Writer<msg::DisturbanceCommandPubSubType>>(
       *participant_, td::kDisturbanceCommandTopic, td::command_writer_qos());
   // The recorder reads the step topics RELIABLE: every step reaches the CSV files.
+  // One topic per vehicle (security grants are per topic); a sample whose id disagrees with its topic is dropped.
   vehicle_reader_ = std::make_unique<td::Reader<msg::VehicleStatePubSubType>>(
-      *participant_, td::kVehicleStateTopic, td::step_reader_qos(true), [this](const msg::VehicleState& m) { on_vehicle(m); });
+      *participant_, td::kVehicleStateBaseTopic, td::step_reader_qos(true),
+      [this](const msg::VehicleState& m) { on_vehicle(m, core::VehicleId::kBase); });
+  tool_vehicle_reader_ = std::make_unique<td::Reader<msg::VehicleStatePubSubType>>(
+      *participant_, td::kVehicleStateToolTopic, td::step_reader_qos(true),
+      [this](const msg::VehicleState& m) { on_vehicle(m, core::VehicleId::kTool); });
   cable_reader_ = std::make_unique<td::Reader<msg::CableStatePubSubType>>(
       *participant_, td::kCableStateTopic, td::step_reader_qos(true), [this](const msg::CableState& m) { on_cable(m); });
   telemetry_reader_ = std::make_unique<td::Reader<msg::ToolTelemetryPubSubType>>(
@@ -60,6 +67,7 @@ GroundStation::~GroundStation() {
   ack_reader_.reset();
   telemetry_reader_.reset();
   cable_reader_.reset();
+  tool_vehicle_reader_.reset();
   vehicle_reader_.reset();
   disturbance_writer_.reset();
   trajectory_writer_.reset();
@@ -88,13 +96,13 @@ bool GroundStation::store_locked(std::int64_t step, std::optional<T> Partial::*f
   return step == next_ && partial_[step].complete();
 }
 
-void GroundStation::on_vehicle(const msg::VehicleState& m) {
+void GroundStation::on_vehicle(const msg::VehicleState& m, core::VehicleId topic_vehicle) {
   const core::VehicleSample s = td::from_msg(m);
   bool wake = false;
   {
     std::lock_guard<std::mutex> lk(sync_.mu);
-    const auto id = m.vehicle_id() == 0 ? core::VehicleId::kBase : core::VehicleId::kTool;
-    const td::Verdict v = m.vehicle_id() > 1 ? td::Verdict::kBadId : td::check(s, id, limits_);
+    const auto id = topic_vehicle;  // check() drops a sample whose vehicle id is not its topic's (kBadId)
+    const td::Verdict v = m.vehicle_id() != static_cast<std::uint8_t>(id) ? td::Verdict::kBadId : td::check(s, id, limits_);
     if (v != td::Verdict::kOk) {
       drops_.count(v);
       return;
@@ -244,7 +252,7 @@ void GroundStation::submit(const std::string& line, const Reply& reply) {
 // ---- the run ----
 
 bool GroundStation::endpoints_matched() const {
-  return vehicle_reader_->matched() >= 2 && cable_reader_->matched() >= 1 && telemetry_reader_->matched() >= 1 &&
+  return vehicle_reader_->matched() >= 1 && tool_vehicle_reader_->matched() >= 1 && cable_reader_->matched() >= 1 && telemetry_reader_->matched() >= 1 &&
          ack_reader_->matched() >= 2 && trajectory_writer_->matched() >= 1 && disturbance_writer_->matched() >= 1;
 }
 

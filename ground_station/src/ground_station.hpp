@@ -53,7 +53,7 @@ class GroundStation {
   };
   enum class Phase { kWaiting, kRunning, kOver };
 
-  void on_vehicle(const msg::VehicleState& m);
+  void on_vehicle(const msg::VehicleState& m, core::VehicleId topic_vehicle);
   void on_cable(const msg::CableState& m);
   void on_telemetry(const msg::ToolTelemetry& m);
   void on_ack(const msg::CommandAck& m);
@@ -94,7 +94,8 @@ class GroundStation {
   std::unique_ptr<dds::Session> session_;
   std::unique_ptr<dds::Writer<msg::TrajectoryCommandPubSubType>> trajectory_writer_;
   std::unique_ptr<dds::Writer<msg::DisturbanceCommandPubSubType>> disturbance_writer_;
-  std::unique_ptr<dds::Reader<msg::VehicleStatePubSubType>> vehicle_reader_;
+  std::unique_ptr<dds::Reader<msg::VehicleStatePubSubType>> vehicle_reader_;       // tandem/vehicle_state/base_uav
+  std::unique_ptr<dds::Reader<msg::VehicleStatePubSubType>> tool_vehicle_reader_;  // tandem/vehicle_state/tool_uav
   std::unique_ptr<dds::Reader<msg::CableStatePubSubType>> cable_reader_;
   std::unique_ptr<dds::Reader<msg::ToolTelemetryPubSubType>> telemetry_reader_;
   std::unique_ptr<dds::Reader<msg::CommandAckPubSubType>> ack_reader_;

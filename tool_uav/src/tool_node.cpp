@@ -20,18 +20,20 @@ ToolNode::ToolNode(const td::NodeOptions& opts, const core::Scenario& scenario, 
   cfg.name = td::participant_name(td::Role::kTool);
   cfg.domain = opts.domain;
   cfg.profile_file = opts.dds_profile;
+  cfg.security_dir = opts.security_dir;
+  cfg.security_role = td::security_role(td::Role::kTool);
   participant_ = std::make_unique<td::Participant>(cfg);
   log_.info("DDS participant '{}' on domain {}; QoS: {}", cfg.name, cfg.domain, participant_->qos_origin());
   session_ = std::make_unique<td::Session>(*participant_, td::Role::kTool, sync_.mu, sync_.cv, log_);
   session_->set_identity(hash_, opts.mode, core::to_string(kind));
-  state_writer_ = std::make_unique<td::Writer<msg::VehicleStatePubSubType>>(*participant_, td::kVehicleStateTopic,
+  state_writer_ = std::make_unique<td::Writer<msg::VehicleStatePubSubType>>(*participant_, td::kVehicleStateToolTopic,
                                                                             td::step_writer_qos());
   ack_writer_ = std::make_unique<td::Writer<msg::CommandAckPubSubType>>(*participant_, td::kCommandAckTopic,
                                                                         td::command_writer_qos());
   telemetry_writer_ = std::make_unique<td::Writer<msg::ToolTelemetryPubSubType>>(*participant_, td::kToolTelemetryTopic,
                                                                                 td::step_writer_qos());
   vehicle_reader_ = std::make_unique<td::Reader<msg::VehicleStatePubSubType>>(
-      *participant_, td::kVehicleStateTopic, td::step_reader_qos(false), [this](const msg::VehicleState& m) { on_vehicle(m); });
+      *participant_, td::kVehicleStateBaseTopic, td::step_reader_qos(false), [this](const msg::VehicleState& m) { on_vehicle(m); });
   cable_reader_ = std::make_unique<td::Reader<msg::CableStatePubSubType>>(
       *participant_, td::kCableStateTopic, td::step_reader_qos(false), [this](const msg::CableState& m) { on_cable(m); });
   command_reader_ = std::make_unique<td::Reader<msg::TrajectoryCommandPubSubType>>(
@@ -55,7 +57,6 @@ ToolNode::~ToolNode() {
 // ---- DDS callbacks: convert, validate, queue, notify (no physics here) ----
 
 void ToolNode::on_vehicle(const msg::VehicleState& m) {
-  if (m.vehicle_id() == static_cast<std::uint8_t>(core::VehicleId::kTool)) return;  // our own, delivered locally
   const core::VehicleSample s = td::from_msg(m);
   bool wake = false;
   {
@@ -126,10 +127,9 @@ void ToolNode::on_command(const msg::TrajectoryCommand& m) {
 bool ToolNode::ready_locked() const { return cable_in_.has(k_) && base_in_.has(k_); }
 
 bool ToolNode::endpoints_matched() const {
-  // Counts include this participant's own endpoints on the same topic.
-  // Readers of our state: cable, ground station, our own (+ the base in dynamic mode).
-  const int readers = scenario_.base.mode == core::BaseMode::kDynamic ? 4 : 3;
-  return state_writer_->matched() >= readers && vehicle_reader_->matched() >= 2 && cable_reader_->matched() >= 1 &&
+  // Readers of our state (tandem/vehicle_state/tool_uav): cable, ground station (+ the base in dynamic mode).
+  const int readers = scenario_.base.mode == core::BaseMode::kDynamic ? 3 : 2;
+  return state_writer_->matched() >= readers && vehicle_reader_->matched() >= 1 && cable_reader_->matched() >= 1 &&
          command_reader_->matched() >= 1 && ack_writer_->matched() >= 1 && telemetry_writer_->matched() >= 1;
 }
 

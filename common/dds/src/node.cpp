@@ -31,6 +31,18 @@ std::optional<Role> role_from_name(const std::string& n) {
   return std::nullopt;
 }
 
+const char* security_role(Role r) {
+  switch (r) {
+    case Role::kGroundStation: return "ground_station";
+    case Role::kBase: return "base_uav";
+    case Role::kTool: return "tool_uav";
+    case Role::kCable: return "cable_sim";
+  }
+  return "?";
+}
+
+std::string run_control_topic(Role r) { return std::string(kRunControlTopicBase) + "/" + security_role(r); }
+
 const char* to_string(Mode m) { return m == Mode::kLockstep ? "lockstep" : "realtime"; }
 
 namespace {
@@ -79,7 +91,7 @@ std::optional<NodeOptions> parse_node_options(int argc, char** argv, Role role, 
       continue;
     }
     const bool known = a == "--scenario" || a == "--domain" || a == "--mode" || a == "--log-dir" ||
-                       a == "--dds-profile" || a == "--peer-timeout-s" || a == "--join-timeout-s" ||
+                       a == "--dds-profile" || a == "--security-dir" || a == "--peer-timeout-s" || a == "--join-timeout-s" ||
                        a == "--resend-interval-s" || (a == "--rt-priority" && !gs) || (a == "--controller" && role == Role::kTool) ||
                        (gs && (a == "--out" || a == "--command-port" || a == "--commands"));
     if (!known) return fail("unknown option '" + a + "'");
@@ -96,6 +108,7 @@ std::optional<NodeOptions> parse_node_options(int argc, char** argv, Role role, 
       o.controller = v;
     } else if (a == "--log-dir") o.log_dir = v;
     else if (a == "--dds-profile") profile = v;
+    else if (a == "--security-dir") o.security_dir = v;
     else if (a == "--peer-timeout-s" || a == "--join-timeout-s" || a == "--resend-interval-s") {
       double d = 0;
       if (!parse_double(v, &d) || d <= 0) return fail(a + " = '" + v + "': must be a number > 0");
@@ -111,6 +124,9 @@ std::optional<NodeOptions> parse_node_options(int argc, char** argv, Role role, 
   }
   if (o.scenario_path.empty()) return fail("--scenario FILE is required");
   o.dds_profile = resolve_profile_file(profile);
+  if (o.security_dir.empty()) {
+    if (const char* env = std::getenv("TANDEM_SECURITY_DIR")) o.security_dir = env;
+  }
   return o;
 }
 
@@ -166,15 +182,20 @@ Session::Session(Participant& p, Role self, std::mutex& mu, std::condition_varia
     : p_(p), self_(self), mu_(mu), cv_(cv), log_(log) {
   out_.role(static_cast<msg::RunRole>(self));
   out_.ok(true);
-  writer_ = std::make_unique<Writer<msg::RunControlPubSubType>>(p, kRunControlTopic, run_control_writer_qos());
-  reader_ = std::make_unique<Reader<msg::RunControlPubSubType>>(
-      p, kRunControlTopic, run_control_reader_qos(), [this](const msg::RunControl& m) { on_sample(m); });
-  p_.set_peer_callback([this](const std::string& n, PeerEvent e, const std::string& d) { on_peer(n, e, d); });
+  writer_ = std::make_unique<Writer<msg::RunControlPubSubType>>(p, run_control_topic(self), run_control_writer_qos());
+  for (Role r : {Role::kGroundStation, Role::kBase, Role::kTool, Role::kCable}) {
+    if (r == self) continue;
+    readers_.push_back(std::make_unique<Reader<msg::RunControlPubSubType>>(
+        p, run_control_topic(r), run_control_reader_qos(), [this, r](const msg::RunControl& m) { on_sample(m, r); }));
+  }
+  p_.set_peer_callback([this](const std::string& n, const std::string& g, PeerEvent e, const std::string& d) {
+    on_peer(n, g, e, d);
+  });
 }
 
 Session::~Session() {
   p_.set_peer_callback({});
-  reader_.reset();
+  readers_.clear();
   writer_.reset();
 }
 
@@ -233,9 +254,19 @@ void Session::publish(msg::RunState state, const std::string& message, bool ok, 
   if (state == msg::RUN_DONE || state == msg::RUN_ABORT || state == msg::RUN_STOP) writer_->wait_acked(1.0);
 }
 
-void Session::on_sample(const msg::RunControl& m) {
+void Session::on_sample(const msg::RunControl& m, Role topic_role) {
   const auto r = static_cast<std::uint32_t>(m.role());
-  if (r > 3 || r == static_cast<std::uint32_t>(self_)) return;
+  if (r != static_cast<std::uint32_t>(topic_role)) {
+    // Permissions are per topic: a sample claiming another role than its topic's is a forgery or a bug.
+    std::uint64_t n = 0;
+    {
+      std::lock_guard<std::mutex> lk(mu_);
+      n = ++wrong_topic_;
+    }
+    if (n == 1 || n % 1000 == 0)
+      log_.warn("run control: dropped {} sample(s) whose role {} disagrees with topic {}", n, r, run_control_topic(topic_role));
+    return;
+  }
   {
     std::lock_guard<std::mutex> lk(mu_);
     peers_[r].last = m;
@@ -250,22 +281,57 @@ void Session::on_sample(const msg::RunControl& m) {
   cv_.notify_all();
 }
 
-void Session::on_peer(const std::string& name, PeerEvent e, const std::string& detail) {
+void Session::accept_locked(Role r, const std::string& guid) {
+  auto& p = peers_[static_cast<int>(r)];
+  p.discovered = true;
+  p.lost = false;
+  p.guid = guid;
+}
+
+void Session::on_peer(const std::string& name, const std::string& guid, PeerEvent e, const std::string& detail) {
+  const bool secure = p_.secure();
+  if (e == PeerEvent::kAuthorized || e == PeerEvent::kUnauthorized) {
+    std::string claimed;
+    {
+      std::lock_guard<std::mutex> lk(mu_);
+      auth_[guid] = e == PeerEvent::kAuthorized;
+      if (auto it = pending_.find(guid); it != pending_.end()) {
+        claimed = participant_name(it->second);
+        if (e == PeerEvent::kAuthorized) accept_locked(it->second, guid);
+        pending_.erase(it);
+      }
+    }
+    if (e == PeerEvent::kUnauthorized) {
+      log_.warn("DDS-Security: participant {}{} failed authentication (intrusion attempt or wrong credentials); ignored",
+                guid, claimed.empty() ? "" : " claiming to be " + claimed);
+    } else {
+      log_.info("DDS-Security: participant {}{} authenticated", guid, claimed.empty() ? "" : " (" + claimed + ")");
+    }
+    cv_.notify_all();
+    return;
+  }
   const auto role = role_from_name(name);
-  if (!role || *role == self_) return;
+  if (!role || *role == self_) return;  // e.g. a discovery server, a tool, ourselves
+  bool counted = true;
   {
     std::lock_guard<std::mutex> lk(mu_);
     auto& p = peers_[static_cast<int>(*role)];
     if (e == PeerEvent::kDiscovered) {
-      p.discovered = true;
-      p.lost = false;
-    } else {
+      const auto a = auth_.find(guid);
+      if (!secure || (a != auth_.end() && a->second)) accept_locked(*role, guid);
+      else if (a == auth_.end()) pending_[guid] = *role;  // decided by the authentication event
+      counted = false;
+    } else if (p.discovered && p.guid == guid) {
       p.lost = true;
       p.lost_detail = detail;
+    } else {
+      pending_.erase(guid);
+      counted = false;  // not the participant we accepted under this name (an intruder, a stale one)
     }
   }
   if (e == PeerEvent::kLost) {
-    if (ending_.load()) log_.info("peer {} gone: {}", name, detail);  // the run is over: expected
+    if (!counted) log_.info("participant '{}' ({}) that was never accepted left: {}", name, guid, detail);
+    else if (ending_.load()) log_.info("peer {} gone: {}", name, detail);  // the run is over: expected
     else log_.warn("peer {} lost: {}", name, detail);
   }
   cv_.notify_all();

@@ -1,6 +1,11 @@
 #include "tandem/dds/participant.hpp"
 
+#include <sstream>
+
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastrtps/config.h>
+
+#include "tandem/dds/security.hpp"
 
 namespace tandem::dds {
 
@@ -15,13 +20,30 @@ class Participant::Listener : public fdds::DomainParticipantListener {
     std::lock_guard<std::mutex> lk(mu_);
     if (!cb_) return;
     const std::string name = info.info.m_participantName.to_string();
+    std::ostringstream g;
+    g << info.info.m_guid.guidPrefix;
+    const std::string guid = g.str();
     switch (info.status) {
-      case Status::DISCOVERED_PARTICIPANT: cb_(name, PeerEvent::kDiscovered, "discovered"); break;
-      case Status::REMOVED_PARTICIPANT: cb_(name, PeerEvent::kLost, "left the domain"); break;
-      case Status::DROPPED_PARTICIPANT: cb_(name, PeerEvent::kLost, "lease expired (no announcement)"); break;
+      case Status::DISCOVERED_PARTICIPANT: cb_(name, guid, PeerEvent::kDiscovered, "discovered"); break;
+      case Status::REMOVED_PARTICIPANT: cb_(name, guid, PeerEvent::kLost, "left the domain"); break;
+      case Status::DROPPED_PARTICIPANT: cb_(name, guid, PeerEvent::kLost, "lease expired (no announcement)"); break;
       default: break;
     }
   }
+#if HAVE_SECURITY
+  // Where DDS reports an intrusion attempt: a remote participant that failed authentication (no credentials,
+  // another CA, bad signature). Only the GUID is known here; discovery may already have named it.
+  void onParticipantAuthentication(fdds::DomainParticipant*,
+                                   eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override {
+    using A = eprosima::fastrtps::rtps::ParticipantAuthenticationInfo;
+    std::ostringstream g;
+    g << info.guid.guidPrefix;
+    std::lock_guard<std::mutex> lk(mu_);
+    if (!cb_) return;
+    if (info.status == A::AUTHORIZED_PARTICIPANT) cb_("", g.str(), PeerEvent::kAuthorized, "authenticated");
+    else cb_("", g.str(), PeerEvent::kUnauthorized, "failed DDS-Security authentication");
+  }
+#endif
 
  private:
   std::mutex mu_;
@@ -32,6 +54,7 @@ Participant::Participant(const ParticipantConfig& cfg) : listener_(std::make_uni
   const fdds::DomainParticipantQos qos = participant_qos(cfg, &qos_origin_);
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   // Status mask none: data callbacks stay on the readers; discovery callbacks are always delivered.
+  secure_ = has_security_properties(qos);
   participant_ = factory->create_participant(cfg.domain, qos, listener_.get(), fdds::StatusMask::none());
   if (!participant_) throw std::runtime_error("cannot create DDS participant on domain " + std::to_string(cfg.domain));
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);

@@ -8,6 +8,8 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 
+#include "tandem/dds/security.hpp"
+
 namespace tandem::dds {
 
 namespace {
@@ -32,7 +34,24 @@ std::string resolve_profile_file(const std::string& cli_value) {
   return env ? std::string(env) : std::string();
 }
 
+namespace {
+fdds::DomainParticipantQos base_participant_qos(const ParticipantConfig& cfg, std::string* origin);
+}
+
 fdds::DomainParticipantQos participant_qos(const ParticipantConfig& cfg, std::string* origin) {
+  fdds::DomainParticipantQos qos = base_participant_qos(cfg, origin);
+  if (cfg.security_dir.empty()) return qos;
+  if (cfg.security_role.empty()) throw std::runtime_error("security: no role given for " + cfg.name);
+  if (const std::string err = validate_security_dir(cfg.security_dir, cfg.security_role); !err.empty()) {
+    throw std::runtime_error(err);
+  }
+  add_security_properties(qos, cfg.security_dir, cfg.security_role);
+  if (origin) *origin += "; DDS-Security from " + cfg.security_dir + " as " + cfg.security_role;
+  return qos;
+}
+
+namespace {
+fdds::DomainParticipantQos base_participant_qos(const ParticipantConfig& cfg, std::string* origin) {
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipantQos qos;
   if (!cfg.profile_file.empty()) {
@@ -62,6 +81,8 @@ fdds::DomainParticipantQos participant_qos(const ParticipantConfig& cfg, std::st
   if (origin) *origin = "built-in: shared memory only, lease " + std::to_string(cfg.lease_duration_s) + " s";
   return qos;
 }
+
+}  // namespace
 
 fdds::DataWriterQos step_writer_qos() {
   fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;

@@ -72,11 +72,12 @@ int run(const Args& a) {
 
   if (a.role == "recorder") {
     long long n_vehicle = 0, n_cable = 0;
-    td::Reader<msg::VehicleStatePubSubType> rv(p, td::kVehicleStateTopic, td::step_reader_qos(true),
-                                                [&](const msg::VehicleState&) {
-                                                  std::lock_guard<std::mutex> lk(mu);
-                                                  ++n_vehicle;
-                                                });
+    auto count_vehicle = [&](const msg::VehicleState&) {
+      std::lock_guard<std::mutex> lk(mu);
+      ++n_vehicle;
+    };
+    td::Reader<msg::VehicleStatePubSubType> rv(p, td::kVehicleStateBaseTopic, td::step_reader_qos(true), count_vehicle);
+    td::Reader<msg::VehicleStatePubSubType> rv2(p, td::kVehicleStateToolTopic, td::step_reader_qos(true), count_vehicle);
     td::Reader<msg::CableStatePubSubType> rc(p, td::kCableStateTopic, td::step_reader_qos(true),
                                               [&](const msg::CableState& m) {
                                                 std::lock_guard<std::mutex> lk(mu);
@@ -127,16 +128,21 @@ int run(const Args& a) {
     cv.notify_one();
   };
   // As the kinematic (paper) base: the base does not read the tool's state.
-  std::unique_ptr<td::Reader<msg::VehicleStatePubSubType>> rv;
+  // One topic per vehicle, as the nodes: the replier reads both, the tool the base's.
+  std::unique_ptr<td::Reader<msg::VehicleStatePubSubType>> rv, rv2;
   if (a.role != "base")
-    rv = std::make_unique<td::Reader<msg::VehicleStatePubSubType>>(p, td::kVehicleStateTopic, td::step_reader_qos(false),
+    rv = std::make_unique<td::Reader<msg::VehicleStatePubSubType>>(p, td::kVehicleStateBaseTopic, td::step_reader_qos(false),
                                                                   on_vehicle);
+  if (replier)
+    rv2 = std::make_unique<td::Reader<msg::VehicleStatePubSubType>>(p, td::kVehicleStateToolTopic, td::step_reader_qos(false),
+                                                                   on_vehicle);
   std::unique_ptr<td::Reader<msg::CableStatePubSubType>> rc;
   if (replier) {
     wc = std::make_unique<td::Writer<msg::CableStatePubSubType>>(p, td::kCableStateTopic, td::step_writer_qos());
     wc_raw = wc.get();
   } else {
-    wv = std::make_unique<td::Writer<msg::VehicleStatePubSubType>>(p, td::kVehicleStateTopic, td::step_writer_qos());
+    wv = std::make_unique<td::Writer<msg::VehicleStatePubSubType>>(
+        p, self == core::VehicleId::kBase ? td::kVehicleStateBaseTopic : td::kVehicleStateToolTopic, td::step_writer_qos());
     wv_raw = wv.get();
     rc = std::make_unique<td::Reader<msg::CableStatePubSubType>>(p, td::kCableStateTopic, td::step_reader_qos(false),
                                                                   on_cable);
@@ -144,8 +150,11 @@ int run(const Args& a) {
   // Matched: replier's writer <- base, tool (+ recorder); base's writer <- replier, tool (+ rec); tool's
   // writer <- replier, itself (+ rec).
   const int rec = a.recorder ? 1 : 0;
-  const bool matched = replier ? wait_matched([&] { return wc_raw->matched() >= 2 + rec && rv->matched() >= 2; }, 30)
-                               : wait_matched([&] { return wv_raw->matched() >= 2 + rec && rc->matched() >= 1; }, 30);
+  const int vehicle_readers = (self == core::VehicleId::kBase ? 2 : 1) + rec;  // base's: replier, tool; tool's: replier
+  const bool matched =
+      replier ? wait_matched([&] { return wc_raw->matched() >= 2 + rec && rv->matched() >= 1 && rv2->matched() >= 1; }, 30)
+              : wait_matched([&] { return wv_raw->matched() >= vehicle_readers && rc->matched() >= 1 &&
+                                          (self == core::VehicleId::kBase || rv->matched() >= 1); }, 30);
   if (!matched) {
     std::fprintf(stderr, "%s: peers not matched within 30 s\n", cfg.name.c_str());
     return 1;

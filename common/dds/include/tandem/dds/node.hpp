@@ -6,6 +6,7 @@
 #include <condition_variable>
 #include <functional>
 #include <map>
+#include <set>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -24,6 +25,10 @@ enum class Role { kGroundStation = 0, kBase = 1, kTool = 2, kCable = 3 };
 /// Participant / executable name: "tandem-ground-station", "tandem-base-uav", "tandem-tool-uav", "tandem-cable-sim".
 const char* participant_name(Role r);
 std::optional<Role> role_from_name(const std::string& participant_name);
+/// Role name in topic names and in the security material: "ground_station", "base_uav", "tool_uav", "cable_sim".
+const char* security_role(Role r);
+/// "tandem/run_control/<security_role(r)>": each role writes only its own.
+std::string run_control_topic(Role r);
 
 enum class Mode { kLockstep, kRealtime };
 const char* to_string(Mode m);
@@ -36,6 +41,7 @@ struct NodeOptions {
   std::string controller;   ///< tool: "sf" / "ehgo" / "" (scenario's)
   std::string log_dir;      ///< "" = console only
   std::string dds_profile;  ///< resolved: --dds-profile, else $TANDEM_DDS_PROFILE
+  std::string security_dir; ///< resolved: --security-dir, else $TANDEM_SECURITY_DIR ("" = no DDS-Security by code)
   double peer_timeout_s{2.0};
   double join_timeout_s{30.0};
   double resend_interval_s{0.02};
@@ -95,8 +101,11 @@ struct NodeStats {
 };
 
 /// State of one peer as this participant knows it. Guarded by the session's mutex.
+/// With DDS-Security a peer counts as discovered only once it authenticated (Fast DDS reports discovery before
+/// authentication, intruders included), and only the loss of that very participant (its GUID) counts as lost.
 struct PeerState {
   bool discovered{false};
+  std::string guid;  ///< GUID prefix of the participant accepted under this role
   bool lost{false};
   std::string lost_detail;
   std::optional<msg::RunControl> last;  ///< latest RunControl sample from it
@@ -137,8 +146,9 @@ class Session {
   const std::optional<msg::RunControl>& stop() const { return stop_; }
 
  private:
-  void on_sample(const msg::RunControl& m);
-  void on_peer(const std::string& name, PeerEvent e, const std::string& detail);
+  void on_sample(const msg::RunControl& m, Role topic_role);
+  void on_peer(const std::string& name, const std::string& guid, PeerEvent e, const std::string& detail);
+  void accept_locked(Role r, const std::string& guid);
 
   Participant& p_;
   Role self_;
@@ -151,7 +161,10 @@ class Session {
   std::mutex out_mu_;  // guards out_ (publish may be called from several threads)
   msg::RunControl out_;
   std::unique_ptr<Writer<msg::RunControlPubSubType>> writer_;
-  std::unique_ptr<Reader<msg::RunControlPubSubType>> reader_;
+  std::vector<std::unique_ptr<Reader<msg::RunControlPubSubType>>> readers_;  // one per other role
+  std::map<std::string, Role> pending_;  // discovered under a role name, not yet authenticated (guarded by mu_)
+  std::map<std::string, bool> auth_;     // authentication outcome by GUID prefix (guarded by mu_)
+  std::uint64_t wrong_topic_{0};         // RunControl samples whose role disagreed with their topic
 };
 
 /// Everything a node's thread waits on shares one mutex and one condition variable.

@@ -29,18 +29,24 @@
 
 namespace tandem::dds {
 
-/// Topic names (one per IDL type).
-inline constexpr const char* kVehicleStateTopic = "tandem/vehicle_state";
+/// Topic names. DDS-Security grants act on topic names, never on keys, so a type that more than one role
+/// writes has one topic per writer ("<type topic>/<role>"); a reader drops a sample whose key disagrees with
+/// its topic. deploy/security/policy.conf lists the same names (make_security.sh warns on a mismatch).
+inline constexpr const char* kVehicleStateBaseTopic = "tandem/vehicle_state/base_uav";  ///< vehicle_id 0 only
+inline constexpr const char* kVehicleStateToolTopic = "tandem/vehicle_state/tool_uav";  ///< vehicle_id 1 only
 inline constexpr const char* kCableStateTopic = "tandem/cable_state";
 inline constexpr const char* kToolTelemetryTopic = "tandem/tool_telemetry";
 inline constexpr const char* kTrajectoryCommandTopic = "tandem/trajectory_command";
 inline constexpr const char* kDisturbanceCommandTopic = "tandem/disturbance_command";
 inline constexpr const char* kCommandAckTopic = "tandem/command_ack";
-inline constexpr const char* kRunControlTopic = "tandem/run_control";
+/// Base of the per-role run-control topics: "tandem/run_control/<role>" (role as in security_role()).
+inline constexpr const char* kRunControlTopicBase = "tandem/run_control";
 
-enum class PeerEvent { kDiscovered, kLost };
-/// Called on a Fast DDS thread with the remote participant's name.
-using PeerCallback = std::function<void(const std::string& name, PeerEvent event, const std::string& detail)>;
+enum class PeerEvent { kDiscovered, kLost, kAuthorized, kUnauthorized };
+/// Called on a Fast DDS thread with the remote participant's name and GUID prefix. kAuthorized / kUnauthorized:
+/// DDS-Security's authentication outcome (name empty: DDS reports only the GUID there).
+using PeerCallback =
+    std::function<void(const std::string& name, const std::string& guid, PeerEvent event, const std::string& detail)>;
 
 class Participant {
  public:
@@ -73,6 +79,8 @@ class Participant {
   fdds::Subscriber* subscriber() { return subscriber_; }
   fdds::DomainParticipant* get() { return participant_; }
   const std::string& qos_origin() const { return qos_origin_; }
+  /// True if the participant runs with DDS-Security (from --security-dir or a secure profile).
+  bool secure() const { return secure_; }
 
  private:
   class Listener;
@@ -83,6 +91,7 @@ class Participant {
   std::mutex mu_;
   std::map<std::string, fdds::Topic*> topics_;
   std::string qos_origin_;
+  bool secure_{false};
 };
 
 /// A typed writer. write() retries while the (KEEP_ALL) history is full, up to `give_up_s`.

@@ -34,12 +34,18 @@ struct ParticipantConfig {
   std::string profile_file;  ///< optional Fast DDS XML profile file ("" = none)
   double lease_duration_s{1.5};
   double announcement_period_s{0.4};
+  /// DDS-Security: directory made by deploy/security/make_security.sh ("" = no security added by code) and
+  /// this participant's role in it (base_uav, tool_uav, cable_sim, ground_station).
+  std::string security_dir;
+  std::string security_role;
 };
 
 /// Participant QoS. Without a profile: SHM transport only, short lease. With a profile file (XML), the
 /// participant QoS is the profile's — the profile named "tandem_participant" if the file has one, else the
 /// file's default participant profile — and the code changes nothing but the name, so that transport,
 /// discovery and security come from the file alone. Throws std::runtime_error if the file cannot be loaded.
+/// With cfg.security_dir set, the security plugin properties of that directory are added last (after the
+/// profile), so that `--security-dir` works with any plain profile; a missing file throws a readable error.
 fdds::DomainParticipantQos participant_qos(const ParticipantConfig& cfg, std::string* origin);
 
 /// Resolves the profile file: --dds-profile if given, else $TANDEM_DDS_PROFILE, else "".
