@@ -16,7 +16,7 @@ endforeach()
 set(_paper ${_netns_dir}/test_paper_netns.sh --bin ${CMAKE_BINARY_DIR}/bin)
 add_test(NAME netns_paper_lockstep COMMAND ${_paper})
 add_test(NAME netns_paper_lockstep_loss5 COMMAND ${_paper} --loss 5)
-add_test(NAME netns_paper_lockstep_secure COMMAND ${_paper} --secure)
+add_test(NAME netns_paper_lockstep_secure COMMAND ${_paper} --secure --intruders)
 add_test(NAME netns_paper_lockstep_discovery_server COMMAND ${_paper} --profile discovery_server)
 set_tests_properties(netns_paper_lockstep netns_paper_lockstep_loss5 netns_paper_lockstep_secure
                      netns_paper_lockstep_discovery_server

@@ -10,6 +10,11 @@
 #   --security-via flag|profile   how the processes get it: "--security-dir" (flag, default) or the
 #                   secure XML profile (profile: works with executables that do not take --security-dir)
 #   --policy FILE   access policy for make_security.sh (default deploy/security/policy.conf)
+#   --intruders     (with --secure) three intruders named like the ground station publish disturbance
+#                   commands during the run from the cable's namespace: no credentials, another CA's
+#                   certificate, a valid certificate without permission. The base's motion (base.csv) and
+#                   tool.csv must be unchanged, the base's log must show the failed authentications, and the
+#                   unpermitted writer must be refused.
 #   --max-wall S    fail if the distributed run takes longer than S seconds (stall detector; default 300)
 #   --keep          keep the work folder (run folder, logs)
 # Needs root and the four executables (default build/bin); exit 77 (skipped) without them or without netns.
@@ -19,11 +24,12 @@ repo=$(cd "$here/../.." && pwd)
 # shellcheck source=lib.sh
 . "$here/lib.sh"
 
-loss=0 secure=0 via=flag policy="" profile=unicast bin="$repo/build/bin" scenario="$repo/deploy/scenarios/paper.yaml" max_wall=300 keep=0
+loss=0 secure=0 intruders=0 via=flag policy="" profile=unicast bin="$repo/build/bin" scenario="$repo/deploy/scenarios/paper.yaml" max_wall=300 keep=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --loss) loss=$2; shift 2 ;;
     --secure) secure=1; shift ;;
+    --intruders) intruders=1; shift ;;
     --security-via) via=$2; shift 2 ;;
     --policy) policy=$2; shift 2 ;;
     --profile) profile=$2; shift 2 ;;
@@ -54,13 +60,30 @@ discovery_server  $(netns_host 1)  $(netns_addr 1)
 EOF
 extra=()
 if [ $secure = 1 ]; then
-  "$repo/deploy/security/make_security.sh" ${policy:+--policy "$policy"} "$work/sec" >"$work/make_security.log" 2>&1
+  "$repo/deploy/security/make_security.sh" ${policy:+--policy "$policy"} "$work/sec" intruder >"$work/make_security.log" 2>&1
   extra+=(--security-dir "$work/sec" --security-via "$via")
 fi
+[ $intruders = 0 ] || [ $secure = 1 ] || { echo "test_paper_netns: --intruders needs --secure"; exit 2; }
 
 "$bin/tandem-sim" "$scenario" --out "$work/ref" >"$work/sim.log" 2>&1 || { echo "tandem-sim failed"; cat "$work/sim.log"; exit 1; }
 
 domain=$(( $$ % 200 + 10 ))
+intruder_pids=()
+if [ $intruders = 1 ]; then
+  probe="$bin/tandem-netns-probe"
+  [ -x "$probe" ] || probe=$(find "$bin/.." -name tandem-netns-probe -type f -perm -u+x | head -1)
+  [ -x "$probe" ] || { echo "test_paper_netns: tandem-netns-probe not built: skipped"; exit 77; }
+  "$repo/deploy/security/make_security.sh" "$work/other" intruder=ground_station >>"$work/make_security.log" 2>&1
+  "$repo/deploy/dds/make_profiles.sh" unicast --hosts "$hosts" -o "$work/intruder.xml"
+  dist=tandem/disturbance_command
+  common=(--name tandem-ground-station --dds-profile "$work/intruder.xml" --domain "$domain" --pub "$dist"
+          --duration "$max_wall" --log-warnings)
+  netns_spawn 2 "$work/i-none.log" "$probe" "${common[@]}"; intruder_pids+=("$NETNS_PID")
+  netns_spawn 2 "$work/i-otherca.log" "$probe" --role ground_station --security-dir "$work/other" "${common[@]}"
+  intruder_pids+=("$NETNS_PID")
+  netns_spawn 2 "$work/i-noperm.log" "$probe" --role intruder --security-dir "$work/sec" "${common[@]}"
+  intruder_pids+=("$NETNS_PID")
+fi
 t0=$(date +%s%N)
 set +e
 "$repo/deploy/launch_hosts.sh" --hosts "$hosts" --scenario "$scenario" --mode lockstep --domain "$domain" \
@@ -69,6 +92,7 @@ set +e
 s=$?
 set -e
 wall_ms=$(( ($(date +%s%N) - t0) / 1000000 ))
+for p in "${intruder_pids[@]}"; do kill "$p" 2>/dev/null || true; wait "$p" 2>/dev/null || true; done
 label="profile $profile, loss $loss %"
 [ $secure = 0 ] || label+=", secure ($via)"
 dropped=0
@@ -84,6 +108,24 @@ if [ -f "$work/run/tool.csv" ] && cmp -s "$work/ref/tool.csv" "$work/run/tool.cs
   echo "ok   - tool.csv identical to the in-process run ($(wc -l <"$work/run/tool.csv") lines)"
 else
   echo "FAIL - tool.csv differs from the in-process run (or is missing)"; fail=1
+fi
+if [ $intruders = 1 ]; then
+  if cmp -s "$work/ref/base.csv" "$work/run/base.csv"; then echo "ok   - intruders: base.csv (the base's motion) unchanged"
+  else echo "FAIL - intruders: base.csv differs from the in-process run"; fail=1; fi
+  # Which participants see an intruder depends on the initial peers it reaches (participant ids per host):
+  # the intrusion must be visible in at least one participant's log.
+  n_auth=$(cat "$work"/run/logs/*.log | grep -c "failed authentication" || true)
+  if [ "${n_auth:-0}" -gt 0 ]; then
+    echo "ok   - intruders: $n_auth failed authentication(s) logged ($(grep -c "failed authentication" "$work"/run/logs/*.log | tr '\n' ' '))"
+  else echo "FAIL - intruders: no failed authentication in the participants' logs"; fail=1; fi
+  if grep -q "writer topic=$dist status=denied" "$work/i-noperm.log"; then
+    echo "ok   - intruders: the writer of the certificate without permission was refused"
+  else echo "FAIL - intruders: the unpermitted intruder's writer was not refused"; fail=1; fi
+  for i in none otherca; do
+    if grep -q "match kind=writer topic=$dist current=[1-9]" "$work/i-$i.log"; then
+      echo "FAIL - intruder ($i) matched a reader"; fail=1
+    else echo "ok   - intruder ($i) never matched a reader"; fi
+  done
 fi
 [ "$wall_ms" -le $((max_wall * 1000)) ] || { echo "FAIL - slower than --max-wall $max_wall s"; fail=1; }
 if [ $fail = 1 ]; then

@@ -186,7 +186,9 @@ Session::Session(Participant& p, Role self, std::mutex& mu, std::condition_varia
   for (Role r : {Role::kGroundStation, Role::kBase, Role::kTool, Role::kCable}) {
     if (r == self) continue;
     readers_.push_back(std::make_unique<Reader<msg::RunControlPubSubType>>(
-        p, run_control_topic(r), run_control_reader_qos(), [this, r](const msg::RunControl& m) { on_sample(m, r); }));
+        p, run_control_topic(r), run_control_reader_qos(),
+        Reader<msg::RunControlPubSubType>::InfoCallback(
+            [this, r](const msg::RunControl& m, const fdds::SampleInfo& info) { on_sample(m, r, writer_participant(info)); })));
   }
   p_.set_peer_callback([this](const std::string& n, const std::string& g, PeerEvent e, const std::string& d) {
     on_peer(n, g, e, d);
@@ -254,7 +256,7 @@ void Session::publish(msg::RunState state, const std::string& message, bool ok, 
   if (state == msg::RUN_DONE || state == msg::RUN_ABORT || state == msg::RUN_STOP) writer_->wait_acked(1.0);
 }
 
-void Session::on_sample(const msg::RunControl& m, Role topic_role) {
+void Session::on_sample(const msg::RunControl& m, Role topic_role, const std::string& writer_guid) {
   const auto r = static_cast<std::uint32_t>(m.role());
   if (r != static_cast<std::uint32_t>(topic_role)) {
     // Permissions are per topic: a sample claiming another role than its topic's is a forgery or a bug.
@@ -269,7 +271,16 @@ void Session::on_sample(const msg::RunControl& m, Role topic_role) {
   }
   {
     std::lock_guard<std::mutex> lk(mu_);
-    peers_[r].last = m;
+    auto& peer = peers_[r];
+    if (peer.guid != writer_guid) {
+      // A (re)started participant of this role: from now on it is the one whose loss counts.
+      peer.discovered = true;
+      peer.lost = false;
+      peer.lost_detail.clear();
+    }
+    peer.guid = writer_guid;
+    peer.proven = true;
+    peer.last = m;
     if (r == static_cast<std::uint32_t>(Role::kGroundStation)) {
       if (m.state() == msg::RUN_START && !start_) start_ = m;
       if (m.state() == msg::RUN_STOP && !stop_) {
@@ -283,6 +294,7 @@ void Session::on_sample(const msg::RunControl& m, Role topic_role) {
 
 void Session::accept_locked(Role r, const std::string& guid) {
   auto& p = peers_[static_cast<int>(r)];
+  if (p.proven && p.guid != guid) return;  // another participant with that name: its run control decides
   p.discovered = true;
   p.lost = false;
   p.guid = guid;
@@ -292,8 +304,11 @@ void Session::on_peer(const std::string& name, const std::string& guid, PeerEven
   const bool secure = p_.secure();
   if (e == PeerEvent::kAuthorized || e == PeerEvent::kUnauthorized) {
     std::string claimed;
+    bool repeated = false;
     {
       std::lock_guard<std::mutex> lk(mu_);
+      const auto known = auth_.find(guid);
+      repeated = known != auth_.end() && known->second == (e == PeerEvent::kAuthorized);
       auth_[guid] = e == PeerEvent::kAuthorized;
       if (auto it = pending_.find(guid); it != pending_.end()) {
         claimed = participant_name(it->second);
@@ -301,7 +316,9 @@ void Session::on_peer(const std::string& name, const std::string& guid, PeerEven
         pending_.erase(it);
       }
     }
-    if (e == PeerEvent::kUnauthorized) {
+    if (repeated) {
+      // DDS retries the handshake about once a second: log a participant's outcome once.
+    } else if (e == PeerEvent::kUnauthorized) {
       log_.warn("DDS-Security: participant {}{} failed authentication (intrusion attempt or wrong credentials); ignored",
                 guid, claimed.empty() ? "" : " claiming to be " + claimed);
     } else {

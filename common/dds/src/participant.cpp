@@ -62,6 +62,14 @@ Participant::Participant(const ParticipantConfig& cfg) : listener_(std::make_uni
   if (!publisher_ || !subscriber_) throw std::runtime_error("cannot create DDS publisher/subscriber");
 }
 
+std::string writer_participant(const fdds::SampleInfo& info) {
+  eprosima::fastrtps::rtps::GUID_t g;
+  eprosima::fastrtps::rtps::iHandle2GUID(g, info.publication_handle);
+  std::ostringstream o;
+  o << g.guidPrefix;
+  return o.str();
+}
+
 void Participant::set_peer_callback(PeerCallback cb) { listener_->set(std::move(cb)); }
 
 Participant::~Participant() {

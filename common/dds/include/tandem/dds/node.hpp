@@ -101,11 +101,14 @@ struct NodeStats {
 };
 
 /// State of one peer as this participant knows it. Guarded by the session's mutex.
-/// With DDS-Security a peer counts as discovered only once it authenticated (Fast DDS reports discovery before
-/// authentication, intruders included), and only the loss of that very participant (its GUID) counts as lost.
+/// A peer is identified by the GUID of the participant that writes its run-control topic (with DDS-Security only
+/// the role's own identity may: the permissions prove the role), or, before that and without security, by its
+/// participant name. With security a name alone never counts (Fast DDS reports discovery before
+/// authentication, intruders included). Only the loss of that very participant (its GUID) counts as lost.
 struct PeerState {
   bool discovered{false};
   std::string guid;  ///< GUID prefix of the participant accepted under this role
+  bool proven{false};  ///< guid comes from the run-control topic (not only from a name)
   bool lost{false};
   std::string lost_detail;
   std::optional<msg::RunControl> last;  ///< latest RunControl sample from it
@@ -146,7 +149,7 @@ class Session {
   const std::optional<msg::RunControl>& stop() const { return stop_; }
 
  private:
-  void on_sample(const msg::RunControl& m, Role topic_role);
+  void on_sample(const msg::RunControl& m, Role topic_role, const std::string& writer_guid);
   void on_peer(const std::string& name, const std::string& guid, PeerEvent e, const std::string& detail);
   void accept_locked(Role r, const std::string& guid);
 

@@ -136,13 +136,20 @@ class Writer : public fdds::DataWriterListener {
   std::atomic<int> matched_{0};
 };
 
+/// GUID prefix of the participant that wrote a sample ("xx.xx...", as the peer callback reports it).
+std::string writer_participant(const fdds::SampleInfo& info);
+
 /// A typed reader calling `on_sample` (on a Fast DDS thread) for every valid sample taken.
 template <class PubSubT>
 class Reader : public fdds::DataReaderListener {
  public:
   using Msg = typename PubSubT::type;
   using Callback = std::function<void(const Msg&)>;
+  /// With the sample's SampleInfo (e.g. to learn which participant wrote it).
+  using InfoCallback = std::function<void(const Msg&, const fdds::SampleInfo&)>;
   Reader(Participant& p, const std::string& topic, const fdds::DataReaderQos& qos, Callback on_sample)
+      : Reader(p, topic, qos, InfoCallback([cb = std::move(on_sample)](const Msg& m, const fdds::SampleInfo&) { cb(m); })) {}
+  Reader(Participant& p, const std::string& topic, const fdds::DataReaderQos& qos, InfoCallback on_sample)
       : p_(p), cb_(std::move(on_sample)) {
     reader_ = p.subscriber()->create_datareader(
         p.topic<PubSubT>(topic), qos, this, mask());
@@ -166,7 +173,7 @@ class Reader : public fdds::DataReaderListener {
   void on_data_available(fdds::DataReader* r) override {
     // One reused sample object: constructing generated types is not free.
     while (r->take_next_sample(&msg_, &info_) == ReturnCode_t::RETCODE_OK) {
-      if (info_.valid_data) cb_(msg_);
+      if (info_.valid_data) cb_(msg_, info_);
     }
   }
   void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& s) override {
@@ -175,7 +182,7 @@ class Reader : public fdds::DataReaderListener {
 
  private:
   Participant& p_;
-  Callback cb_;
+  InfoCallback cb_;
   fdds::DataReader* reader_{nullptr};
   Msg msg_;
   fdds::SampleInfo info_;
