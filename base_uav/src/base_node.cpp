@@ -234,8 +234,10 @@ int BaseNode::run_lockstep() {
                 std::to_string(session_->recorded_steps()) + " steps within " + std::to_string(opts_.peer_timeout_s) + " s";
         break;
       }
+      // Name every missing input: a dead peer also starves the others, so the first name may not be it.
+      const bool c = !cable_in_.has(k_), v = needs_tool_ && !tool_in_.has(k_);
       error = "step " + std::to_string(k_) + ": no " +
-              std::string(!cable_in_.has(k_) ? "CableState from tandem-cable-sim" : "VehicleState from tandem-tool-uav") +
+              std::string(c && v ? "CableState from tandem-cable-sim nor VehicleState from tandem-tool-uav" : c ? "CableState from tandem-cable-sim" : "VehicleState from tandem-tool-uav") +
               " within " + std::to_string(opts_.peer_timeout_s) + " s";
       break;
     }

@@ -135,9 +135,11 @@ int CableNode::run_lockstep() {
       break;
     }
     if (st == td::WaitStatus::kTimedOut) {
+      // Name every input that is missing: a dead peer also starves the others, so the first name may not be it.
+      const bool b = !base_in_.has(k_), t = !tool_in_.has(k_);
       error = "step " + std::to_string(k_) + ": no VehicleState from " +
-              std::string(!base_in_.has(k_) ? "tandem-base-uav" : "tandem-tool-uav") + " within " +
-              std::to_string(opts_.peer_timeout_s) + " s";
+              std::string(b && t ? "tandem-base-uav nor tandem-tool-uav" : b ? "tandem-base-uav" : "tandem-tool-uav") +
+              " within " + std::to_string(opts_.peer_timeout_s) + " s";
       break;
     }
     const core::VehicleSample base = *base_in_.find(k_);

@@ -20,6 +20,18 @@ foreach(i RANGE 0 ${_last} 2)
   set_tests_properties(dds.${name} PROPERTIES LABELS dds TIMEOUT 150 RESOURCE_LOCK tandem_dds_cpu)
 endforeach()
 
+# Kill tests: each participant SIGKILLed mid-run in lockstep (test_kill.sh VICTIM), domains 67-70.
+set(_kill_tests cable 67 base 68 tool 69 gs 70)
+foreach(i RANGE 0 6 2)
+  math(EXPR j "${i} + 1")
+  list(GET _kill_tests ${i} victim)
+  list(GET _kill_tests ${j} domain)
+  add_test(NAME dds.kill_${victim}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_kill.sh ${TANDEM_DDS_TEST_BIN} ${PROJECT_SOURCE_DIR} ${domain}
+            ${CMAKE_CURRENT_BINARY_DIR}/work/kill_${victim} ${victim})
+  set_tests_properties(dds.kill_${victim} PROPERTIES LABELS dds TIMEOUT 120 RESOURCE_LOCK tandem_dds_cpu)
+endforeach()
+
 # Pure parts of the DDS layer (conversions, validators, step ring, command parser): no processes.
 add_executable(tandem_dds_unit_tests test_dds_units.cpp test_validate_fuzz.cpp ${PROJECT_SOURCE_DIR}/ground_station/src/commands.cpp)
 target_include_directories(tandem_dds_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/ground_station/src)

@@ -15,7 +15,7 @@ endforeach()
 # The paper's scenario across namespaces with the real executables: plain, 5 % loss, secure.
 set(_paper ${_netns_dir}/test_paper_netns.sh --bin ${CMAKE_BINARY_DIR}/bin)
 add_test(NAME netns_paper_lockstep COMMAND ${_paper})
-add_test(NAME netns_paper_lockstep_loss5 COMMAND ${_paper} --loss 5)
+add_test(NAME netns_paper_lockstep_loss5 COMMAND ${_paper} --loss 5 --max-wall 90)
 add_test(NAME netns_paper_lockstep_secure COMMAND ${_paper} --secure --intruders)
 add_test(NAME netns_paper_lockstep_discovery_server COMMAND ${_paper} --profile discovery_server)
 set_tests_properties(netns_paper_lockstep netns_paper_lockstep_loss5 netns_paper_lockstep_secure

@@ -15,6 +15,7 @@
 #                   certificate, a valid certificate without permission. The base's motion (base.csv) and
 #                   tool.csv must be unchanged, the base's log must show the failed authentications, and the
 #                   unpermitted writer must be refused.
+#   --max-step-ms MS  fail if the tool waited longer than MS for one step (multi-second stall; default 1000)
 #   --max-wall S    fail if the distributed run takes longer than S seconds (stall detector; default 300)
 #   --keep          keep the work folder (run folder, logs)
 # Needs root and the four executables (default build/bin); exit 77 (skipped) without them or without netns.
@@ -24,12 +25,13 @@ repo=$(cd "$here/../.." && pwd)
 # shellcheck source=lib.sh
 . "$here/lib.sh"
 
-loss=0 secure=0 intruders=0 via=flag policy="" profile=unicast bin="$repo/build/bin" scenario="$repo/deploy/scenarios/paper.yaml" max_wall=300 keep=0
+max_step_ms=1000 loss=0 secure=0 intruders=0 via=flag policy="" profile=unicast bin="$repo/build/bin" scenario="$repo/deploy/scenarios/paper.yaml" max_wall=300 keep=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --loss) loss=$2; shift 2 ;;
     --secure) secure=1; shift ;;
     --intruders) intruders=1; shift ;;
+    --max-step-ms) max_step_ms=$2; shift 2 ;;
     --security-via) via=$2; shift 2 ;;
     --policy) policy=$2; shift 2 ;;
     --profile) profile=$2; shift 2 ;;
@@ -108,6 +110,12 @@ if [ -f "$work/run/tool.csv" ] && cmp -s "$work/ref/tool.csv" "$work/run/tool.cs
   echo "ok   - tool.csv identical to the in-process run ($(wc -l <"$work/run/tool.csv") lines)"
 else
   echo "FAIL - tool.csv differs from the in-process run (or is missing)"; fail=1
+fi
+longest=$(sed -n 's/.*longest step wait \([0-9.]*\) ms.*/\1/p' "$work/run/logs/tandem-tool-uav.log" 2>/dev/null | tail -1)
+if [ -n "$longest" ] && awk -v l="$longest" -v m="$max_step_ms" 'BEGIN { exit !(l <= m) }'; then
+  echo "ok   - no stall: the longest wait for one step was $longest ms (limit $max_step_ms ms)"
+else
+  echo "FAIL - stall: the longest wait for one step was ${longest:-unknown} ms (limit $max_step_ms ms)"; fail=1
 fi
 if [ $intruders = 1 ]; then
   if cmp -s "$work/ref/base.csv" "$work/run/base.csv"; then echo "ok   - intruders: base.csv (the base's motion) unchanged"

@@ -210,12 +210,20 @@ int ToolNode::run_lockstep() {
     publish_state(s0);
     lk.lock();
   }
+  // Stall detector: the longest wait for one step's inputs (and the recorder's window), logged at the end.
+  double longest_wait_s = 0.0;
+  std::int64_t longest_wait_step = 0;
   while (k_ < n) {
     // Flow control: advancing to k_ + 1 needs the recording within the window.
     auto flow_ok = [this] { return k_ + 1 < session_->recorded_steps() + td::kRecorderWindowSteps; };
+    const auto wait_start = Clock::now();
     const auto st = td::wait_step(
         lk, sync_.cv, timing, [&] { return ready_locked() && flow_ok(); },
         [this] { return !check_abort_locked().empty(); }, resend);
+    if (const double w = std::chrono::duration<double>(Clock::now() - wait_start).count(); w > longest_wait_s) {
+      longest_wait_s = w;
+      longest_wait_step = k_;
+    }
     if (st == td::WaitStatus::kStopped) {
       error = check_abort_locked();
       break;
@@ -226,8 +234,10 @@ int ToolNode::run_lockstep() {
                 std::to_string(session_->recorded_steps()) + " steps within " + std::to_string(opts_.peer_timeout_s) + " s";
         break;
       }
+      // Name every missing input: a dead peer also starves the others, so the first name may not be it.
+      const bool c = !cable_in_.has(k_), v = !base_in_.has(k_);
       error = "step " + std::to_string(k_) + ": no " +
-              std::string(!cable_in_.has(k_) ? "CableState from tandem-cable-sim" : "VehicleState from tandem-base-uav") +
+              std::string(c && v ? "CableState from tandem-cable-sim nor VehicleState from tandem-base-uav" : c ? "CableState from tandem-cable-sim" : "VehicleState from tandem-base-uav") +
               " within " + std::to_string(opts_.peer_timeout_s) + " s";
       break;
     }
@@ -264,8 +274,9 @@ int ToolNode::run_lockstep() {
     error.clear();
   }
   const bool ok = error.empty();
-  if (ok) log_.info("done: {} steps in {:.3f} s ({:.0f} steps/s)", stats_.steps, stats_.wall_time_s,
-                    static_cast<double>(stats_.steps) / stats_.wall_time_s);
+  if (ok) log_.info("done: {} steps in {:.3f} s ({:.0f} steps/s); longest step wait {:.1f} ms (step {})", stats_.steps,
+                    stats_.wall_time_s, static_cast<double>(stats_.steps) / stats_.wall_time_s, longest_wait_s * 1e3,
+                    longest_wait_step);
   else log_.error("run failed: {}", error);
   td::finish_run(*session_, sync_, lk, ok, ok ? "done" : error, stats_, opts_.join_timeout_s, opts_.resend_interval_s,
                  resend, log_);

@@ -1,4 +1,5 @@
 #include "tandem/dds/node.hpp"
+#include "tandem/dds/lockstep.hpp"
 
 #include <csignal>
 #include <cstring>
@@ -434,7 +435,7 @@ void finish_run(Session& session, NodeSync& sync, std::unique_lock<std::mutex>& 
   lk.lock();
   const auto give_up = clock::now() + std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(linger_s));
   const auto& gs = session.peer(Role::kGroundStation);
-  const auto every = std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(resend_interval_s));
+  auto every = std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(resend_interval_s));
   auto next_resend = clock::now() + every;
   for (;;) {
     if (session.stop() || gs.lost || sync.interrupted.load()) break;
@@ -447,6 +448,7 @@ void finish_run(Session& session, NodeSync& sync, std::unique_lock<std::mutex>& 
       lk.unlock();
       resend();
       lk.lock();
+      every = next_resend_interval(every);  // bounded rate: see lockstep.hpp
       next_resend = clock::now() + every;
       continue;
     }

@@ -68,7 +68,7 @@ int run(const Args& a) {
   td::Participant p(cfg);
   std::mutex mu;
   std::condition_variable cv;
-  const td::BarrierTiming timing{std::chrono::duration<double>(0.02), std::chrono::duration<double>(5.0)};
+  const td::BarrierTiming timing{std::chrono::duration<double>(0.002), std::chrono::duration<double>(5.0)};
 
   if (a.role == "recorder") {
     long long n_vehicle = 0, n_cable = 0;

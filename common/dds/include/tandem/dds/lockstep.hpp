@@ -57,15 +57,28 @@ class StepRing {
   std::array<std::optional<T>, N> slots_{};
 };
 
+/// Resends back off: each one waits twice as long as the one before, up to kMaxResendInterval. A resend is a new
+/// sample in the writer's KEEP_LAST history, which the recorder's RELIABLE reader repairs from: an unbounded
+/// resend rate during a long wait (a lagging recorder, a dead peer) would evict the very samples the recorder
+/// still has to repair. Capped, a peer timeout's worth of waiting adds at most ~2 x 2 s / 20 ms = 200 samples.
+inline constexpr std::chrono::duration<double> kMaxResendInterval{0.02};
+
 struct BarrierTiming {
-  std::chrono::duration<double> resend_interval{0.02};  ///< re-publish the latest output after this wait
+  std::chrono::duration<double> resend_interval{0.002};  ///< first resend after this wait (a lost sample costs about this long)
   std::chrono::duration<double> peer_timeout{2.0};      ///< give up after this long without progress
 };
+
+/// The interval after `current`: doubled, at most kMaxResendInterval (never shorter than `current`).
+template <class D>
+D next_resend_interval(D current) {
+  const auto cap = std::chrono::duration_cast<D>(kMaxResendInterval);
+  return current >= cap ? current : std::min(cap, current * 2);
+}
 
 enum class WaitStatus { kReady, kStopped, kTimedOut };
 
 /// Waits, with `lk` (the node's mutex) held on entry and on return, until ready(). While waiting, resend()
-/// runs (unlocked) every resend interval; stop() ends the wait; the peer timeout too. Writes happen
+/// runs (unlocked) after the resend interval, then with back-off (next_resend_interval); stop() ends the wait; the peer timeout too. Writes happen
 /// unlocked because Fast DDS delivers to this participant's own readers synchronously, and their callbacks
 /// take the same mutex.
 template <class Ready, class Stop, class Resend>
@@ -74,7 +87,7 @@ WaitStatus wait_step(std::unique_lock<std::mutex>& lk, std::condition_variable& 
   using clock = std::chrono::steady_clock;
   const auto start = clock::now();
   const auto give_up = start + std::chrono::duration_cast<clock::duration>(t.peer_timeout);
-  const auto every = std::chrono::duration_cast<clock::duration>(t.resend_interval);
+  auto every = std::chrono::duration_cast<clock::duration>(t.resend_interval);
   auto next_resend = start + every;
   for (;;) {
     if (ready()) return WaitStatus::kReady;
@@ -85,6 +98,7 @@ WaitStatus wait_step(std::unique_lock<std::mutex>& lk, std::condition_variable& 
       lk.unlock();
       resend();
       lk.lock();
+      every = next_resend_interval(every);
       next_resend = clock::now() + every;
       continue;
     }

@@ -44,7 +44,7 @@ struct NodeOptions {
   std::string security_dir; ///< resolved: --security-dir, else $TANDEM_SECURITY_DIR ("" = no DDS-Security by code)
   double peer_timeout_s{2.0};
   double join_timeout_s{30.0};
-  double resend_interval_s{0.02};
+  double resend_interval_s{0.002};  ///< lockstep resend after this wait (see lockstep.hpp: a lost sample costs one interval)
   int rt_priority{20};  ///< SCHED_FIFO priority of the process's threads (0 = normal scheduling)
   // ground station only
   std::string out_dir;
