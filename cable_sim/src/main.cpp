@@ -1,8 +1,7 @@
-// tandem-cable-sim: the base UAV as a DDS participant (see docs/ARCHITECTURE.md).
+// tandem-cable-sim: the cable simulator as a DDS participant (see docs/ARCHITECTURE.md).
 #include <iostream>
 
 #include "cable_node.hpp"
-#include "tandem/io/scenario_yaml.hpp"
 
 namespace {
 constexpr const char* kUsage =
@@ -32,30 +31,10 @@ constexpr const char* kUsage =
 
 int main(int argc, char** argv) {
   namespace td = tandem::dds;
-  int code = 0;
-  const auto opts = td::parse_node_options(argc, argv, td::Role::kCable, kUsage, &code);
-  if (!opts) return code;
-  auto log = td::make_logger("tandem-cable-sim", opts->log_dir);
-  tandem::core::Scenario scenario;
-  try {
-    scenario = tandem::io::load_scenario(opts->scenario_path);
-  } catch (const std::exception& e) {
-    log->error("{}", e.what());
-    return 2;
-  }
-  // Before any thread exists: the signal thread and Fast DDS's threads inherit the policy.
-  td::raise_thread_priority(opts->rt_priority, *log);
-  td::NodeSync sync;
-  td::SignalWatcher signals([&](int sig) {
-    sync.interrupted.store(true);
-    sync.cv.notify_all();
-    (void)sig;
-  });
-  try {
-    tandem::cable_sim::CableNode node(*opts, scenario, sync, *log);
-    return node.run();
-  } catch (const std::exception& e) {
-    log->error("{}", e.what());
-    return 1;
-  }
+  return td::participant_main(argc, argv, td::Role::kCable, "tandem-cable-sim", kUsage,
+                              [](const td::NodeOptions& opts, const tandem::core::Scenario& scenario, td::NodeSync& sync,
+                                 spdlog::logger& log) {
+                                tandem::cable_sim::CableNode node(opts, scenario, sync, log);
+                                return node.run();
+                              });
 }

@@ -1,8 +1,7 @@
-// tandem-tool-uav: the base UAV as a DDS participant (see docs/ARCHITECTURE.md).
+// tandem-tool-uav: the tool UAV as a DDS participant (see docs/ARCHITECTURE.md).
 #include <iostream>
 
 #include "tool_node.hpp"
-#include "tandem/io/scenario_yaml.hpp"
 
 namespace {
 constexpr const char* kUsage =
@@ -34,33 +33,13 @@ constexpr const char* kUsage =
 
 int main(int argc, char** argv) {
   namespace td = tandem::dds;
-  int code = 0;
-  const auto opts = td::parse_node_options(argc, argv, td::Role::kTool, kUsage, &code);
-  if (!opts) return code;
-  auto log = td::make_logger("tandem-tool-uav", opts->log_dir);
-  tandem::core::Scenario scenario;
-  try {
-    scenario = tandem::io::load_scenario(opts->scenario_path);
-  } catch (const std::exception& e) {
-    log->error("{}", e.what());
-    return 2;
-  }
-  // Before any thread exists: the signal thread and Fast DDS's threads inherit the policy.
-  td::raise_thread_priority(opts->rt_priority, *log);
-  td::NodeSync sync;
-  td::SignalWatcher signals([&](int sig) {
-    sync.interrupted.store(true);
-    sync.cv.notify_all();
-    (void)sig;
-  });
-  try {
-    tandem::core::ControllerKind kind = scenario.tool.controller;
-    if (opts->controller == "sf") kind = tandem::core::ControllerKind::kStateFeedback;
-    if (opts->controller == "ehgo") kind = tandem::core::ControllerKind::kEhgo;
-    tandem::tool_uav::ToolNode node(*opts, scenario, kind, sync, *log);
-    return node.run();
-  } catch (const std::exception& e) {
-    log->error("{}", e.what());
-    return 1;
-  }
+  return td::participant_main(argc, argv, td::Role::kTool, "tandem-tool-uav", kUsage,
+                              [](const td::NodeOptions& opts, const tandem::core::Scenario& scenario, td::NodeSync& sync,
+                                 spdlog::logger& log) {
+                                tandem::core::ControllerKind kind = scenario.tool.controller;
+                                if (opts.controller == "sf") kind = tandem::core::ControllerKind::kStateFeedback;
+                                if (opts.controller == "ehgo") kind = tandem::core::ControllerKind::kEhgo;
+                                tandem::tool_uav::ToolNode node(opts, scenario, kind, sync, log);
+                                return node.run();
+                              });
 }

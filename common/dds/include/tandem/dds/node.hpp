@@ -16,7 +16,9 @@
 
 #include <spdlog/logger.h>
 
+#include "tandem/core/scenario.hpp"
 #include "tandem/dds/participant.hpp"
+#include "tandem/io/scenario_yaml.hpp"
 #include "tandemPubSubTypes.h"
 
 namespace tandem::dds {
@@ -203,5 +205,37 @@ JoinResult join_run(Session& session, NodeSync& sync, std::unique_lock<std::mute
 void finish_run(Session& session, NodeSync& sync, std::unique_lock<std::mutex>& lk, bool ok, const std::string& message,
                 const NodeStats& stats, double linger_s, double resend_interval_s, const std::function<void()>& resend,
                 spdlog::logger& log);
+
+/// The main of a stepping participant (base, tool, cable): options, logger, scenario, real-time priority
+/// and signal handling, then `run_node(opts, scenario, sync, log)` returns the exit status
+/// (0 run completed, 1 run failed, 2 bad command line or scenario).
+template <class RunNode>
+int participant_main(int argc, char** argv, Role role, const std::string& name, const std::string& usage,
+                     RunNode run_node) {
+  int code = 0;
+  const auto opts = parse_node_options(argc, argv, role, usage, &code);
+  if (!opts) return code;
+  auto log = make_logger(name, opts->log_dir);
+  core::Scenario scenario;
+  try {
+    scenario = io::load_scenario(opts->scenario_path);
+  } catch (const std::exception& e) {
+    log->error("{}", e.what());
+    return 2;
+  }
+  // Before any thread exists: the signal thread and Fast DDS's threads inherit the policy.
+  raise_thread_priority(opts->rt_priority, *log);
+  NodeSync sync;
+  SignalWatcher signals([&](int) {
+    sync.interrupted.store(true);
+    sync.cv.notify_all();
+  });
+  try {
+    return run_node(*opts, scenario, sync, *log);
+  } catch (const std::exception& e) {
+    log->error("{}", e.what());
+    return 1;
+  }
+}
 
 }  // namespace tandem::dds
