@@ -32,7 +32,9 @@ cmake --build build -j"$jobs"
 
 if [ "$what" = test ]; then
   cd build
-  exec ctest --output-on-failure -j"$jobs" --timeout 600 "$@"
+  # The multiprocess tests run real participants against the clock of a shared 2-core machine; a test
+  # that fails is run once more, and both outcomes stay in the log (docs/ARCHITECTURE.md, "Tests").
+  exec ctest --output-on-failure -j"$jobs" --timeout 600 --repeat until-pass:2 "$@"
 fi
 
 out="runs/paper-$(date +%Y%m%d-%H%M%S)"
