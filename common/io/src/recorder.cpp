@@ -1,11 +1,15 @@
 #include "tandem/io/recorder.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
+#include <string_view>
 #include <sys/wait.h>
+#include <unordered_set>
+#include <vector>
 
 #include "tandem/io/scenario_yaml.hpp"
 
@@ -31,7 +35,85 @@ void put(std::string& b, const core::Vec2& v) {
   put(b, v.x());
   put(b, v.y());
 }
+/// A missing value: nothing between the commas.
+void put_empty(std::string& b, int fields) { b.append(static_cast<std::size_t>(fields), ','); }
+void put(std::string& b, const core::Vec2* v) {
+  if (v) put(b, *v);
+  else put_empty(b, 2);
+}
 void end_row(std::string& b) { b.back() = '\n'; }
+
+std::string tool_header() {
+  return "step,t_s,xd_m,yd_m,x_m,y_m,ex_m,ey_m,error_m,beta_rad,beta_c_rad,thrust_n,torque_nm,"
+         "sigma_x_true_mps2,sigma_y_true_mps2,sigma_x_hat_mps2,sigma_y_hat_mps2,sigma_beta_hat_radps2,"
+         "catenary_tx_n,catenary_ty_n,cable_fx_on_tool_n,cable_fy_on_tool_n,base_x_m,base_y_m,"
+         "catenary_status";
+}
+std::string base_header() {
+  return "step,t_s,x_m,y_m,vx_mps,vy_mps,beta_rad,omega_radps,cable_fx_on_base_n,cable_fy_on_base_n";
+}
+std::string cable_header(int segments) {
+  std::string h = "step,t_s,fx_on_base_n,fy_on_base_n,fx_on_tool_n,fy_on_tool_n,status";
+  for (int i = 0; i <= segments; ++i) {
+    const std::string idx = std::to_string(i);
+    h.append(",node").append(idx).append("_x_m,node").append(idx).append("_y_m");
+  }
+  return h;
+}
+
+// The row writers take the cable force as a pointer: null writes empty fields. record(StepRecord) and
+// record(PartialRecord) share them, so a complete partial record gives the same bytes.
+void tool_row(std::string& b, const core::VehicleSample& t, const core::ToolTelemetry& tl,
+              const core::Vec2* force_on_tool_n) {
+  b.clear();
+  put(b, t.step);
+  put(b, t.t_s);
+  put(b, tl.p_desired_m);
+  put(b, t.p_m);
+  const core::Vec2 e = tl.p_desired_m - t.p_m;
+  put(b, e);
+  put(b, e.norm());
+  put(b, t.beta_rad);
+  put(b, tl.beta_c_rad);
+  put(b, tl.thrust_n);
+  put(b, tl.torque_nm);
+  put(b, tl.sigma_true_mps2);
+  put(b, tl.sigma_hat_mps2);
+  put(b, tl.sigma_beta_hat_radps2);
+  put(b, tl.catenary_tension_n);
+  put(b, force_on_tool_n);
+  put(b, tl.base_position_used_m);
+  b += core::to_string(tl.catenary_status);
+  b.push_back(',');
+  end_row(b);
+}
+
+void base_row(std::string& b, const core::VehicleSample& base, const core::Vec2* force_on_base_n) {
+  b.clear();
+  put(b, base.step);
+  put(b, base.t_s);
+  put(b, base.p_m);
+  put(b, base.v_mps);
+  put(b, base.beta_rad);
+  put(b, base.omega_radps);
+  put(b, force_on_base_n);
+  end_row(b);
+}
+
+void cable_row(std::string& b, const core::CableSample& c, int segments) {
+  b.clear();
+  put(b, c.step);
+  put(b, c.t_s);
+  put(b, c.force_on_base_n);
+  put(b, c.force_on_tool_n);
+  b += core::to_string(c.status);
+  b.push_back(',');
+  for (int i = 0; i <= segments; ++i) {
+    const auto idx = static_cast<std::size_t>(i);
+    put(b, idx < c.nodes_m.size() ? c.nodes_m[idx] : core::Vec2(NAN, NAN));
+  }
+  end_row(b);
+}
 
 std::ofstream open_csv(const std::filesystem::path& p, const std::string& header) {
   std::ofstream f(p, std::ios::binary | std::ios::trunc);
@@ -40,12 +122,141 @@ std::ofstream open_csv(const std::filesystem::path& p, const std::string& header
   return f;
 }
 
+std::ofstream open_for_append(const std::filesystem::path& p) {
+  std::ofstream f(p, std::ios::binary | std::ios::app);
+  if (!f) throw std::runtime_error("cannot open '" + p.string() + "' for appending");
+  return f;
+}
+
+std::vector<std::string_view> split(std::string_view line) {
+  std::vector<std::string_view> out;
+  std::size_t from = 0;
+  for (;;) {
+    const std::size_t comma = line.find(',', from);
+    out.push_back(line.substr(from, comma == std::string_view::npos ? std::string_view::npos : comma - from));
+    if (comma == std::string_view::npos) return out;
+    from = comma + 1;
+  }
+}
+
+std::size_t column_of(const std::string& header, std::string_view name) {
+  const auto names = split(header);
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (names[i] == name) return i;
+  throw std::logic_error("recorder header has no column " + std::string(name));
+}
+
+/// Why a found header is not the expected one, for the error message.
+std::string header_difference(const std::string& found, const std::string& expected) {
+  const auto f = split(found), e = split(expected);
+  for (std::size_t i = 0; i < f.size() && i < e.size(); ++i)
+    if (f[i] != e[i])
+      return "column " + std::to_string(i + 1) + " is '" + std::string(f[i]) + "' where this recorder writes '" +
+             std::string(e[i]) + "'";
+  return std::to_string(f.size()) + " columns where this recorder writes " + std::to_string(e.size());
+}
+
+/// A run file checked for resuming: its header is the expected one, and `complete` bytes end in '\n'.
+struct CsvState {
+  std::filesystem::path path;
+  std::string header;
+  std::uintmax_t size{0}, complete{0};
+};
+
+CsvState inspect_csv(const std::filesystem::path& p, const std::string& header) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(p, ec))
+    throw std::runtime_error("cannot resume: '" + p.string() + "' does not exist");
+  std::ifstream in(p, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot resume: cannot read '" + p.string() + "'");
+  std::string first;
+  // A header without its '\n' was cut off while being written: it is not the header this recorder writes.
+  const bool whole_line = static_cast<bool>(std::getline(in, first)) && !in.eof();
+  if (!whole_line || first != header) {
+    const std::string why = first.empty() && !whole_line ? "the file is empty"
+                            : !whole_line                 ? "the header line is incomplete"
+                                                          : header_difference(first, header);
+    throw std::runtime_error("cannot resume: '" + p.string() + "': header differs from the one this recorder writes (" +
+                             why + ")");
+  }
+  CsvState s{p, header, std::filesystem::file_size(p), 0};
+  // The last '\n', searched from the end: the files can be large and only their tail matters here.
+  char buf[4096];
+  std::uintmax_t end = s.size;
+  while (end > 0 && s.complete == 0) {
+    const std::uintmax_t n = std::min<std::uintmax_t>(sizeof buf, end);
+    in.clear();
+    in.seekg(static_cast<std::streamoff>(end - n));
+    if (!in.read(buf, static_cast<std::streamsize>(n)))
+      throw std::runtime_error("cannot resume: cannot read '" + p.string() + "'");
+    for (std::uintmax_t i = n; i-- > 0;) {
+      if (buf[i] == '\n') {
+        s.complete = end - n + i + 1;
+        break;
+      }
+    }
+    end -= n;
+  }
+  return s;  // complete >= header.size() + 1: the header line ends in '\n'
+}
+
+/// The complete rows of a checked run file, one at a time, with parse errors naming file, line and column.
+class CsvRows {
+ public:
+  explicit CsvRows(const CsvState& f) : f_(f), names_(split(f_.header)), in_(f.path, std::ios::binary) {
+    std::string header;
+    std::getline(in_, header);
+    pos_ = header.size() + 1;
+  }
+
+  bool next() {
+    if (pos_ >= f_.complete || !std::getline(in_, line_)) return false;  // stops before a partial last line
+    pos_ += line_.size() + 1;
+    ++line_no_;
+    fields_ = split(line_);
+    if (fields_.size() != names_.size())
+      fail("has " + std::to_string(fields_.size()) + " fields, the header " + std::to_string(names_.size()));
+    return true;
+  }
+  bool empty_at(std::size_t col) const { return fields_[col].empty(); }
+  std::int64_t int_at(std::size_t col) const { return number<std::int64_t>(col); }
+  double double_at(std::size_t col) const { return number<double>(col); }
+
+ private:
+  template <class T>
+  T number(std::size_t col) const {
+    const std::string_view s = fields_[col];
+    T v{};
+    const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+    if (s.empty() || r.ec != std::errc{} || r.ptr != s.data() + s.size())
+      fail("column " + std::string(names_[col]) + " = '" + std::string(s) + "' is not a number");
+    return v;
+  }
+  [[noreturn]] void fail(const std::string& what) const {
+    throw std::runtime_error("cannot resume: '" + f_.path.string() + "' line " + std::to_string(line_no_) + ": " + what);
+  }
+
+  const CsvState& f_;
+  std::vector<std::string_view> names_;
+  std::ifstream in_;
+  std::string line_;
+  std::vector<std::string_view> fields_;
+  std::uintmax_t pos_{0};
+  std::int64_t line_no_{1};  // the header is line 1
+};
+
 }  // namespace
 
 void MetricsAccumulator::add(const core::StepRecord& r) {
-  const double e = (r.telemetry.p_desired_m - r.tool.p_m).norm();
-  if (!std::isfinite(e) || !r.telemetry.sigma_hat_mps2.allFinite() || !std::isfinite(r.telemetry.thrust_n) ||
-      !r.cable.force_on_tool_n.allFinite() || !r.base.p_m.allFinite()) {
+  add(r.tool, r.telemetry, r.cable.force_on_tool_n, r.base.p_m);
+}
+
+void MetricsAccumulator::add(const core::VehicleSample& tool, const core::ToolTelemetry& telemetry,
+                             const std::optional<core::Vec2>& cable_force_on_tool_n,
+                             const std::optional<core::Vec2>& p_base_m) {
+  const double e = (telemetry.p_desired_m - tool.p_m).norm();
+  if (!std::isfinite(e) || !telemetry.sigma_hat_mps2.allFinite() || !std::isfinite(telemetry.thrust_n) ||
+      (cable_force_on_tool_n && !cable_force_on_tool_n->allFinite()) || (p_base_m && !p_base_m->allFinite())) {
     ++non_finite_;
     return;
   }
@@ -54,7 +265,7 @@ void MetricsAccumulator::add(const core::StepRecord& r) {
   if (e > max_) max_ = e;
   last_ = e;
   // Window [5 s, 10 s], robust to rounding of k * T.
-  if (r.tool.t_s >= 5.0 - 1e-9 && r.tool.t_s <= 10.0 + 1e-9) {
+  if (tool.t_s >= 5.0 - 1e-9 && tool.t_s <= 10.0 + 1e-9) {
     sum_sq_5_10_ += e * e;
     ++n_5_10_;
   }
@@ -82,75 +293,122 @@ RunRecorder::RunRecorder(const std::filesystem::path& dir, const core::Scenario&
   std::error_code ec;
   std::filesystem::create_directories(dir_, ec);
   if (ec) throw std::runtime_error("cannot create run folder '" + dir_.string() + "': " + ec.message());
-  tool_ = open_csv(dir_ / "tool.csv",
-                   "step,t_s,xd_m,yd_m,x_m,y_m,ex_m,ey_m,error_m,beta_rad,beta_c_rad,thrust_n,torque_nm,"
-                   "sigma_x_true_mps2,sigma_y_true_mps2,sigma_x_hat_mps2,sigma_y_hat_mps2,sigma_beta_hat_radps2,"
-                   "catenary_tx_n,catenary_ty_n,cable_fx_on_tool_n,cable_fy_on_tool_n,base_x_m,base_y_m,"
-                   "catenary_status");
-  base_ = open_csv(dir_ / "base.csv", "step,t_s,x_m,y_m,vx_mps,vy_mps,beta_rad,omega_radps,cable_fx_on_base_n,cable_fy_on_base_n");
-  std::string h = "step,t_s,fx_on_base_n,fy_on_base_n,fx_on_tool_n,fy_on_tool_n,status";
-  for (int i = 0; i <= segments_; ++i) {
-    const std::string idx = std::to_string(i);
-    h.append(",node").append(idx).append("_x_m,node").append(idx).append("_y_m");
-  }
-  cable_ = open_csv(dir_ / "cable.csv", h);
+  tool_ = open_csv(dir_ / "tool.csv", tool_header());
+  base_ = open_csv(dir_ / "base.csv", base_header());
+  cable_ = open_csv(dir_ / "cable.csv", cable_header(segments_));
   buf_.reserve(1024);
+}
+
+RunRecorder::RunRecorder(Resumed, const std::filesystem::path& dir, const core::Scenario& scenario)
+    : dir_(dir),
+      segments_(scenario.cable.segments),
+      tool_(open_for_append(dir / "tool.csv")),
+      base_(open_for_append(dir / "base.csv")),
+      cable_(open_for_append(dir / "cable.csv")) {
+  buf_.reserve(1024);
+}
+
+std::unique_ptr<RunRecorder> RunRecorder::resume(const std::filesystem::path& dir, const core::Scenario& scenario,
+                                                 std::int64_t* last_step) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec))
+    throw std::runtime_error("cannot resume: run folder '" + dir.string() + "' does not exist");
+  // Everything is checked and parsed before any file is changed, so a refused resume leaves the folder as it was.
+  const CsvState tool = inspect_csv(dir / "tool.csv", tool_header());
+  const CsvState base = inspect_csv(dir / "base.csv", base_header());
+  const CsvState cable = inspect_csv(dir / "cable.csv", cable_header(scenario.cable.segments));
+
+  // The metrics' finite check on the base position reads base.csv. Only the steps where it fails matter
+  // (a finite or a missing base position passes), so only those are kept, not every row.
+  std::unordered_set<std::int64_t> non_finite_base;
+  {
+    const std::size_t c_step = column_of(base.header, "step"), c_x = column_of(base.header, "x_m"),
+                      c_y = column_of(base.header, "y_m");
+    CsvRows rows(base);
+    while (rows.next()) {
+      const std::int64_t step = rows.int_at(c_step);
+      if (!std::isfinite(rows.double_at(c_x)) || !std::isfinite(rows.double_at(c_y))) non_finite_base.insert(step);
+    }
+  }
+
+  MetricsAccumulator metrics;
+  std::int64_t last = -1;
+  {
+    const std::string& h = tool.header;
+    const std::size_t c_step = column_of(h, "step"), c_t = column_of(h, "t_s"), c_xd = column_of(h, "xd_m"),
+                      c_yd = column_of(h, "yd_m"), c_x = column_of(h, "x_m"), c_y = column_of(h, "y_m"),
+                      c_thrust = column_of(h, "thrust_n"), c_sx = column_of(h, "sigma_x_hat_mps2"),
+                      c_sy = column_of(h, "sigma_y_hat_mps2"), c_fx = column_of(h, "cable_fx_on_tool_n"),
+                      c_fy = column_of(h, "cable_fy_on_tool_n");
+    CsvRows rows(tool);
+    while (rows.next()) {
+      // The numbers were written in shortest round-trip form, so these are the recorded doubles exactly.
+      core::VehicleSample t;
+      t.step = rows.int_at(c_step);
+      t.t_s = rows.double_at(c_t);
+      t.p_m = core::Vec2(rows.double_at(c_x), rows.double_at(c_y));
+      core::ToolTelemetry tl;
+      tl.p_desired_m = core::Vec2(rows.double_at(c_xd), rows.double_at(c_yd));
+      tl.thrust_n = rows.double_at(c_thrust);
+      tl.sigma_hat_mps2 = core::Vec2(rows.double_at(c_sx), rows.double_at(c_sy));
+      std::optional<core::Vec2> force;  // both fields empty: the cable sample was missing
+      if (!rows.empty_at(c_fx) || !rows.empty_at(c_fy)) force = core::Vec2(rows.double_at(c_fx), rows.double_at(c_fy));
+      std::optional<core::Vec2> p_base;
+      if (non_finite_base.count(t.step)) p_base = core::Vec2(NAN, NAN);
+      metrics.add(t, tl, force, p_base);
+      last = std::max(last, t.step);
+    }
+  }
+
+  for (const CsvState* f : {&tool, &base, &cable}) {
+    if (f->complete == f->size) continue;
+    std::filesystem::resize_file(f->path, f->complete, ec);  // cut the line a killed process left half-written
+    if (ec) throw std::runtime_error("cannot resume: cannot truncate '" + f->path.string() + "': " + ec.message());
+  }
+  std::unique_ptr<RunRecorder> rec(new RunRecorder(Resumed{}, dir, scenario));
+  rec->metrics_ = metrics;
+  if (last_step) *last_step = last;
+  return rec;
 }
 
 RunRecorder::~RunRecorder() { flush(); }
 
 void RunRecorder::record(const core::StepRecord& r) {
-  const auto& tl = r.telemetry;
-  const auto& t = r.tool;
-  buf_.clear();
-  put(buf_, t.step);
-  put(buf_, t.t_s);
-  put(buf_, tl.p_desired_m);
-  put(buf_, t.p_m);
-  const core::Vec2 e = tl.p_desired_m - t.p_m;
-  put(buf_, e);
-  put(buf_, e.norm());
-  put(buf_, t.beta_rad);
-  put(buf_, tl.beta_c_rad);
-  put(buf_, tl.thrust_n);
-  put(buf_, tl.torque_nm);
-  put(buf_, tl.sigma_true_mps2);
-  put(buf_, tl.sigma_hat_mps2);
-  put(buf_, tl.sigma_beta_hat_radps2);
-  put(buf_, tl.catenary_tension_n);
-  put(buf_, r.cable.force_on_tool_n);
-  put(buf_, tl.base_position_used_m);
-  buf_ += core::to_string(tl.catenary_status);
-  buf_.push_back(',');
-  end_row(buf_);
+  tool_row(buf_, r.tool, r.telemetry, &r.cable.force_on_tool_n);
   tool_ << buf_;
-
-  buf_.clear();
-  put(buf_, r.base.step);
-  put(buf_, r.base.t_s);
-  put(buf_, r.base.p_m);
-  put(buf_, r.base.v_mps);
-  put(buf_, r.base.beta_rad);
-  put(buf_, r.base.omega_radps);
-  put(buf_, r.cable.force_on_base_n);
-  end_row(buf_);
+  base_row(buf_, r.base, &r.cable.force_on_base_n);
   base_ << buf_;
-
-  buf_.clear();
-  put(buf_, r.cable.step);
-  put(buf_, r.cable.t_s);
-  put(buf_, r.cable.force_on_base_n);
-  put(buf_, r.cable.force_on_tool_n);
-  buf_ += core::to_string(r.cable.status);
-  buf_.push_back(',');
-  for (int i = 0; i <= segments_; ++i) {
-    const auto idx = static_cast<std::size_t>(i);
-    put(buf_, idx < r.cable.nodes_m.size() ? r.cable.nodes_m[idx] : core::Vec2(NAN, NAN));
-  }
-  end_row(buf_);
+  cable_row(buf_, r.cable, segments_);
   cable_ << buf_;
-
   metrics_.add(r);
+  count_row();
+}
+
+void RunRecorder::record(const PartialRecord& r) {
+  if (r.tool && r.telemetry) {
+    tool_row(buf_, *r.tool, *r.telemetry, r.cable ? &r.cable->force_on_tool_n : nullptr);
+    tool_ << buf_;
+    metrics_.add(*r.tool, *r.telemetry, r.cable ? std::optional(r.cable->force_on_tool_n) : std::nullopt,
+                 r.base ? std::optional(r.base->p_m) : std::nullopt);
+  } else {
+    ++gaps_.tool;
+  }
+  if (r.base) {
+    base_row(buf_, *r.base, r.cable ? &r.cable->force_on_base_n : nullptr);
+    base_ << buf_;
+  } else {
+    ++gaps_.base;
+  }
+  if (r.cable) {
+    cable_row(buf_, *r.cable, segments_);
+    cable_ << buf_;
+  } else {
+    ++gaps_.cable;
+  }
+  count_row();
+}
+
+void RunRecorder::count_row() {
   if (++since_flush_ >= kFlushEvery) flush();
 }
 

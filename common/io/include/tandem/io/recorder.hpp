@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
+#include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -26,10 +28,15 @@ struct TrackingMetrics {
 };
 nlohmann::json to_json(const TrackingMetrics& m);
 
-/// Accumulates ||q1^d - q1|| over the whole run and over 5 s <= t <= 10 s.
+/// Accumulates ||q1^d - q1|| over the whole run and over 5 s <= t <= 10 s. A step whose error, sigma_hat,
+/// thrust, cable force on the tool or base position is not finite counts in non_finite_values instead.
 class MetricsAccumulator {
  public:
   void add(const core::StepRecord& r);
+  /// The same for a step whose cable sample or base sample is missing: the finiteness of the cable force on
+  /// the tool (N) and of the base position (m) is checked only for the parts given.
+  void add(const core::VehicleSample& tool, const core::ToolTelemetry& telemetry,
+           const std::optional<core::Vec2>& cable_force_on_tool_n, const std::optional<core::Vec2>& p_base_m);
   TrackingMetrics result() const;
 
  private:
@@ -37,26 +44,61 @@ class MetricsAccumulator {
   std::int64_t n_{0}, n_5_10_{0}, non_finite_{0};
 };
 
+/// One step as far as it arrived (a participant may have stopped publishing). All parts belong to the same step.
+struct PartialRecord {
+  std::optional<core::VehicleSample> tool, base;
+  std::optional<core::CableSample> cable;
+  std::optional<core::ToolTelemetry> telemetry;
+};
+
+/// Steps whose row a recorder could not write, per file (record() calls with that row's parts missing).
+struct RowGaps {
+  std::int64_t tool{0}, base{0}, cable{0};
+};
+
 class RunRecorder {
  public:
-  /// Creates dir (and parents) and the three CSV files with their headers. Throws std::runtime_error.
+  /// Creates dir (and parents) and the three CSV files with their headers (existing files are truncated).
+  /// Throws std::runtime_error.
   RunRecorder(const std::filesystem::path& dir, const core::Scenario& scenario);
+
+  /// Continues the run folder dir written by a recorder for the same scenario: checks the three headers,
+  /// cuts off a partial last line (a process killed mid-write), rebuilds the tracking metrics from the rows
+  /// of tool.csv (the base-position check from base.csv, matched by step) and opens the files for appending.
+  /// *last_step (if not null) receives the largest step in tool.csv, -1 if it has no rows. Throws
+  /// std::runtime_error naming the folder or file when it is missing, its header differs, or a row of
+  /// tool.csv / base.csv cannot be parsed (with the line number); the files are unchanged then.
+  /// gaps() of the result counts only this recorder's own record() calls.
+  static std::unique_ptr<RunRecorder> resume(const std::filesystem::path& dir, const core::Scenario& scenario,
+                                             std::int64_t* last_step);
   ~RunRecorder();
   RunRecorder(const RunRecorder&) = delete;
   RunRecorder& operator=(const RunRecorder&) = delete;
 
   /// Appends one row to each file. Rows reach the disk at least every flush_every steps.
   void record(const core::StepRecord& r);
+  /// Writes what the parts allow, byte-identical to record(StepRecord) when all are present:
+  /// - tool.csv iff tool and telemetry are present; cable_f{x,y}_on_tool_n left empty without cable;
+  /// - base.csv iff base is present; cable_f{x,y}_on_base_n left empty without cable;
+  /// - cable.csv iff cable is present.
+  /// The metrics take the step iff tool and telemetry are present. Each row not written counts in gaps().
+  void record(const PartialRecord& r);
   void flush();
   TrackingMetrics metrics() const { return metrics_.result(); }
+  RowGaps gaps() const { return gaps_; }
   const std::filesystem::path& dir() const { return dir_; }
 
  private:
+  struct Resumed {};
+  RunRecorder(Resumed, const std::filesystem::path& dir, const core::Scenario& scenario);
+  void count_row();
+
   std::filesystem::path dir_;
   int segments_;
   std::ofstream tool_, base_, cable_;
   std::string buf_;
   MetricsAccumulator metrics_;
+  RowGaps gaps_;
   std::int64_t since_flush_{0};
 };
 
