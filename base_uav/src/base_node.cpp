@@ -3,6 +3,7 @@
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/steady_timer.hpp>
 
+#include "tandem/core/catenary.hpp"
 #include "tandem/dds/convert.hpp"
 #include "tandem/io/scenario_yaml.hpp"
 
@@ -185,9 +186,10 @@ void BaseNode::apply_commands(std::int64_t step) {
   }
 }
 
-std::string BaseNode::check_abort_locked() const {
+std::string BaseNode::check_abort_locked(bool lost_peers_end_the_run) const {
   if (sync_.interrupted.load()) return "interrupted";
   if (session_->stop()) return "stopped by the ground station: " + session_->stop()->message().to_string();
+  if (!lost_peers_end_the_run) return "";
   return session_->lost_peer({td::Role::kCable, td::Role::kTool, td::Role::kGroundStation});
 }
 
@@ -223,9 +225,9 @@ int BaseNode::run_lockstep() {
     auto flow_ok = [this] { return k_ + 1 < session_->recorded_steps() + td::kRecorderWindowSteps; };
     const auto st = td::wait_step(
         lk, sync_.cv, timing, [&] { return ready_locked() && flow_ok(); },
-        [this] { return !check_abort_locked().empty(); }, resend);
+        [this] { return !check_abort_locked(true).empty(); }, resend);
     if (st == td::WaitStatus::kStopped) {
-      error = check_abort_locked();
+      error = check_abort_locked(true);
       break;
     }
     if (st == td::WaitStatus::kTimedOut) {
@@ -300,6 +302,8 @@ int BaseNode::run_realtime() {
   boost::asio::steady_timer timer(io);
   const auto t0 = join.t0;  // the ground station's start time: the same instant for every participant
   std::string error;
+  const auto stale_steps = std::max<std::int64_t>(1, std::llround(opts_.stale_after_s / dt));
+  bool on_estimate = false, tool_stale = false;
   for (std::int64_t k = 0; k < n; ++k) {
     lk.unlock();
     timer.expires_at(t0 + k * period);
@@ -309,9 +313,9 @@ int BaseNode::run_realtime() {
     lk.lock();
     if (k == 0) {  // the first cable sample needs our first state: wait for it once (bounded)
       sync_.cv.wait_for(lk, std::chrono::duration<double>(opts_.peer_timeout_s),
-                        [this] { return (latest_cable_ && (latest_tool_ || !needs_tool_)) || !check_abort_locked().empty(); });
+                        [this] { return (latest_cable_ && (latest_tool_ || !needs_tool_)) || !check_abort_locked(false).empty(); });
     }
-    if (std::string why = check_abort_locked(); !why.empty()) {
+    if (std::string why = check_abort_locked(false); !why.empty()) {
       error = why;
       break;
     }
@@ -321,19 +325,40 @@ int BaseNode::run_realtime() {
               " within " + std::to_string(opts_.peer_timeout_s) + " s of the start";
       break;
     }
-    const double cable_age = td::sample_age_s(k, latest_cable_->step, dt);
     if (!needs_tool_) latest_tool_->step = k;
-    const double tool_age = td::sample_age_s(k, latest_tool_->step, dt);
-    if (std::max(cable_age, tool_age) > opts_.peer_timeout_s) {
-      error = std::string("step ") + std::to_string(k) + ": " + (cable_age > tool_age ? "CableState" : "tool VehicleState") +
-              " older than " + std::to_string(opts_.peer_timeout_s) + " s";
-      break;
+    // A stopped stream does not end a real-time run (the vehicle keeps flying): the latest tool state is used,
+    // and without CableState the dynamic base holds the quasi-static catenary force (the kinematic base
+    // ignores the cable).
+    const bool cable_fresh = k - latest_cable_->step <= stale_steps;
+    const bool tool_fresh = k - latest_tool_->step <= stale_steps;
+    if (cable_fresh == on_estimate) {
+      on_estimate = !cable_fresh;
+      if (on_estimate) log_.warn("step {}: no CableState since step {}{}", k, latest_cable_->step,
+                                 needs_tool_ ? ": the plant holds the catenary estimate" : "");
+      else log_.info("step {}: CableState back (step {})", k, latest_cable_->step);
     }
-    stats_.max_sample_age_s = std::max({stats_.max_sample_age_s, cable_age, tool_age});
-    stats_.sum_sample_age_s += cable_age + tool_age;
-    stats_.age_samples += 2;
-    const core::CableSample cable = *latest_cable_;
+    if (tool_fresh == tool_stale) {
+      tool_stale = !tool_fresh;
+      if (tool_stale) log_.warn("step {}: no tool VehicleState since step {}", k, latest_tool_->step);
+      else log_.info("step {}: tool VehicleState back (step {})", k, latest_tool_->step);
+    }
+    const double tool_age = td::sample_age_s(k, latest_tool_->step, dt);
+    stats_.max_sample_age_s = std::max(stats_.max_sample_age_s, tool_age);
+    stats_.sum_sample_age_s += tool_age;
+    ++stats_.age_samples;
+    if (!on_estimate) {
+      const double cable_age = td::sample_age_s(k, latest_cable_->step, dt);
+      stats_.max_sample_age_s = std::max(stats_.max_sample_age_s, cable_age);
+      stats_.sum_sample_age_s += cable_age;
+      ++stats_.age_samples;
+    }
+    core::CableSample cable = *latest_cable_;
     const core::VehicleSample tool = *latest_tool_;
+    if (on_estimate) {
+      const core::CatenaryResult2 cat = core::solve_catenary(logic_.sample().p_m, tool.p_m, scenario_.catenary());
+      if (cat.status == core::CatenaryStatus::kOk) cable.force_on_base_n = cat.force_on_base_n;  // else: the last one
+      cable.step = k;
+    }
     lk.unlock();
     apply_commands(k);
     logic_.advance(cable, tool);

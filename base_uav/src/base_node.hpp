@@ -41,7 +41,8 @@ class BaseNode {
   void apply_commands(std::int64_t step);
   int run_lockstep();
   int run_realtime();
-  std::string check_abort_locked() const;
+  /// Why the run must end now ("" = go on): an interruption, the ground station's stop, and (lockstep) a lost peer.
+  std::string check_abort_locked(bool lost_peers_end_the_run) const;
 
   dds::NodeOptions opts_;
   core::Scenario scenario_;

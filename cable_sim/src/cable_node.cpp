@@ -102,9 +102,10 @@ void CableNode::resend_latest() {
   for (const auto& s : again) publish(s);
 }
 
-std::string CableNode::check_abort_locked() const {
+std::string CableNode::check_abort_locked(bool lost_peers_end_the_run) const {
   if (sync_.interrupted.load()) return "interrupted";
   if (session_->stop()) return "stopped by the ground station: " + session_->stop()->message().to_string();
+  if (!lost_peers_end_the_run) return "";
   return session_->lost_peer({td::Role::kBase, td::Role::kTool, td::Role::kGroundStation});
 }
 
@@ -128,10 +129,10 @@ int CableNode::run_lockstep() {
   std::string error;
   while (k_ < n) {
     const auto st = td::wait_step(
-        lk, sync_.cv, timing, [this] { return ready_locked(); }, [this] { return !check_abort_locked().empty(); },
+        lk, sync_.cv, timing, [this] { return ready_locked(); }, [this] { return !check_abort_locked(true).empty(); },
         resend);
     if (st == td::WaitStatus::kStopped) {
-      error = check_abort_locked();
+      error = check_abort_locked(true);
       break;
     }
     if (st == td::WaitStatus::kTimedOut) {
@@ -195,6 +196,8 @@ int CableNode::run_realtime() {
   // Half a period after the vehicles: their state k has normally arrived when the cable steps k.
   const auto t0 = join.t0 + period / 2;
   std::string error;
+  const auto stale_steps = std::max<std::int64_t>(1, std::llround(opts_.stale_after_s / dt));
+  bool base_stale = false, tool_stale = false;
   for (std::int64_t k = 0; k < n; ++k) {
     lk.unlock();
     timer.expires_at(t0 + k * period);
@@ -202,9 +205,9 @@ int CableNode::run_realtime() {
     lk.lock();
     if (k == 0) {
       sync_.cv.wait_for(lk, std::chrono::duration<double>(opts_.peer_timeout_s),
-                        [this] { return (latest_base_ && latest_tool_) || !check_abort_locked().empty(); });
+                        [this] { return (latest_base_ && latest_tool_) || !check_abort_locked(false).empty(); });
     }
-    if (std::string why = check_abort_locked(); !why.empty()) {
+    if (std::string why = check_abort_locked(false); !why.empty()) {
       error = why;
       break;
     }
@@ -213,14 +216,19 @@ int CableNode::run_realtime() {
               " within " + std::to_string(opts_.peer_timeout_s) + " s of the start";
       break;
     }
+    // A stopped vehicle stream does not end a real-time run: the cable keeps its end where it was last seen.
+    for (const bool is_base : {true, false}) {
+      const auto& latest = is_base ? latest_base_ : latest_tool_;
+      bool& stale = is_base ? base_stale : tool_stale;
+      const bool fresh = k - latest->step <= stale_steps;
+      if (fresh != stale) continue;
+      stale = !fresh;
+      const char* who = is_base ? "tandem-base-uav" : "tandem-tool-uav";
+      if (stale) log_.warn("step {}: no VehicleState from {} since step {}: its end stays where it was", k, who, latest->step);
+      else log_.info("step {}: VehicleState from {} back (step {})", k, who, latest->step);
+    }
     const double base_age = td::sample_age_s(k, latest_base_->step, dt);
     const double tool_age = td::sample_age_s(k, latest_tool_->step, dt);
-    if (std::max(base_age, tool_age) > opts_.peer_timeout_s) {
-      error = "step " + std::to_string(k) + ": VehicleState from " +
-              std::string(base_age > tool_age ? "tandem-base-uav" : "tandem-tool-uav") + " older than " +
-              std::to_string(opts_.peer_timeout_s) + " s";
-      break;
-    }
     stats_.max_sample_age_s = std::max({stats_.max_sample_age_s, base_age, tool_age});
     stats_.sum_sample_age_s += base_age + tool_age;
     stats_.age_samples += 2;

@@ -1,6 +1,8 @@
 #include "ground_station.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <fstream>
@@ -78,7 +80,8 @@ GroundStation::~GroundStation() {
 // ---- DDS callbacks: validate, store, notify ----
 
 template <class T>
-bool GroundStation::store_locked(std::int64_t step, std::optional<T> Partial::*field, const T& value) {
+bool GroundStation::store_locked(Stream stream, std::int64_t step, std::optional<T> Partial::*field, const T& value) {
+  if (step > last_step_[stream]) last_step_[stream] = step;
   if (step < next_) {
     ++drops_.duplicate;  // already recorded (a lockstep resend)
     return false;
@@ -107,7 +110,8 @@ void GroundStation::on_vehicle(const msg::VehicleState& m, core::VehicleId topic
       drops_.count(v);
       return;
     }
-    wake = store_locked(s.step, id == core::VehicleId::kBase ? &Partial::base : &Partial::tool, s);
+    wake = id == core::VehicleId::kBase ? store_locked(kBaseState, s.step, &Partial::base, s)
+                                        : store_locked(kToolState, s.step, &Partial::tool, s);
   }
   if (wake) sync_.cv.notify_all();
 }
@@ -123,7 +127,7 @@ void GroundStation::on_cable(const msg::CableState& m) {
       drops_.count(v);
       return;
     }
-    wake = store_locked(s.step, &Partial::cable, s);
+    wake = store_locked(kCableState, s.step, &Partial::cable, s);
   }
   if (wake) sync_.cv.notify_all();
 }
@@ -138,7 +142,7 @@ void GroundStation::on_telemetry(const msg::ToolTelemetry& m) {
       drops_.count(v);
       return;
     }
-    wake = store_locked(t.step, &Partial::telemetry, t);
+    wake = store_locked(kTelemetry, t.step, &Partial::telemetry, t);
   }
   if (wake) sync_.cv.notify_all();
 }
@@ -262,7 +266,9 @@ std::string GroundStation::wait_for_peers(std::unique_lock<std::mutex>& lk) {
   log_.info("waiting for tandem-base-uav, tandem-tool-uav, tandem-cable-sim on domain {} (scenario {} {})",
             opts_.domain, scenario_.name, hash_);
   std::string last_missing;
+  std::optional<Clock::time_point> running_seen;
   for (;;) {
+    std::optional<msg::RunControl> running;  // a peer's RUN_RUNNING: a real-time run is in progress
     if (sync_.interrupted.load()) return "interrupted while waiting for the participants";
     // Missing: not announced (the cause); not ready: announced, waiting for their own peers (a consequence).
     std::vector<std::string> missing, not_ready;
@@ -282,8 +288,34 @@ std::string GroundStation::wait_for_peers(std::unique_lock<std::mutex>& lk) {
                td::to_string(opts_.mode);
       }
       if (p.last->state() == msg::RUN_ABORT) return name + " gave up: " + p.last->message().to_string();
+      if (p.last->state() == msg::RUN_RUNNING) {
+        if (opts_.mode == td::Mode::kLockstep)
+          return name + " is already stepping lockstep run " + p.last->run_id().to_string() +
+                 " (a lockstep run stops once it loses its ground station; start the participants again)";
+        if (!running) running = p.last;
+        else if (running->run_id() != p.last->run_id())
+          return "participants run different runs (" + running->run_id().to_string() + ", " + p.last->run_id().to_string() + ")";
+        continue;
+      }
       if (p.last->state() != msg::RUN_READY) not_ready.push_back(name);
     }
+    // A real-time run in progress (this ground station was restarted): rejoin it once both vehicles are seen
+    // running and the recorder's readers of their states have matched; the cable simulator is waited for
+    // briefly (it may be the one that is gone: then its stream raises the alarm).
+    if (running) {
+      const auto& base = session_->peer(td::Role::kBase);
+      const auto& tool = session_->peer(td::Role::kTool);
+      const bool vehicles = base.in_state(msg::RUN_RUNNING) && tool.in_state(msg::RUN_RUNNING) &&
+                            vehicle_reader_->matched() >= 1 && tool_vehicle_reader_->matched() >= 1 &&
+                            telemetry_reader_->matched() >= 1;
+      if (!running_seen) running_seen = Clock::now();
+      const bool cable = session_->peer(td::Role::kCable).in_state(msg::RUN_RUNNING) && cable_reader_->matched() >= 1;
+      if (vehicles && (cable || Clock::now() - *running_seen > std::chrono::seconds(2))) {
+        rejoin_ = running;
+        return "";
+      }
+    }
+    if (running) not_ready.push_back("rejoining run " + running->run_id().to_string() + ": the vehicles' streams");
     if (missing.empty() && not_ready.empty() && !endpoints_matched()) not_ready.push_back("the ground station's endpoints");
     if (missing.empty() && not_ready.empty()) return "";
     auto join = [](const std::vector<std::string>& v) {
@@ -319,28 +351,98 @@ std::string GroundStation::missing_for_locked(std::int64_t step) const {
   return s;
 }
 
+namespace {
+const char* stream_name(int s) {
+  static const char* const names[] = {"VehicleState from tandem-base-uav", "VehicleState from tandem-tool-uav",
+                                      "CableState from tandem-cable-sim", "ToolTelemetry from tandem-tool-uav"};
+  return names[s];
+}
+td::Role stream_role(int s) {
+  static const td::Role roles[] = {td::Role::kBase, td::Role::kTool, td::Role::kCable, td::Role::kTool};
+  return roles[s];
+}
+}  // namespace
+
+void GroundStation::update_alarms_locked(std::int64_t now_step) {  // now_step: the newest step of any stream
+  const auto stale_steps = std::max<std::int64_t>(1, std::llround(opts_.stale_after_s / scenario_.control_period_s));
+  for (int st = 0; st < kStreams; ++st) {
+    Alarm* open = nullptr;
+    for (auto& a : alarms_)
+      if (a.stream == st && !a.cleared_at_step) open = &a;
+    const auto& peer = session_->peer(stream_role(st));
+    // Fresh: its newest step is within stale_after of the newest step of any stream. Relative, not against the
+    // clock: when this process or the transport is late, every stream is late together and none has stopped.
+    // (All streams stopping at once is the recorder's stall backstop.) A stream that never arrived since this
+    // ground station rejoined counts from the join.
+    const std::int64_t newest = std::max(last_step_[st], joined_at_step_);
+    const bool stale = now_step - newest > stale_steps || peer.lost;
+    if (stale && !open) {
+      std::string detail = std::string("no ") + stream_name(st) + " since step " + std::to_string(last_step_[st]);
+      if (peer.lost) detail += " (" + std::string(td::participant_name(stream_role(st))) + " lost: " + peer.lost_detail + ")";
+      if (st == kCableState) detail += "; the tool flies on its catenary estimate";
+      alarms_.push_back({static_cast<Stream>(st), now_step, detail, std::nullopt});
+      log_.error("ALARM at step {}: {}", now_step, detail);
+      std::printf("ALARM at step %lld: %s\n", static_cast<long long>(now_step), detail.c_str());
+      std::fflush(stdout);
+    } else if (!stale && open) {
+      open->cleared_at_step = now_step;
+      log_.info("alarm cleared at step {}: {} again", now_step, stream_name(st));
+    }
+  }
+}
+
 std::string GroundStation::record(std::unique_lock<std::mutex>& lk, bool* operator_stop) {
   const std::int64_t n = scenario_.steps();
+  const bool realtime = opts_.mode == td::Mode::kRealtime;
+  const double dt = scenario_.control_period_s;
   // A healthy peer reports a stall itself within its peer timeout; this is the backstop.
   const auto stall = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(opts_.peer_timeout_s + 1.0));
+  // Real time: a step is recorded once complete, or with what arrived once the clock is this far past it.
+  const auto lag_steps = std::max<std::int64_t>(1, std::llround(2.0 * opts_.stale_after_s / dt));
+  // The peers that may still send: once none is left (each lost or done), what is held is all there will be.
+  auto all_finished = [this] {
+    for (td::Role r : kPeers) {
+      const auto& p = session_->peer(r);
+      if (!(p.lost || p.in_state(msg::RUN_DONE) || p.in_state(msg::RUN_ABORT))) return false;
+    }
+    return true;
+  };
   auto last_progress = Clock::now();
-  std::vector<core::StepRecord> ready;
+  std::vector<io::PartialRecord> ready;
   while (next_ < n) {
+    const std::int64_t newest = *std::max_element(std::begin(last_step_), std::end(last_step_));
+    const bool finished = realtime && all_finished();
+    // Real time: a step may be recorded incomplete once every stream has moved this far past it.
+    const std::int64_t settled = finished ? n : newest - lag_steps;
     while (next_ < n) {
       auto it = partial_.find(next_);
-      if (it == partial_.end() || !it->second.complete()) break;
-      ready.push_back({*it->second.tool, *it->second.base, *it->second.cable, *it->second.telemetry});
+      const bool complete = it != partial_.end() && it->second.complete();
+      if (!complete && !(realtime && next_ < settled)) break;
+      if (it == partial_.end()) {
+        // Nothing at all of this step (this ground station was not there): skip to the next step held.
+        const auto held = partial_.lower_bound(next_);
+        const std::int64_t to = std::min({held == partial_.end() ? settled : held->first, settled, n});
+        if (to <= next_) break;
+        missing_steps_ += to - next_;
+        next_ = to;
+        continue;
+      }
+      const Partial& p = it->second;
+      ready.push_back({p.tool, p.base, p.cable, p.telemetry});
+      if (p.telemetry && p.telemetry->cable_estimated) ++estimated_steps_;
       partial_.erase(it);
-      latest_t_s_ = ready.back().tool.t_s;
+      if (ready.back().tool) latest_t_s_ = ready.back().tool->t_s;
       ++next_;
     }
+    if (realtime && newest >= 0) update_alarms_locked(newest);
     if (!ready.empty()) {
       lk.unlock();
       std::string error;
       for (const auto& r : ready) {
-        recorder_->record(r);
-        if (r.cable.status != core::CableStatus::kOk && error.empty())  // as the in-process run: stop there
-          error = std::string("cable: ") + core::to_string(r.cable.status) + " at step " + std::to_string(r.cable.step);
+        if (r.tool && r.base && r.cable && r.telemetry) recorder_->record(core::StepRecord{*r.tool, *r.base, *r.cable, *r.telemetry});
+        else recorder_->record(r);
+        if (r.cable && r.cable->status != core::CableStatus::kOk && error.empty())  // as the in-process run: stop there
+          error = std::string("cable: ") + core::to_string(r.cable->status) + " at step " + std::to_string(r.cable->step);
       }
       ready.clear();
       if (next_ / td::kRecorderProgressEvery != reported_ / td::kRecorderProgressEvery) {
@@ -363,13 +465,20 @@ std::string GroundStation::record(std::unique_lock<std::mutex>& lk, bool* operat
       const auto& p = session_->peer(r);
       if (p.in_state(msg::RUN_ABORT)) return std::string(td::participant_name(r)) + " stopped: " + p.last->message().to_string();
     }
-    if (std::string lost = session_->lost_peer({td::Role::kBase, td::Role::kTool, td::Role::kCable}); !lost.empty())
-      return "lost " + lost;
+    if (!realtime) {
+      if (std::string lost = session_->lost_peer({td::Role::kBase, td::Role::kTool, td::Role::kCable}); !lost.empty())
+        return "lost " + lost;
+    } else {
+      // Real time: a lost peer raises its streams' alarms and the run goes on, unless nobody is left to step it.
+      if (finished && next_ < n && partial_.empty()) {
+        return "every participant is gone or done at step " + std::to_string(next_) + " of " + std::to_string(n);
+      }
+    }
     if (Clock::now() - last_progress > stall) {
       return "no progress for " + std::to_string(opts_.peer_timeout_s + 1.0) + " s at step " + std::to_string(next_) +
              ": missing " + missing_for_locked(next_);
     }
-    sync_.cv.wait_for(lk, std::chrono::milliseconds(50));
+    sync_.cv.wait_for(lk, std::chrono::milliseconds(realtime ? 10 : 50));
   }
   return "";
 }
@@ -411,6 +520,16 @@ nlohmann::json GroundStation::extras_locked(bool ok, const std::string& error, b
     if (p.lost) j["lost"] = p.lost_detail;
     parts[td::participant_name(r)] = j;
   }
+  nlohmann::json alarms = nlohmann::json::array();
+  for (const auto& a : alarms_) {
+    alarms.push_back({{"stream", stream_name(a.stream)},
+                      {"participant", td::participant_name(stream_role(a.stream))},
+                      {"raised_at_step", a.raised_at_step},
+                      {"raised_at_s", static_cast<double>(a.raised_at_step) * scenario_.control_period_s},
+                      {"detail", a.detail},
+                      {"cleared_at_step", a.cleared_at_step ? nlohmann::json(*a.cleared_at_step) : nlohmann::json(nullptr)}});
+  }
+  const io::RowGaps gaps = recorder_ ? recorder_->gaps() : io::RowGaps{};
   nlohmann::json cmds = nlohmann::json::array();
   for (const auto& [id, c] : commands_) cmds.push_back(c.log);
   const double sps = wall_time_s_ > 0 ? static_cast<double>(next_) / wall_time_s_ : 0.0;
@@ -435,7 +554,38 @@ nlohmann::json GroundStation::extras_locked(bool ok, const std::string& error, b
             {"bad_time", drops_.bad_time},
             {"bad_id", drops_.bad_id}}},
           {"participants", parts},
-          {"commands", cmds}};
+          {"commands", cmds},
+          {"alarms", alarms},
+          {"steps_missing", missing_steps_},
+          {"row_gaps", {{"tool", gaps.tool}, {"base", gaps.base}, {"cable", gaps.cable}}},
+          {"tool_on_catenary_estimate_steps", estimated_steps_},
+          {"rejoined", rejoin_ ? nlohmann::json{{"at_step", joined_at_step_}, {"rows_on_disk_before", resumed_rows_}}
+                               : nlohmann::json(nullptr)}};
+}
+
+std::string GroundStation::open_recorder() {
+  namespace fs = std::filesystem;
+  const fs::path info = dir_ / "run.json";
+  try {
+    if (rejoin_ && fs::exists(info)) {
+      nlohmann::json j;
+      std::ifstream(info) >> j;
+      const std::string folder_run = j.value("run_id", std::string());
+      if (folder_run != run_id_)
+        return dir_.string() + " holds run " + folder_run + ", not run " + run_id_ + ": pass another --out";
+      std::int64_t last = -1;
+      recorder_ = io::RunRecorder::resume(dir_, scenario_, &last);
+      resumed_rows_ = last + 1;
+      return "";
+    }
+    recorder_ = std::make_unique<io::RunRecorder>(dir_, scenario_);
+    const nlohmann::json j = {{"run_id", run_id_}, {"scenario", scenario_.name}, {"scenario_hash", hash_},
+                              {"mode", td::to_string(opts_.mode)}, {"start_time_ns", start_ns_}};
+    std::ofstream(info) << j.dump(2) << "\n";
+  } catch (const std::exception& e) {
+    return std::string("run folder ") + dir_.string() + ": " + e.what();
+  }
+  return "";
 }
 
 int GroundStation::run() {
@@ -452,17 +602,28 @@ int GroundStation::run() {
     return 1;
   }
   controller_ = session_->peer(td::Role::kTool).last->controller().to_string();
-  run_id_ = timestamp_run_id();
+  run_id_ = rejoin_ ? rejoin_->run_id().to_string() : timestamp_run_id();
   dir_ = opts_.out_dir.empty() ? std::filesystem::path("runs") / run_id_ : std::filesystem::path(opts_.out_dir);
+  // Real time: step 0 runs at the same instant everywhere, a little after the start reaches everyone.
+  const std::int64_t start_ns = rejoin_ ? rejoin_->start_time_ns()
+                                        : td::system_now_ns() + (opts_.mode == td::Mode::kRealtime ? 100'000'000 : 0);
+  t0_ = td::steady_from_system_ns(start_ns);
+  start_ns_ = start_ns;
+  if (rejoin_) {
+    joined_at_step_ = std::max<std::int64_t>(
+        0, static_cast<std::int64_t>(std::chrono::duration<double>(Clock::now() - t0_).count() / scenario_.control_period_s));
+  }
   lk.unlock();
-  try {
-    recorder_ = std::make_unique<io::RunRecorder>(dir_, scenario_);
-  } catch (const std::exception& e) {
-    log_.error("{}", e.what());
-    session_->publish(msg::RUN_STOP, e.what(), false);
+  if (std::string why = open_recorder(); !why.empty()) {
+    log_.error("{}", why);
+    std::fprintf(stderr, "tandem-ground-station: %s\n", why.c_str());
+    // Rejoining, the participants keep their run: a stop from here would end it for a folder mistake.
+    if (!rejoin_) session_->publish(msg::RUN_STOP, why, false);
     return 1;
   }
-  if (!opts_.commands_file.empty()) {
+  if (!opts_.commands_file.empty() && rejoin_) {
+    log_.warn("commands file {} not sent: rejoining run {}, whose start already had them", opts_.commands_file, run_id_);
+  } else if (!opts_.commands_file.empty()) {
     std::ifstream f(opts_.commands_file);
     if (!f) {
       const std::string why = "cannot read commands file '" + opts_.commands_file + "'";
@@ -483,20 +644,31 @@ int GroundStation::run() {
   session_->set_run_id(run_id_);
   lk.lock();
   phase_ = Phase::kRunning;
+  next_ = std::max(next_, resumed_rows_);  // continue after the rows on disk
   lk.unlock();
-  log_.info("all participants ready (tool controller {}); starting run {} in {} mode into {}", controller_, run_id_,
-            td::to_string(opts_.mode), dir_.string());
-  std::printf("running %s: %lld steps, %s, recording into %s\n", scenario_.name.c_str(), scenario_.steps(),
-              td::to_string(opts_.mode), dir_.string().c_str());
+  if (rejoin_) {
+    log_.info("rejoining run {} (real time) at step {} into {}; {} steps already on disk", run_id_, joined_at_step_,
+              dir_.string(), resumed_rows_);
+    std::printf("rejoining %s run %s at step %lld of %lld, recording into %s\n", scenario_.name.c_str(), run_id_.c_str(),
+                static_cast<long long>(joined_at_step_), scenario_.steps(), dir_.string().c_str());
+  } else {
+    log_.info("all participants ready (tool controller {}); starting run {} in {} mode into {}", controller_, run_id_,
+              td::to_string(opts_.mode), dir_.string());
+    std::printf("running %s: %lld steps, %s, recording into %s\n", scenario_.name.c_str(), scenario_.steps(),
+                td::to_string(opts_.mode), dir_.string().c_str());
+  }
   std::fflush(stdout);
-  // Real time: step 0 runs at the same instant everywhere, a little after the start reaches everyone.
-  const std::int64_t start_ns = td::system_now_ns() + (opts_.mode == td::Mode::kRealtime ? 100'000'000 : 0);
+  const auto t0 = t0_;
   session_->set_start_time_ns(start_ns);
-  const auto t0 = td::steady_from_system_ns(start_ns);
-  session_->publish(msg::RUN_START, "start", true);
+  session_->publish(msg::RUN_START, rejoin_ ? "rejoined" : "start", true);
   lk.lock();
   bool operator_stop = false;
-  const std::string error = record(lk, &operator_stop);
+  std::string error = record(lk, &operator_stop);
+  if (error.empty() && !alarms_.empty()) {
+    error = "completed with " + std::to_string(alarms_.size()) + " alarm(s): ";
+    for (std::size_t i = 0; i < alarms_.size(); ++i)
+      error += (i ? "; " : "") + std::string("step ") + std::to_string(alarms_[i].raised_at_step) + ": " + alarms_[i].detail;
+  }
   wall_time_s_ = std::chrono::duration<double>(Clock::now() - t0).count();
   phase_ = Phase::kOver;
   const bool ok = error.empty();

@@ -52,6 +52,14 @@ class GroundStation {
     nlohmann::json log;
   };
   enum class Phase { kWaiting, kRunning, kOver };
+  /// Real time: one input stream, for the alarms (a stream that stops) and for the partial records.
+  enum Stream { kBaseState = 0, kToolState, kCableState, kTelemetry, kStreams };
+  struct Alarm {
+    Stream stream;
+    std::int64_t raised_at_step;
+    std::string detail;
+    std::optional<std::int64_t> cleared_at_step;
+  };
 
   void on_vehicle(const msg::VehicleState& m, core::VehicleId topic_vehicle);
   void on_cable(const msg::CableState& m);
@@ -59,10 +67,14 @@ class GroundStation {
   void on_ack(const msg::CommandAck& m);
   /// Stores one part of step `step`'s record (lock held); returns true if the next record is now complete.
   template <class T>
-  bool store_locked(std::int64_t step, std::optional<T> Partial::*field, const T& value);
+  bool store_locked(Stream stream, std::int64_t step, std::optional<T> Partial::*field, const T& value);
   bool endpoints_matched() const;
   std::string wait_for_peers(std::unique_lock<std::mutex>& lk);
   std::string record(std::unique_lock<std::mutex>& lk, bool* operator_stop);
+  /// Real time: raises or clears the alarm of each stream at step `now_step` (the wall clock's step).
+  void update_alarms_locked(std::int64_t now_step);
+  /// Opens the run folder: a new one, or (rejoining) the one the previous ground station left, continued.
+  std::string open_recorder();
   std::string missing_for_locked(std::int64_t step) const;
   void gather_reports(std::unique_lock<std::mutex>& lk);
   nlohmann::json extras_locked(bool ok, const std::string& error, bool operator_stop) const;
@@ -78,6 +90,12 @@ class GroundStation {
   std::filesystem::path dir_;
   std::unique_ptr<io::RunRecorder> recorder_;
   double wall_time_s_{0.0};
+  /// Rejoining a real-time run already in progress (a restarted ground station): a vehicle's RUN_RUNNING.
+  std::optional<msg::RunControl> rejoin_;
+  std::int64_t resumed_rows_{0};  // steps already on disk in the continued run folder
+  std::int64_t joined_at_step_{0};  // first step this ground station could see (rejoining: the clock's step then)
+  std::chrono::steady_clock::time_point t0_{};
+  std::int64_t start_ns_{0};  // the run's start time, system clock [ns]  // when step 0 ran (real time: the run's start time)
 
   // Guarded by sync_.mu:
   Phase phase_{Phase::kWaiting};
@@ -87,6 +105,10 @@ class GroundStation {
   double latest_t_s_{0.0};
   bool stop_requested_{false};
   dds::DropCounts drops_;
+  std::int64_t last_step_[kStreams]{-1, -1, -1, -1};  // newest step seen per stream
+  std::vector<Alarm> alarms_;
+  std::int64_t missing_steps_{0};     // real time: steps of which nothing arrived (e.g. while restarting)
+  std::int64_t estimated_steps_{0};   // recorded steps the tool flew on the catenary estimate
   std::uint64_t next_command_id_{0};
   std::map<std::uint64_t, SentCommand> commands_;
 

@@ -29,6 +29,7 @@ constexpr const char* kUsage =
     "  --join-timeout-s S      give up when a participant is not ready after S seconds (default 30);\n"
     "                          the error names who is missing\n"
     "  --peer-timeout-s S      peers' stall timeout; the ground station's own backstop is S + 1 s (default 2)\n"
+    "  --stale-after-s S       real time: raise an alarm when a stream is S s behind the newest (0.05)\n"
     "  --help                  this text\n"
     "\n"
     "commands (terminal / command port / commands file):\n"

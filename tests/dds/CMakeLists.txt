@@ -1,4 +1,4 @@
-# Multiprocess DDS tests: each on its own DDS domain id (fixed here, 61-66; 60-79 reserved) so that parallel ctest runs
+# Multiprocess DDS tests: each on its own DDS domain id (fixed here, 61-65; kill tests 67-70, real-time faults 71-72; 60-79 reserved) so that parallel ctest runs
 # never cross-talk; they share one CPU lock because four participants already fill two cores.
 set(TANDEM_DDS_TEST_BIN ${CMAKE_BINARY_DIR}/bin)
 set(_dds_tests
@@ -6,8 +6,7 @@ set(_dds_tests
   disturbance 62
   waypoint_refused 63
   realtime 64
-  missing_peer 65
-  peer_lost 66)
+  missing_peer 65)
 list(LENGTH _dds_tests _n)
 math(EXPR _last "${_n} - 1")
 foreach(i RANGE 0 ${_last} 2)
@@ -30,6 +29,19 @@ foreach(i RANGE 0 6 2)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_kill.sh ${TANDEM_DDS_TEST_BIN} ${PROJECT_SOURCE_DIR} ${domain}
             ${CMAKE_CURRENT_BINARY_DIR}/work/kill_${victim} ${victim})
   set_tests_properties(dds.kill_${victim} PROPERTIES LABELS dds TIMEOUT 120 RESOURCE_LOCK tandem_dds_cpu)
+endforeach()
+
+# Real-time faults: the cable simulator killed (the tool flies on its catenary estimate, alarm), the ground station
+# killed and restarted (it rejoins), domains 71-72.
+set(_rt_faults cable 71 gs 72)
+foreach(i RANGE 0 2 2)
+  math(EXPR j "${i} + 1")
+  list(GET _rt_faults ${i} victim)
+  list(GET _rt_faults ${j} domain)
+  add_test(NAME dds.realtime_kill_${victim}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_realtime_faults.sh ${TANDEM_DDS_TEST_BIN} ${PROJECT_SOURCE_DIR} ${domain}
+            ${CMAKE_CURRENT_BINARY_DIR}/work/realtime_kill_${victim} ${victim})
+  set_tests_properties(dds.realtime_kill_${victim} PROPERTIES LABELS dds TIMEOUT 120 RESOURCE_LOCK tandem_dds_cpu)
 endforeach()
 
 # Pure parts of the DDS layer (conversions, validators, step ring, command parser): no processes.

@@ -116,3 +116,42 @@ TEST(BaseDynamic, HoversAgainstTheCableAndRejectsAForceStep) {
   // SF hover with an uncancelled 2 N: steady offset F / (M K1) (the sign of an applied +x force).
   EXPECT_NEAR(base.sample().p_m.x(), 2.0 / (s.base.body.mass_kg * s.base.gains.k1), 2e-3);
 }
+
+// Real-time fallback: with the cable simulator gone, the tool's plant holds the quasi-static catenary force.
+TEST(ToolCatenaryFallback, EndForcesBalanceTheCableWeight) {
+  const core::Scenario s = paper();
+  tool_uav::ToolUavLogic tool(s, core::ControllerKind::kEhgo);
+  const core::CableSample c = tool.catenary_cable(core::Vec2(0.3, -0.2));
+  // Static equilibrium of the whole cable: the two end forces on the vehicles add up to its weight.
+  const double weight = s.cable.lambda_kgpm * s.cable.length_m * s.g_mps2;
+  EXPECT_NEAR((c.force_on_tool_n + c.force_on_base_n).x(), 0.0, 1e-9 * weight);
+  EXPECT_NEAR((c.force_on_tool_n + c.force_on_base_n).y(), -weight, 1e-9 * weight);
+  EXPECT_EQ(c.status, core::CableStatus::kOk);
+  EXPECT_EQ(c.step, 0);
+  // Independent: the catenary solver at the same ends.
+  const auto cat = core::solve_catenary(core::Vec2(0.3, -0.2), s.tool.initial_position_m, s.catenary());
+  EXPECT_EQ(c.force_on_tool_n, cat.force_on_tool_n);
+}
+
+TEST(ToolCatenaryFallback, FlyingOnTheCatenaryAloneLeavesNothingToEstimate) {
+  // The plant's cable force is exactly the catenary the controller cancels: sigma = (T - T^c)/M is zero at
+  // every step, and the paper's trajectory is tracked at least as well as with the lumped-mass cable
+  // (paper.yaml in process: EHGO max error 0.021 m, final 0.0061 m).
+  const core::Scenario s = paper();
+  tool_uav::ToolUavLogic tool(s, core::ControllerKind::kEhgo);
+  core::VehicleSample base;
+  base.vehicle = core::VehicleId::kBase;
+  double max_err = 0.0, last_err = 0.0;
+  for (std::int64_t k = 0; k < s.steps(); ++k) {
+    base.step = k;
+    base.t_s = static_cast<double>(k) * s.control_period_s;
+    base.p_m = s.base.hover_position_m;
+    const core::CableSample c = tool.catenary_cable(base.p_m);
+    const core::ToolTelemetry t = tool.advance(base, c);
+    ASSERT_EQ(t.sigma_true_mps2, core::Vec2::Zero()) << "step " << k;
+    last_err = (t.p_desired_m - tool.sample().p_m).norm();
+    max_err = std::max(max_err, last_err);
+  }
+  EXPECT_LT(max_err, 0.021);
+  EXPECT_LT(last_err, 0.0061);
+}

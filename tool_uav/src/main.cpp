@@ -24,6 +24,8 @@ constexpr const char* kUsage =
     "  --peer-timeout-s S      a peer silent for S seconds stops the run with an error (default 2)\n"
     "  --join-timeout-s S      give up waiting for the peers / the start after S seconds (default 30)\n"
     "  --resend-interval-s S   lockstep: re-publish the latest state after S seconds without progress (0.002)\n"
+    "  --stale-after-s S       real time: a stream older than S s has stopped; without CableState the plant\n"
+    "                          holds the catenary force the controller cancels (0.05)\n"
     "  --rt-priority N         SCHED_FIFO priority of every thread of this process, 0 = normal scheduling\n"
     "                          (default 20; without the permission it runs normally and says so). Lockstep:\n"
     "                          a hand-off is not preempted half-way; real time: periods are kept under load\n"

@@ -123,6 +123,23 @@ core::CommandResult ToolUavLogic::apply(const core::TrajectoryCommand& cmd, cons
   return {true, ""};
 }
 
+core::CableSample ToolUavLogic::catenary_cable(const Vec2& base_position_m) const {
+  core::CableSample c;
+  c.step = step_;
+  c.t_s = static_cast<double>(step_) * scenario_.control_period_s;
+  const core::CatenaryResult2 cat = core::solve_catenary(base_position_m, state_.p_m, catenary_);
+  if (cat.status == core::CatenaryStatus::kOk) {
+    c.force_on_tool_n = cat.force_on_tool_n;
+    c.force_on_base_n = cat.force_on_base_n;
+  } else {
+    // Taut (outside the guard's domain): hold the last valid tension, as the controller does. The base end
+    // then carries the cable's weight plus the tool end's pull reversed (force balance of the whole cable).
+    c.force_on_tool_n = -last_catenary_tension_n_;
+    c.force_on_base_n = last_catenary_tension_n_ - Vec2(0.0, catenary_.lambda_kgpm * catenary_.length_m * catenary_.g_mps2);
+  }
+  return c;
+}
+
 core::ToolTelemetry ToolUavLogic::advance(const core::VehicleSample& base_k, const core::CableSample& cable_k) {
   core::CatenaryStatus st;
   const core::ControlInput in = control_input(base_k.p_m, &st);
@@ -143,6 +160,7 @@ core::ToolTelemetry ToolUavLogic::advance(const core::VehicleSample& base_k, con
   tel.catenary_tension_n = in.catenary_tension_n;
   tel.catenary_status = st;
   tel.base_position_used_m = base_k.p_m;
+  tel.base_sample_step = base_k.step;
 
   core::PlanarUavInput pin;
   pin.thrust_n = u.thrust_n;

@@ -177,9 +177,10 @@ void ToolNode::apply_commands(std::int64_t step, const core::Vec2& base_position
   }
 }
 
-std::string ToolNode::check_abort_locked() const {
+std::string ToolNode::check_abort_locked(bool lost_peers_end_the_run) const {
   if (sync_.interrupted.load()) return "interrupted";
   if (session_->stop()) return "stopped by the ground station: " + session_->stop()->message().to_string();
+  if (!lost_peers_end_the_run) return "";
   return session_->lost_peer({td::Role::kCable, td::Role::kBase, td::Role::kGroundStation});
 }
 
@@ -219,13 +220,13 @@ int ToolNode::run_lockstep() {
     const auto wait_start = Clock::now();
     const auto st = td::wait_step(
         lk, sync_.cv, timing, [&] { return ready_locked() && flow_ok(); },
-        [this] { return !check_abort_locked().empty(); }, resend);
+        [this] { return !check_abort_locked(true).empty(); }, resend);
     if (const double w = std::chrono::duration<double>(Clock::now() - wait_start).count(); w > longest_wait_s) {
       longest_wait_s = w;
       longest_wait_step = k_;
     }
     if (st == td::WaitStatus::kStopped) {
-      error = check_abort_locked();
+      error = check_abort_locked(true);
       break;
     }
     if (st == td::WaitStatus::kTimedOut) {
@@ -300,6 +301,12 @@ int ToolNode::run_realtime() {
   boost::asio::steady_timer timer(io);
   const auto t0 = join.t0;  // the ground station's start time: the same instant for every participant
   std::string error;
+  // A stream whose newest sample is older than this has stopped. Without CableState the plant holds the
+  // quasi-static catenary force (the model the controller cancels); without the base's state the controller
+  // keeps the last base position it received. Neither ends the run: a vehicle in flight keeps flying.
+  const auto stale_steps = std::max<std::int64_t>(1, std::llround(opts_.stale_after_s / dt));
+  bool on_estimate = false, base_stale = false;
+  std::int64_t estimated_steps = 0;
   for (std::int64_t k = 0; k < n; ++k) {
     lk.unlock();
     timer.expires_at(t0 + k * period);
@@ -309,9 +316,9 @@ int ToolNode::run_realtime() {
     lk.lock();
     if (k == 0) {  // the first cable sample needs our first state: wait for it once (bounded)
       sync_.cv.wait_for(lk, std::chrono::duration<double>(opts_.peer_timeout_s),
-                        [this] { return (latest_cable_ && latest_base_) || !check_abort_locked().empty(); });
+                        [this] { return (latest_cable_ && latest_base_) || !check_abort_locked(false).empty(); });
     }
-    if (std::string why = check_abort_locked(); !why.empty()) {
+    if (std::string why = check_abort_locked(false); !why.empty()) {
       error = why;
       break;
     }
@@ -320,22 +327,39 @@ int ToolNode::run_realtime() {
               " within " + std::to_string(opts_.peer_timeout_s) + " s of the start";
       break;
     }
-    const double cable_age = td::sample_age_s(k, latest_cable_->step, dt);
-    const double tool_age = td::sample_age_s(k, latest_base_->step, dt);
-    if (std::max(cable_age, tool_age) > opts_.peer_timeout_s) {
-      error = std::string("step ") + std::to_string(k) + ": " + (cable_age > tool_age ? "CableState" : "base VehicleState") +
-              " older than " + std::to_string(opts_.peer_timeout_s) + " s";
-      break;
+    const bool cable_fresh = k - latest_cable_->step <= stale_steps;
+    const bool base_fresh = k - latest_base_->step <= stale_steps;
+    if (cable_fresh == on_estimate) {
+      on_estimate = !cable_fresh;
+      if (on_estimate) log_.warn("step {}: no CableState since step {} ({}): the plant holds the catenary estimate", k,
+                                 latest_cable_->step, session_->lost_peer({td::Role::kCable}).empty() ? "stream stopped" : session_->lost_peer({td::Role::kCable}));
+      else log_.info("step {}: CableState back (step {}); the plant uses the cable simulator again", k, latest_cable_->step);
     }
-    stats_.max_sample_age_s = std::max({stats_.max_sample_age_s, cable_age, tool_age});
-    stats_.sum_sample_age_s += cable_age + tool_age;
-    stats_.age_samples += 2;
-    const core::CableSample cable = *latest_cable_;
+    if (base_fresh == base_stale) {
+      base_stale = !base_fresh;
+      if (base_stale) log_.warn("step {}: no base VehicleState since step {}: the controller keeps the last base position", k,
+                                latest_base_->step);
+      else log_.info("step {}: base VehicleState back (step {})", k, latest_base_->step);
+    }
+    const double base_age = td::sample_age_s(k, latest_base_->step, dt);
+    stats_.max_sample_age_s = std::max(stats_.max_sample_age_s, base_age);
+    stats_.sum_sample_age_s += base_age;
+    ++stats_.age_samples;
+    if (!on_estimate) {
+      const double cable_age = td::sample_age_s(k, latest_cable_->step, dt);
+      stats_.max_sample_age_s = std::max(stats_.max_sample_age_s, cable_age);
+      stats_.sum_sample_age_s += cable_age;
+      ++stats_.age_samples;
+    }
+    const std::optional<core::CableSample> cable = on_estimate ? std::nullopt : latest_cable_;
     const core::VehicleSample base = *latest_base_;
     lk.unlock();
     apply_commands(k, base.p_m);
-    publish_telemetry(logic_.advance(base, cable));
+    core::ToolTelemetry tel = logic_.advance(base, cable ? *cable : logic_.catenary_cable(base.p_m));
+    tel.cable_estimated = on_estimate;
+    publish_telemetry(tel);
     lk.lock();
+    if (on_estimate) ++estimated_steps;
     ++stats_.ticks;
     stats_.steps = k + 1;
     const double late_s = std::chrono::duration<double>(Clock::now() - (t0 + (k + 1) * period)).count();
@@ -344,6 +368,8 @@ int ToolNode::run_realtime() {
       stats_.max_overrun_s = std::max(stats_.max_overrun_s, late_s);
     }
   }
+  if (estimated_steps > 0)
+    log_.warn("flew {} of {} steps on the catenary estimate (no CableState)", estimated_steps, stats_.steps);
   stats_.wall_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
   stats_.dropped = drops_.dropped();
   stats_.duplicates = drops_.duplicate;

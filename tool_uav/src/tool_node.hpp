@@ -44,7 +44,8 @@ class ToolNode {
   void publish_telemetry(const core::ToolTelemetry& t);
   int run_lockstep();
   int run_realtime();
-  std::string check_abort_locked() const;
+  /// Why the run must end now ("" = go on): an interruption, the ground station's stop, and (lockstep) a lost peer.
+  std::string check_abort_locked(bool lost_peers_end_the_run) const;
 
   dds::NodeOptions opts_;
   core::Scenario scenario_;

@@ -74,6 +74,8 @@ void to_msg(const core::ToolTelemetry& in, msg::ToolTelemetry& out) {
   out.catenary_tension_n(v(in.catenary_tension_n));
   out.catenary_status(static_cast<msg::CatenaryStatusCode>(in.catenary_status));
   out.base_position_used_m(v(in.base_position_used_m));
+  out.cable_estimated(in.cable_estimated);
+  out.base_sample_step(in.base_sample_step);
 }
 
 core::ToolTelemetry from_msg(const msg::ToolTelemetry& in) {
@@ -94,6 +96,8 @@ core::ToolTelemetry from_msg(const msg::ToolTelemetry& in) {
                           ? static_cast<core::CatenaryStatus>(code)
                           : core::CatenaryStatus::kInvalidInput;
   t.base_position_used_m = v(in.base_position_used_m());
+  t.cable_estimated = in.cable_estimated();
+  t.base_sample_step = in.base_sample_step();
   return t;
 }
 

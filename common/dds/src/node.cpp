@@ -93,7 +93,7 @@ std::optional<NodeOptions> parse_node_options(int argc, char** argv, Role role, 
     }
     const bool known = a == "--scenario" || a == "--domain" || a == "--mode" || a == "--log-dir" ||
                        a == "--dds-profile" || a == "--security-dir" || a == "--peer-timeout-s" || a == "--join-timeout-s" ||
-                       a == "--resend-interval-s" || (a == "--rt-priority" && !gs) || (a == "--controller" && role == Role::kTool) ||
+                       a == "--resend-interval-s" || a == "--stale-after-s" || (a == "--rt-priority" && !gs) || (a == "--controller" && role == Role::kTool) ||
                        (gs && (a == "--out" || a == "--command-port" || a == "--commands"));
     if (!known) return fail("unknown option '" + a + "'");
     if (!value(&v)) return fail(a + " needs a value");
@@ -110,10 +110,13 @@ std::optional<NodeOptions> parse_node_options(int argc, char** argv, Role role, 
     } else if (a == "--log-dir") o.log_dir = v;
     else if (a == "--dds-profile") profile = v;
     else if (a == "--security-dir") o.security_dir = v;
-    else if (a == "--peer-timeout-s" || a == "--join-timeout-s" || a == "--resend-interval-s") {
+    else if (a == "--peer-timeout-s" || a == "--join-timeout-s" || a == "--resend-interval-s" || a == "--stale-after-s") {
       double d = 0;
       if (!parse_double(v, &d) || d <= 0) return fail(a + " = '" + v + "': must be a number > 0");
-      (a == "--peer-timeout-s" ? o.peer_timeout_s : a == "--join-timeout-s" ? o.join_timeout_s : o.resend_interval_s) = d;
+      (a == "--peer-timeout-s"      ? o.peer_timeout_s
+       : a == "--join-timeout-s"    ? o.join_timeout_s
+       : a == "--stale-after-s"     ? o.stale_after_s
+                                    : o.resend_interval_s) = d;
     } else if (a == "--rt-priority") {
       if (!parse_int(v, &o.rt_priority) || o.rt_priority < 0 || o.rt_priority > 99)
         return fail("--rt-priority = '" + v + "': must be 0..99");
@@ -412,6 +415,12 @@ JoinResult join_run(Session& session, NodeSync& sync, std::unique_lock<std::mute
       r.ok = true;
       r.run_id = s.run_id().to_string();
       r.t0 = s.start_time_ns() > 0 ? steady_from_system_ns(s.start_time_ns()) : std::chrono::steady_clock::now();
+      // RUN_RUNNING carries the run id and the start time, so that a restarted ground station can rejoin.
+      session.set_run_id(r.run_id);
+      session.set_start_time_ns(s.start_time_ns());
+      lk.unlock();
+      session.publish(msg::RUN_RUNNING, "running", true);
+      lk.lock();
       return r;
     }
     if (clock::now() >= give_up) {

@@ -30,6 +30,12 @@ class ToolUavLogic {
   /// cable_k's force on the tool held over the period. Returns what the controller computed at k.
   core::ToolTelemetry advance(const core::VehicleSample& base_k, const core::CableSample& cable_k);
 
+  /// The quasi-static cable at step k with the base at base_position_m and the tool where it is: the
+  /// catenary's end forces (the last valid ones while the catenary is taut), status kOk, no nodes. Real time
+  /// uses it in place of a stale CableState (the cable simulator stopped), so the tool flies on the model
+  /// its controller cancels.
+  core::CableSample catenary_cable(const core::Vec2& base_position_m) const;
+
   std::int64_t step() const { return step_; }
   const core::Trajectory& trajectory() const { return trajectory_; }
   core::ControllerKind kind() const { return controller_->kind(); }

@@ -53,6 +53,9 @@ struct ToolTelemetry {
   Vec2 catenary_tension_n{Vec2::Zero()};  ///< T^c (paper convention: -catenary force on the tool)
   CatenaryStatus catenary_status{CatenaryStatus::kOk};
   Vec2 base_position_used_m{Vec2::Zero()};  ///< base position the controller received for step k
+  /// Real time only: the cable stream was stale, so the plant held the quasi-static catenary force at the tool.
+  bool cable_estimated{false};
+  std::int64_t base_sample_step{0};  ///< step of the base sample the controller used (k in lockstep)
 };
 
 /// Per-axis disturbance command for the base UAV (replaces what that axis was doing).

@@ -47,6 +47,9 @@ struct NodeOptions {
   double peer_timeout_s{2.0};
   double join_timeout_s{30.0};
   double resend_interval_s{0.002};  ///< lockstep resend after this wait (see lockstep.hpp: a lost sample costs one interval)
+  /// Real time: an input stream whose newest sample is older than this has stopped (the tool then flies on its
+  /// catenary estimate; the ground station raises an alarm).
+  double stale_after_s{0.05};
   int rt_priority{20};  ///< SCHED_FIFO priority of the process's threads (0 = normal scheduling)
   // ground station only
   std::string out_dir;
