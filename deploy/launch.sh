@@ -3,7 +3,7 @@
 #   deploy/launch.sh SCENARIO [--mode lockstep|realtime] [--domain N] [--out DIR] [--controller sf|ehgo]
 #                    [--command-port N] [--commands FILE] [--peer-timeout-s S] [--join-timeout-s S] [--no-pin]
 # Starts tandem-cable-sim, tandem-base-uav, tandem-tool-uav and tandem-ground-station, waits for the
-# ground station, then stops the others (SIGTERM, then waits) and exits with the ground station's status.
+# ground station, then stops the others (SIGTERM; SIGKILL after 10 s) and exits with the ground station's status.
 # Every process logs into the run folder (DIR/logs/<name>.log). Binaries: $TANDEM_BIN_DIR (default
 # build/bin next to this repository). The ground station reads commands from this terminal.
 # Lockstep with two CPUs or more: the three stepping participants share the last CPU and the ground station
@@ -57,7 +57,18 @@ fi
 pids=()
 cleanup() {
   for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null; done
-  for p in "${pids[@]}"; do wait "$p" 2>/dev/null; done
+  # A participant that does not stop within 10 s of SIGTERM (stuck, or starved on its CPU) is killed, and the
+  # shared-memory segments it leaves are removed.
+  local end=$((SECONDS + 10)) killed=0
+  for p in "${pids[@]}"; do
+    while kill -0 "$p" 2>/dev/null && [ $SECONDS -lt $end ]; do sleep 0.1; done
+    if kill -0 "$p" 2>/dev/null; then
+      echo "launch.sh: process $p ignored SIGTERM for 10 s; killing it" >&2
+      kill -KILL "$p" 2>/dev/null; killed=1
+    fi
+    wait "$p" 2>/dev/null
+  done
+  [ $killed = 0 ] || ! command -v fastdds >/dev/null || fastdds shm clean >/dev/null 2>&1
 }
 trap 'cleanup; exit 130' INT
 trap 'cleanup; exit 143' TERM

@@ -62,7 +62,7 @@ void BaseNode::on_vehicle(const msg::VehicleState& m) {
   const core::VehicleSample s = td::from_msg(m);
   bool wake = false;
   {
-    std::lock_guard<std::mutex> lk(sync_.mu);
+    std::unique_lock<std::mutex> lk(sync_.mu);
     // tandem/vehicle_state/tool_uav carries vehicle id 1 only: anything else is dropped as a wrong id.
     const td::Verdict v = m.vehicle_id() != static_cast<std::uint8_t>(core::VehicleId::kTool)
                               ? td::Verdict::kBadId
@@ -78,7 +78,7 @@ void BaseNode::on_vehicle(const msg::VehicleState& m) {
       return;
     }
     switch (tool_in_.put(s)) {
-      case td::PutResult::kNew: wake = ready_locked(); break;
+      case td::PutResult::kNew: step_ready_locked(lk); break;  // this thread steps: no hand-off
       case td::PutResult::kDuplicate: ++drops_.duplicate; break;
       case td::PutResult::kStale: ++drops_.duplicate; break;  // a resend of a step already used
       case td::PutResult::kAhead: ++drops_.ahead; break;
@@ -92,7 +92,7 @@ void BaseNode::on_cable(const msg::CableState& m) {
   td::from_msg(m, s);
   bool wake = false;
   {
-    std::lock_guard<std::mutex> lk(sync_.mu);
+    std::unique_lock<std::mutex> lk(sync_.mu);
     const td::Verdict v = td::check(s, limits_);
     if (v != td::Verdict::kOk) {
       drops_.count(v);
@@ -109,7 +109,7 @@ void BaseNode::on_cable(const msg::CableState& m) {
       }
     } else {
       switch (cable_in_.put(s)) {
-        case td::PutResult::kNew: wake = ready_locked(); break;
+        case td::PutResult::kNew: step_ready_locked(lk); break;  // this thread steps: no hand-off
         case td::PutResult::kDuplicate: ++drops_.duplicate; break;
         case td::PutResult::kStale: ++drops_.duplicate; break;  // a resend of a step already used
         case td::PutResult::kAhead: ++drops_.ahead; break;
@@ -132,6 +132,42 @@ void BaseNode::on_command(const msg::DisturbanceCommand& m) {
 
 bool BaseNode::ready_locked() const { return cable_in_.has(k_) && (!needs_tool_ || tool_in_.has(k_)); }
 
+bool BaseNode::may_step_locked() const {
+  // Flow control: advancing to k_ + 1 needs the recording within the window.
+  return ready_locked() && k_ + 1 < session_->recorded_steps() + td::kRecorderWindowSteps;
+}
+
+void BaseNode::step_ready_locked(std::unique_lock<std::mutex>& lk) {
+  gate_.run_ready(lk, sync_.cv, [this] { return may_step_locked(); }, [this](std::unique_lock<std::mutex>& l) { step_locked(l); });
+}
+
+void BaseNode::step_locked(std::unique_lock<std::mutex>& lk) {
+  const core::CableSample& cable = *cable_in_.find(k_);
+  const core::VehicleSample tool = tool_input_locked(k_);
+  const std::int64_t k = k_;
+  const std::int64_t n = scenario_.steps();
+  apply_commands_locked(lk, k);  // a command takes effect at the next step this node processes
+  logic_.advance(cable, tool);
+  const core::VehicleSample next = logic_.sample();
+  if (cable.status != core::CableStatus::kOk) {
+    error_ = std::string("cable: ") + core::to_string(cable.status) + " at step " + std::to_string(k);
+  } else if (k + 1 < n && (!next.p_m.allFinite() || !next.v_mps.allFinite())) {
+    error_ = "non-finite base state at step " + std::to_string(k + 1);
+  }
+  k_ = k + 1;
+  cable_in_.set_floor(k_);
+  tool_in_.set_floor(k_);
+  stats_.steps = k_;
+  if (!error_.empty() || k_ >= n) {
+    gate_.close();
+    return;
+  }
+  out_.keep(next);
+  lk.unlock();
+  publish_state(next, out_msg_);
+  lk.lock();
+}
+
 core::VehicleSample BaseNode::tool_input_locked(std::int64_t k) const {
   if (needs_tool_) return *tool_in_.find(k);
   core::VehicleSample unused;  // ignored by the kinematic base
@@ -148,9 +184,9 @@ bool BaseNode::endpoints_matched() const {
 
 // ---- worker side ----
 
-void BaseNode::publish_state(const core::VehicleSample& s) {
-  td::to_msg(s, out_msg_);
-  if (!state_writer_->write(out_msg_)) log_.warn("VehicleState {}: write timed out (recorder not keeping up?)", s.step);
+void BaseNode::publish_state(const core::VehicleSample& s, msg::VehicleState& m) {
+  td::to_msg(s, m);
+  if (!state_writer_->write(m)) log_.warn("VehicleState {}: write timed out (recorder not keeping up?)", s.step);
 }
 
 void BaseNode::resend_latest() {
@@ -163,15 +199,19 @@ void BaseNode::resend_latest() {
       if (const auto* p = out_.find(st)) again.push_back(*p);
     stats_.resends += again.size();
   }
-  for (const auto& s : again) publish_state(s);
+  for (const auto& s : again) publish_state(s, resend_msg_);
 }
 
 void BaseNode::apply_commands(std::int64_t step) {
+  std::unique_lock<std::mutex> lk(sync_.mu);
+  apply_commands_locked(lk, step);
+}
+
+void BaseNode::apply_commands_locked(std::unique_lock<std::mutex>& lk, std::int64_t step) {
+  if (commands_.empty()) return;
   std::deque<Pending> todo;
-  {
-    std::lock_guard<std::mutex> lk(sync_.mu);
-    todo.swap(commands_);
-  }
+  todo.swap(commands_);
+  lk.unlock();
   for (auto& p : todo) {
     core::CommandResult r{false, p.reason};
     if (p.cmd) r = logic_.apply(*p.cmd);
@@ -184,6 +224,7 @@ void BaseNode::apply_commands(std::int64_t step) {
     ack_msg_.reason(r.reason.substr(0, 250));
     if (!ack_writer_->write(ack_msg_)) log_.warn("command {}: ack not sent", p.id);
   }
+  lk.lock();
 }
 
 std::string BaseNode::check_abort_locked(bool lost_peers_end_the_run) const {
@@ -217,57 +258,30 @@ int BaseNode::run_lockstep() {
     const core::VehicleSample s0 = logic_.sample();
     out_.keep(s0);
     lk.unlock();
-    publish_state(s0);
+    publish_state(s0, out_msg_);
     lk.lock();
   }
-  while (k_ < n) {
-    // Flow control: advancing to k_ + 1 needs the recording within the window.
-    auto flow_ok = [this] { return k_ + 1 < session_->recorded_steps() + td::kRecorderWindowSteps; };
-    const auto st = td::wait_step(
-        lk, sync_.cv, timing, [&] { return ready_locked() && flow_ok(); },
-        [this] { return !check_abort_locked(true).empty(); }, resend);
-    if (st == td::WaitStatus::kStopped) {
-      error = check_abort_locked(true);
-      break;
-    }
-    if (st == td::WaitStatus::kTimedOut) {
-      if (ready_locked()) {
-        error = "step " + std::to_string(k_) + ": the ground station recorded only " +
-                std::to_string(session_->recorded_steps()) + " steps within " + std::to_string(opts_.peer_timeout_s) + " s";
-        break;
-      }
+  const auto st = td::drive_lockstep(
+      lk, sync_.cv, timing, gate_, [this] { return k_; }, [this, n] { return k_ >= n || !error_.empty(); },
+      [this] { return may_step_locked(); }, [this](std::unique_lock<std::mutex>& l) { step_locked(l); },
+      [this] { return !check_abort_locked(true).empty(); }, resend);
+  if (st == td::WaitStatus::kStopped) {
+    error = check_abort_locked(true);
+  } else if (st == td::WaitStatus::kTimedOut) {
+    if (ready_locked()) {
+      error = "step " + std::to_string(k_) + ": the ground station recorded only " +
+              std::to_string(session_->recorded_steps()) + " steps within " + std::to_string(opts_.peer_timeout_s) + " s";
+    } else {
       // Name every missing input: a dead peer also starves the others, so the first name may not be it.
       const bool c = !cable_in_.has(k_), v = needs_tool_ && !tool_in_.has(k_);
       error = "step " + std::to_string(k_) + ": no " +
-              std::string(c && v ? "CableState from tandem-cable-sim nor VehicleState from tandem-tool-uav" : c ? "CableState from tandem-cable-sim" : "VehicleState from tandem-tool-uav") +
+              std::string(c && v ? "CableState from tandem-cable-sim nor VehicleState from tandem-tool-uav"
+                          : c    ? "CableState from tandem-cable-sim"
+                                 : "VehicleState from tandem-tool-uav") +
               " within " + std::to_string(opts_.peer_timeout_s) + " s";
-      break;
     }
-    const core::CableSample cable = *cable_in_.find(k_);
-    const core::VehicleSample tool = tool_input_locked(k_);
-    const std::int64_t k = k_;
-    lk.unlock();
-    apply_commands(k);  // a command takes effect at the next step this node processes
-    logic_.advance(cable, tool);
-    const core::VehicleSample next = logic_.sample();
-    lk.lock();
-    k_ = k + 1;
-    cable_in_.set_floor(k_);
-    tool_in_.set_floor(k_);
-    stats_.steps = k_;
-    if (cable.status != core::CableStatus::kOk) {
-      error = std::string("cable: ") + core::to_string(cable.status) + " at step " + std::to_string(k);
-      break;
-    }
-    if (k_ >= n) break;
-    if (!next.p_m.allFinite() || !next.v_mps.allFinite()) {
-      error = "non-finite base state at step " + std::to_string(k_);
-      break;
-    }
-    out_.keep(next);
-    lk.unlock();
-    publish_state(next);
-    lk.lock();
+  } else {
+    error = error_;
   }
   stats_.wall_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
   stats_.dropped = drops_.dropped();
@@ -309,7 +323,7 @@ int BaseNode::run_realtime() {
     timer.expires_at(t0 + k * period);
     timer.wait();
     const core::VehicleSample s = logic_.sample();
-    publish_state(s);
+    publish_state(s, out_msg_);
     lk.lock();
     if (k == 0) {  // the first cable sample needs our first state: wait for it once (bounded)
       sync_.cv.wait_for(lk, std::chrono::duration<double>(opts_.peer_timeout_s),

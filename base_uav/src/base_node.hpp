@@ -34,11 +34,18 @@ class BaseNode {
   void on_cable(const msg::CableState& m);
   void on_command(const msg::DisturbanceCommand& m);
   bool ready_locked() const;
+  /// Lockstep: inputs in and the recorder's flow-control window open.
+  bool may_step_locked() const;
+  /// Lockstep: steps while may_step_locked() (lock held; any thread, through gate_).
+  void step_ready_locked(std::unique_lock<std::mutex>& lk);
+  void step_locked(std::unique_lock<std::mutex>& lk);
   core::VehicleSample tool_input_locked(std::int64_t k) const;
   bool endpoints_matched() const;
-  void publish_state(const core::VehicleSample& s);
+  void publish_state(const core::VehicleSample& s, msg::VehicleState& m);
   void resend_latest();
   void apply_commands(std::int64_t step);
+  /// Lock held on entry and return (released while the acknowledgements are written).
+  void apply_commands_locked(std::unique_lock<std::mutex>& lk, std::int64_t step);
   int run_lockstep();
   int run_realtime();
   /// Why the run must end now ("" = go on): an interruption, the ground station's stop, and (lockstep) a lost peer.
@@ -55,6 +62,8 @@ class BaseNode {
 
   // Guarded by sync_.mu:
   std::int64_t k_{0};  // step being waited for
+  dds::StepGate gate_;  // lockstep: open while the run steps
+  std::string error_;   // lockstep: why a step ended the run
   dds::StepRing<core::VehicleSample> tool_in_, out_;
   dds::StepRing<core::CableSample> cable_in_;
   std::optional<core::VehicleSample> latest_tool_;  // real time
@@ -63,7 +72,8 @@ class BaseNode {
   dds::DropCounts drops_;
   dds::NodeStats stats_;
 
-  msg::VehicleState out_msg_;  // worker thread only
+  msg::VehicleState out_msg_;     // the stepping thread's (one at a time: gate_)
+  msg::VehicleState resend_msg_;  // the node's own thread's (resends)
   msg::CommandAck ack_msg_;
   std::unique_ptr<dds::Participant> participant_;
   std::unique_ptr<dds::Session> session_;

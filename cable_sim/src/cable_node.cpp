@@ -51,7 +51,7 @@ void CableNode::on_vehicle(const msg::VehicleState& m, core::VehicleId topic_veh
   const core::VehicleSample s = td::from_msg(m);
   bool wake = false;
   {
-    std::lock_guard<std::mutex> lk(sync_.mu);
+    std::unique_lock<std::mutex> lk(sync_.mu);
     // check() also drops a sample whose vehicle id is not its topic's (kBadId).
     const td::Verdict v = m.vehicle_id() != static_cast<std::uint8_t>(topic_vehicle) ? td::Verdict::kBadId
                                                                                    : td::check(s, topic_vehicle, limits_);
@@ -72,7 +72,7 @@ void CableNode::on_vehicle(const msg::VehicleState& m, core::VehicleId topic_veh
       }
     } else {
       switch ((is_base ? base_in_ : tool_in_).put(s)) {
-        case td::PutResult::kNew: wake = ready_locked(); break;
+        case td::PutResult::kNew: step_ready_locked(lk); break;  // this thread steps: no hand-off
         case td::PutResult::kDuplicate: ++drops_.duplicate; break;
         case td::PutResult::kStale: ++drops_.duplicate; break;  // a resend of a step already used
         case td::PutResult::kAhead: ++drops_.ahead; break;
@@ -82,13 +82,36 @@ void CableNode::on_vehicle(const msg::VehicleState& m, core::VehicleId topic_veh
   if (wake) sync_.cv.notify_one();
 }
 
+void CableNode::step_ready_locked(std::unique_lock<std::mutex>& lk) {
+  gate_.run_ready(lk, sync_.cv, [this] { return ready_locked(); }, [this](std::unique_lock<std::mutex>& l) { step_locked(l); });
+}
+
+void CableNode::step_locked(std::unique_lock<std::mutex>& lk) {
+  const core::VehicleSample base = *base_in_.find(k_);
+  const core::VehicleSample tool = *tool_in_.find(k_);
+  const std::int64_t k = k_;
+  const core::CableSample out = logic_.step(base, tool);
+  out_.keep(out);
+  k_ = k + 1;
+  base_in_.set_floor(k_);
+  tool_in_.set_floor(k_);
+  stats_.steps = k_;
+  if (out.status != core::CableStatus::kOk) {
+    error_ = std::string("cable: ") + core::to_string(out.status) + " at step " + std::to_string(k);
+  }
+  if (!error_.empty() || k_ >= scenario_.steps()) gate_.close();
+  lk.unlock();
+  publish(out, out_msg_);
+  lk.lock();
+}
+
 bool CableNode::endpoints_matched() const {
   return cable_writer_->matched() >= 3 && vehicle_reader_->matched() >= 1 && tool_vehicle_reader_->matched() >= 1;
 }
 
-void CableNode::publish(const core::CableSample& s) {
-  td::to_msg(s, out_msg_);
-  if (!cable_writer_->write(out_msg_)) log_.warn("CableState {}: write timed out (recorder not keeping up?)", s.step);
+void CableNode::publish(const core::CableSample& s, msg::CableState& m) {
+  td::to_msg(s, m);
+  if (!cable_writer_->write(m)) log_.warn("CableState {}: write timed out (recorder not keeping up?)", s.step);
 }
 
 void CableNode::resend_latest() {
@@ -99,7 +122,7 @@ void CableNode::resend_latest() {
       if (const auto* p = out_.find(st)) again.push_back(*p);
     stats_.resends += again.size();
   }
-  for (const auto& s : again) publish(s);
+  for (const auto& s : again) publish(s, resend_msg_);
 }
 
 std::string CableNode::check_abort_locked(bool lost_peers_end_the_run) const {
@@ -127,40 +150,20 @@ int CableNode::run_lockstep() {
                                  std::chrono::duration<double>(opts_.peer_timeout_s)};
   const std::int64_t n = scenario_.steps();
   std::string error;
-  while (k_ < n) {
-    const auto st = td::wait_step(
-        lk, sync_.cv, timing, [this] { return ready_locked(); }, [this] { return !check_abort_locked(true).empty(); },
-        resend);
-    if (st == td::WaitStatus::kStopped) {
-      error = check_abort_locked(true);
-      break;
-    }
-    if (st == td::WaitStatus::kTimedOut) {
-      // Name every input that is missing: a dead peer also starves the others, so the first name may not be it.
-      const bool b = !base_in_.has(k_), t = !tool_in_.has(k_);
-      error = "step " + std::to_string(k_) + ": no VehicleState from " +
-              std::string(b && t ? "tandem-base-uav nor tandem-tool-uav" : b ? "tandem-base-uav" : "tandem-tool-uav") +
-              " within " + std::to_string(opts_.peer_timeout_s) + " s";
-      break;
-    }
-    const core::VehicleSample base = *base_in_.find(k_);
-    const core::VehicleSample tool = *tool_in_.find(k_);
-    const std::int64_t k = k_;
-    lk.unlock();
-    const core::CableSample out = logic_.step(base, tool);
-    lk.lock();
-    out_.keep(out);
-    k_ = k + 1;
-    base_in_.set_floor(k_);
-    tool_in_.set_floor(k_);
-    stats_.steps = k_;
-    lk.unlock();
-    publish(out);
-    lk.lock();
-    if (out.status != core::CableStatus::kOk) {
-      error = std::string("cable: ") + core::to_string(out.status) + " at step " + std::to_string(k);
-      break;
-    }
+  const auto st = td::drive_lockstep(
+      lk, sync_.cv, timing, gate_, [this] { return k_; }, [this, n] { return k_ >= n || !error_.empty(); },
+      [this] { return ready_locked(); }, [this](std::unique_lock<std::mutex>& l) { step_locked(l); },
+      [this] { return !check_abort_locked(true).empty(); }, resend);
+  if (st == td::WaitStatus::kStopped) {
+    error = check_abort_locked(true);
+  } else if (st == td::WaitStatus::kTimedOut) {
+    // Name every input that is missing: a dead peer also starves the others, so the first name may not be it.
+    const bool b = !base_in_.has(k_), t = !tool_in_.has(k_);
+    error = "step " + std::to_string(k_) + ": no VehicleState from " +
+            std::string(b && t ? "tandem-base-uav nor tandem-tool-uav" : b ? "tandem-base-uav" : "tandem-tool-uav") +
+            " within " + std::to_string(opts_.peer_timeout_s) + " s";
+  } else {
+    error = error_;
   }
   stats_.wall_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
   stats_.dropped = drops_.dropped();
@@ -236,7 +239,7 @@ int CableNode::run_realtime() {
     const core::VehicleSample tool = *latest_tool_;
     lk.unlock();
     const core::CableSample out = logic_.step(base, tool);
-    publish(out);
+    publish(out, out_msg_);
     lk.lock();
     ++stats_.ticks;
     stats_.steps = k + 1;

@@ -24,8 +24,11 @@ class CableNode {
  private:
   void on_vehicle(const msg::VehicleState& m, core::VehicleId topic_vehicle);
   bool ready_locked() const { return base_in_.has(k_) && tool_in_.has(k_); }
+  /// Lockstep: steps while the inputs are in (lock held; any thread, through gate_).
+  void step_ready_locked(std::unique_lock<std::mutex>& lk);
+  void step_locked(std::unique_lock<std::mutex>& lk);
   bool endpoints_matched() const;
-  void publish(const core::CableSample& s);
+  void publish(const core::CableSample& s, msg::CableState& m);
   void resend_latest();
   int run_lockstep();
   int run_realtime();
@@ -42,13 +45,16 @@ class CableNode {
 
   // Guarded by sync_.mu:
   std::int64_t k_{0};
+  dds::StepGate gate_;  // lockstep: open while the run steps
+  std::string error_;   // lockstep: why a step ended the run
   dds::StepRing<core::VehicleSample> base_in_, tool_in_;
   dds::StepRing<core::CableSample, 4> out_;
   std::optional<core::VehicleSample> latest_base_, latest_tool_;  // real time
   dds::DropCounts drops_;
   dds::NodeStats stats_;
 
-  msg::CableState out_msg_;  // worker thread only
+  msg::CableState out_msg_;     // the stepping thread's (one at a time: gate_)
+  msg::CableState resend_msg_;  // the node's own thread's (resends)
   std::unique_ptr<dds::Participant> participant_;
   std::unique_ptr<dds::Session> session_;
   std::unique_ptr<dds::Writer<msg::CableStatePubSubType>> cable_writer_;

@@ -60,7 +60,7 @@ void ToolNode::on_vehicle(const msg::VehicleState& m) {
   const core::VehicleSample s = td::from_msg(m);
   bool wake = false;
   {
-    std::lock_guard<std::mutex> lk(sync_.mu);
+    std::unique_lock<std::mutex> lk(sync_.mu);
     const td::Verdict v = td::check(s, core::VehicleId::kBase, limits_);
     if (v != td::Verdict::kOk) {
       drops_.count(v);
@@ -73,7 +73,7 @@ void ToolNode::on_vehicle(const msg::VehicleState& m) {
       return;
     }
     switch (base_in_.put(s)) {
-      case td::PutResult::kNew: wake = ready_locked(); break;
+      case td::PutResult::kNew: step_ready_locked(lk); break;  // this thread steps: no hand-off
       case td::PutResult::kDuplicate: ++drops_.duplicate; break;
       case td::PutResult::kStale: ++drops_.duplicate; break;  // a resend of a step already used
       case td::PutResult::kAhead: ++drops_.ahead; break;
@@ -87,7 +87,7 @@ void ToolNode::on_cable(const msg::CableState& m) {
   td::from_msg(m, s);
   bool wake = false;
   {
-    std::lock_guard<std::mutex> lk(sync_.mu);
+    std::unique_lock<std::mutex> lk(sync_.mu);
     const td::Verdict v = td::check(s, limits_);
     if (v != td::Verdict::kOk) {
       drops_.count(v);
@@ -104,7 +104,7 @@ void ToolNode::on_cable(const msg::CableState& m) {
       }
     } else {
       switch (cable_in_.put(s)) {
-        case td::PutResult::kNew: wake = ready_locked(); break;
+        case td::PutResult::kNew: step_ready_locked(lk); break;  // this thread steps: no hand-off
         case td::PutResult::kDuplicate: ++drops_.duplicate; break;
         case td::PutResult::kStale: ++drops_.duplicate; break;  // a resend of a step already used
         case td::PutResult::kAhead: ++drops_.ahead; break;
@@ -126,6 +126,48 @@ void ToolNode::on_command(const msg::TrajectoryCommand& m) {
 
 bool ToolNode::ready_locked() const { return cable_in_.has(k_) && base_in_.has(k_); }
 
+bool ToolNode::may_step_locked() const {
+  // Flow control: advancing to k_ + 1 needs the recording within the window.
+  return ready_locked() && k_ + 1 < session_->recorded_steps() + td::kRecorderWindowSteps;
+}
+
+void ToolNode::step_ready_locked(std::unique_lock<std::mutex>& lk) {
+  gate_.run_ready(lk, sync_.cv, [this] { return may_step_locked(); }, [this](std::unique_lock<std::mutex>& l) { step_locked(l); });
+}
+
+void ToolNode::step_locked(std::unique_lock<std::mutex>& lk) {
+  const core::CableSample& cable = *cable_in_.find(k_);
+  const core::VehicleSample base = *base_in_.find(k_);
+  const std::int64_t k = k_;
+  const std::int64_t n = scenario_.steps();
+  // Stall detector: the longest time between two steps, logged at the end.
+  const auto now = Clock::now();
+  if (const double w = std::chrono::duration<double>(now - last_step_end_).count(); w > longest_wait_s_) {
+    longest_wait_s_ = w;
+    longest_wait_step_ = k;
+  }
+  apply_commands_locked(lk, k, base.p_m);  // a command takes effect at the next step this node processes
+  const core::ToolTelemetry telemetry = logic_.advance(base, cable);
+  const core::VehicleSample next = logic_.sample();
+  if (cable.status != core::CableStatus::kOk) {
+    error_ = std::string("cable: ") + core::to_string(cable.status) + " at step " + std::to_string(k);
+  } else if (k + 1 < n && (!next.p_m.allFinite() || !next.v_mps.allFinite())) {
+    error_ = "non-finite tool state at step " + std::to_string(k + 1);
+  }
+  k_ = k + 1;
+  cable_in_.set_floor(k_);
+  base_in_.set_floor(k_);
+  stats_.steps = k_;
+  const bool more = error_.empty() && k_ < n;
+  if (more) out_.keep(next);
+  else gate_.close();
+  lk.unlock();
+  if (more) publish_state(next, out_msg_);  // the exchange's critical path first, the recorder's telemetry after
+  publish_telemetry(telemetry);
+  lk.lock();
+  last_step_end_ = Clock::now();
+}
+
 bool ToolNode::endpoints_matched() const {
   // Readers of our state (tandem/vehicle_state/tool_uav): cable, ground station (+ the base in dynamic mode).
   const int readers = scenario_.base.mode == core::BaseMode::kDynamic ? 3 : 2;
@@ -135,9 +177,9 @@ bool ToolNode::endpoints_matched() const {
 
 // ---- worker side ----
 
-void ToolNode::publish_state(const core::VehicleSample& s) {
-  td::to_msg(s, out_msg_);
-  if (!state_writer_->write(out_msg_)) log_.warn("VehicleState {}: write timed out (recorder not keeping up?)", s.step);
+void ToolNode::publish_state(const core::VehicleSample& s, msg::VehicleState& m) {
+  td::to_msg(s, m);
+  if (!state_writer_->write(m)) log_.warn("VehicleState {}: write timed out (recorder not keeping up?)", s.step);
 }
 
 void ToolNode::publish_telemetry(const core::ToolTelemetry& t) {
@@ -153,15 +195,19 @@ void ToolNode::resend_latest() {
       if (const auto* p = out_.find(st)) again.push_back(*p);
     stats_.resends += again.size();
   }
-  for (const auto& s : again) publish_state(s);
+  for (const auto& s : again) publish_state(s, resend_msg_);
 }
 
 void ToolNode::apply_commands(std::int64_t step, const core::Vec2& base_position_m) {
+  std::unique_lock<std::mutex> lk(sync_.mu);
+  apply_commands_locked(lk, step, base_position_m);
+}
+
+void ToolNode::apply_commands_locked(std::unique_lock<std::mutex>& lk, std::int64_t step, const core::Vec2& base_position_m) {
+  if (commands_.empty()) return;
   std::deque<Pending> todo;
-  {
-    std::lock_guard<std::mutex> lk(sync_.mu);
-    todo.swap(commands_);
-  }
+  todo.swap(commands_);
+  lk.unlock();
   for (auto& p : todo) {
     core::CommandResult r{false, p.reason};
     if (p.cmd) r = logic_.apply(*p.cmd, base_position_m);
@@ -175,6 +221,7 @@ void ToolNode::apply_commands(std::int64_t step, const core::Vec2& base_position
     ack_msg_.reason(r.reason.substr(0, 250));
     if (!ack_writer_->write(ack_msg_)) log_.warn("command {}: ack not sent", p.id);
   }
+  lk.lock();
 }
 
 std::string ToolNode::check_abort_locked(bool lost_peers_end_the_run) const {
@@ -208,65 +255,34 @@ int ToolNode::run_lockstep() {
     const core::VehicleSample s0 = logic_.sample();
     out_.keep(s0);
     lk.unlock();
-    publish_state(s0);
+    publish_state(s0, out_msg_);
     lk.lock();
   }
-  // Stall detector: the longest wait for one step's inputs (and the recorder's window), logged at the end.
-  double longest_wait_s = 0.0;
-  std::int64_t longest_wait_step = 0;
-  while (k_ < n) {
-    // Flow control: advancing to k_ + 1 needs the recording within the window.
-    auto flow_ok = [this] { return k_ + 1 < session_->recorded_steps() + td::kRecorderWindowSteps; };
-    const auto wait_start = Clock::now();
-    const auto st = td::wait_step(
-        lk, sync_.cv, timing, [&] { return ready_locked() && flow_ok(); },
-        [this] { return !check_abort_locked(true).empty(); }, resend);
-    if (const double w = std::chrono::duration<double>(Clock::now() - wait_start).count(); w > longest_wait_s) {
-      longest_wait_s = w;
-      longest_wait_step = k_;
-    }
-    if (st == td::WaitStatus::kStopped) {
-      error = check_abort_locked(true);
-      break;
-    }
-    if (st == td::WaitStatus::kTimedOut) {
-      if (ready_locked()) {
-        error = "step " + std::to_string(k_) + ": the ground station recorded only " +
-                std::to_string(session_->recorded_steps()) + " steps within " + std::to_string(opts_.peer_timeout_s) + " s";
-        break;
-      }
+  last_step_end_ = Clock::now();
+  const auto st = td::drive_lockstep(
+      lk, sync_.cv, timing, gate_, [this] { return k_; }, [this, n] { return k_ >= n || !error_.empty(); },
+      [this] { return may_step_locked(); }, [this](std::unique_lock<std::mutex>& l) { step_locked(l); },
+      [this] { return !check_abort_locked(true).empty(); }, resend);
+  if (st == td::WaitStatus::kStopped) {
+    error = check_abort_locked(true);
+  } else if (st == td::WaitStatus::kTimedOut) {
+    if (ready_locked()) {
+      error = "step " + std::to_string(k_) + ": the ground station recorded only " +
+              std::to_string(session_->recorded_steps()) + " steps within " + std::to_string(opts_.peer_timeout_s) + " s";
+    } else {
       // Name every missing input: a dead peer also starves the others, so the first name may not be it.
       const bool c = !cable_in_.has(k_), v = !base_in_.has(k_);
       error = "step " + std::to_string(k_) + ": no " +
-              std::string(c && v ? "CableState from tandem-cable-sim nor VehicleState from tandem-base-uav" : c ? "CableState from tandem-cable-sim" : "VehicleState from tandem-base-uav") +
+              std::string(c && v ? "CableState from tandem-cable-sim nor VehicleState from tandem-base-uav"
+                          : c    ? "CableState from tandem-cable-sim"
+                                 : "VehicleState from tandem-base-uav") +
               " within " + std::to_string(opts_.peer_timeout_s) + " s";
-      break;
     }
-    const core::CableSample cable = *cable_in_.find(k_);
-    const core::VehicleSample base = *base_in_.find(k_);
-    const std::int64_t k = k_;
-    lk.unlock();
-    apply_commands(k, base.p_m);  // a command takes effect at the next step this node processes
-    const core::ToolTelemetry telemetry = logic_.advance(base, cable);
-    const core::VehicleSample next = logic_.sample();
-    lk.lock();
-    k_ = k + 1;
-    cable_in_.set_floor(k_);
-    base_in_.set_floor(k_);
-    stats_.steps = k_;
-    if (cable.status != core::CableStatus::kOk) {
-      error = std::string("cable: ") + core::to_string(cable.status) + " at step " + std::to_string(k);
-    } else if (k_ < n && (!next.p_m.allFinite() || !next.v_mps.allFinite())) {
-      error = "non-finite tool state at step " + std::to_string(k_);
-    }
-    const bool more = error.empty() && k_ < n;
-    if (more) out_.keep(next);
-    lk.unlock();
-    if (more) publish_state(next);  // the exchange's critical path first, the recorder's telemetry after
-    publish_telemetry(telemetry);
-    lk.lock();
-    if (!more) break;
+  } else {
+    error = error_;
   }
+  const double longest_wait_s = longest_wait_s_;
+  const std::int64_t longest_wait_step = longest_wait_step_;
   stats_.wall_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
   stats_.dropped = drops_.dropped();
   stats_.duplicates = drops_.duplicate;
@@ -312,7 +328,7 @@ int ToolNode::run_realtime() {
     timer.expires_at(t0 + k * period);
     timer.wait();
     const core::VehicleSample s = logic_.sample();
-    publish_state(s);
+    publish_state(s, out_msg_);
     lk.lock();
     if (k == 0) {  // the first cable sample needs our first state: wait for it once (bounded)
       sync_.cv.wait_for(lk, std::chrono::duration<double>(opts_.peer_timeout_s),

@@ -37,10 +37,17 @@ class ToolNode {
   void on_cable(const msg::CableState& m);
   void on_command(const msg::TrajectoryCommand& m);
   bool ready_locked() const;
+  /// Lockstep: inputs in and the recorder's flow-control window open.
+  bool may_step_locked() const;
+  /// Lockstep: steps while may_step_locked() (lock held; any thread, through gate_).
+  void step_ready_locked(std::unique_lock<std::mutex>& lk);
+  void step_locked(std::unique_lock<std::mutex>& lk);
   bool endpoints_matched() const;
-  void publish_state(const core::VehicleSample& s);
+  void publish_state(const core::VehicleSample& s, msg::VehicleState& m);
   void resend_latest();
   void apply_commands(std::int64_t step, const core::Vec2& base_position_m);
+  /// Lock held on entry and return (released while the acknowledgements are written).
+  void apply_commands_locked(std::unique_lock<std::mutex>& lk, std::int64_t step, const core::Vec2& base_position_m);
   void publish_telemetry(const core::ToolTelemetry& t);
   int run_lockstep();
   int run_realtime();
@@ -57,6 +64,11 @@ class ToolNode {
 
   // Guarded by sync_.mu:
   std::int64_t k_{0};  // step being waited for
+  dds::StepGate gate_;  // lockstep: open while the run steps
+  std::string error_;   // lockstep: why a step ended the run
+  std::chrono::steady_clock::time_point last_step_end_{};
+  double longest_wait_s_{0.0};
+  std::int64_t longest_wait_step_{0};
   dds::StepRing<core::VehicleSample> base_in_, out_;
   dds::StepRing<core::CableSample> cable_in_;
   std::optional<core::VehicleSample> latest_base_;  // real time
@@ -65,7 +77,8 @@ class ToolNode {
   dds::DropCounts drops_;
   dds::NodeStats stats_;
 
-  msg::VehicleState out_msg_;  // worker thread only
+  msg::VehicleState out_msg_;     // the stepping thread's (one at a time: gate_)
+  msg::VehicleState resend_msg_;  // the node's own thread's (resends)
   msg::CommandAck ack_msg_;
   msg::ToolTelemetry telemetry_msg_;
   std::unique_ptr<dds::Participant> participant_;

@@ -106,4 +106,55 @@ WaitStatus wait_step(std::unique_lock<std::mutex>& lk, std::condition_variable& 
   }
 }
 
+/// Lockstep stepping on whichever thread finds the next step ready first: the reader callback that delivered
+/// its last input (no hand-off to the node's own thread, so one wake-up fewer per hop), or the node's own
+/// thread (the start, and flow control that opens later). One step at a time, in step order, whatever the
+/// thread: the results do not depend on it. Guarded by the node's mutex.
+class StepGate {
+ public:
+  /// With lk held: runs step(lk) while the gate is open and ready() holds, unless another thread is already
+  /// stepping (it will see what arrived meanwhile). step may unlock and relock lk. Returns when nothing is
+  /// ready; notifies cv when it leaves a closed gate (the node's thread may be waiting for that).
+  template <class Ready, class Step>
+  void run_ready(std::unique_lock<std::mutex>& lk, std::condition_variable& cv, Ready&& ready, Step&& step) {
+    if (busy_ || !open_) return;
+    busy_ = true;
+    while (open_ && ready()) step(lk);
+    busy_ = false;
+    if (!open_) cv.notify_all();
+  }
+  void open() { open_ = true; }
+  /// No more steps: the run is over (done, failed or stopped).
+  void close() { open_ = false; }
+  bool is_open() const { return open_; }
+  bool busy() const { return busy_; }
+
+ private:
+  bool open_{false}, busy_{false};
+};
+
+/// The node's own thread during a lockstep run: steps what is ready through the gate, then waits for the
+/// callbacks' progress. After the resend interval without progress it re-publishes (resend, unlocked, with
+/// back-off); after the peer timeout without progress it gives up (kTimedOut); stop() ends it (kStopped).
+/// Returns kReady once finished() (the last step done, or a step's error). On return the gate is closed and
+/// no other thread is stepping.
+template <class Progress, class Finished, class Ready, class Step, class Stop, class Resend>
+WaitStatus drive_lockstep(std::unique_lock<std::mutex>& lk, std::condition_variable& cv, const BarrierTiming& t,
+                          StepGate& gate, Progress&& progress, Finished&& finished, Ready&& ready, Step&& step,
+                          Stop&& stop, Resend&& resend) {
+  gate.open();
+  WaitStatus st = WaitStatus::kReady;
+  for (;;) {
+    gate.run_ready(lk, cv, ready, step);
+    if (finished()) break;
+    const auto seen = progress();
+    st = wait_step(
+        lk, cv, t, [&] { return finished() || progress() != seen || (!gate.busy() && ready()); }, stop, resend);
+    if (st != WaitStatus::kReady) break;
+  }
+  gate.close();
+  while (gate.busy()) cv.wait(lk);  // a callback finishing its step; it notifies on leaving the closed gate
+  return st;
+}
+
 }  // namespace tandem::dds
