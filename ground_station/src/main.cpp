@@ -36,7 +36,10 @@ constexpr const char* kUsage =
     "  waypoint X Y DURATION [X Y DURATION ...] | hold\n"
     "  disturb x|y sin AMP FREQ_RADPS PHASE_RAD [START_S] | disturb x|y step AMP [START_S] | disturb x|y off\n"
     "  status | stop | help\n"
-    "exit status: 0 run completed (or stopped by the operator), 1 run failed, 2 bad command line or scenario\n";
+    "real time: started while a run is in progress (this ground station was restarted), it rejoins that run and\n"
+    "continues the --out folder its predecessor left (run.json there names the run).\n"
+    "exit status: 0 run completed (or stopped by the operator), 1 run failed (real time: also completed with\n"
+    "alarms), 2 bad command line or scenario\n";
 }
 
 int main(int argc, char** argv) {
