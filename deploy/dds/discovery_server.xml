@@ -8,7 +8,7 @@
        then data flows directly between the participants (the server carries no user data).
      - No multicast, no initial peers: only the server's address has to be known.
      - UDPv4 only (builtin transports off).
-     - Lease 1.5 s, announcement every 0.4 s (a lost peer is noticed within 2 s), the client pings the
+     - Lease 1.0 s, announcement every 0.25 s (a lost peer is noticed within 2 s), the client pings the
        server every 0.4 s until it answers.
      The server locator between the SERVER markers is a template: deploy/dds/make_profiles.sh
      discovery_server writes the address and port of the hosts file's discovery_server line.
@@ -39,8 +39,8 @@
               </RemoteServer>
             </discoveryServersList>
             <clientAnnouncementPeriod><sec>0</sec><nanosec>400000000</nanosec></clientAnnouncementPeriod>
-            <leaseDuration><sec>1</sec><nanosec>500000000</nanosec></leaseDuration>
-            <leaseAnnouncement><sec>0</sec><nanosec>400000000</nanosec></leaseAnnouncement>
+            <leaseDuration><sec>1</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>0</sec><nanosec>250000000</nanosec></leaseAnnouncement>
           </discovery_config>
         </builtin>
         <useBuiltinTransports>false</useBuiltinTransports>

@@ -4,7 +4,7 @@
      - Server id 0: GUID prefix 44.53.00.5f.45.50.52.4f.53.49.4d.41, as discovery_server.xml expects.
      - Listens on the locator between the SERVER markers (make_profiles.sh server with the hosts file
        writes the address and port of its discovery_server line; as is: 127.0.0.1:11811).
-     - UDPv4 only; lease 1.5 s, announcement every 0.4 s, so that clients notice a dead server within 2 s
+     - UDPv4 only; lease 1.0 s, announcement every 0.25 s, so that clients notice a dead server within 2 s
        (data already flowing between participants keeps flowing without the server; only new
        discoveries need it).
      Equivalent without this file (default 20 s lease): fast-discovery-server -i 0 -l ADDRESS -p PORT -->
@@ -23,8 +23,8 @@
         <builtin>
           <discovery_config>
             <discoveryProtocol>SERVER</discoveryProtocol>
-            <leaseDuration><sec>1</sec><nanosec>500000000</nanosec></leaseDuration>
-            <leaseAnnouncement><sec>0</sec><nanosec>400000000</nanosec></leaseAnnouncement>
+            <leaseDuration><sec>1</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>0</sec><nanosec>250000000</nanosec></leaseAnnouncement>
           </discovery_config>
           <metatrafficUnicastLocatorList>
             <!-- SERVER begin -->

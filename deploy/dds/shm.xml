@@ -3,7 +3,7 @@
      Use: TANDEM_DDS_PROFILE=FILE, or the option dds-profile of every tandem-* process
      (XML comments cannot hold a double dash).
      - Builtin transports off: they would send every sample over shared memory AND UDP.
-     - Lease 1.5 s, announcement every 0.4 s: a crashed peer is noticed within 2 s (default: 20 s).
+     - Lease 1.0 s, announcement every 0.25 s: a crashed peer is noticed within 2 s (default: 20 s).
      - Discovery over shared memory too (multicast/UDP unused): processes in other network namespaces or
        on other hosts are never seen. For several hosts use unicast.xml or discovery_server.xml.
      Made to be edited by hand; make_profiles.sh copies it unchanged (the secure variant adds security). -->
@@ -22,8 +22,8 @@
       <rtps>
         <builtin>
           <discovery_config>
-            <leaseDuration><sec>1</sec><nanosec>500000000</nanosec></leaseDuration>
-            <leaseAnnouncement><sec>0</sec><nanosec>400000000</nanosec></leaseAnnouncement>
+            <leaseDuration><sec>1</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>0</sec><nanosec>250000000</nanosec></leaseAnnouncement>
           </discovery_config>
         </builtin>
         <useBuiltinTransports>false</useBuiltinTransports>

@@ -6,7 +6,7 @@
        domain: 7400 + 250 * domain + 10 + 2 * id). Multicast is never used: the metatraffic unicast locator
        below replaces the default multicast one, so networks that block multicast work too.
      - UDPv4 only (builtin transports off): no shared memory, even between two processes of one host.
-     - Lease 1.5 s, announcement every 0.4 s: a crashed peer is noticed within 2 s (default: 20 s).
+     - Lease 1.0 s, announcement every 0.25 s: a crashed peer is noticed within 2 s (default: 20 s).
      The peers list between the PEERS markers is a template: deploy/dds/make_profiles.sh unicast
      with a hosts file writes one locator per host address. As is, it works on this host only. -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
@@ -27,8 +27,8 @@
       <rtps>
         <builtin>
           <discovery_config>
-            <leaseDuration><sec>1</sec><nanosec>500000000</nanosec></leaseDuration>
-            <leaseAnnouncement><sec>0</sec><nanosec>400000000</nanosec></leaseAnnouncement>
+            <leaseDuration><sec>1</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>0</sec><nanosec>250000000</nanosec></leaseAnnouncement>
           </discovery_config>
           <!-- A unicast metatraffic locator on every interface, port chosen by participant id:
                setting it removes the default multicast discovery locator. -->

@@ -6,6 +6,7 @@
 # 2. the paper scenario (10 000 steps at 1 kHz) across the four participants in lockstep (deploy/launch.sh);
 # 3. with --realtime, one real-time run: deadline misses and sample ages per participant.
 # Prints steps/s of each repetition, the medians, the ratio and the real-time factor at 1 kHz.
+# Across network namespaces (0 % / 5 % loss / DDS-Security, as tests/netns): tests/benchmarks/run_netns.sh.
 set -u
 here=$(cd "$(dirname "$0")" && pwd)
 repo=$(cd "$here/../.." && pwd)
@@ -14,7 +15,7 @@ while [ $# -gt 0 ]; do
   case "$1" in
     --repeat) repeat=$2; shift 2 ;;
     --realtime) realtime=1; shift ;;
-    -h|--help) sed -n '2,8p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,9p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) bin=$1; shift ;;
   esac
 done

@@ -49,3 +49,12 @@ wait_pid() {
 
 # node NAME [args]: one of the four executables on this test's domain.
 node_cmd() { local n=$1; shift; echo "$BIN/$n" --domain "$DOMAIN" --log-dir "$WORK/logs" "$@"; }
+
+# scenario_with_duration DURATION_S OUT: $PAPER with its top-level duration_s (the run's length) set to
+# DURATION_S, everything else (its name too) unchanged; fails the test unless exactly that one line changed.
+scenario_with_duration() {
+  local d=$1 out=$2
+  sed "s/^duration_s: .*/duration_s: $d/" "$PAPER" >"$out" || fail "cannot write $out"
+  [ "$(diff "$PAPER" "$out" | grep -c '^>')" = 1 ] && grep -qx "duration_s: $d" "$out" ||
+    fail "$PAPER: no single top-level duration_s line to change"
+}

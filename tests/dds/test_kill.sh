@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Kill test: one participant SIGKILLed in the middle of a lockstep run (args: BIN SRC DOMAIN WORK VICTIM, VICTIM one
-# of cable, base, tool, gs). The others must
-#   - notice within 2 s and name the lost peer (a log line naming it, timed from the kill);
+# of cable, base, tool, gs). The run is the paper scenario lengthened to 60 s (same name and content otherwise), so
+# that it cannot end before the kill lands (10 s of simulated time take only ~2-3 s in lockstep). The others must
+#   - each notice within 2 s and name the lost peer (a line of its own output naming it, timed from the kill;
+#     lease 1.0 s, announcements every 0.25 s: common/dds/include/tandem/dds/qos.hpp);
 #   - stop on their own with a non-zero status;
 #   - (ground station surviving) have every row up to the last recorded step on disk: tool/base/cable.csv hold
 #     exactly summary.json's steps_recorded rows, and they are the in-process run's first rows;
@@ -13,17 +15,22 @@ rows_msg=""
 declare -A NAME=([cable]=tandem-cable-sim [base]=tandem-base-uav [tool]=tandem-tool-uav [gs]=tandem-ground-station)
 victim_name=${NAME[$VICTIM]:?unknown victim $VICTIM}
 mkdir -p "$WORK/logs"
-"$BIN/tandem-sim" "$PAPER" --out "$WORK/ref" >"$WORK/sim.out" 2>&1 || fail "tandem-sim failed"
+SCENARIO="$WORK/paper.yaml"
+scenario_with_duration 60.0 "$SCENARIO"
+t_ref=$(date +%s%N)
+"$BIN/tandem-sim" "$SCENARIO" --out "$WORK/ref" >"$WORK/sim.out" 2>&1 || fail "tandem-sim failed: $(tail -3 "$WORK/sim.out")"
+echo "in-process reference (60 s simulated, CSV written): $(( ($(date +%s%N) - t_ref) / 1000000 )) ms"
 
 declare -A PID
-spawn cable $(node_cmd tandem-cable-sim --scenario "$PAPER"); PID[cable]=$LAST_PID
-spawn base $(node_cmd tandem-base-uav --scenario "$PAPER"); PID[base]=$LAST_PID
-spawn tool $(node_cmd tandem-tool-uav --scenario "$PAPER"); PID[tool]=$LAST_PID
-spawn gs $(node_cmd tandem-ground-station --scenario "$PAPER" --out "$WORK/run" --no-stdin); PID[gs]=$LAST_PID
+spawn cable $(node_cmd tandem-cable-sim --scenario "$SCENARIO"); PID[cable]=$LAST_PID
+spawn base $(node_cmd tandem-base-uav --scenario "$SCENARIO"); PID[base]=$LAST_PID
+spawn tool $(node_cmd tandem-tool-uav --scenario "$SCENARIO"); PID[tool]=$LAST_PID
+spawn gs $(node_cmd tandem-ground-station --scenario "$SCENARIO" --out "$WORK/run" --no-stdin); PID[gs]=$LAST_PID
 wait_for_line "$WORK/tool.out" "run [0-9-]+ started" 30 || fail "run did not start"
 # Kill once some steps are on disk (the recorder writes in blocks): poll the file, bounded.
 end=$((SECONDS + 30))
 until [ "$(wc -l <"$WORK/run/tool.csv" 2>/dev/null || echo 0)" -gt 1000 ] || [ $SECONDS -ge $end ]; do sleep 0.01; done
+[ "$(wc -l <"$WORK/run/tool.csv" 2>/dev/null || echo 0)" -gt 1000 ] || fail "fewer than 1000 steps on disk 30 s after the start"
 
 survivors=()
 for r in cable base tool gs; do [ "$r" = "$VICTIM" ] || survivors+=("$r"); done
@@ -37,6 +44,11 @@ for r in "${survivors[@]}"; do
 done
 [ ${#owned[@]} -gt 0 ] || fail "found no shared-memory segment owned by the survivors (transport not SHM?)"
 
+# The kill must land in the middle of the run: every participant still running, none done.
+for r in cable base tool gs; do
+  kill -0 "${PID[$r]}" 2>/dev/null || fail "$r ended before the kill: $(tail -3 "$WORK/$r.out")"
+done
+! grep -q "done: " "$WORK/tool.out" || fail "the run was over before the kill"
 kill -KILL "${PID[$VICTIM]}"
 t_kill=$(date +%s%N)
 # Each survivor: when its output first names the victim (any line saying it is lost/gone/missing), and its exit.
@@ -56,16 +68,17 @@ while [ ${#pending[@]} -gt 0 ] && [ $SECONDS -lt $end ]; do
   [ ${#pending[@]} -eq 0 ] || sleep 0.02  # poll period of the log check
 done
 [ ${#pending[@]} -eq 0 ] || fail "${pending[*]} did not name $victim_name and stop within 15 s: $(tail -3 "$WORK/${pending[0]}.out")"
-summary="" first=999999
+summary="" last=0 late=()
 for r in "${survivors[@]}"; do
   summary+="$r ${noticed_ms[$r]} ms, "
-  [ "${noticed_ms[$r]}" -ge "$first" ] || first=${noticed_ms[$r]}
+  [ "${noticed_ms[$r]}" -le "$last" ] || last=${noticed_ms[$r]}
+  # Every survivor within 2 s (+ the 20 ms poll period): from its own lease, or from a peer's report.
+  [ "${noticed_ms[$r]}" -le 2020 ] || late+=("$r (${noticed_ms[$r]} ms)")
   wait_pid "${PID[$r]}" 5; s=$?
   [ $s -ne 0 ] && [ $s -ne 124 ] || fail "$r exited $s after $victim_name was killed (want an error, in time)"
 done
 echo "named $victim_name after: ${summary%, }"
-# The first to notice does so within 2 s (+ the 20 ms poll period); the others follow from its report.
-[ "$first" -le 2020 ] || fail "lost $victim_name first noticed after $first ms"
+[ ${#late[@]} -eq 0 ] || fail "lost $victim_name noticed after more than 2 s by ${late[*]} (${summary%, })"
 
 if [ "$VICTIM" != gs ]; then
   grep -q "RUN FAILED: .*$victim_name" "$WORK/gs.out" || fail "ground station does not name $victim_name: $(grep -E 'FAIL|error' "$WORK/gs.out")"
@@ -96,4 +109,4 @@ done
 # `fastdds shm clean` does not see it): remove the ones this run made, now that no process maps them.
 for f in "${owned[@]}"; do case "$f" in /dev/shm/fastrtps_port*) rm -f "$f" "/dev/shm/sem.${f#/dev/shm/}_mutex" ;; esac; done
 command -v fastdds >/dev/null && fastdds shm clean >"$WORK/shm_clean.out" 2>&1
-pass "killed $victim_name: first noticed after $first ms (${summary%, }); all stopped with errors$rows_msg; no segment of a survivor left"
+pass "killed $victim_name: every survivor named it within $last ms (${summary%, }); all stopped with errors$rows_msg; no segment of a survivor left"

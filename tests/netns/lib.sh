@@ -13,6 +13,10 @@
 #                       command's own, not a subshell's: safe to signal) is in NETNS_PID
 #   netns_loss I PCT    -> changes the loss of host I (0 removes it)
 #   netns_teardown      -> kills what still runs in the namespaces, deletes them (installed as EXIT trap)
+#   netns_placement_shell FILE I -> writes FILE, a remote shell for deploy/launch_hosts.sh (--remote-shell
+#                       "FILE {host}") that runs a command in a host's namespace with deploy/launch.sh's CPU
+#                       placement: host I (the ground station's) on CPUs 0..n-2, every other host on the last CPU
+#                       (no placement with one CPU or without taskset). See the function for why.
 #
 # Names carry the caller's PID ($$) so that parallel runs never collide; the addresses exist only inside the
 # test's own namespaces. Everything is removed on exit, on failure and on Ctrl-C.
@@ -46,6 +50,30 @@ netns_spawn() {
   # A simple command in the background: $! is the forked child, which `ip netns exec` replaces by CMD.
   ip netns exec "$ns" "$@" >"$log" 2>&1 &
   NETNS_PID=$!
+}
+
+netns_placement_shell() {
+  local file=$1 gs_host cpus_gs="" cpus_nodes="" n
+  gs_host=$(netns_host "$2")
+  n=$(nproc 2>/dev/null || echo 1)
+  if [ "$n" -ge 2 ] && command -v taskset >/dev/null; then cpus_gs="0-$((n - 2))" cpus_nodes="$((n - 1))"; fi
+  # Namespaces share the machine's CPUs: the three stepping participants run at SCHED_FIFO, the ground station
+  # does not. Unplaced on 2 cores, with other load beside them, the ground station gets too little CPU and falls
+  # behind its RELIABLE streams; under loss the repairs it then needs (a heartbeat after every repaired sample,
+  # each answered by a new NACK) grow faster than it drains them, and the vehicles' recorder window runs out.
+  # Measured, 5 % loss and two busy loops at normal priority: unplaced 4 of 5 runs failed (15-25x the usual
+  # traffic, 1.3-1.7 s stalls), placed 5 of 5 passed with the usual traffic. Separate hosts never share CPUs;
+  # on one host deploy/launch.sh places them so, and the namespaces do the same.
+  cat >"$file" <<EOF
+#!/usr/bin/env bash
+# Remote shell for launch_hosts.sh: HOST CMD... -> CMD in namespace HOST, placed as deploy/launch.sh places it.
+h=\$1; shift
+cpus=$cpus_nodes
+[ "\$h" = "$gs_host" ] && cpus=$cpus_gs
+if [ -n "\$cpus" ]; then exec ip netns exec "\$h" taskset -c "\$cpus" "\$@"; fi
+exec ip netns exec "\$h" "\$@"
+EOF
+  chmod +x "$file"
 }
 
 netns_teardown() {

@@ -35,8 +35,12 @@ check "no secure discovery-server variant (refused with a reason)" \
   bash -c "! '$mkp' discovery_server --secure '$work' --role base_uav >/dev/null 2>'$work/ds.err' && grep -q 'unicast --secure' '$work/ds.err'"
 check "every profile names tandem_participant as default" \
   bash -c "for f in '$repo'/deploy/dds/{shm,unicast,discovery_server,shm_secure,unicast_secure}.xml; do grep -q 'profile_name=\"tandem_participant\" is_default_profile=\"true\"' \"\$f\" || exit 1; done"
-check "lease 1.5 s / announcement 0.4 s in every participant profile" \
-  bash -c "for f in '$repo'/deploy/dds/{shm,unicast,discovery_server}.xml; do grep -q '<leaseDuration><sec>1</sec><nanosec>500000000</nanosec>' \"\$f\" || exit 1; done"
+# The same values as ParticipantConfig's defaults (common/dds/include/tandem/dds/qos.hpp): every survivor of a
+# crash must name the lost peer within 2 s (tests/dds/test_kill.sh).
+check "lease 1.0 s / announcement 0.25 s in every participant profile and the server's" \
+  bash -c "for f in '$repo'/deploy/dds/{shm,unicast,discovery_server,shm_secure,unicast_secure,fast_discovery_server}.xml; do grep -q '<leaseDuration><sec>1</sec><nanosec>0</nanosec></leaseDuration>' \"\$f\" && grep -q '<leaseAnnouncement><sec>0</sec><nanosec>250000000</nanosec></leaseAnnouncement>' \"\$f\" || exit 1; done"
+check "the code defaults (no profile) are the same lease 1.0 s / announcement 0.25 s" \
+  bash -c "grep -q 'lease_duration_s{1.0}' '$repo/common/dds/include/tandem/dds/qos.hpp' && grep -q 'announcement_period_s{0.25}' '$repo/common/dds/include/tandem/dds/qos.hpp'"
 
 # ---- security material
 sec="$work/sec"

@@ -17,6 +17,10 @@
 #                   unpermitted writer must be refused.
 #   --max-step-ms MS  fail if the tool waited longer than MS for one step (multi-second stall; default 1000)
 #   --max-wall S    fail if the distributed run takes longer than S seconds (stall detector; default 300)
+#   --placement launch|none  launch (default): the CPU placement of deploy/launch.sh, ground station on CPUs
+#                   0..n-2, the three stepping participants on the last one (tests/netns/lib.sh,
+#                   netns_placement_shell: on a 2-core machine the SCHED_FIFO participants starve an unplaced
+#                   ground station, which separate hosts never do); none: the scheduler's choice
 #   --keep          keep the work folder (run folder, logs)
 # Needs root and the four executables (default build/bin); exit 77 (skipped) without them or without netns.
 set -euo pipefail
@@ -25,7 +29,7 @@ repo=$(cd "$here/../.." && pwd)
 # shellcheck source=lib.sh
 . "$here/lib.sh"
 
-max_step_ms=1000 loss=0 secure=0 intruders=0 via=flag policy="" profile=unicast bin="$repo/build/bin" scenario="$repo/deploy/scenarios/paper.yaml" max_wall=300 keep=0
+placement=launch max_step_ms=1000 loss=0 secure=0 intruders=0 via=flag policy="" profile=unicast bin="$repo/build/bin" scenario="$repo/deploy/scenarios/paper.yaml" max_wall=300 keep=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --loss) loss=$2; shift 2 ;;
@@ -38,10 +42,13 @@ while [ $# -gt 0 ]; do
     --bin) bin=$2; shift 2 ;;
     --scenario) scenario=$2; shift 2 ;;
     --max-wall) max_wall=$2; shift 2 ;;
+    --placement) placement=$2; shift 2 ;;
     --keep) keep=1; shift ;;
     *) echo "test_paper_netns: unknown argument $1"; exit 2 ;;
   esac
 done
+case "$placement" in launch|none) ;; *) echo "test_paper_netns: --placement launch or none"; exit 2 ;; esac
+bin=$(cd "$bin" 2>/dev/null && pwd || echo "$bin")  # launch_hosts.sh runs the processes from their run folder
 for e in tandem-sim tandem-base-uav tandem-tool-uav tandem-cable-sim tandem-ground-station; do
   [ -x "$bin/$e" ] || { echo "test_paper_netns: $bin/$e not built: skipped"; exit 77; }
 done
@@ -66,6 +73,11 @@ if [ $secure = 1 ]; then
   extra+=(--security-dir "$work/sec" --security-via "$via")
 fi
 [ $intruders = 0 ] || [ $secure = 1 ] || { echo "test_paper_netns: --intruders needs --secure"; exit 2; }
+remote_shell='ip netns exec {host}'
+if [ $placement = launch ]; then
+  netns_placement_shell "$work/netns-shell" 1   # host 1: the ground station
+  remote_shell="$work/netns-shell {host}"
+fi
 
 "$bin/tandem-sim" "$scenario" --out "$work/ref" >"$work/sim.log" 2>&1 || { echo "tandem-sim failed"; cat "$work/sim.log"; exit 1; }
 
@@ -89,13 +101,13 @@ fi
 t0=$(date +%s%N)
 set +e
 "$repo/deploy/launch_hosts.sh" --hosts "$hosts" --scenario "$scenario" --mode lockstep --domain "$domain" \
-  --profile "$profile" --remote-shell 'ip netns exec {host}' --bin-dir "$bin" --out "$work/run" \
+  --profile "$profile" --remote-shell "$remote_shell" --bin-dir "$bin" --out "$work/run" \
   --timeout "$max_wall" "${extra[@]}" >"$work/launch.log" 2>&1
 s=$?
 set -e
 wall_ms=$(( ($(date +%s%N) - t0) / 1000000 ))
 for p in "${intruder_pids[@]}"; do kill "$p" 2>/dev/null || true; wait "$p" 2>/dev/null || true; done
-label="profile $profile, loss $loss %"
+label="profile $profile, loss $loss %, placement $placement"
 [ $secure = 0 ] || label+=", secure ($via)"
 dropped=0
 for i in 1 2 3 4; do dropped=$((dropped + $(netns_loss_drops "$i"))); done

@@ -6,7 +6,7 @@
 #   - unicast (initial peers from a hosts file) and discovery_server (fast-discovery-server): all four
 #     participants match and every stream arrives, with 0 % and with LOSS % loss, and nothing tried
 #     multicast (the nftables counters stay at 0);
-#   - a participant killed with SIGKILL is reported lost by the others within 2 s (lease 1.5 s).
+#   - a participant killed with SIGKILL is reported lost by the others within 2 s (lease 1.0 s).
 # Usage: tests/netns/test_profiles.sh [PROBE] [LOSS]   (defaults: $TANDEM_PROBE, 5)
 # Needs root. Exit 77 (skipped) without network namespaces.
 set -euo pipefail

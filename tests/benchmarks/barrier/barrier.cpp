@@ -4,6 +4,12 @@
 //
 //   tandem-barrier --role replier|base|tool|recorder --steps N --domain D [--no-recorder] [--nodes K]
 //                  [--rt-priority N]   (SCHED_FIFO of the stepping roles, default 20 as the nodes; 0 = off)
+//                  [--dds-profile FILE] (a deploy/dds profile, as the nodes' option: e.g. unicast across hosts;
+//                                        default $TANDEM_DDS_PROFILE, else shared memory only)
+//                  [--security-dir DIR] (DDS-Security with the material of deploy/security/make_security.sh DIR,
+//                                        as the nodes' option; the role's identity is that of the node it
+//                                        stands for: base_uav, tool_uav, cable_sim (replier), ground_station
+//                                        (recorder), so the same permissions apply)
 //
 // Run one process per role (tests/benchmarks/run_distributed.sh does). base and tool publish
 // VehicleState k; the replier answers CableState k (carrying K node positions, as the cable sim) once it
@@ -41,11 +47,22 @@ struct Args {
   bool recorder{true};
   int nodes{11};
   int rt_priority{20};  // as the nodes (tandem/dds/node.hpp raise_thread_priority); the recorder stays normal
+  std::string dds_profile;
+  std::string security_dir;
 };
+
+// The node a barrier role stands for, by its security role name (tandem/dds/node.hpp security_role()).
+const char* security_role_of(const std::string& role) {
+  if (role == "base") return "base_uav";
+  if (role == "tool") return "tool_uav";
+  if (role == "replier") return "cable_sim";
+  return "ground_station";  // recorder
+}
 
 int usage(const std::string& why) {
   std::cerr << "tandem-barrier: " << why
-            << "\nusage: tandem-barrier --role replier|base|tool|recorder --steps N --domain D [--no-recorder] [--nodes K]\n";
+            << "\nusage: tandem-barrier --role replier|base|tool|recorder --steps N --domain D [--no-recorder] [--nodes K]\n"
+               "                      [--rt-priority N] [--dds-profile FILE] [--security-dir DIR]\n";
   return 2;
 }
 
@@ -65,6 +82,11 @@ int run(const Args& a) {
   td::ParticipantConfig cfg;
   cfg.name = "tandem-barrier-" + a.role;
   cfg.domain = a.domain;
+  cfg.profile_file = td::resolve_profile_file(a.dds_profile);
+  if (!a.security_dir.empty()) {
+    cfg.security_dir = a.security_dir;
+    cfg.security_role = security_role_of(a.role);
+  }
   td::Participant p(cfg);
   std::mutex mu;
   std::condition_variable cv;
@@ -72,6 +94,7 @@ int run(const Args& a) {
 
   if (a.role == "recorder") {
     long long n_vehicle = 0, n_cable = 0;
+    std::vector<bool> got(static_cast<std::size_t>(a.steps), false);  // cable steps held (resends arrive twice)
     auto count_vehicle = [&](const msg::VehicleState&) {
       std::lock_guard<std::mutex> lk(mu);
       ++n_vehicle;
@@ -81,12 +104,23 @@ int run(const Args& a) {
     td::Reader<msg::CableStatePubSubType> rc(p, td::kCableStateTopic, td::step_reader_qos(true),
                                               [&](const msg::CableState& m) {
                                                 std::lock_guard<std::mutex> lk(mu);
-                                                ++n_cable;
-                                                if (m.step() + 1 >= a.steps) cv.notify_all();
+                                                if (m.step() < 0 || m.step() >= a.steps || got[m.step()]) return;
+                                                got[m.step()] = true;
+                                                if (++n_cable >= a.steps) cv.notify_all();
                                               });
+    // Until every cable sample is in, or the replier has left: the barrier has no recorder window (the nodes'
+    // flow control), so a recorder short of CPU falls behind and the writers' KEEP_LAST histories drop what it
+    // has not repaired yet; what is missing then never comes, and is reported instead of waited for.
+    bool matched_once = false;
+    const auto give_up = Clock::now() + std::chrono::seconds(120);
     std::unique_lock<std::mutex> lk(mu);
-    cv.wait_for(lk, std::chrono::seconds(120), [&] { return n_cable >= a.steps; });
-    std::printf("recorder: %lld vehicle, %lld cable samples\n", n_vehicle, n_cable);
+    while (n_cable < a.steps && Clock::now() < give_up) {
+      if (rc.matched() > 0) matched_once = true;
+      else if (matched_once) break;
+      cv.wait_for(lk, std::chrono::milliseconds(50));  // polling the matched counter (no event to wait on)
+    }
+    std::printf("recorder: %lld vehicle samples, %lld cable steps of %lld%s\n", n_vehicle, n_cable, a.steps,
+                n_cable >= a.steps ? "" : " (incomplete: the replier left before the recorder had them all)");
     return n_cable >= a.steps ? 0 : 1;
   }
 
@@ -270,6 +304,8 @@ int main(int argc, char** argv) {
     else if (s == "--nodes") a.nodes = std::atoi(next().c_str());
     else if (s == "--no-recorder") a.recorder = false;
     else if (s == "--rt-priority") a.rt_priority = std::atoi(next().c_str());
+    else if (s == "--dds-profile") a.dds_profile = next();
+    else if (s == "--security-dir") a.security_dir = next();
     else if (s == "--help" || s == "-h") return usage("help") == 2 ? 0 : 0;
     else return usage("unknown option '" + s + "'");
   }
