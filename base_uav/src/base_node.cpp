@@ -1,11 +1,7 @@
 #include "base_node.hpp"
 
-#include <boost/asio/io_context.hpp>
-#include <boost/asio/steady_timer.hpp>
-
 #include "tandem/core/catenary.hpp"
 #include "tandem/dds/convert.hpp"
-#include "tandem/io/scenario_yaml.hpp"
 
 namespace tandem::base_uav {
 
@@ -13,23 +9,11 @@ namespace td = tandem::dds;
 using Clock = std::chrono::steady_clock;
 
 BaseNode::BaseNode(const td::NodeOptions& opts, const core::Scenario& scenario, td::NodeSync& sync, spdlog::logger& log)
-    : opts_(opts), scenario_(scenario), hash_(io::scenario_hash(scenario)), sync_(sync), log_(log), logic_(scenario),
+    : SteppingNode(td::Role::kBase, opts, scenario, sync, log), logic_(scenario),
       needs_tool_(scenario.base.mode == core::BaseMode::kDynamic) {
-  limits_.period_s = scenario.control_period_s;
-  td::ParticipantConfig cfg;
-  cfg.name = td::participant_name(td::Role::kBase);
-  cfg.domain = opts.domain;
-  cfg.profile_file = opts.dds_profile;
-  cfg.security_dir = opts.security_dir;
-  cfg.security_role = td::security_role(td::Role::kBase);
-  participant_ = std::make_unique<td::Participant>(cfg);
-  log_.info("DDS participant '{}' on domain {}; QoS: {}", cfg.name, cfg.domain, participant_->qos_origin());
-  session_ = std::make_unique<td::Session>(*participant_, td::Role::kBase, sync_.mu, sync_.cv, log_);
-  session_->set_identity(hash_, opts.mode, "");
   state_writer_ = std::make_unique<td::Writer<msg::VehicleStatePubSubType>>(*participant_, td::kVehicleStateBaseTopic,
                                                                             td::step_writer_qos());
-  ack_writer_ = std::make_unique<td::Writer<msg::CommandAckPubSubType>>(*participant_, td::kCommandAckTopic,
-                                                                        td::command_writer_qos());
+  acks_ = std::make_unique<td::CommandAcks>(*participant_, td::Role::kBase);
   // The kinematic (paper) base ignores the tool's state: it does not subscribe to it, which takes one
   // delivery per step off the lockstep exchange. The dynamic base needs it (catenary cancellation).
   if (needs_tool_) {
@@ -42,7 +26,6 @@ BaseNode::BaseNode(const td::NodeOptions& opts, const core::Scenario& scenario, 
   command_reader_ = std::make_unique<td::Reader<msg::DisturbanceCommandPubSubType>>(
       *participant_, td::kDisturbanceCommandTopic, td::command_reader_qos(),
       [this](const msg::DisturbanceCommand& m) { on_command(m); });
-  ack_msg_.responder_role(static_cast<std::uint8_t>(td::Role::kBase));
 }
 
 BaseNode::~BaseNode() {
@@ -50,77 +33,30 @@ BaseNode::~BaseNode() {
   command_reader_.reset();
   cable_reader_.reset();
   vehicle_reader_.reset();
-  ack_writer_.reset();
+  acks_.reset();
   state_writer_.reset();
-  session_.reset();
-  participant_.reset();
 }
 
 // ---- DDS callbacks: convert, validate, queue, notify (no physics here) ----
 
 void BaseNode::on_vehicle(const msg::VehicleState& m) {
   const core::VehicleSample s = td::from_msg(m);
-  bool wake = false;
-  {
-    std::unique_lock<std::mutex> lk(sync_.mu);
-    // tandem/vehicle_state/tool_uav carries vehicle id 1 only: anything else is dropped as a wrong id.
-    const td::Verdict v = m.vehicle_id() != static_cast<std::uint8_t>(core::VehicleId::kTool)
-                              ? td::Verdict::kBadId
-                              : td::check(s, core::VehicleId::kTool, limits_);
-    if (v != td::Verdict::kOk) {
-      drops_.count(v);
-      return;
-    }
-    if (opts_.mode == td::Mode::kRealtime) {
-      if (!latest_tool_ || s.step > latest_tool_->step) latest_tool_ = s;
-      else if (s.step == latest_tool_->step) ++drops_.duplicate;
-      else ++drops_.out_of_order;
-      return;
-    }
-    switch (tool_in_.put(s)) {
-      case td::PutResult::kNew: step_ready_locked(lk); break;  // this thread steps: no hand-off
-      case td::PutResult::kDuplicate: ++drops_.duplicate; break;
-      case td::PutResult::kStale: ++drops_.duplicate; break;  // a resend of a step already used
-      case td::PutResult::kAhead: ++drops_.ahead; break;
-    }
-  }
-  if (wake) sync_.cv.notify_one();
+  // tandem/vehicle_state/tool_uav carries vehicle id 1 only: anything else is dropped as a wrong id.
+  const td::Verdict v = m.vehicle_id() != static_cast<std::uint8_t>(core::VehicleId::kTool)
+                            ? td::Verdict::kBadId
+                            : td::check(s, core::VehicleId::kTool, limits_);
+  accept(v, s, latest_tool_, tool_in_, /*wake_on_new=*/false);  // real time: a new CableState wakes the loop
 }
 
 void BaseNode::on_cable(const msg::CableState& m) {
   core::CableSample s;
   td::from_msg(m, s);
-  bool wake = false;
-  {
-    std::unique_lock<std::mutex> lk(sync_.mu);
-    const td::Verdict v = td::check(s, limits_);
-    if (v != td::Verdict::kOk) {
-      drops_.count(v);
-      return;
-    }
-    if (opts_.mode == td::Mode::kRealtime) {
-      if (!latest_cable_ || s.step > latest_cable_->step) {
-        latest_cable_ = std::move(s);
-        wake = true;
-      } else if (s.step == latest_cable_->step) {
-        ++drops_.duplicate;
-      } else {
-        ++drops_.out_of_order;
-      }
-    } else {
-      switch (cable_in_.put(s)) {
-        case td::PutResult::kNew: step_ready_locked(lk); break;  // this thread steps: no hand-off
-        case td::PutResult::kDuplicate: ++drops_.duplicate; break;
-        case td::PutResult::kStale: ++drops_.duplicate; break;  // a resend of a step already used
-        case td::PutResult::kAhead: ++drops_.ahead; break;
-      }
-    }
-  }
-  if (wake) sync_.cv.notify_one();
+  const td::Verdict v = td::check(s, limits_);
+  accept(v, std::move(s), latest_cable_, cable_in_);
 }
 
 void BaseNode::on_command(const msg::DisturbanceCommand& m) {
-  Pending p{m.command_id(), core::DisturbanceCommand{}, ""};
+  td::PendingCommand<core::DisturbanceCommand> p{m.command_id(), core::DisturbanceCommand{}, ""};
   if (!td::from_msg(m, *p.cmd, &p.reason)) p.cmd.reset();
   else if (std::string why = td::check(*p.cmd); !why.empty()) {
     p.reason = why;
@@ -132,13 +68,11 @@ void BaseNode::on_command(const msg::DisturbanceCommand& m) {
 
 bool BaseNode::ready_locked() const { return cable_in_.has(k_) && (!needs_tool_ || tool_in_.has(k_)); }
 
-bool BaseNode::may_step_locked() const {
-  // Flow control: advancing to k_ + 1 needs the recording within the window.
-  return ready_locked() && k_ + 1 < session_->recorded_steps() + td::kRecorderWindowSteps;
-}
-
-void BaseNode::step_ready_locked(std::unique_lock<std::mutex>& lk) {
-  gate_.run_ready(lk, sync_.cv, [this] { return may_step_locked(); }, [this](std::unique_lock<std::mutex>& l) { step_locked(l); });
+std::string BaseNode::missing_inputs_locked() const {
+  const bool c = !cable_in_.has(k_), v = needs_tool_ && !tool_in_.has(k_);
+  return c && v ? "CableState from tandem-cable-sim nor VehicleState from tandem-tool-uav"
+         : c    ? "CableState from tandem-cable-sim"
+                : "VehicleState from tandem-tool-uav";
 }
 
 void BaseNode::step_locked(std::unique_lock<std::mutex>& lk) {
@@ -179,7 +113,7 @@ bool BaseNode::endpoints_matched() const {
   // Readers of our state (tandem/vehicle_state/base_uav): tool, cable, ground station; in dynamic mode we
   // also read the tool's topic (one writer).
   const bool vehicles = state_writer_->matched() >= 3 && (!needs_tool_ || vehicle_reader_->matched() >= 1);
-  return vehicles && cable_reader_->matched() >= 1 && command_reader_->matched() >= 1 && ack_writer_->matched() >= 1;
+  return vehicles && cable_reader_->matched() >= 1 && command_reader_->matched() >= 1 && acks_->matched() >= 1;
 }
 
 // ---- worker side ----
@@ -192,14 +126,7 @@ void BaseNode::publish_state(const core::VehicleSample& s, msg::VehicleState& m)
 void BaseNode::resend_latest() {
   // The latest two (tandem/dds/lockstep.hpp): the kinematic base can be one step ahead of a tool that lost
   // our previous state.
-  std::vector<core::VehicleSample> again;
-  {
-    std::lock_guard<std::mutex> lk(sync_.mu);
-    for (std::int64_t st : {k_ - 1, k_})
-      if (const auto* p = out_.find(st)) again.push_back(*p);
-    stats_.resends += again.size();
-  }
-  for (const auto& s : again) publish_state(s, resend_msg_);
+  for (const auto& s : resends(out_, {-1, 0})) publish_state(s, resend_msg_);
 }
 
 void BaseNode::apply_commands(std::int64_t step) {
@@ -208,30 +135,9 @@ void BaseNode::apply_commands(std::int64_t step) {
 }
 
 void BaseNode::apply_commands_locked(std::unique_lock<std::mutex>& lk, std::int64_t step) {
-  if (commands_.empty()) return;
-  std::deque<Pending> todo;
-  todo.swap(commands_);
-  lk.unlock();
-  for (auto& p : todo) {
-    core::CommandResult r{false, p.reason};
-    if (p.cmd) r = logic_.apply(*p.cmd);
-    if (r.accepted) log_.info("command {} accepted at step {}: disturbance on axis {}", p.id, step, p.cmd->axis);
-    else log_.warn("command {} refused at step {}: {}", p.id, step, r.reason);
-    ack_msg_.command_id(p.id);
-    ack_msg_.step(step);
-    ack_msg_.t_s(static_cast<double>(step) * scenario_.control_period_s);
-    ack_msg_.accepted(r.accepted);
-    ack_msg_.reason(r.reason.substr(0, 250));
-    if (!ack_writer_->write(ack_msg_)) log_.warn("command {}: ack not sent", p.id);
-  }
-  lk.lock();
-}
-
-std::string BaseNode::check_abort_locked(bool lost_peers_end_the_run) const {
-  if (sync_.interrupted.load()) return "interrupted";
-  if (session_->stop()) return "stopped by the ground station: " + session_->stop()->message().to_string();
-  if (!lost_peers_end_the_run) return "";
-  return session_->lost_peer({td::Role::kCable, td::Role::kTool, td::Role::kGroundStation});
+  apply_queued_locked(
+      lk, commands_, step, *acks_, [this](const core::DisturbanceCommand& c) { return logic_.apply(c); },
+      [](const core::DisturbanceCommand& c) { return "disturbance on axis " + std::to_string(c.axis); });
 }
 
 int BaseNode::run() {
@@ -240,20 +146,8 @@ int BaseNode::run() {
 
 int BaseNode::run_lockstep() {
   std::unique_lock<std::mutex> lk(sync_.mu);
-  const td::JoinResult join = td::join_run(*session_, sync_, lk, [this] { return endpoints_matched(); }, hash_,
-                                           opts_.join_timeout_s, log_);
-  auto resend = [this] { resend_latest(); };
-  if (!join.ok) {
-    log_.error("{}", join.error);
-    td::finish_run(*session_, sync_, lk, false, join.error, stats_, 0.0, opts_.resend_interval_s, {}, log_);
-    return 1;
-  }
-  log_.info("run {} started (lockstep, {} steps)", join.run_id, scenario_.steps());
+  if (!join_locked(lk).ok) return 1;
   const auto t0 = Clock::now();
-  const td::BarrierTiming timing{std::chrono::duration<double>(opts_.resend_interval_s),
-                                 std::chrono::duration<double>(opts_.peer_timeout_s)};
-  const std::int64_t n = scenario_.steps();
-  std::string error;
   {
     const core::VehicleSample s0 = logic_.sample();
     out_.keep(s0);
@@ -261,111 +155,41 @@ int BaseNode::run_lockstep() {
     publish_state(s0, out_msg_);
     lk.lock();
   }
-  const auto st = td::drive_lockstep(
-      lk, sync_.cv, timing, gate_, [this] { return k_; }, [this, n] { return k_ >= n || !error_.empty(); },
-      [this] { return may_step_locked(); }, [this](std::unique_lock<std::mutex>& l) { step_locked(l); },
-      [this] { return !check_abort_locked(true).empty(); }, resend);
-  if (st == td::WaitStatus::kStopped) {
-    error = check_abort_locked(true);
-  } else if (st == td::WaitStatus::kTimedOut) {
-    if (ready_locked()) {
-      error = "step " + std::to_string(k_) + ": the ground station recorded only " +
-              std::to_string(session_->recorded_steps()) + " steps within " + std::to_string(opts_.peer_timeout_s) + " s";
-    } else {
-      // Name every missing input: a dead peer also starves the others, so the first name may not be it.
-      const bool c = !cable_in_.has(k_), v = needs_tool_ && !tool_in_.has(k_);
-      error = "step " + std::to_string(k_) + ": no " +
-              std::string(c && v ? "CableState from tandem-cable-sim nor VehicleState from tandem-tool-uav"
-                          : c    ? "CableState from tandem-cable-sim"
-                                 : "VehicleState from tandem-tool-uav") +
-              " within " + std::to_string(opts_.peer_timeout_s) + " s";
-    }
-  } else {
-    error = error_;
-  }
-  stats_.wall_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
-  stats_.dropped = drops_.dropped();
-  stats_.duplicates = drops_.duplicate;
-  if (!error.empty() && session_->stop() && session_->stop()->ok()) {  // the operator's stop: not a failure
-    log_.info("stopped by the ground station at step {}: {}", stats_.steps, session_->stop()->message().to_string());
-    error.clear();
-  }
-  const bool ok = error.empty();
-  if (ok) log_.info("done: {} steps in {:.3f} s ({:.0f} steps/s)", stats_.steps, stats_.wall_time_s,
-                    static_cast<double>(stats_.steps) / stats_.wall_time_s);
-  else log_.error("run failed: {}", error);
-  td::finish_run(*session_, sync_, lk, ok, ok ? "done" : error, stats_, opts_.join_timeout_s, opts_.resend_interval_s,
-                 resend, log_);
-  return ok ? 0 : 1;
+  return end_run_locked(lk, t0, drive_locked(lk));
 }
 
 int BaseNode::run_realtime() {
   std::unique_lock<std::mutex> lk(sync_.mu);
-  const td::JoinResult join = td::join_run(*session_, sync_, lk, [this] { return endpoints_matched(); }, hash_,
-                                           opts_.join_timeout_s, log_);
-  if (!join.ok) {
-    log_.error("{}", join.error);
-    td::finish_run(*session_, sync_, lk, false, join.error, stats_, 0.0, opts_.resend_interval_s, {}, log_);
-    return 1;
-  }
-  const double dt = scenario_.control_period_s;
-  const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(dt));
+  const td::JoinResult join = join_locked(lk);
+  if (!join.ok) return 1;
   const std::int64_t n = scenario_.steps();
-  log_.info("run {} started (real time, {} steps of {} s)", join.run_id, n, dt);
-  boost::asio::io_context io;
-  boost::asio::steady_timer timer(io);
-  const auto t0 = join.t0;  // the ground station's start time: the same instant for every participant
+  // From the ground station's start time: the same instant for every participant.
+  td::Pacer pacer(join.t0, td::to_period(scenario_.control_period_s));
+  // A stopped stream does not end a real-time run (the vehicle keeps flying): the latest tool state is used,
+  // and without CableState the dynamic base holds the quasi-static catenary force (the kinematic base
+  // ignores the cable).
+  td::StaleWatch cable_watch(stale_steps(), "CableState", needs_tool_ ? ": the plant holds the catenary estimate" : "");
+  td::StaleWatch tool_watch(stale_steps(), "tool VehicleState");
   std::string error;
-  const auto stale_steps = std::max<std::int64_t>(1, std::llround(opts_.stale_after_s / dt));
-  bool on_estimate = false, tool_stale = false;
   for (std::int64_t k = 0; k < n; ++k) {
     lk.unlock();
-    timer.expires_at(t0 + k * period);
-    timer.wait();
+    pacer.wait(k);
     const core::VehicleSample s = logic_.sample();
     publish_state(s, out_msg_);
     lk.lock();
-    if (k == 0) {  // the first cable sample needs our first state: wait for it once (bounded)
-      sync_.cv.wait_for(lk, std::chrono::duration<double>(opts_.peer_timeout_s),
-                        [this] { return (latest_cable_ && (latest_tool_ || !needs_tool_)) || !check_abort_locked(false).empty(); });
-    }
-    if (std::string why = check_abort_locked(false); !why.empty()) {
-      error = why;
-      break;
-    }
+    // The first cable sample needs our first state: tick 0 waits for it (bounded).
+    error = tick_abort_locked(lk, k, [this] { return latest_cable_ && (latest_tool_ || !needs_tool_); });
+    if (!error.empty()) break;
     if (!needs_tool_ && !latest_tool_) latest_tool_ = tool_input_locked(k);  // ignored by the kinematic base
     if (!latest_cable_ || !latest_tool_) {
-      error = std::string("no ") + (!latest_cable_ ? "CableState from tandem-cable-sim" : "VehicleState from tandem-tool-uav") +
-              " within " + std::to_string(opts_.peer_timeout_s) + " s of the start";
+      error = no_first_input_error(!latest_cable_ ? "CableState from tandem-cable-sim" : "VehicleState from tandem-tool-uav");
       break;
     }
     if (!needs_tool_) latest_tool_->step = k;
-    // A stopped stream does not end a real-time run (the vehicle keeps flying): the latest tool state is used,
-    // and without CableState the dynamic base holds the quasi-static catenary force (the kinematic base
-    // ignores the cable).
-    const bool cable_fresh = k - latest_cable_->step <= stale_steps;
-    const bool tool_fresh = k - latest_tool_->step <= stale_steps;
-    if (cable_fresh == on_estimate) {
-      on_estimate = !cable_fresh;
-      if (on_estimate) log_.warn("step {}: no CableState since step {}{}", k, latest_cable_->step,
-                                 needs_tool_ ? ": the plant holds the catenary estimate" : "");
-      else log_.info("step {}: CableState back (step {})", k, latest_cable_->step);
-    }
-    if (tool_fresh == tool_stale) {
-      tool_stale = !tool_fresh;
-      if (tool_stale) log_.warn("step {}: no tool VehicleState since step {}", k, latest_tool_->step);
-      else log_.info("step {}: tool VehicleState back (step {})", k, latest_tool_->step);
-    }
-    const double tool_age = td::sample_age_s(k, latest_tool_->step, dt);
-    stats_.max_sample_age_s = std::max(stats_.max_sample_age_s, tool_age);
-    stats_.sum_sample_age_s += tool_age;
-    ++stats_.age_samples;
-    if (!on_estimate) {
-      const double cable_age = td::sample_age_s(k, latest_cable_->step, dt);
-      stats_.max_sample_age_s = std::max(stats_.max_sample_age_s, cable_age);
-      stats_.sum_sample_age_s += cable_age;
-      ++stats_.age_samples;
-    }
+    const bool on_estimate = cable_watch.update(k, latest_cable_->step, log_);
+    tool_watch.update(k, latest_tool_->step, log_);
+    count_sample_ages(k, {latest_tool_->step});
+    if (!on_estimate) count_sample_ages(k, {latest_cable_->step});
     core::CableSample cable = *latest_cable_;
     const core::VehicleSample tool = *latest_tool_;
     if (on_estimate) {
@@ -377,28 +201,9 @@ int BaseNode::run_realtime() {
     apply_commands(k);
     logic_.advance(cable, tool);
     lk.lock();
-    ++stats_.ticks;
-    stats_.steps = k + 1;
-    const double late_s = std::chrono::duration<double>(Clock::now() - (t0 + (k + 1) * period)).count();
-    if (late_s > 0.0) {
-      ++stats_.deadline_misses;
-      stats_.max_overrun_s = std::max(stats_.max_overrun_s, late_s);
-    }
+    pacer.count(k, stats_);
   }
-  stats_.wall_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
-  stats_.dropped = drops_.dropped();
-  stats_.duplicates = drops_.duplicate;
-  if (!error.empty() && session_->stop() && session_->stop()->ok()) {  // the operator's stop: not a failure
-    log_.info("stopped by the ground station at step {}: {}", stats_.steps, session_->stop()->message().to_string());
-    error.clear();
-  }
-  const bool ok = error.empty();
-  if (ok) log_.info("done: {} ticks, {} deadline misses (worst {:.4f} s late), max sample age {:.4f} s", stats_.ticks,
-                    stats_.deadline_misses, stats_.max_overrun_s, stats_.max_sample_age_s);
-  else log_.error("run failed: {}", error);
-  td::finish_run(*session_, sync_, lk, ok, ok ? "done" : error, stats_, opts_.join_timeout_s, opts_.resend_interval_s,
-                 {}, log_);
-  return ok ? 0 : 1;
+  return end_run_locked(lk, pacer.t0(), std::move(error));
 }
 
 }  // namespace tandem::base_uav

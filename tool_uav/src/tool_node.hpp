@@ -7,65 +7,43 @@
 #include <deque>
 #include <memory>
 #include <optional>
-#include <vector>
 
 #include <spdlog/logger.h>
 
 #include "tandem/tool_uav/tool_logic.hpp"
-#include "tandem/dds/lockstep.hpp"
-#include "tandem/dds/node.hpp"
-#include "tandem/dds/validate.hpp"
+#include "tandem/dds/stepping_node.hpp"
 
 namespace tandem::tool_uav {
 
-class ToolNode {
+class ToolNode : private dds::SteppingNode {
  public:
   /// Creates the participant and endpoints. Throws std::runtime_error / std::invalid_argument.
   ToolNode(const dds::NodeOptions& opts, const core::Scenario& scenario, core::ControllerKind kind, dds::NodeSync& sync,
            spdlog::logger& log);
-  ~ToolNode();
+  ~ToolNode() override;
   /// Runs until the end of the run; returns the exit status (0 ok, 1 failed).
   int run();
 
  private:
-  struct Pending {
-    std::uint64_t id;
-    std::optional<core::TrajectoryCommand> cmd;  // empty: refused at conversion (reason)
-    std::string reason;
-  };
   void on_vehicle(const msg::VehicleState& m);
   void on_cable(const msg::CableState& m);
   void on_command(const msg::TrajectoryCommand& m);
-  bool ready_locked() const;
-  /// Lockstep: inputs in and the recorder's flow-control window open.
-  bool may_step_locked() const;
-  /// Lockstep: steps while may_step_locked() (lock held; any thread, through gate_).
-  void step_ready_locked(std::unique_lock<std::mutex>& lk);
-  void step_locked(std::unique_lock<std::mutex>& lk);
-  bool endpoints_matched() const;
+  bool endpoints_matched() const override;
+  bool ready_locked() const override;
+  std::string missing_inputs_locked() const override;
+  void step_locked(std::unique_lock<std::mutex>& lk) override;
+  void resend_latest() override;
   void publish_state(const core::VehicleSample& s, msg::VehicleState& m);
-  void resend_latest();
   void apply_commands(std::int64_t step, const core::Vec2& base_position_m);
   /// Lock held on entry and return (released while the acknowledgements are written).
   void apply_commands_locked(std::unique_lock<std::mutex>& lk, std::int64_t step, const core::Vec2& base_position_m);
   void publish_telemetry(const core::ToolTelemetry& t);
   int run_lockstep();
   int run_realtime();
-  /// Why the run must end now ("" = go on): an interruption, the ground station's stop, and (lockstep) a lost peer.
-  std::string check_abort_locked(bool lost_peers_end_the_run) const;
 
-  dds::NodeOptions opts_;
-  core::Scenario scenario_;
-  std::string hash_;
-  dds::NodeSync& sync_;
-  spdlog::logger& log_;
-  dds::SampleLimits limits_;
   ToolUavLogic logic_;
 
   // Guarded by sync_.mu:
-  std::int64_t k_{0};  // step being waited for
-  dds::StepGate gate_;  // lockstep: open while the run steps
-  std::string error_;   // lockstep: why a step ended the run
   std::chrono::steady_clock::time_point last_step_end_{};
   double longest_wait_s_{0.0};
   std::int64_t longest_wait_step_{0};
@@ -73,18 +51,13 @@ class ToolNode {
   dds::StepRing<core::CableSample> cable_in_;
   std::optional<core::VehicleSample> latest_base_;  // real time
   std::optional<core::CableSample> latest_cable_;   // real time
-  std::deque<Pending> commands_;
-  dds::DropCounts drops_;
-  dds::NodeStats stats_;
+  std::deque<dds::PendingCommand<core::TrajectoryCommand>> commands_;
 
   msg::VehicleState out_msg_;     // the stepping thread's (one at a time: gate_)
   msg::VehicleState resend_msg_;  // the node's own thread's (resends)
-  msg::CommandAck ack_msg_;
   msg::ToolTelemetry telemetry_msg_;
-  std::unique_ptr<dds::Participant> participant_;
-  std::unique_ptr<dds::Session> session_;
   std::unique_ptr<dds::Writer<msg::VehicleStatePubSubType>> state_writer_;
-  std::unique_ptr<dds::Writer<msg::CommandAckPubSubType>> ack_writer_;
+  std::unique_ptr<dds::CommandAcks> acks_;
   std::unique_ptr<dds::Writer<msg::ToolTelemetryPubSubType>> telemetry_writer_;
   std::unique_ptr<dds::Reader<msg::VehicleStatePubSubType>> vehicle_reader_;
   std::unique_ptr<dds::Reader<msg::CableStatePubSubType>> cable_reader_;
