@@ -32,9 +32,8 @@ cmake --build build -j"$jobs"
 
 if [ "$what" = test ]; then
   cd build
-  # The multiprocess tests run real participants against the clock of a shared 2-core machine; a test
-  # that fails is run once more, and both outcomes stay in the log (docs/ARCHITECTURE.md, "Tests").
-  exec ctest --output-on-failure -j"$jobs" --timeout 600 --repeat until-pass:2 "$@"
+  # The multiprocess tests share one resource lock and run one at a time (docs/ARCHITECTURE.md, "Tests").
+  exec ctest --output-on-failure -j"$jobs" --timeout 600 "$@"
 fi
 
 out="runs/paper-$(date +%Y%m%d-%H%M%S)"

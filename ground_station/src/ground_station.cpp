@@ -37,6 +37,7 @@ GroundStation::GroundStation(const td::NodeOptions& opts, const core::Scenario& 
   td::ParticipantConfig cfg;
   cfg.name = td::participant_name(td::Role::kGroundStation);
   cfg.domain = opts.domain;
+  cfg.role_slot = static_cast<int>(td::Role::kGroundStation);
   cfg.profile_file = opts.dds_profile;
   cfg.security_dir = opts.security_dir;
   cfg.security_role = td::security_role(td::Role::kGroundStation);

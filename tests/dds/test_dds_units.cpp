@@ -2,6 +2,8 @@
 // the ground station's command parser. No participant is created.
 #include <cmath>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 
 #include <gtest/gtest.h>
@@ -9,6 +11,7 @@
 #include "commands.hpp"
 #include "tandem/dds/convert.hpp"
 #include "tandem/dds/lockstep.hpp"
+#include "tandem/dds/qos.hpp"
 #include "tandem/dds/validate.hpp"
 
 namespace td = tandem::dds;
@@ -184,4 +187,27 @@ TEST(Commands, ErrorsNameTheProblem) {
   EXPECT_EQ(gs::parse_command("disturb x step 1 2 3").error, "disturb: too many arguments");
   EXPECT_EQ(gs::parse_command("fly away").error, "fly: unknown command (try 'help')");
   EXPECT_EQ(gs::parse_command("stop now").error, "stop: takes no argument");
+}
+
+// A restarted participant must not take the ports a killed one left in shared memory.
+TEST(ParticipantId, SkipsGenerationsWhosePortsHaveSegments) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("tandem-pid-" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
+                                                     "-" + std::to_string(reinterpret_cast<std::uintptr_t>(&dir)));
+  fs::create_directories(dir);
+  const int domain = 72;
+  auto port_file = [&](int port) { std::ofstream(dir / ("fastrtps_port" + std::to_string(port))) << ""; };
+  // Nothing in /dev/shm: the role's own slot.
+  EXPECT_EQ(tandem::dds::choose_participant_id(domain, 0, dir.string()), 0);
+  EXPECT_EQ(tandem::dds::choose_participant_id(domain, 3, dir.string()), 3);
+  // A dead ground station (slot 0, id 0) left its user unicast port 7400 + 250 * 72 + 11: next generation, id 4.
+  port_file(7400 + 250 * domain + 11);
+  EXPECT_EQ(tandem::dds::choose_participant_id(domain, 0, dir.string()), 4);
+  // ... and the one restarted after it left its metatraffic port (10 + 2 * 4): id 8. Other slots are unaffected.
+  port_file(7400 + 250 * domain + 10 + 2 * 4);
+  EXPECT_EQ(tandem::dds::choose_participant_id(domain, 0, dir.string()), 8);
+  EXPECT_EQ(tandem::dds::choose_participant_id(domain, 1, dir.string()), 1);
+  // Another domain's ports do not count.
+  EXPECT_EQ(tandem::dds::choose_participant_id(domain + 1, 0, dir.string()), 0);
+  fs::remove_all(dir);
 }

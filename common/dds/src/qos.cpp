@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <memory>
 #include <stdexcept>
 
@@ -38,8 +39,25 @@ namespace {
 fdds::DomainParticipantQos base_participant_qos(const ParticipantConfig& cfg, std::string* origin);
 }
 
+int choose_participant_id(int domain, int slot, const std::string& shm_dir) {
+  for (int g = 0; g < 30; ++g) {
+    const int id = slot + kRoleSlots * g;
+    bool used = false;
+    for (const int offset : {10, 11}) {
+      const int port = 7400 + 250 * domain + offset + 2 * id;
+      used = used || std::filesystem::exists(shm_dir + "/fastrtps_port" + std::to_string(port));
+    }
+    if (!used) return id;
+  }
+  return slot;  // every generation taken: leave it to Fast DDS's own handling of the old segments
+}
+
 fdds::DomainParticipantQos participant_qos(const ParticipantConfig& cfg, std::string* origin) {
   fdds::DomainParticipantQos qos = base_participant_qos(cfg, origin);
+  if (cfg.role_slot >= 0 && qos.wire_protocol().participant_id < 0) {
+    qos.wire_protocol().participant_id = choose_participant_id(cfg.domain, cfg.role_slot);
+    if (origin) *origin += "; participant id " + std::to_string(qos.wire_protocol().participant_id);
+  }
   if (cfg.security_dir.empty()) return qos;
   if (cfg.security_role.empty()) throw std::runtime_error("security: no role given for " + cfg.name);
   if (const std::string err = validate_security_dir(cfg.security_dir, cfg.security_role); !err.empty()) {
@@ -99,7 +117,7 @@ fdds::DataWriterQos step_writer_qos() {
   q.resource_limits().allocated_samples = kStepHistorySamples;  // allocated up front, not mid-run
   q.reliable_writer_qos().times.heartbeatPeriod = duration(kHeartbeatPeriodS);
   q.reliable_writer_qos().times.nackResponseDelay = duration(0.0);
-  q.reliable_writer_qos().times.nackSupressionDuration = duration(0.0);
+  q.reliable_writer_qos().times.nackSupressionDuration = duration(kHeartbeatPeriodS);
   q.publish_mode().kind = fdds::SYNCHRONOUS_PUBLISH_MODE;
   q.data_sharing().off();
   return q;

@@ -5,7 +5,8 @@
 ///
 /// Why these values (measured on a 2-core host, shared/notes/fast-dds-2.9.md):
 /// - one host: shared-memory transport only (the builtin transports send every sample over SHM *and* UDP);
-/// - lease duration 1.5 s (announcements every 0.4 s): a crashed peer is noticed within ~2 s, not 20 s;
+/// - lease duration 1.0 s (announcements every 0.25 s, four per lease): every survivor notices a crashed peer
+///   within 2 s, not 20 s, even on a loaded host (measured: 0.8-1.3 s; with 1.5 s / 0.4 s, up to 3 s loaded);
 /// - durability set explicitly on every endpoint (the 2.9 writer default is TRANSIENT_LOCAL);
 /// - step topics: the writer is RELIABLE + KEEP_LAST 1024 with a 5 ms heartbeat and zero response delays,
 ///   so the ground station's RELIABLE reader records every step (in lockstep the vehicles never run more
@@ -32,13 +33,26 @@ struct ParticipantConfig {
   std::string name;          ///< participant name, e.g. "tandem-base-uav" (peers are recognised by it)
   int domain{17};            ///< DDS domain id
   std::string profile_file;  ///< optional Fast DDS XML profile file ("" = none)
-  double lease_duration_s{1.5};
-  double announcement_period_s{0.4};
+  double lease_duration_s{1.0};        ///< a peer silent this long is lost (tests/dds/test_kill.sh: <= 2 s)
+  double announcement_period_s{0.25};  ///< liveliness announcements: four per lease, a lost one or two is harmless
   /// DDS-Security: directory made by deploy/security/make_security.sh ("" = no security added by code) and
   /// this participant's role in it (base_uav, tool_uav, cable_sim, ground_station).
   std::string security_dir;
   std::string security_role;
+  /// The participant's slot among the roles (0..kRoleSlots-1; -1: Fast DDS picks the participant id). With a
+  /// slot, the participant id is slot + kRoleSlots * g, g the first "generation" whose unicast ports have no
+  /// shared-memory segment in /dev/shm (see choose_participant_id), unless a profile sets the id itself.
+  int role_slot{-1};
 };
+
+inline constexpr int kRoleSlots = 4;
+
+/// Participant id for `slot` on `domain`: slot + kRoleSlots * g with the smallest g (< 30) for which neither
+/// unicast port (7400 + 250 domain + 10 / 11 + 2 id, the RTPS defaults) has a segment /dev/shm/fastrtps_port<N>.
+/// Why: a participant killed by SIGKILL leaves its port segments behind, and Fast DDS 2.9 lets a new participant
+/// take the same ports while its peers keep writing into the old segments, so a restarted participant (a ground
+/// station rejoining a real-time run) would never hear them. Live participants of other roles never share a slot.
+int choose_participant_id(int domain, int slot, const std::string& shm_dir = "/dev/shm");
 
 /// Participant QoS. Without a profile: SHM transport only, short lease. With a profile file (XML), the
 /// participant QoS is the profile's — the profile named "tandem_participant" if the file has one, else the
