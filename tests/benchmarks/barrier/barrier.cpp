@@ -1,5 +1,5 @@
 // tandem-barrier: the bare two-hop lockstep step barrier, with the transport, QoS, sample types, resend
-// protocol and worker-thread hand-off of the distributed lockstep run, and no physics. Measures what the
+// protocol and in-callback stepping (StepGate) of the distributed lockstep run, and no physics. Measures what the
 // exchange itself allows, so that the lockstep run's overhead over the transport can be read in one run.
 //
 //   tandem-barrier --role replier|base|tool|recorder --steps N --domain D [--no-recorder] [--nodes K]
@@ -141,25 +141,22 @@ int run(const Args& a) {
     if (replier) return in_base.has(k) && in_tool.has(k);
     return in_cable.has(k) && (self == core::VehicleId::kBase || in_base.has(k));
   };
+  // As the nodes (tandem/dds/lockstep.hpp): the callback that completes a step's inputs runs the step.
+  td::StepGate gate;
+  std::function<void(std::unique_lock<std::mutex>&)> step;  // set below, before the gate opens
   auto on_vehicle = [&](const msg::VehicleState& m) {
     const core::VehicleSample s = td::from_msg(m);
-    {
-      std::lock_guard<std::mutex> lk(mu);
-      if (!replier && s.vehicle == self) return;
-      auto& ring = s.vehicle == core::VehicleId::kBase ? in_base : in_tool;
-      // Wake the worker only when it can proceed; stale samples are resends of steps already used.
-      if (ring.put(s) != td::PutResult::kNew || !ready_locked()) return;
-    }
-    cv.notify_one();
+    std::unique_lock<std::mutex> lk(mu);
+    if (!replier && s.vehicle == self) return;
+    auto& ring = s.vehicle == core::VehicleId::kBase ? in_base : in_tool;
+    // Stale samples are resends of steps already used.
+    if (ring.put(s) == td::PutResult::kNew) gate.run_ready(lk, cv, ready_locked, step);
   };
   auto on_cable = [&](const msg::CableState& m) {
     core::CableSample s;
     td::from_msg(m, s);
-    {
-      std::lock_guard<std::mutex> lk(mu);
-      if (in_cable.put(s) != td::PutResult::kNew || !ready_locked()) return;
-    }
-    cv.notify_one();
+    std::unique_lock<std::mutex> lk(mu);
+    if (in_cable.put(s) == td::PutResult::kNew) gate.run_ready(lk, cv, ready_locked, step);
   };
   // As the kinematic (paper) base: the base does not read the tool's state.
   // One topic per vehicle, as the nodes: the replier reads both, the tool the base's.
@@ -194,15 +191,15 @@ int run(const Args& a) {
     return 1;
   }
 
-  msg::VehicleState mv;
-  msg::CableState mc;
-  auto publish_vehicle = [&](const core::VehicleSample& s) {
-    td::to_msg(s, mv);
-    wv_raw->write(mv);
+  msg::VehicleState mv, mv_resend;  // the stepping thread's, the resending thread's
+  msg::CableState mc, mc_resend;
+  auto publish_vehicle = [&](const core::VehicleSample& s, msg::VehicleState& m) {
+    td::to_msg(s, m);
+    wv_raw->write(m);
   };
-  auto publish_cable = [&](const core::CableSample& s) {
-    td::to_msg(s, mc);
-    wc_raw->write(mc);
+  auto publish_cable = [&](const core::CableSample& s, msg::CableState& m) {
+    td::to_msg(s, m);
+    wc_raw->write(m);
   };
   std::vector<core::VehicleSample> publish_later;
   std::vector<core::CableSample> publish_later_c;
@@ -219,12 +216,12 @@ int run(const Args& a) {
         if (const auto* x = out_vehicle.find(k)) v = *x;
       }
     }
-    for (const auto& x : publish_later) publish_vehicle(x);
-    for (const auto& x : publish_later_c) publish_cable(x);
+    for (const auto& x : publish_later) publish_vehicle(x, mv_resend);
+    for (const auto& x : publish_later_c) publish_cable(x, mc_resend);
     publish_later.clear();
     publish_later_c.clear();
-    if (v) publish_vehicle(*v);
-    if (c) publish_cable(*c);
+    if (v) publish_vehicle(*v, mv_resend);
+    if (c) publish_cable(*c, mc_resend);
     ++resends;
   };
   auto never = [] { return false; };
@@ -240,17 +237,10 @@ int run(const Args& a) {
   if (!replier) {
     out_vehicle.keep(own);
     lk.unlock();
-    publish_vehicle(own);
+    publish_vehicle(own, mv);
     lk.lock();
   }
-  for (k = 0; k < a.steps;) {
-    const auto st = td::wait_step(
-        lk, cv, timing,
-        ready_locked, never, resend_latest);
-    if (st != td::WaitStatus::kReady) {
-      std::fprintf(stderr, "%s: no progress at step %lld\n", cfg.name.c_str(), static_cast<long long>(k));
-      return 1;
-    }
+  step = [&](std::unique_lock<std::mutex>& l) {
     if (replier) {
       cable.step = k;
       cable.t_s = static_cast<double>(k) * 0.001;
@@ -258,23 +248,31 @@ int run(const Args& a) {
       out_cable.keep(cable);
       in_base.set_floor(k + 1);
       in_tool.set_floor(k + 1);
-      ++k;
-      lk.unlock();
-      publish_cable(cable);
-      lk.lock();
+      if (++k >= a.steps) gate.close();
+      l.unlock();
+      publish_cable(cable, mc);
+      l.lock();
     } else {
       own.p_m += core::Vec2(1e-6, 0.0);
       in_cable.set_floor(k + 1);
       in_base.set_floor(k + 1);
-      ++k;
-      if (k >= a.steps) break;
+      if (++k >= a.steps) {
+        gate.close();
+        return;
+      }
       own.step = k;
       own.t_s = static_cast<double>(k) * 0.001;
       out_vehicle.keep(own);
-      lk.unlock();
-      publish_vehicle(own);
-      lk.lock();
+      l.unlock();
+      publish_vehicle(own, mv);
+      l.lock();
     }
+  };
+  const auto st = td::drive_lockstep(
+      lk, cv, timing, gate, [&] { return k; }, [&] { return k >= a.steps; }, ready_locked, step, never, resend_latest);
+  if (st != td::WaitStatus::kReady) {
+    std::fprintf(stderr, "%s: no progress at step %lld\n", cfg.name.c_str(), static_cast<long long>(k));
+    return 1;
   }
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
   const std::uint64_t resends_run = resends;
