@@ -257,7 +257,9 @@ void GroundStation::submit(const std::string& line, const Reply& reply) {
 // ---- the run ----
 
 bool GroundStation::endpoints_matched() const {
-  return vehicle_reader_->matched() >= 1 && tool_vehicle_reader_->matched() >= 1 && cable_reader_->matched() >= 1 && telemetry_reader_->matched() >= 1 &&
+  // The run-control writer too: RUN_START must not go out before every peer's reader has matched it (under
+  // loss, discovery of one endpoint can lag the others by a builtin heartbeat period, seconds).
+  return session_->control_readers() >= 3 && vehicle_reader_->matched() >= 1 && tool_vehicle_reader_->matched() >= 1 && cable_reader_->matched() >= 1 && telemetry_reader_->matched() >= 1 &&
          ack_reader_->matched() >= 2 && trajectory_writer_->matched() >= 1 && disturbance_writer_->matched() >= 1;
 }
 

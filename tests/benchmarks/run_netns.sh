@@ -42,12 +42,7 @@ trap 'netns_teardown; rm -rf "$work"' EXIT
 median() { sort -g | awk '{a[NR]=$1} END {if (NR == 0) print "nan"; else print (NR % 2) ? a[(NR+1)/2] : (a[NR/2] + a[NR/2+1]) / 2}'; }
 
 hosts="$work/hosts"
-cat >"$hosts" <<EOF
-ground_station    $(netns_host 1)  $(netns_addr 1)
-cable_sim         $(netns_host 2)  $(netns_addr 2)
-base_uav          $(netns_host 3)  $(netns_addr 3)
-tool_uav          $(netns_host 4)  $(netns_addr 4)
-EOF
+netns_hosts_file "$hosts"
 "$repo/deploy/dds/make_profiles.sh" unicast --hosts "$hosts" -o "$work/unicast.xml" || exit 1
 "$repo/deploy/security/make_security.sh" "$work/sec" >"$work/make_security.log" 2>&1 || { cat "$work/make_security.log"; exit 1; }
 # The remote shell of launch_hosts.sh, and how the barrier's roles are started: HOST CMD...

@@ -1,4 +1,4 @@
-# Multiprocess DDS tests: each on its own DDS domain id (fixed here, 61-65; kill tests 67-70, real-time faults 71-72; 60-79 reserved) so that parallel ctest runs
+# Multiprocess DDS tests: each on its own DDS domain id (fixed here, 61-65; kill tests 67-70, real-time faults 71-72, dynamic base 73; 60-79 reserved) so that parallel ctest runs
 # never cross-talk; they share one CPU lock because four participants already fill two cores.
 set(TANDEM_DDS_TEST_BIN ${CMAKE_BINARY_DIR}/bin)
 set(_dds_tests
@@ -30,6 +30,12 @@ foreach(i RANGE 0 6 2)
             ${CMAKE_CURRENT_BINARY_DIR}/work/kill_${victim} ${victim})
   set_tests_properties(dds.kill_${victim} PROPERTIES LABELS dds TIMEOUT 120 RESOURCE_LOCK tandem_dds_cpu)
 endforeach()
+
+# The dynamic base in lockstep: identical to the in-process run too (domain 73).
+add_test(NAME dds.lockstep_identical_dynamic_base
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_lockstep_identical.sh ${TANDEM_DDS_TEST_BIN} ${PROJECT_SOURCE_DIR} 73
+          ${CMAKE_CURRENT_BINARY_DIR}/work/lockstep_identical_dynamic_base dynamic_base.yaml)
+set_tests_properties(dds.lockstep_identical_dynamic_base PROPERTIES LABELS dds TIMEOUT 150 RESOURCE_LOCK tandem_dds_cpu)
 
 # Real-time faults: the cable simulator killed (the tool flies on its catenary estimate, alarm), the ground station
 # killed and restarted (it rejoins), domains 71-72.

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # (1) The distributed lockstep run of paper.yaml (deploy/launch.sh, four processes) writes a tool.csv
-# byte-identical to tandem-sim's in-process run; base.csv and cable.csv too.
+# byte-identical to tandem-sim's in-process run; base.csv and cable.csv too. An optional fifth argument names
+# another scenario (deploy/scenarios/dynamic_base.yaml: the base is a planar UAV that reads the tool's state).
 source "$(dirname "$0")/lib.sh"
+[ -z "${5:-}" ] || PAPER="$SRC/deploy/scenarios/$5"
 "$BIN/tandem-sim" "$PAPER" --controller ehgo --out "$WORK/sim" >"$WORK/sim.out" 2>&1 || fail "tandem-sim failed: $(cat "$WORK/sim.out")"
 TANDEM_BIN_DIR="$BIN" timeout 120 "$SRC/deploy/launch.sh" "$PAPER" --domain "$DOMAIN" --peer-timeout-s 5 --out "$WORK/dist" --controller ehgo \
   </dev/null >"$WORK/launch.out" 2>&1

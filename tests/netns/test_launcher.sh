@@ -29,13 +29,7 @@ for e in tandem-base-uav tandem-tool-uav tandem-cable-sim tandem-ground-station;
   ln -s "$here/fake/fake_tandem.sh" "$bin/$e"
 done
 hosts="$work/hosts"
-cat >"$hosts" <<EOF
-ground_station    $(netns_host 1)  $(netns_addr 1)
-cable_sim         $(netns_host 2)  $(netns_addr 2)
-base_uav          $(netns_host 3)  $(netns_addr 3)
-tool_uav          $(netns_host 4)  $(netns_addr 4)
-discovery_server  $(netns_host 2)  $(netns_addr 2)  port=11811
-EOF
+netns_hosts_file "$hosts" 2 11811
 domain=$(( $$ % 200 + 10 ))
 launch=("$repo/deploy/launch_hosts.sh" --hosts "$hosts" --scenario "$repo/deploy/scenarios/paper.yaml"
         --remote-shell 'ip netns exec {host}' --bin-dir "$bin" --domain "$domain" --grace 3)

@@ -60,13 +60,7 @@ netns_setup 4 --loss "$loss"
 trap cleanup EXIT
 
 hosts="$work/hosts"
-cat >"$hosts" <<EOF
-ground_station    $(netns_host 1)  $(netns_addr 1)
-cable_sim         $(netns_host 2)  $(netns_addr 2)
-base_uav          $(netns_host 3)  $(netns_addr 3)
-tool_uav          $(netns_host 4)  $(netns_addr 4)
-discovery_server  $(netns_host 1)  $(netns_addr 1)
-EOF
+netns_hosts_file "$hosts" 1
 extra=()
 if [ $secure = 1 ]; then
   "$repo/deploy/security/make_security.sh" ${policy:+--policy "$policy"} "$work/sec" intruder >"$work/make_security.log" 2>&1

@@ -34,13 +34,7 @@ check() {
 check "profile templates well-formed and in sync" "$mkp" --check
 
 hosts="$work/hosts"
-cat >"$hosts" <<EOF
-ground_station    $(netns_host 1)  $(netns_addr 1)
-cable_sim         $(netns_host 2)  $(netns_addr 2)
-base_uav          $(netns_host 3)  $(netns_addr 3)
-tool_uav          $(netns_host 4)  $(netns_addr 4)
-discovery_server  $(netns_host 1)  $(netns_addr 1)  port=11811
-EOF
+netns_hosts_file "$hosts" 1 11811
 "$mkp" unicast --hosts "$hosts" -o "$work/unicast.xml"
 "$mkp" discovery_server --hosts "$hosts" -o "$work/ds.xml"
 "$mkp" server --hosts "$hosts" -o "$work/ds_server.xml"

@@ -83,12 +83,7 @@ done
 
 # ---- 2./3. across namespaces: h1 ground station, h3 base UAV, h2/h4 intruders
 hosts="$work/hosts"
-cat >"$hosts" <<EOF
-ground_station $(netns_host 1) $(netns_addr 1)
-cable_sim      $(netns_host 2) $(netns_addr 2)
-base_uav       $(netns_host 3) $(netns_addr 3)
-tool_uav       $(netns_host 4) $(netns_addr 4)
-EOF
+netns_hosts_file "$hosts"
 "$mkp" unicast --hosts "$hosts" -o "$work/unicast.xml"
 "$mkp" unicast --hosts "$hosts" --secure "$sec" --role ground_station -o "$work/gs_secure.xml"
 uc="$work/unicast.xml"

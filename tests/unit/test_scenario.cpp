@@ -56,6 +56,9 @@ struct BadField {
   const char* expected;  // must appear in the message
 };
 
+// The test name shows what is tried (gtest otherwise prints the struct's bytes, addresses included).
+void PrintTo(const BadField& b, std::ostream* os) { *os << b.replacement; }
+
 class ScenarioRejects : public ::testing::TestWithParam<BadField> {};
 
 TEST_P(ScenarioRejects, NamesTheKeyAndValue) {
@@ -98,7 +101,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadField{"start_s: 0.0", "start_s: -2", "scenario.base.disturbance.x.start_s = -2"},
         BadField{"name: paper", "name: paper\nspeed_mps: 3", "scenario.speed_mps: unknown key"},
         BadField{"lambda_kgpm: 0.5", "lambda_kgpm: 0.5\n  colour: red", "scenario.cable.colour: unknown key"},
-        BadField{"rho1: 3.0", "rho1: 3.0\n    rho4: 1", "scenario.tool.ehgo.rho4: unknown key"}));
+        BadField{"rho1: 3.0", "rho1: 3.0\n    rho4: 1", "scenario.tool.ehgo.rho4: unknown key"}),
+    [](const ::testing::TestParamInfo<BadField>& info) { return "case" + std::to_string(info.index); });
 
 TEST(Scenario, SyntaxErrorsAreReported) {
   EXPECT_NE(error_of("cable: [unclosed").find("YAML syntax error"), std::string::npos);

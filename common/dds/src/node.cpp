@@ -256,8 +256,13 @@ void Session::publish(msg::RunState state, const std::string& message, bool ok, 
     out_.step(stats->steps);
   }
   if (!writer_->write(out_)) log_.warn("run control: could not publish state {}", static_cast<int>(state));
-  // Final words must reach the peers before this participant goes away.
-  if (state == msg::RUN_DONE || state == msg::RUN_ABORT || state == msg::RUN_STOP) writer_->wait_acked(1.0);
+  // Final words must reach the peers before this participant goes away: up to 1 s, in short waits. One long
+  // wait holds up this participant's handling of a peer's lost lease until it times out (a dead peer never
+  // acknowledges), which delayed the ground station's report of a killed participant by the whole second.
+  if (state == msg::RUN_DONE || state == msg::RUN_ABORT || state == msg::RUN_STOP) {
+    for (int i = 0; i < 50 && !writer_->wait_acked(0.02); ++i) {
+    }
+  }
 }
 
 void Session::on_sample(const msg::RunControl& m, Role topic_role, const std::string& writer_guid) {

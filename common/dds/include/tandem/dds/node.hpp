@@ -152,6 +152,8 @@ class Session {
     return gs && gs->state() == msg::RUN_START ? gs->step() : 0;
   }
   const std::optional<msg::RunControl>& stop() const { return stop_; }
+  /// Readers of this participant's run-control topic matched so far (one per peer role once all are up).
+  int control_readers() const { return writer_->matched(); }
 
  private:
   void on_sample(const msg::RunControl& m, Role topic_role, const std::string& writer_guid);

@@ -1,0 +1,46 @@
+# The paper's scenario with the dynamic base UAV: a planar UAV (eq. 2) with its own catenary-cancelling hover
+# controller instead of the paper's kinematic base; the disturbance is a force on it (here 2 N sinusoids in x
+# and y) rather than a displacement. Everything else is paper.yaml's.
+name: dynamic_base
+duration_s: 10.0
+control_period_s: 0.001
+g_mps2: 9.81
+
+cable:
+  length_m: 10.0
+  lambda_kgpm: 0.5
+  segments: 10
+  axial_stiffness_n: 1.0e5    # EA of a light tether with a power/fluid core
+  damping_ratio: 0.5          # per-link axial damping ratio (damps the discretisation's axial ringing)
+
+guard:
+  max_distance_m: 9.5         # L* < L
+  tilt_margin_rad: 0.2        # delta: |beta^c| must stay below pi/2 - delta
+
+tool:
+  mass_kg: 1.5
+  inertia_kgm2: 0.03
+  initial_position_m: [5.0, 0.0]
+  controller: ehgo
+  gains: {k1_per_s2: 4.0, k2_per_s: 4.0, k3_per_s2: 400.0, k4_per_s: 40.0}
+  ehgo:
+    epsilon_s: 0.01
+    rho1: 3.0
+    rho2: 3.0
+    rho3: 1.0
+    max_velocity_error_mps: 10.0
+    max_sigma_mps2: 30.0
+    max_beta_rate_error_radps: 20.0
+    max_sigma_beta_radps2: 2000.0
+  waypoints:
+    - {position_m: [7.0, 2.0], duration_s: 5.0}
+
+base:
+  mode: dynamic
+  hover_position_m: [0.0, 0.0]
+  mass_kg: 4.0
+  inertia_kgm2: 0.15
+  gains: {k1_per_s2: 4.0, k2_per_s: 4.0, k3_per_s2: 400.0, k4_per_s: 40.0}
+  disturbance:
+    x: {kind: sinusoid, amplitude_n: 2.0, angular_frequency_radps: 1.0, phase_rad: 0.0, start_s: 0.0}
+    y: {kind: sinusoid, amplitude_n: 2.0, angular_frequency_radps: 1.0, phase_rad: 0.0, start_s: 0.0}
