@@ -102,89 +102,79 @@ fdds::DomainParticipantQos base_participant_qos(const ParticipantConfig& cfg, st
 
 }  // namespace
 
-fdds::DataWriterQos step_writer_qos() {
+namespace {
+
+/// RELIABLE writer with the given durability and history (depth 0: KEEP_ALL), heartbeat period, immediate
+/// NACK response, data sharing off (the transports carry every sample).
+fdds::DataWriterQos reliable_writer(fdds::DurabilityQosPolicyKind durability, int depth, double heartbeat_s) {
   fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
   q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
-  q.reliability().max_blocking_time = duration(0.05);
-  q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
-  // KEEP_LAST, not KEEP_ALL: a writer never blocks on a slow or vanished recorder (with KEEP_ALL and
-  // thousands of unacknowledged samples, 2.9.1's periodic heartbeat spends its time in the history).
-  q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
-  q.history().depth = kStepHistorySamples;
+  q.durability().kind = durability;
+  q.history().kind = depth > 0 ? fdds::KEEP_LAST_HISTORY_QOS : fdds::KEEP_ALL_HISTORY_QOS;
+  if (depth > 0) q.history().depth = depth;
+  q.reliable_writer_qos().times.heartbeatPeriod = duration(heartbeat_s);
+  q.reliable_writer_qos().times.nackResponseDelay = duration(0.0);
+  q.data_sharing().off();
+  return q;
+}
+
+/// RELIABLE reader (depth 0: KEEP_ALL) that answers heartbeats at once.
+fdds::DataReaderQos reliable_reader(fdds::DurabilityQosPolicyKind durability, int depth) {
+  fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
+  q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+  q.durability().kind = durability;
+  q.history().kind = depth > 0 ? fdds::KEEP_LAST_HISTORY_QOS : fdds::KEEP_ALL_HISTORY_QOS;
+  if (depth > 0) q.history().depth = depth;
+  q.reliable_reader_qos().times.heartbeatResponseDelay = duration(0.0);
+  q.data_sharing().off();
+  return q;
+}
+
+/// A step stream's history: kStepHistorySamples per instance (one instance per writer), allocated up front.
+template <class Qos>
+void step_resource_limits(Qos& q) {
   q.resource_limits().max_samples = 2 * kStepHistorySamples;
   q.resource_limits().max_instances = 2;
   q.resource_limits().max_samples_per_instance = kStepHistorySamples;
   q.resource_limits().allocated_samples = kStepHistorySamples;  // allocated up front, not mid-run
-  q.reliable_writer_qos().times.heartbeatPeriod = duration(kHeartbeatPeriodS);
-  q.reliable_writer_qos().times.nackResponseDelay = duration(0.0);
+}
+
+}  // namespace
+
+fdds::DataWriterQos step_writer_qos() {
+  // KEEP_LAST, not KEEP_ALL: a writer never blocks on a slow or vanished recorder (with KEEP_ALL and
+  // thousands of unacknowledged samples, 2.9.1's periodic heartbeat spends its time in the history).
+  fdds::DataWriterQos q = reliable_writer(fdds::VOLATILE_DURABILITY_QOS, kStepHistorySamples, kHeartbeatPeriodS);
+  q.reliability().max_blocking_time = duration(0.05);
+  step_resource_limits(q);
+  // One heartbeat period of NACK suppression: a lagging recorder's repairs do not set off a storm of
+  // heartbeat / NACK pairs (docs/PERFORMANCE.md, namespaces).
   q.reliable_writer_qos().times.nackSupressionDuration = duration(kHeartbeatPeriodS);
   q.publish_mode().kind = fdds::SYNCHRONOUS_PUBLISH_MODE;
-  q.data_sharing().off();
   return q;
 }
 
 fdds::DataReaderQos step_reader_qos(bool reliable) {
-  fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
-  q.reliability().kind = reliable ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
-  q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
   if (reliable) {
-    q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
-    q.history().depth = kStepHistorySamples;
-    q.resource_limits().max_samples = 2 * kStepHistorySamples;
-    q.resource_limits().max_instances = 2;
-    q.resource_limits().max_samples_per_instance = kStepHistorySamples;
-    q.resource_limits().allocated_samples = kStepHistorySamples;  // allocated up front, not mid-run
-    q.reliable_reader_qos().times.heartbeatResponseDelay = duration(0.0);
-  } else {
-    q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
-    q.history().depth = 16;
+    fdds::DataReaderQos q = reliable_reader(fdds::VOLATILE_DURABILITY_QOS, kStepHistorySamples);
+    step_resource_limits(q);
+    return q;
   }
-  q.data_sharing().off();
-  return q;
-}
-
-fdds::DataWriterQos command_writer_qos() {
-  fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
-  q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
-  q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
-  q.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
-  q.reliable_writer_qos().times.heartbeatPeriod = duration(0.05);
-  q.reliable_writer_qos().times.nackResponseDelay = duration(0.0);
-  q.data_sharing().off();
-  return q;
-}
-
-fdds::DataReaderQos command_reader_qos() {
   fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
-  q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+  q.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
   q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
-  q.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
-  q.reliable_reader_qos().times.heartbeatResponseDelay = duration(0.0);
+  q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  q.history().depth = 16;
   q.data_sharing().off();
   return q;
 }
 
-fdds::DataWriterQos run_control_writer_qos() {
-  fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
-  q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
-  q.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
-  q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
-  q.history().depth = 1;
-  q.reliable_writer_qos().times.heartbeatPeriod = duration(0.05);
-  q.reliable_writer_qos().times.nackResponseDelay = duration(0.0);
-  q.data_sharing().off();
-  return q;
-}
+fdds::DataWriterQos command_writer_qos() { return reliable_writer(fdds::VOLATILE_DURABILITY_QOS, 0, 0.05); }
 
-fdds::DataReaderQos run_control_reader_qos() {
-  fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
-  q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
-  q.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
-  q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
-  q.history().depth = 8;
-  q.reliable_reader_qos().times.heartbeatResponseDelay = duration(0.0);
-  q.data_sharing().off();
-  return q;
-}
+fdds::DataReaderQos command_reader_qos() { return reliable_reader(fdds::VOLATILE_DURABILITY_QOS, 0); }
+
+fdds::DataWriterQos run_control_writer_qos() { return reliable_writer(fdds::TRANSIENT_LOCAL_DURABILITY_QOS, 1, 0.05); }
+
+fdds::DataReaderQos run_control_reader_qos() { return reliable_reader(fdds::TRANSIENT_LOCAL_DURABILITY_QOS, 8); }
 
 }  // namespace tandem::dds
