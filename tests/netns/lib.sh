@@ -43,6 +43,14 @@ netns_require() {
 
 netns_host() { echo "${NETNS_PREFIX}h$1"; }
 netns_addr() { echo "${NETNS_SUBNET}.$((10 + $1))"; }
+# check DESCRIPTION COMMAND...: runs COMMAND, prints "ok   - DESCRIPTION" or "FAIL - DESCRIPTION" and counts the
+# failures in $fails (the tests exit non-zero when it is not 0).
+fails=0
+check() {
+  local d=$1; shift
+  if "$@"; then echo "ok   - $d"; else echo "FAIL - $d"; fails=$((fails + 1)); fi
+}
+
 # netns_hosts_file FILE [DS_INDEX [PORT]]: the hosts file of deploy/launch_hosts.sh for namespaces 1-4 (ground
 # station, cable sim, base, tool), with a discovery server in namespace DS_INDEX when given (on PORT if given).
 netns_hosts_file() {

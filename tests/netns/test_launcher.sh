@@ -33,11 +33,6 @@ netns_hosts_file "$hosts" 2 11811
 domain=$(( $$ % 200 + 10 ))
 launch=("$repo/deploy/launch_hosts.sh" --hosts "$hosts" --scenario "$repo/deploy/scenarios/paper.yaml"
         --remote-shell 'ip netns exec {host}' --bin-dir "$bin" --domain "$domain" --grace 3)
-fails=0
-check() {  # DESCRIPTION COMMAND...
-  local d=$1; shift
-  if "$@"; then echo "ok   - $d"; else echo "FAIL - $d"; fails=$((fails + 1)); fi
-}
 nothing_left() {
   local i
   for i in 1 2 3 4; do [ -z "$(ip netns pids "$(netns_host "$i")")" ] || return 1; done

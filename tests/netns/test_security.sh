@@ -28,11 +28,6 @@ cleanup() { netns_teardown; rm -rf "$work"; }
 netns_setup 4
 trap cleanup EXIT
 domain=$(( $$ % 200 + 10 ))
-fails=0
-check() {
-  local d=$1; shift
-  if "$@"; then echo "ok   - $d"; else echo "FAIL - $d"; fails=$((fails + 1)); fi
-}
 
 # ---- material: ours (+ a join-only intruder), another CA's, and a forged mix
 sec="$work/sec"; other="$work/other"; forged="$work/forged"
