@@ -37,7 +37,7 @@ BaseNode::~BaseNode() {
   state_writer_.reset();
 }
 
-// ---- DDS callbacks: convert, validate, queue, notify (no physics here) ----
+// ---- DDS callbacks: convert, validate, file; in lockstep the one that completes a step runs it (StepGate) ----
 
 void BaseNode::on_vehicle(const msg::VehicleState& m) {
   const core::VehicleSample s = td::from_msg(m);

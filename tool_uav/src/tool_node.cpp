@@ -36,7 +36,7 @@ ToolNode::~ToolNode() {
   state_writer_.reset();
 }
 
-// ---- DDS callbacks: convert, validate, queue, notify (no physics here) ----
+// ---- DDS callbacks: convert, validate, file; in lockstep the one that completes a step runs it (StepGate) ----
 
 void ToolNode::on_vehicle(const msg::VehicleState& m) {
   const core::VehicleSample s = td::from_msg(m);
