@@ -39,13 +39,9 @@ add_subdirectory(common/sim)
 add_subdirectory(ground_station)
 add_subdirectory(common/tools)
 
-# The core must stay free of middleware: fail the configure step if anyone links it.
-get_target_property(_core_libs tandem_core LINK_LIBRARIES)
-foreach(_lib IN LISTS _core_libs)
-  if(_lib MATCHES "fastrtps|fastcdr|spdlog|yaml")
-    message(FATAL_ERROR "tandem_core must link Eigen only, found ${_lib}")
-  endif()
-endforeach()
+# The core must stay free of middleware: fail the configure step if anything but Eigen reaches its link closure.
+include(cmake/TandemGuards.cmake)
+tandem_require_links_only(tandem_core "Eigen3::Eigen")
 
 if(TANDEM_BUILD_TESTS)
   enable_testing()

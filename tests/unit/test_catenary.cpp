@@ -203,10 +203,20 @@ TEST(CatenaryReference, SelfCheckOfReference) {
 
 TEST(CatenaryReference, PaperConfigurations) {
   check_region("paper (5,0) and (7,2)", at_paper({Vec2(5, 0), Vec2(7, 2)}));
-  // Values for the record (tension T^c = -force_on_tool, paper eq. 2).
+  // The tension T^c = -force_on_tool (paper eq. 2) at the trajectory's end (7, 2), against the independent
+  // long-double solution, and the statics identities: equal and opposite horizontal tensions, vertical supports
+  // summing to the cable's weight.
   const auto r = solve_catenary(Vec2::Zero(), Vec2(7, 2), paper_params());
-  std::printf("[ paper    ] tool (7,2): a = %.12f m, T^c = (%.9f, %.9f) N\n", r.a_m, -r.force_on_tool_n.x(),
-              -r.force_on_tool_n.y());
+  const Reference ref = reference(Vec2::Zero(), Vec2(7, 2), paper_params());
+  const double w = kPaperLambda * kPaperG;
+  EXPECT_NEAR(r.a_m, static_cast<double>(ref.a), 1e-12 * r.a_m);
+  EXPECT_NEAR(-r.force_on_tool_n.x(), static_cast<double>(-ref.ft[0]), 1e-12 * w * r.a_m);
+  EXPECT_NEAR(-r.force_on_tool_n.y(), static_cast<double>(-ref.ft[1]), 1e-12 * w * kPaperL);
+  EXPECT_GT(-r.force_on_tool_n.x(), 0.0);  // the cable pulls the tool back towards the base
+  EXPECT_NEAR(r.force_on_tool_n.x(), -r.force_on_base_n.x(), 1e-12 * w * r.a_m);
+  EXPECT_NEAR(r.force_on_tool_n.y() + r.force_on_base_n.y(), -w * kPaperL, 1e-12 * w * kPaperL);
+  RecordProperty("paper_T_c_at_7_2_N", std::to_string(-r.force_on_tool_n.x()) + ", " +
+                                           std::to_string(-r.force_on_tool_n.y()));
   // Symmetric span: both ends carry half the weight.
   const auto s = solve_catenary(Vec2::Zero(), Vec2(5, 0), paper_params());
   EXPECT_NEAR(s.force_on_tool_n.y(), -0.5 * kPaperLambda * kPaperG * kPaperL, 1e-12);
