@@ -24,7 +24,9 @@ constexpr const char* kUsage =
     "  summary.json                    tracking metrics per controller and every parameter used\n"
     "  tracking.png                    x, y tracking and the tracking errors (needs gnuplot)\n"
     "With --controller both, the SF and EHGO runs go into DIR/sf and DIR/ehgo.\n"
-    "Without --controller, the scenario's tool.controller runs.\n";
+    "Without --controller, the scenario's tool.controller runs.\n"
+    "exit status: 0 run completed, 1 run failed (a step failed, or an output could not be written: the\n"
+    "message names the file and the OS error), 2 bad command line or scenario\n";
 
 int usage_error(const std::string& msg) {
   std::cerr << "tandem-sim: " << msg << "\n\n" << kUsage;
@@ -59,7 +61,7 @@ int main(int argc, char** argv) {
     scenario = io::load_scenario(scenario_path);
   } catch (const std::exception& e) {
     std::cerr << "tandem-sim: " << e.what() << "\n";
-    return 1;
+    return 2;
   }
 
   std::vector<core::ControllerKind> kinds;
@@ -83,7 +85,7 @@ int main(int argc, char** argv) {
       const auto t0 = std::chrono::steady_clock::now();
       const sim::RunResult r = sim::run_in_process(scenario, kind, [&](const core::StepRecord& s) { rec.record(s); });
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      rec.flush();
+      rec.close();  // checked: a row that did not reach the disk fails the run
       metrics[name] = rec.metrics();
       run_dirs[name] = dir;
       extra["runs"][name] = {{"steps", r.steps}, {"ok", r.ok}, {"error", r.error}, {"wall_time_s", wall}};

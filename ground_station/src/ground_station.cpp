@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "tandem/dds/convert.hpp"
+#include "tandem/io/out_file.hpp"
 #include "tandem/io/scenario_yaml.hpp"
 
 namespace tandem::ground_station {
@@ -441,11 +442,15 @@ std::string GroundStation::record(std::unique_lock<std::mutex>& lk, bool* operat
     if (!ready.empty()) {
       lk.unlock();
       std::string error;
-      for (const auto& r : ready) {
-        if (r.tool && r.base && r.cable && r.telemetry) recorder_->record(core::StepRecord{*r.tool, *r.base, *r.cable, *r.telemetry});
-        else recorder_->record(r);
-        if (r.cable && r.cable->status != core::CableStatus::kOk && error.empty())  // as the in-process run: stop there
-          error = std::string("cable: ") + core::to_string(r.cable->status) + " at step " + std::to_string(r.cable->step);
+      try {
+        for (const auto& r : ready) {
+          if (r.tool && r.base && r.cable && r.telemetry) recorder_->record(core::StepRecord{*r.tool, *r.base, *r.cable, *r.telemetry});
+          else recorder_->record(r);
+          if (r.cable && r.cable->status != core::CableStatus::kOk && error.empty())  // as the in-process run: stop there
+            error = std::string("cable: ") + core::to_string(r.cable->status) + " at step " + std::to_string(r.cable->step);
+        }
+      } catch (const std::runtime_error& e) {
+        error = e.what();  // a failed write (a full disk): the run stops, the rows written so far stay
       }
       ready.clear();
       if (next_ / td::kRecorderProgressEvery != reported_ / td::kRecorderProgressEvery) {
@@ -584,7 +589,7 @@ std::string GroundStation::open_recorder() {
     recorder_ = std::make_unique<io::RunRecorder>(dir_, scenario_);
     const nlohmann::json j = {{"run_id", run_id_}, {"scenario", scenario_.name}, {"scenario_hash", hash_},
                               {"mode", td::to_string(opts_.mode)}, {"start_time_ns", start_ns_}};
-    std::ofstream(info) << j.dump(2) << "\n";
+    io::write_file_atomically(info, j.dump(2) + "\n");
   } catch (const std::exception& e) {
     return std::string("run folder ") + dir_.string() + ": " + e.what();
   }
@@ -674,9 +679,13 @@ int GroundStation::run() {
   }
   wall_time_s_ = std::chrono::duration<double>(Clock::now() - t0).count();
   phase_ = Phase::kOver;
-  const bool ok = error.empty();
   lk.unlock();
-  recorder_->flush();
+  try {
+    recorder_->close();  // checked: rows that did not reach the disk fail the run
+  } catch (const std::exception& e) {
+    if (error.empty()) error = e.what();
+  }
+  const bool ok = error.empty();
   session_->set_progress(next_, latest_t_s_);
   session_->publish(msg::RUN_STOP, ok ? (operator_stop ? "stopped by the operator" : "run complete") : error, ok);
   if (!ok) log_.error("run failed: {}", error);
@@ -687,13 +696,15 @@ int GroundStation::run() {
 
   const io::TrackingMetrics m = recorder_->metrics();
   const std::string name = controller_.empty() ? "unknown" : controller_;
+  std::string output_error;  // summary.json or tracking.gp not written: the run failed too
   try {
     io::write_summary(dir_, scenario_, {{name, m}}, extra);
+    std::string why;
+    if (!io::write_tracking_plot(dir_ / "tracking.png", {{name, dir_}}, &why)) log_.warn("no tracking.png: {}", why);
   } catch (const std::exception& e) {
-    log_.error("summary.json: {}", e.what());
+    output_error = e.what();
+    log_.error("{}", output_error);
   }
-  std::string why;
-  if (!io::write_tracking_plot(dir_ / "tracking.png", {{name, dir_}}, &why)) log_.warn("no tracking.png: {}", why);
 
   std::printf("scenario %s (%s), %s, %lld of %lld steps in %.3f s (%.0f steps/s, %.1fx real time)\n",
               scenario_.name.c_str(), hash_.c_str(), td::to_string(opts_.mode), static_cast<long long>(next_),
@@ -710,11 +721,13 @@ int GroundStation::run() {
   std::printf("  ground station: dropped %llu, duplicates %llu\n",
               static_cast<unsigned long long>(extra["ground_station"]["dropped_samples"].get<std::uint64_t>()),
               static_cast<unsigned long long>(extra["ground_station"]["duplicate_samples"].get<std::uint64_t>()));
-  if (ok) std::printf("%s; results in %s\n", operator_stop ? "stopped by the operator" : "run complete",
-                      std::filesystem::absolute(dir_).string().c_str());
-  else std::printf("RUN FAILED: %s (partial results in %s)\n", error.c_str(), std::filesystem::absolute(dir_).string().c_str());
+  const std::string failure = ok ? output_error : error;
+  if (failure.empty()) std::printf("%s; results in %s\n", operator_stop ? "stopped by the operator" : "run complete",
+                                   std::filesystem::absolute(dir_).string().c_str());
+  else std::printf("RUN FAILED: %s (partial results in %s)\n", failure.c_str(), std::filesystem::absolute(dir_).string().c_str());
   std::fflush(stdout);
-  return ok ? 0 : 1;
+  if (!failure.empty()) std::fprintf(stderr, "tandem-ground-station: %s\n", failure.c_str());
+  return failure.empty() ? 0 : 1;
 }
 
 }  // namespace tandem::ground_station

@@ -39,7 +39,8 @@ constexpr const char* kUsage =
     "real time: started while a run is in progress (this ground station was restarted), it rejoins that run and\n"
     "continues the --out folder its predecessor left (run.json there names the run).\n"
     "exit status: 0 run completed (or stopped by the operator), 1 run failed (real time: also completed with\n"
-    "alarms), 2 bad command line or scenario\n";
+    "alarms; also an output that could not be written: the message names the file and the OS error),\n"
+    "2 bad command line or scenario\n";
 }
 
 int main(int argc, char** argv) {

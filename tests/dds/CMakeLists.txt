@@ -1,4 +1,4 @@
-# Multiprocess DDS tests: each on its own DDS domain id (fixed here, 61-65; kill tests 67-70, real-time faults 71-72, dynamic base 73; 60-79 reserved) so that parallel ctest runs
+# Multiprocess DDS tests: each on its own DDS domain id (fixed here, 61-65; kill tests 67-70, real-time faults 71-72, dynamic base 73; 60-79 reserved; run folders 80-82) so that parallel ctest runs
 # never cross-talk; they share one CPU lock because four participants already fill two cores.
 set(TANDEM_DDS_TEST_BIN ${CMAKE_BINARY_DIR}/bin)
 set(_dds_tests
@@ -49,6 +49,12 @@ foreach(i RANGE 0 2 2)
             ${CMAKE_CURRENT_BINARY_DIR}/work/realtime_kill_${victim} ${victim})
   set_tests_properties(dds.realtime_kill_${victim} PROPERTIES LABELS dds TIMEOUT 120 RESOURCE_LOCK tandem_dds_cpu)
 endforeach()
+
+# Run folders and outputs: a full disk under a distributed run (domain 80, needs root: else skipped).
+add_test(NAME dds.full_disk_gs
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_full_disk_gs.sh ${TANDEM_DDS_TEST_BIN} ${PROJECT_SOURCE_DIR} 80
+          ${CMAKE_CURRENT_BINARY_DIR}/work/full_disk_gs)
+set_tests_properties(dds.full_disk_gs PROPERTIES LABELS dds TIMEOUT 150 RESOURCE_LOCK tandem_dds_cpu SKIP_RETURN_CODE 77)
 
 # Pure parts of the DDS layer (conversions, validators, step ring, command parser): no processes.
 add_executable(tandem_dds_unit_tests test_dds_units.cpp test_validate_fuzz.cpp ${PROJECT_SOURCE_DIR}/ground_station/src/commands.cpp)

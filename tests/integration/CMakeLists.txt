@@ -7,3 +7,11 @@ if(TANDEM_INTEGRATION_TESTS)
     TANDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TANDEM_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
   gtest_discover_tests(tandem_integration_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration)
 endif()
+
+# Run folders and outputs (shell tests of the executables; no DDS, no shared resources).
+# A full disk: a 3 MB tmpfs in a private mount namespace (needs root; else skipped).
+add_test(NAME integration.full_disk_sim
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_full_disk.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/work/full_disk_sim)
+set_tests_properties(integration.full_disk_sim
+  PROPERTIES LABELS integration TIMEOUT 120 SKIP_RETURN_CODE 77)

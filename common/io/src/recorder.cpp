@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <stdexcept>
 #include <string_view>
+#include <fstream>
 #include <sys/wait.h>
 #include <unordered_set>
 #include <vector>
@@ -115,18 +116,14 @@ void cable_row(std::string& b, const core::CableSample& c, int segments) {
   end_row(b);
 }
 
-std::ofstream open_csv(const std::filesystem::path& p, const std::string& header) {
-  std::ofstream f(p, std::ios::binary | std::ios::trunc);
-  if (!f) throw std::runtime_error("cannot create '" + p.string() + "'");
-  f << header << '\n';
+OutFile open_csv(const std::filesystem::path& p, const std::string& header) {
+  OutFile f(p, OutFile::Mode::kTruncate);
+  f.write(header);
+  f.write("\n");
   return f;
 }
 
-std::ofstream open_for_append(const std::filesystem::path& p) {
-  std::ofstream f(p, std::ios::binary | std::ios::app);
-  if (!f) throw std::runtime_error("cannot open '" + p.string() + "' for appending");
-  return f;
-}
+OutFile open_for_append(const std::filesystem::path& p) { return OutFile(p, OutFile::Mode::kAppend); }
 
 std::vector<std::string_view> split(std::string_view line) {
   std::vector<std::string_view> out;
@@ -371,15 +368,15 @@ std::unique_ptr<RunRecorder> RunRecorder::resume(const std::filesystem::path& di
   return rec;
 }
 
-RunRecorder::~RunRecorder() { flush(); }
+RunRecorder::~RunRecorder() = default;  // each OutFile flushes and closes; call close() to see an error
 
 void RunRecorder::record(const core::StepRecord& r) {
   tool_row(buf_, r.tool, r.telemetry, &r.cable.force_on_tool_n);
-  tool_ << buf_;
+  tool_.write(buf_);
   base_row(buf_, r.base, &r.cable.force_on_base_n);
-  base_ << buf_;
+  base_.write(buf_);
   cable_row(buf_, r.cable, segments_);
-  cable_ << buf_;
+  cable_.write(buf_);
   metrics_.add(r);
   count_row();
 }
@@ -387,7 +384,7 @@ void RunRecorder::record(const core::StepRecord& r) {
 void RunRecorder::record(const PartialRecord& r) {
   if (r.tool && r.telemetry) {
     tool_row(buf_, *r.tool, *r.telemetry, r.cable ? &r.cable->force_on_tool_n : nullptr);
-    tool_ << buf_;
+    tool_.write(buf_);
     metrics_.add(*r.tool, *r.telemetry, r.cable ? std::optional(r.cable->force_on_tool_n) : std::nullopt,
                  r.base ? std::optional(r.base->p_m) : std::nullopt);
   } else {
@@ -395,13 +392,13 @@ void RunRecorder::record(const PartialRecord& r) {
   }
   if (r.base) {
     base_row(buf_, *r.base, r.cable ? &r.cable->force_on_base_n : nullptr);
-    base_ << buf_;
+    base_.write(buf_);
   } else {
     ++gaps_.base;
   }
   if (r.cable) {
     cable_row(buf_, *r.cable, segments_);
-    cable_ << buf_;
+    cable_.write(buf_);
   } else {
     ++gaps_.cable;
   }
@@ -413,10 +410,24 @@ void RunRecorder::count_row() {
 }
 
 void RunRecorder::flush() {
+  since_flush_ = 0;
   tool_.flush();
   base_.flush();
   cable_.flush();
+}
+
+void RunRecorder::close() {
   since_flush_ = 0;
+  // All three, even when one fails: the others' rows still reach the disk. The first error is reported.
+  std::string error;
+  for (OutFile* f : {&tool_, &base_, &cable_}) {
+    try {
+      f->close();
+    } catch (const std::runtime_error& e) {
+      if (error.empty()) error = e.what();
+    }
+  }
+  if (!error.empty()) throw std::runtime_error(error);
 }
 
 void write_summary(const std::filesystem::path& dir, const core::Scenario& scenario,
@@ -432,9 +443,7 @@ void write_summary(const std::filesystem::path& dir, const core::Scenario& scena
   }
   j["parameters"] = scenario_to_json(scenario);
   for (auto it = extra.begin(); extra.is_object() && it != extra.end(); ++it) j[it.key()] = it.value();
-  std::ofstream f(dir / "summary.json", std::ios::trunc);
-  if (!f) throw std::runtime_error("cannot write '" + (dir / "summary.json").string() + "'");
-  f << j.dump(2) << '\n';
+  write_file_atomically(dir / "summary.json", j.dump(2) + "\n");
 }
 
 bool write_tracking_plot(const std::filesystem::path& png, const std::map<std::string, std::filesystem::path>& runs,

@@ -5,7 +5,6 @@
 /// are byte-identical for identical samples. Numbers are written in shortest round-trip form.
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <memory>
 #include <optional>
@@ -15,6 +14,7 @@
 
 #include "tandem/core/samples.hpp"
 #include "tandem/core/scenario.hpp"
+#include "tandem/io/out_file.hpp"
 
 namespace tandem::io {
 
@@ -59,7 +59,7 @@ struct RowGaps {
 class RunRecorder {
  public:
   /// Creates dir (and parents) and the three CSV files with their headers (existing files are truncated).
-  /// Throws std::runtime_error.
+  /// Throws std::runtime_error. Claiming the folder (io::claim_run_folder) is the caller's business.
   RunRecorder(const std::filesystem::path& dir, const core::Scenario& scenario);
 
   /// Continues the run folder dir written by a recorder for the same scenario: checks the three headers,
@@ -76,6 +76,8 @@ class RunRecorder {
   RunRecorder& operator=(const RunRecorder&) = delete;
 
   /// Appends one row to each file. Rows reach the disk at least every flush_every steps.
+  /// A failed write throws std::runtime_error naming the file and the OS error ("cannot write
+  /// 'runs/x/tool.csv': No space left on device"); the files then hold complete lines only.
   void record(const core::StepRecord& r);
   /// Writes what the parts allow, byte-identical to record(StepRecord) when all are present:
   /// - tool.csv iff tool and telemetry are present; cable_f{x,y}_on_tool_n left empty without cable;
@@ -83,7 +85,10 @@ class RunRecorder {
   /// - cable.csv iff cable is present.
   /// The metrics take the step iff tool and telemetry are present. Each row not written counts in gaps().
   void record(const PartialRecord& r);
+  /// Writes the buffered rows; throws like record().
   void flush();
+  /// flush() and close the three files, checked; throws like record(). The destructor closes too, unchecked.
+  void close();
   TrackingMetrics metrics() const { return metrics_.result(); }
   RowGaps gaps() const { return gaps_; }
   const std::filesystem::path& dir() const { return dir_; }
@@ -95,7 +100,7 @@ class RunRecorder {
 
   std::filesystem::path dir_;
   int segments_;
-  std::ofstream tool_, base_, cable_;
+  OutFile tool_, base_, cable_;
   std::string buf_;
   MetricsAccumulator metrics_;
   RowGaps gaps_;
@@ -103,6 +108,7 @@ class RunRecorder {
 };
 
 /// summary.json: {"scenario", "scenario_hash", "controllers": {name: metrics}, "parameters", ...extra}.
+/// Written whole or not at all (write_file_atomically); throws std::runtime_error naming the file and the OS error.
 void write_summary(const std::filesystem::path& dir, const core::Scenario& scenario,
                    const std::map<std::string, TrackingMetrics>& per_controller, const nlohmann::json& extra);
 
