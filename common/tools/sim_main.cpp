@@ -100,7 +100,12 @@ int main(int argc, char** argv) {
     return 1;
   }
   std::string why;
-  if (!io::write_tracking_plot(out / "tracking.png", run_dirs, &why)) std::cerr << "tandem-sim: no figure: " << why << "\n";
+  try {
+    if (!io::write_tracking_plot(out / "tracking.png", run_dirs, &why)) std::cerr << "tandem-sim: no figure: " << why << "\n";
+  } catch (const std::exception& e) {
+    std::cerr << "tandem-sim: " << e.what() << "\n";
+    return 1;
+  }
 
   std::printf("scenario %s (%s), %lld steps of %g s\n", scenario.name.c_str(), io::scenario_hash(scenario).c_str(),
               scenario.steps(), scenario.control_period_s);

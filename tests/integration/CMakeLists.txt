@@ -13,5 +13,9 @@ endif()
 add_test(NAME integration.full_disk_sim
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_full_disk.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/work/full_disk_sim)
-set_tests_properties(integration.full_disk_sim
+# The output path never reaches a shell or unquoted into the gnuplot script.
+add_test(NAME integration.plot_paths
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_paths.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/work/plot_paths)
+set_tests_properties(integration.full_disk_sim integration.plot_paths
   PROPERTIES LABELS integration TIMEOUT 120 SKIP_RETURN_CODE 77)
