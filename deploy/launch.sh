@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Runs a scenario across the four Tandem participants on this host (shared memory transport):
 #   deploy/launch.sh SCENARIO [--mode lockstep|realtime] [--domain N] [--out DIR] [--controller sf|ehgo]
-#                    [--command-port N] [--commands FILE] [--peer-timeout-s S] [--join-timeout-s S] [--no-pin]
+#                    [--command-port N] [--commands FILE] [--peer-timeout-s S] [--join-timeout-s S] [--no-pin] [--overwrite]
 # Starts tandem-cable-sim, tandem-base-uav, tandem-tool-uav and tandem-ground-station, waits for the
 # ground station, then stops the others (SIGTERM; SIGKILL after 10 s) and exits with the ground station's status.
 # Every process logs into the run folder (DIR/logs/<name>.log). Binaries: $TANDEM_BIN_DIR (default
@@ -18,7 +18,7 @@ here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 repo=$(cd "$here/.." && pwd)
 bin=${TANDEM_BIN_DIR:-$repo/build/bin}
 
-scenario="" mode=lockstep domain=17 out="" controller="" gs_extra=() common_extra=() pin=1
+scenario="" mode=lockstep domain=17 out="" controller="" gs_extra=() common_extra=() pin=1 overwrite=0
 while [ $# -gt 0 ]; do
   case "$1" in
     -h|--help) usage; exit 0 ;;
@@ -29,6 +29,7 @@ while [ $# -gt 0 ]; do
     --command-port|--commands) gs_extra+=("$1" "${2:?$1 needs a value}"); shift 2 ;;
     --peer-timeout-s|--join-timeout-s) common_extra+=("$1" "${2:?$1 needs a value}"); shift 2 ;;
     --no-pin) pin=0; shift ;;
+    --overwrite) overwrite=1; gs_extra+=(--overwrite); shift ;;
     -*) echo "launch.sh: unknown option '$1'" >&2; usage >&2; exit 2 ;;
     *) [ -z "$scenario" ] || { echo "launch.sh: more than one scenario ('$1')" >&2; exit 2; }; scenario=$1; shift ;;
   esac
@@ -39,7 +40,23 @@ case "$mode" in lockstep|realtime) ;; *) echo "launch.sh: --mode must be lockste
 for b in tandem-ground-station tandem-base-uav tandem-tool-uav tandem-cable-sim; do
   [ -x "$bin/$b" ] || { echo "launch.sh: $bin/$b not found (build first, or set TANDEM_BIN_DIR)" >&2; exit 2; }
 done
-[ -n "$out" ] || out="runs/$(date +%Y%m%d-%H%M%S)"
+# The run folder, settled before any participant starts or any log is opened: by default a new one, unique
+# even for launches in the same second; a given one is locked for the whole launch (on the folder itself; the
+# ground station locks DIR/.tandem.lock), so two launches cannot both write into it, and refused when it holds
+# a run, unless --overwrite. The participants inherit the lock: it lasts as long as any of them.
+if [ -z "$out" ]; then
+  mkdir -p runs && out=$(mktemp -d "runs/$(date +%Y%m%d-%H%M%S)-XXXXXX") && chmod 755 "$out" ||
+    { echo "launch.sh: cannot create a run folder in runs/" >&2; exit 1; }
+fi
+mkdir -p "$out" || { echo "launch.sh: cannot create run folder '$out'" >&2; exit 2; }
+in_use="launch.sh: run folder '$out' is in use by another run; use another --out"
+exec 9<"$out" && flock -n 9 || { echo "$in_use" >&2; exit 2; }
+if [ -e "$out/.tandem.lock" ] && ! flock -n "$out/.tandem.lock" true; then echo "$in_use" >&2; exit 2; fi
+if [ "$overwrite" = 0 ]; then
+  for f in tool.csv summary.json run.json; do
+    [ ! -e "$out/$f" ] || { echo "launch.sh: run folder '$out' already holds a run ($f); use --overwrite or another --out" >&2; exit 2; }
+  done
+fi
 mkdir -p "$out/logs"
 logs="$out/logs"
 

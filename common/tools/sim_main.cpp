@@ -10,23 +10,27 @@
 #include <vector>
 
 #include "tandem/io/recorder.hpp"
+#include "tandem/io/run_folder.hpp"
 #include "tandem/io/scenario_yaml.hpp"
 #include "tandem/sim/lockstep.hpp"
 
 namespace {
 
 constexpr const char* kUsage =
-    "usage: tandem-sim SCENARIO [--controller sf|ehgo|both] [--out DIR]\n"
+    "usage: tandem-sim SCENARIO [--controller sf|ehgo|both] [--out DIR] [--overwrite]\n"
     "\n"
     "Runs the base UAV, the tool UAV and the lumped-mass cable of SCENARIO (YAML) in one process, in the\n"
-    "same step order as the distributed lockstep run, and writes into DIR (default runs/sim-<name>):\n"
+    "same step order as the distributed lockstep run, and writes into DIR (default a new folder\n"
+    "runs/sim-<name>-<date>-<time>-XXXXXX):\n"
     "  tool.csv, base.csv, cable.csv   one row per control step\n"
     "  summary.json                    tracking metrics per controller and every parameter used\n"
     "  tracking.png                    x, y tracking and the tracking errors (needs gnuplot)\n"
     "With --controller both, the SF and EHGO runs go into DIR/sf and DIR/ehgo.\n"
     "Without --controller, the scenario's tool.controller runs.\n"
+    "DIR is refused when another run is writing into it, or when it already holds a run (tool.csv,\n"
+    "summary.json or run.json) unless --overwrite is given.\n"
     "exit status: 0 run completed, 1 run failed (a step failed, or an output could not be written: the\n"
-    "message names the file and the OS error), 2 bad command line or scenario\n";
+    "message names the file and the OS error), 2 bad command line, scenario or run folder\n";
 
 int usage_error(const std::string& msg) {
   std::cerr << "tandem-sim: " << msg << "\n\n" << kUsage;
@@ -38,6 +42,7 @@ int usage_error(const std::string& msg) {
 int main(int argc, char** argv) {
   using namespace tandem;
   std::string scenario_path, controller, out_dir;
+  bool overwrite = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--help" || a == "-h") {
@@ -46,6 +51,8 @@ int main(int argc, char** argv) {
     } else if (a == "--controller" || a == "--out") {
       if (i + 1 >= argc) return usage_error(a + " needs a value");
       (a == "--controller" ? controller : out_dir) = argv[++i];
+    } else if (a == "--overwrite") {
+      overwrite = true;
     } else if (!a.empty() && a[0] == '-') {
       return usage_error("unknown option '" + a + "'");
     } else if (scenario_path.empty()) {
@@ -71,8 +78,19 @@ int main(int argc, char** argv) {
   else if (controller == "both") kinds = {core::ControllerKind::kStateFeedback, core::ControllerKind::kEhgo};
   else return usage_error("--controller = '" + controller + "': must be sf, ehgo or both");
 
-  const std::filesystem::path out =
-      out_dir.empty() ? std::filesystem::path("runs") / ("sim-" + scenario.name) : std::filesystem::path(out_dir);
+  std::filesystem::path out;
+  io::RunFolderLock claim;  // held to the end: no other run writes into this folder meanwhile
+  try {
+    // The default is a new folder each time, so that running again never meets the previous run.
+    out = out_dir.empty() ? io::make_unique_run_folder("runs", "sim-" + scenario.name + "-") : std::filesystem::path(out_dir);
+    claim = io::claim_run_folder(out, overwrite);
+  } catch (const io::RunFolderRefused& e) {
+    std::cerr << "tandem-sim: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "tandem-sim: " << e.what() << "\n";
+    return 1;
+  }
   std::map<std::string, io::TrackingMetrics> metrics;
   std::map<std::string, std::filesystem::path> run_dirs;
   nlohmann::json extra = {{"runner", "tandem-sim"}, {"mode", "in-process"}};

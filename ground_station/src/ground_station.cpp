@@ -32,8 +32,8 @@ std::string timestamp_run_id() {
 }  // namespace
 
 GroundStation::GroundStation(const td::NodeOptions& opts, const core::Scenario& scenario, td::NodeSync& sync,
-                             spdlog::logger& log)
-    : opts_(opts), scenario_(scenario), hash_(io::scenario_hash(scenario)), sync_(sync), log_(log) {
+                             spdlog::logger& log, bool overwrite)
+    : opts_(opts), scenario_(scenario), hash_(io::scenario_hash(scenario)), sync_(sync), log_(log), overwrite_(overwrite) {
   limits_.period_s = scenario.control_period_s;
   td::ParticipantConfig cfg;
   cfg.name = td::participant_name(td::Role::kGroundStation);
@@ -571,25 +571,56 @@ nlohmann::json GroundStation::extras_locked(bool ok, const std::string& error, b
                                : nlohmann::json(nullptr)}};
 }
 
+std::string GroundStation::claim_out_folder() {
+  if (opts_.out_dir.empty()) return "";  // the default folder is named by the run id, claimed once it is known
+  try {
+    folder_lock_ = io::lock_run_folder(opts_.out_dir);
+  } catch (const io::RunFolderRefused& e) {
+    folder_refused_ = true;
+    return e.what();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  const std::string found = io::run_output_in(opts_.out_dir);
+  // A real-time folder with its run.json may be this ground station's own run to rejoin: open_recorder()
+  // decides once the run id is known. Anything else is refused now, before the participants start.
+  const bool may_rejoin = opts_.mode == td::Mode::kRealtime && std::filesystem::exists(std::filesystem::path(opts_.out_dir) / "run.json");
+  if (!found.empty() && !overwrite_ && !may_rejoin) {
+    folder_refused_ = true;
+    return "run folder '" + opts_.out_dir + "' already holds a run (" + found + "); use --overwrite or another --out";
+  }
+  return "";
+}
+
 std::string GroundStation::open_recorder() {
   namespace fs = std::filesystem;
   const fs::path info = dir_ / "run.json";
   try {
+    if (!folder_lock_.held()) folder_lock_ = io::lock_run_folder(dir_);
     if (rejoin_ && fs::exists(info)) {
       nlohmann::json j;
       std::ifstream(info) >> j;
       const std::string folder_run = j.value("run_id", std::string());
-      if (folder_run != run_id_)
+      if (folder_run != run_id_) {
+        folder_refused_ = true;
         return dir_.string() + " holds run " + folder_run + ", not run " + run_id_ + ": pass another --out";
+      }
       std::int64_t last = -1;
       recorder_ = io::RunRecorder::resume(dir_, scenario_, &last);
       resumed_rows_ = last + 1;
       return "";
     }
+    if (const std::string found = io::run_output_in(dir_); !found.empty() && !overwrite_) {
+      folder_refused_ = true;
+      return "run folder '" + dir_.string() + "' already holds a run (" + found + "); use --overwrite or another --out";
+    }
     recorder_ = std::make_unique<io::RunRecorder>(dir_, scenario_);
     const nlohmann::json j = {{"run_id", run_id_}, {"scenario", scenario_.name}, {"scenario_hash", hash_},
                               {"mode", td::to_string(opts_.mode)}, {"start_time_ns", start_ns_}};
     io::write_file_atomically(info, j.dump(2) + "\n");
+  } catch (const io::RunFolderRefused& e) {
+    folder_refused_ = true;
+    return e.what();
   } catch (const std::exception& e) {
     return std::string("run folder ") + dir_.string() + ": " + e.what();
   }
@@ -597,6 +628,12 @@ std::string GroundStation::open_recorder() {
 }
 
 int GroundStation::run() {
+  if (std::string why = claim_out_folder(); !why.empty()) {
+    log_.error("{}", why);
+    std::fprintf(stderr, "tandem-ground-station: %s\n", why.c_str());
+    // No RUN_STOP: the folder may be another run's, whose participants on this domain must not be stopped.
+    return folder_refused_ ? 2 : 1;
+  }
   std::unique_lock<std::mutex> lk(sync_.mu);
   lk.unlock();
   session_->publish(msg::RUN_ANNOUNCE, "waiting for the participants", true);
@@ -627,7 +664,7 @@ int GroundStation::run() {
     std::fprintf(stderr, "tandem-ground-station: %s\n", why.c_str());
     // Rejoining, the participants keep their run: a stop from here would end it for a folder mistake.
     if (!rejoin_) session_->publish(msg::RUN_STOP, why, false);
-    return 1;
+    return folder_refused_ ? 2 : 1;
   }
   if (!opts_.commands_file.empty() && rejoin_) {
     log_.warn("commands file {} not sent: rejoining run {}, whose start already had them", opts_.commands_file, run_id_);

@@ -18,6 +18,7 @@
 #include "tandem/dds/node.hpp"
 #include "tandem/dds/validate.hpp"
 #include "tandem/io/recorder.hpp"
+#include "tandem/io/run_folder.hpp"
 
 namespace tandem::ground_station {
 
@@ -26,12 +27,15 @@ using Reply = std::function<void(const std::string&)>;
 
 class GroundStation {
  public:
-  GroundStation(const dds::NodeOptions& opts, const core::Scenario& scenario, dds::NodeSync& sync, spdlog::logger& log);
+  /// overwrite: a run folder that already holds a run's outputs is written over (else refused).
+  GroundStation(const dds::NodeOptions& opts, const core::Scenario& scenario, dds::NodeSync& sync, spdlog::logger& log,
+                bool overwrite = false);
   ~GroundStation();
   GroundStation(const GroundStation&) = delete;
   GroundStation& operator=(const GroundStation&) = delete;
 
-  /// The whole run; returns the exit status (0: completed, 1: failed).
+  /// The whole run; returns the exit status (0: completed, 1: failed, a failed write included, 2: run folder
+  /// refused).
   int run();
 
   /// One operator line (any thread): parsed, published with a fresh command id; `reply` gets the immediate
@@ -73,7 +77,11 @@ class GroundStation {
   std::string record(std::unique_lock<std::mutex>& lk, bool* operator_stop);
   /// Real time: raises or clears the alarm of each stream at step `now_step` (the wall clock's step).
   void update_alarms_locked(std::int64_t now_step);
+  /// Locks the --out folder before the run starts, and refuses it when it holds a run that cannot be this
+  /// ground station's own (sets folder_refused_).
+  std::string claim_out_folder();
   /// Opens the run folder: a new one, or (rejoining) the one the previous ground station left, continued.
+  /// A refused folder sets folder_refused_.
   std::string open_recorder();
   std::string missing_for_locked(std::int64_t step) const;
   void gather_reports(std::unique_lock<std::mutex>& lk);
@@ -88,6 +96,9 @@ class GroundStation {
   std::string run_id_;
   std::string controller_;
   std::filesystem::path dir_;
+  bool overwrite_{false};
+  io::RunFolderLock folder_lock_;  // held for the process's life
+  bool folder_refused_{false};
   std::unique_ptr<io::RunRecorder> recorder_;
   double wall_time_s_{0.0};
   /// Rejoining a real-time run already in progress (a restarted ground station): a vehicle's RUN_RUNNING.

@@ -1,6 +1,8 @@
 // tandem-ground-station: starts, records and commands a distributed Tandem run (docs/ARCHITECTURE.md).
 #include <cstdio>
 #include <iostream>
+#include <string_view>
+#include <vector>
 
 #include "command_server.hpp"
 #include "ground_station.hpp"
@@ -18,7 +20,10 @@ constexpr const char* kUsage =
     "\n"
     "options:\n"
     "  --scenario FILE         scenario (YAML)\n"
-    "  --out DIR               run folder (default runs/<run id>)\n"
+    "  --out DIR               run folder (default runs/<run id>); refused when another run is writing into\n"
+    "                          it, or when it holds a run (tool.csv, summary.json, run.json) that is not the\n"
+    "                          real-time run this ground station rejoins\n"
+    "  --overwrite             write over the run a folder already holds\n"
     "  --domain N              DDS domain id (default 17)\n"
     "  --mode lockstep|realtime  must match the other participants' (default lockstep)\n"
     "  --command-port N        line-based command port on 127.0.0.1:N (0 = off, the default)\n"
@@ -40,14 +45,23 @@ constexpr const char* kUsage =
     "continues the --out folder its predecessor left (run.json there names the run).\n"
     "exit status: 0 run completed (or stopped by the operator), 1 run failed (real time: also completed with\n"
     "alarms; also an output that could not be written: the message names the file and the OS error),\n"
-    "2 bad command line or scenario\n";
+    "2 bad command line, scenario or run folder\n";
 }
 
 int main(int argc, char** argv) {
   namespace td = tandem::dds;
   namespace gs = tandem::ground_station;
   int code = 0;
-  const auto opts = td::parse_node_options(argc, argv, td::Role::kGroundStation, kUsage, &code);
+  // --overwrite is the ground station's own; the options every node shares are parsed by parse_node_options.
+  bool overwrite = false;
+  std::vector<char*> args;
+  for (int i = 0; i < argc; ++i) {
+    if (i > 0 && std::string_view(argv[i]) == "--overwrite") overwrite = true;
+    else args.push_back(argv[i]);
+  }
+  args.push_back(nullptr);
+  const auto opts =
+      td::parse_node_options(static_cast<int>(args.size()) - 1, args.data(), td::Role::kGroundStation, kUsage, &code);
   if (!opts) return code;
   auto log = td::make_logger("tandem-ground-station", opts->log_dir);
   tandem::core::Scenario scenario;
@@ -63,7 +77,7 @@ int main(int argc, char** argv) {
     sync.cv.notify_all();
   });
   try {
-    gs::GroundStation station(*opts, scenario, sync, *log);
+    gs::GroundStation station(*opts, scenario, sync, *log, overwrite);
     auto submit = [&station](const std::string& line, const std::function<void(const std::string&)>& reply) {
       station.submit(line, reply);
     };

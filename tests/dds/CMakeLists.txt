@@ -50,11 +50,16 @@ foreach(i RANGE 0 2 2)
   set_tests_properties(dds.realtime_kill_${victim} PROPERTIES LABELS dds TIMEOUT 120 RESOURCE_LOCK tandem_dds_cpu)
 endforeach()
 
-# Run folders and outputs: a full disk under a distributed run (domain 80, needs root: else skipped).
+# Run folders and outputs: a full disk under a distributed run (domain 80, needs root: else skipped), two launches
+# on one folder (domains 81 and 82).
 add_test(NAME dds.full_disk_gs
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_full_disk_gs.sh ${TANDEM_DDS_TEST_BIN} ${PROJECT_SOURCE_DIR} 80
           ${CMAKE_CURRENT_BINARY_DIR}/work/full_disk_gs)
-set_tests_properties(dds.full_disk_gs PROPERTIES LABELS dds TIMEOUT 150 RESOURCE_LOCK tandem_dds_cpu SKIP_RETURN_CODE 77)
+add_test(NAME dds.two_launches
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_two_launches.sh ${TANDEM_DDS_TEST_BIN} ${PROJECT_SOURCE_DIR} 81
+          ${CMAKE_CURRENT_BINARY_DIR}/work/two_launches)
+set_tests_properties(dds.full_disk_gs dds.two_launches PROPERTIES LABELS dds TIMEOUT 150 RESOURCE_LOCK tandem_dds_cpu
+  SKIP_RETURN_CODE 77)
 
 # Pure parts of the DDS layer (conversions, validators, step ring, command parser): no processes.
 add_executable(tandem_dds_unit_tests test_dds_units.cpp test_validate_fuzz.cpp ${PROJECT_SOURCE_DIR}/ground_station/src/commands.cpp)

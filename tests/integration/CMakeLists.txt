@@ -17,5 +17,13 @@ add_test(NAME integration.full_disk_sim
 add_test(NAME integration.plot_paths
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_paths.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/work/plot_paths)
-set_tests_properties(integration.full_disk_sim integration.plot_paths
+# tandem-sim's run folder: refused when used or in use, --overwrite, unique default.
+add_test(NAME integration.sim_folder
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_sim_folder.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/work/sim_folder)
+# deploy/launch.sh's run folder with stand-in participants.
+add_test(NAME integration.launch_folder
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_launch_folder.sh ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/work/launch_folder)
+set_tests_properties(integration.full_disk_sim integration.plot_paths integration.sim_folder integration.launch_folder
   PROPERTIES LABELS integration TIMEOUT 120 SKIP_RETURN_CODE 77)

@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# tandem-sim's run folder: a folder holding a run is refused (exit 2, files unchanged) unless --overwrite; a
+# folder another process is writing into is refused even with --overwrite; the default folder is new each time.
+# Usage: test_sim_folder.sh BIN_DIR SOURCE_DIR WORK_DIR
+set -u
+BIN=${1:?bin dir}; SRC=${2:?source dir}; WORK=${3:?work dir}
+fail() { echo "FAIL: $*" >&2; exit 1; }
+rm -rf "$WORK"; mkdir -p "$WORK/cwd"
+scenario="$WORK/short.yaml"
+sed 's/^duration_s: .*/duration_s: 1/' "$SRC/deploy/scenarios/paper.yaml" >"$scenario"
+grep -qx "duration_s: 1" "$scenario" || fail "paper.yaml has no top-level duration_s line"
+sim() { "$BIN/tandem-sim" "$scenario" "$@"; }
+
+out="$WORK/run"
+sim --out "$out" >"$WORK/1.out" 2>&1 || fail "first run failed: $(cat "$WORK/1.out")"
+before=$(cat "$out/tool.csv" "$out/summary.json" | md5sum)
+sim --out "$out" >"$WORK/2.out" 2>&1; status=$?
+[ $status -eq 2 ] || fail "second run into '$out' exited $status, want 2: $(cat "$WORK/2.out")"
+grep -qx "tandem-sim: run folder '$out' already holds a run (tool.csv); use --overwrite or another --out" "$WORK/2.out" ||
+  fail "refusal message: $(cat "$WORK/2.out")"
+[ "$(cat "$out/tool.csv" "$out/summary.json" | md5sum)" = "$before" ] || fail "the refused run changed the first run's files"
+sim --out "$out" --overwrite >"$WORK/3.out" 2>&1 || fail "--overwrite run failed: $(cat "$WORK/3.out")"
+[ "$(wc -l <"$out/tool.csv")" = 1001 ] || fail "--overwrite run left $(wc -l <"$out/tool.csv") lines in tool.csv, want 1001"
+
+# --controller both writes into sf/ and ehgo/: such a folder holds a run too.
+sim --controller both --out "$WORK/both" >"$WORK/4.out" 2>&1 || fail "--controller both failed: $(cat "$WORK/4.out")"
+rm "$WORK/both/summary.json"
+sim --controller both --out "$WORK/both" >"$WORK/5.out" 2>&1; status=$?
+[ $status -eq 2 ] && grep -q "already holds a run (sf/tool.csv)" "$WORK/5.out" || fail "sf/ehgo folder not refused ($status): $(cat "$WORK/5.out")"
+
+# Another process holds the folder's lock (a run in progress): refused, --overwrite or not.
+mkdir -p "$WORK/busy"
+flock -n "$WORK/busy/.tandem.lock" "$BIN/tandem-sim" "$scenario" --out "$WORK/busy" --overwrite >"$WORK/6.out" 2>&1; status=$?
+[ $status -eq 2 ] || fail "a locked folder exited $status, want 2: $(cat "$WORK/6.out")"
+grep -q "tandem-sim: run folder '$WORK/busy' is in use by another run" "$WORK/6.out" || fail "lock refusal: $(cat "$WORK/6.out")"
+[ -e "$WORK/busy/tool.csv" ] && fail "tool.csv written into a folder in use"
+
+# The default folder: a new one for each run, so that running again is never refused.
+(cd "$WORK/cwd" && "$BIN/tandem-sim" "$scenario" >"$WORK/7.out" 2>&1) || fail "default folder run 1: $(cat "$WORK/7.out")"
+(cd "$WORK/cwd" && "$BIN/tandem-sim" "$scenario" >"$WORK/8.out" 2>&1) || fail "default folder run 2: $(cat "$WORK/8.out")"
+[ "$(find "$WORK/cwd/runs" -mindepth 1 -maxdepth 1 -type d -name 'sim-paper-*' | wc -l)" = 2 ] ||
+  fail "two default runs did not get two folders: $(ls "$WORK/cwd/runs")"
+echo "PASS: used folder refused, --overwrite honoured, folder in use refused, default folders unique"
