@@ -163,8 +163,8 @@ void GroundStation::on_ack(const msg::CommandAck& m) {
       log_.warn("acknowledgement for unknown command {} from {}", m.command_id(), who);
       return;
     }
-    it->second.log["ack"] = {{"accepted", m.accepted()}, {"reason", m.reason().to_string()}, {"by", who},
-                             {"step", m.step()}, {"t_s", m.t_s()}};
+    command_log_.acked(m.command_id(), {{"accepted", m.accepted()}, {"reason", m.reason().to_string()}, {"by", who},
+                                        {"step", m.step()}, {"t_s", m.t_s()}});
     reply = it->second.reply;
   }
   log_.info("{}", text);
@@ -227,6 +227,7 @@ void GroundStation::submit(const std::string& line, const Reply& reply) {
     m.step(step);
     m.t_s(t_s);
     commands_[id] = sent;
+    command_log_.open(id);
     lk.unlock();
     ok = trajectory_writer_->matched() > 0 && trajectory_writer_->write(m);
   } else if (const auto* d = std::get_if<DisturbanceRequest>(&c)) {
@@ -240,12 +241,14 @@ void GroundStation::submit(const std::string& line, const Reply& reply) {
     m.step(step);
     m.t_s(t_s);
     commands_[id] = sent;
+    command_log_.open(id);
     lk.unlock();
     ok = disturbance_writer_->matched() > 0 && disturbance_writer_->write(m);
   }
   lk.lock();
   auto& entry = commands_[id];
-  entry.log = {{"id", id}, {"command", entry.text}, {"sent_at_step", step}, {"published", ok}};
+  // The acknowledgement may already be in (the responder was faster than this thread): kept, not overwritten.
+  command_log_.sent(id, entry.text, step, ok);
   lk.unlock();
   if (ok) {
     log_.info("command {} sent to {}: {}", id, entry.responder, entry.text);
@@ -538,8 +541,7 @@ nlohmann::json GroundStation::extras_locked(bool ok, const std::string& error, b
                       {"cleared_at_step", a.cleared_at_step ? nlohmann::json(*a.cleared_at_step) : nlohmann::json(nullptr)}});
   }
   const io::RowGaps gaps = recorder_ ? recorder_->gaps() : io::RowGaps{};
-  nlohmann::json cmds = nlohmann::json::array();
-  for (const auto& [id, c] : commands_) cmds.push_back(c.log);
+  const nlohmann::json cmds = command_log_.to_json();
   const double sps = wall_time_s_ > 0 ? static_cast<double>(next_) / wall_time_s_ : 0.0;
   return {{"runner", "tandem-ground-station"},
           {"mode", td::to_string(opts_.mode)},

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <spdlog/logger.h>
 
+#include "command_log.hpp"
 #include "commands.hpp"
 #include "tandem/dds/node.hpp"
 #include "tandem/dds/validate.hpp"
@@ -53,7 +54,6 @@ class GroundStation {
     std::string text;
     std::string responder;
     Reply reply;
-    nlohmann::json log;
   };
   enum class Phase { kWaiting, kRunning, kOver };
   /// Real time: one input stream, for the alarms (a stream that stops) and for the partial records.
@@ -122,6 +122,7 @@ class GroundStation {
   std::int64_t estimated_steps_{0};   // recorded steps the tool flew on the catenary estimate
   std::uint64_t next_command_id_{0};
   std::map<std::uint64_t, SentCommand> commands_;
+  CommandLog command_log_;  // summary.json "commands"
 
   std::unique_ptr<dds::Participant> participant_;
   std::unique_ptr<dds::Session> session_;
