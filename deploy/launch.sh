@@ -46,7 +46,7 @@ done
 # a run, unless --overwrite. The participants inherit the lock: it lasts as long as any of them.
 if [ -z "$out" ]; then
   mkdir -p runs && out=$(mktemp -d "runs/$(date +%Y%m%d-%H%M%S)-XXXXXX") && chmod 755 "$out" ||
-    { echo "launch.sh: cannot create a run folder in runs/" >&2; exit 1; }
+    { echo "launch.sh: cannot create a run folder in runs/" >&2; exit 2; }
 fi
 mkdir -p "$out" || { echo "launch.sh: cannot create run folder '$out'" >&2; exit 2; }
 in_use="launch.sh: run folder '$out' is in use by another run; use another --out"

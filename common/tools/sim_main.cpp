@@ -84,12 +84,9 @@ int main(int argc, char** argv) {
     // The default is a new folder each time, so that running again never meets the previous run.
     out = out_dir.empty() ? io::make_unique_run_folder("runs", "sim-" + scenario.name + "-") : std::filesystem::path(out_dir);
     claim = io::claim_run_folder(out, overwrite);
-  } catch (const io::RunFolderRefused& e) {
+  } catch (const std::exception& e) {  // refused, or cannot be created: a bad --out, nothing has run
     std::cerr << "tandem-sim: " << e.what() << "\n";
     return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "tandem-sim: " << e.what() << "\n";
-    return 1;
   }
   std::map<std::string, io::TrackingMetrics> metrics;
   std::map<std::string, std::filesystem::path> run_dirs;

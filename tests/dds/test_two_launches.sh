@@ -46,7 +46,15 @@ grep -q "launch.sh: run folder '$out' already holds a run (tool.csv); use --over
   fail "refusal does not name the folder and the file: $(cat "$WORK/third.out")"
 [ "$(cat "$out/logs/"* | md5sum)" = "$logs_before" ] || fail "the refused launch changed the first run's logs"
 
+# The ground station on its own refuses the folder too, before it announces itself (no peers needed).
+timeout 30 "$BIN/tandem-ground-station" --scenario "$SHORT" --domain "$OTHER" --out "$out" --no-stdin --join-timeout-s 5 \
+  </dev/null >"$WORK/gs_direct.out" 2>&1; status=$?
+[ $status -eq 2 ] || fail "ground station into a used folder exited $status, want 2: $(tail -3 "$WORK/gs_direct.out")"
+grep -q "run folder '$out' already holds a run (tool.csv); use --overwrite or another --out" "$WORK/gs_direct.out" ||
+  fail "ground station refusal: $(tail -3 "$WORK/gs_direct.out")"
+grep -q "waiting for" "$WORK/gs_direct.out" && fail "the ground station waited for peers before refusing the folder"
+
 launch "$SHORT" --domain "$OTHER" --out "$out" --overwrite >"$WORK/fourth.out" 2>&1; status=$?
 [ $status -eq 0 ] || fail "--overwrite launch exited $status: $(tail -5 "$WORK/fourth.out")"
 [ "$(wc -l <"$out/tool.csv")" = 1001 ] || fail "--overwrite run left $(wc -l <"$out/tool.csv") lines in tool.csv, want 1001"
-pass "folder in use refused, finished folder refused without touching its logs, --overwrite honoured"
+pass "folder in use refused, finished folder refused (launch.sh and ground station) without touching its logs, --overwrite honoured"
