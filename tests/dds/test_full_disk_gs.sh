@@ -4,13 +4,13 @@
 # launch.sh exits 1 without "run complete"; every CSV line left is complete. Needs root (mount); else skipped (77).
 source "$(dirname "$0")/lib.sh"
 [ "$(id -u)" = 0 ] || { echo "SKIP: mounting a small tmpfs needs root"; exit 77; }
-command -v unshare >/dev/null || { echo "SKIP: no unshare"; exit 77; }
+command -v unshare >/dev/null || { echo "FAIL: no unshare (util-linux)" >&2; exit 1; }
 mkdir -p "$WORK/disk"
 unshare -m --propagation private bash -s "$BIN" "$SRC" "$DOMAIN" "$WORK" "$PAPER" <<'INNER'
 set -u
 BIN=$1; SRC=$2; DOMAIN=$3; WORK=$4; PAPER=$5
 fail() { echo "FAIL: $*" >&2; exit 1; }
-mount -t tmpfs -o size=3m tmpfs "$WORK/disk" || { echo "SKIP: cannot mount a tmpfs"; exit 77; }
+mount -t tmpfs -o size=3m tmpfs "$WORK/disk" || fail "cannot mount a 3 MB tmpfs on $WORK/disk"
 out="$WORK/disk/run"
 TANDEM_BIN_DIR="$BIN" timeout 120 "$SRC/deploy/launch.sh" "$PAPER" --domain "$DOMAIN" --peer-timeout-s 5 --out "$out" \
   </dev/null >"$WORK/launch.out" 2>&1; status=$?

@@ -5,14 +5,14 @@
 set -u
 BIN=${1:?bin dir}; SRC=${2:?source dir}; WORK=${3:?work dir}
 [ "$(id -u)" = 0 ] || { echo "SKIP: mounting a small tmpfs needs root"; exit 77; }
-command -v unshare >/dev/null || { echo "SKIP: no unshare"; exit 77; }
+command -v unshare >/dev/null || { echo "FAIL: no unshare (util-linux)" >&2; exit 1; }
 rm -rf "$WORK"; mkdir -p "$WORK/disk"
 # A private mount namespace: the tmpfs disappears with this test, whatever happens to it.
 exec unshare -m --propagation private bash -s "$BIN" "$SRC" "$WORK" <<'INNER'
 set -u
 BIN=$1; SRC=$2; WORK=$3
 fail() { echo "FAIL: $*" >&2; exit 1; }
-mount -t tmpfs -o size=3m tmpfs "$WORK/disk" || { echo "SKIP: cannot mount a tmpfs"; exit 77; }
+mount -t tmpfs -o size=3m tmpfs "$WORK/disk" || fail "cannot mount a 3 MB tmpfs on $WORK/disk"
 out="$WORK/disk/run"
 "$BIN/tandem-sim" "$SRC/deploy/scenarios/paper.yaml" --out "$out" >"$WORK/sim.out" 2>&1; status=$?
 cat "$WORK/sim.out"
