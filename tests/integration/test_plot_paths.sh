@@ -5,7 +5,7 @@
 set -u
 BIN=${1:?bin dir}; SRC=${2:?source dir}; WORK=${3:?work dir}
 fail() { echo "FAIL: $*" >&2; exit 1; }
-command -v gnuplot >/dev/null || { echo "SKIP: gnuplot is not installed"; exit 77; }
+command -v gnuplot >/dev/null || fail "gnuplot is not installed (deploy/bootstrap.sh installs gnuplot-nox)"
 rm -rf "$WORK"; mkdir -p "$WORK"
 scenario="$WORK/short.yaml"
 sed 's/^duration_s: .*/duration_s: 1/' "$SRC/deploy/scenarios/paper.yaml" >"$scenario"
