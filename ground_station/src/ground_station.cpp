@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "tandem/dds/convert.hpp"
+#include "tandem/io/out_file.hpp"
 #include "tandem/io/scenario_yaml.hpp"
 
 namespace tandem::ground_station {
@@ -31,8 +32,8 @@ std::string timestamp_run_id() {
 }  // namespace
 
 GroundStation::GroundStation(const td::NodeOptions& opts, const core::Scenario& scenario, td::NodeSync& sync,
-                             spdlog::logger& log)
-    : opts_(opts), scenario_(scenario), hash_(io::scenario_hash(scenario)), sync_(sync), log_(log) {
+                             spdlog::logger& log, bool overwrite)
+    : opts_(opts), scenario_(scenario), hash_(io::scenario_hash(scenario)), sync_(sync), log_(log), overwrite_(overwrite) {
   limits_.period_s = scenario.control_period_s;
   td::ParticipantConfig cfg;
   cfg.name = td::participant_name(td::Role::kGroundStation);
@@ -162,8 +163,8 @@ void GroundStation::on_ack(const msg::CommandAck& m) {
       log_.warn("acknowledgement for unknown command {} from {}", m.command_id(), who);
       return;
     }
-    it->second.log["ack"] = {{"accepted", m.accepted()}, {"reason", m.reason().to_string()}, {"by", who},
-                             {"step", m.step()}, {"t_s", m.t_s()}};
+    command_log_.acked(m.command_id(), {{"accepted", m.accepted()}, {"reason", m.reason().to_string()}, {"by", who},
+                                        {"step", m.step()}, {"t_s", m.t_s()}});
     reply = it->second.reply;
   }
   log_.info("{}", text);
@@ -226,6 +227,7 @@ void GroundStation::submit(const std::string& line, const Reply& reply) {
     m.step(step);
     m.t_s(t_s);
     commands_[id] = sent;
+    command_log_.open(id);
     lk.unlock();
     ok = trajectory_writer_->matched() > 0 && trajectory_writer_->write(m);
   } else if (const auto* d = std::get_if<DisturbanceRequest>(&c)) {
@@ -239,12 +241,14 @@ void GroundStation::submit(const std::string& line, const Reply& reply) {
     m.step(step);
     m.t_s(t_s);
     commands_[id] = sent;
+    command_log_.open(id);
     lk.unlock();
     ok = disturbance_writer_->matched() > 0 && disturbance_writer_->write(m);
   }
   lk.lock();
   auto& entry = commands_[id];
-  entry.log = {{"id", id}, {"command", entry.text}, {"sent_at_step", step}, {"published", ok}};
+  // The acknowledgement may already be in (the responder was faster than this thread): kept, not overwritten.
+  command_log_.sent(id, entry.text, step, ok);
   lk.unlock();
   if (ok) {
     log_.info("command {} sent to {}: {}", id, entry.responder, entry.text);
@@ -441,11 +445,15 @@ std::string GroundStation::record(std::unique_lock<std::mutex>& lk, bool* operat
     if (!ready.empty()) {
       lk.unlock();
       std::string error;
-      for (const auto& r : ready) {
-        if (r.tool && r.base && r.cable && r.telemetry) recorder_->record(core::StepRecord{*r.tool, *r.base, *r.cable, *r.telemetry});
-        else recorder_->record(r);
-        if (r.cable && r.cable->status != core::CableStatus::kOk && error.empty())  // as the in-process run: stop there
-          error = std::string("cable: ") + core::to_string(r.cable->status) + " at step " + std::to_string(r.cable->step);
+      try {
+        for (const auto& r : ready) {
+          if (r.tool && r.base && r.cable && r.telemetry) recorder_->record(core::StepRecord{*r.tool, *r.base, *r.cable, *r.telemetry});
+          else recorder_->record(r);
+          if (r.cable && r.cable->status != core::CableStatus::kOk && error.empty())  // as the in-process run: stop there
+            error = std::string("cable: ") + core::to_string(r.cable->status) + " at step " + std::to_string(r.cable->step);
+        }
+      } catch (const std::runtime_error& e) {
+        error = e.what();  // a failed write (a full disk): the run stops, the rows written so far stay
       }
       ready.clear();
       if (next_ / td::kRecorderProgressEvery != reported_ / td::kRecorderProgressEvery) {
@@ -533,8 +541,7 @@ nlohmann::json GroundStation::extras_locked(bool ok, const std::string& error, b
                       {"cleared_at_step", a.cleared_at_step ? nlohmann::json(*a.cleared_at_step) : nlohmann::json(nullptr)}});
   }
   const io::RowGaps gaps = recorder_ ? recorder_->gaps() : io::RowGaps{};
-  nlohmann::json cmds = nlohmann::json::array();
-  for (const auto& [id, c] : commands_) cmds.push_back(c.log);
+  const nlohmann::json cmds = command_log_.to_json();
   const double sps = wall_time_s_ > 0 ? static_cast<double>(next_) / wall_time_s_ : 0.0;
   return {{"runner", "tandem-ground-station"},
           {"mode", td::to_string(opts_.mode)},
@@ -566,25 +573,56 @@ nlohmann::json GroundStation::extras_locked(bool ok, const std::string& error, b
                                : nlohmann::json(nullptr)}};
 }
 
+std::string GroundStation::claim_out_folder() {
+  if (opts_.out_dir.empty()) return "";  // the default folder is named by the run id, claimed once it is known
+  try {
+    folder_lock_ = io::lock_run_folder(opts_.out_dir);
+  } catch (const io::RunFolderRefused& e) {
+    folder_refused_ = true;
+    return e.what();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  const std::string found = io::run_output_in(opts_.out_dir);
+  // A real-time folder with its run.json may be this ground station's own run to rejoin: open_recorder()
+  // decides once the run id is known. Anything else is refused now, before the participants start.
+  const bool may_rejoin = opts_.mode == td::Mode::kRealtime && std::filesystem::exists(std::filesystem::path(opts_.out_dir) / "run.json");
+  if (!found.empty() && !overwrite_ && !may_rejoin) {
+    folder_refused_ = true;
+    return "run folder '" + opts_.out_dir + "' already holds a run (" + found + "); use --overwrite or another --out";
+  }
+  return "";
+}
+
 std::string GroundStation::open_recorder() {
   namespace fs = std::filesystem;
   const fs::path info = dir_ / "run.json";
   try {
+    if (!folder_lock_.held()) folder_lock_ = io::lock_run_folder(dir_);
     if (rejoin_ && fs::exists(info)) {
       nlohmann::json j;
       std::ifstream(info) >> j;
       const std::string folder_run = j.value("run_id", std::string());
-      if (folder_run != run_id_)
+      if (folder_run != run_id_) {
+        folder_refused_ = true;
         return dir_.string() + " holds run " + folder_run + ", not run " + run_id_ + ": pass another --out";
+      }
       std::int64_t last = -1;
       recorder_ = io::RunRecorder::resume(dir_, scenario_, &last);
       resumed_rows_ = last + 1;
       return "";
     }
+    if (const std::string found = io::run_output_in(dir_); !found.empty() && !overwrite_) {
+      folder_refused_ = true;
+      return "run folder '" + dir_.string() + "' already holds a run (" + found + "); use --overwrite or another --out";
+    }
     recorder_ = std::make_unique<io::RunRecorder>(dir_, scenario_);
     const nlohmann::json j = {{"run_id", run_id_}, {"scenario", scenario_.name}, {"scenario_hash", hash_},
                               {"mode", td::to_string(opts_.mode)}, {"start_time_ns", start_ns_}};
-    std::ofstream(info) << j.dump(2) << "\n";
+    io::write_file_atomically(info, j.dump(2) + "\n");
+  } catch (const io::RunFolderRefused& e) {
+    folder_refused_ = true;
+    return e.what();
   } catch (const std::exception& e) {
     return std::string("run folder ") + dir_.string() + ": " + e.what();
   }
@@ -592,6 +630,12 @@ std::string GroundStation::open_recorder() {
 }
 
 int GroundStation::run() {
+  if (std::string why = claim_out_folder(); !why.empty()) {
+    log_.error("{}", why);
+    std::fprintf(stderr, "tandem-ground-station: %s\n", why.c_str());
+    // No RUN_STOP: the folder may be another run's, whose participants on this domain must not be stopped.
+    return folder_refused_ ? 2 : 1;
+  }
   std::unique_lock<std::mutex> lk(sync_.mu);
   lk.unlock();
   session_->publish(msg::RUN_ANNOUNCE, "waiting for the participants", true);
@@ -622,7 +666,7 @@ int GroundStation::run() {
     std::fprintf(stderr, "tandem-ground-station: %s\n", why.c_str());
     // Rejoining, the participants keep their run: a stop from here would end it for a folder mistake.
     if (!rejoin_) session_->publish(msg::RUN_STOP, why, false);
-    return 1;
+    return folder_refused_ ? 2 : 1;
   }
   if (!opts_.commands_file.empty() && rejoin_) {
     log_.warn("commands file {} not sent: rejoining run {}, whose start already had them", opts_.commands_file, run_id_);
@@ -674,9 +718,13 @@ int GroundStation::run() {
   }
   wall_time_s_ = std::chrono::duration<double>(Clock::now() - t0).count();
   phase_ = Phase::kOver;
-  const bool ok = error.empty();
   lk.unlock();
-  recorder_->flush();
+  try {
+    recorder_->close();  // checked: rows that did not reach the disk fail the run
+  } catch (const std::exception& e) {
+    if (error.empty()) error = e.what();
+  }
+  const bool ok = error.empty();
   session_->set_progress(next_, latest_t_s_);
   session_->publish(msg::RUN_STOP, ok ? (operator_stop ? "stopped by the operator" : "run complete") : error, ok);
   if (!ok) log_.error("run failed: {}", error);
@@ -687,13 +735,15 @@ int GroundStation::run() {
 
   const io::TrackingMetrics m = recorder_->metrics();
   const std::string name = controller_.empty() ? "unknown" : controller_;
+  std::string output_error;  // summary.json or tracking.gp not written: the run failed too
   try {
     io::write_summary(dir_, scenario_, {{name, m}}, extra);
+    std::string why;
+    if (!io::write_tracking_plot(dir_ / "tracking.png", {{name, dir_}}, &why)) log_.warn("no tracking.png: {}", why);
   } catch (const std::exception& e) {
-    log_.error("summary.json: {}", e.what());
+    output_error = e.what();
+    log_.error("{}", output_error);
   }
-  std::string why;
-  if (!io::write_tracking_plot(dir_ / "tracking.png", {{name, dir_}}, &why)) log_.warn("no tracking.png: {}", why);
 
   std::printf("scenario %s (%s), %s, %lld of %lld steps in %.3f s (%.0f steps/s, %.1fx real time)\n",
               scenario_.name.c_str(), hash_.c_str(), td::to_string(opts_.mode), static_cast<long long>(next_),
@@ -710,11 +760,13 @@ int GroundStation::run() {
   std::printf("  ground station: dropped %llu, duplicates %llu\n",
               static_cast<unsigned long long>(extra["ground_station"]["dropped_samples"].get<std::uint64_t>()),
               static_cast<unsigned long long>(extra["ground_station"]["duplicate_samples"].get<std::uint64_t>()));
-  if (ok) std::printf("%s; results in %s\n", operator_stop ? "stopped by the operator" : "run complete",
-                      std::filesystem::absolute(dir_).string().c_str());
-  else std::printf("RUN FAILED: %s (partial results in %s)\n", error.c_str(), std::filesystem::absolute(dir_).string().c_str());
+  const std::string failure = ok ? output_error : error;
+  if (failure.empty()) std::printf("%s; results in %s\n", operator_stop ? "stopped by the operator" : "run complete",
+                                   std::filesystem::absolute(dir_).string().c_str());
+  else std::printf("RUN FAILED: %s (partial results in %s)\n", failure.c_str(), std::filesystem::absolute(dir_).string().c_str());
   std::fflush(stdout);
-  return ok ? 0 : 1;
+  if (!failure.empty()) std::fprintf(stderr, "tandem-ground-station: %s\n", failure.c_str());
+  return failure.empty() ? 0 : 1;
 }
 
 }  // namespace tandem::ground_station

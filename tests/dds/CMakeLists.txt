@@ -1,4 +1,4 @@
-# Multiprocess DDS tests: each on its own DDS domain id (fixed here, 61-65; kill tests 67-70, real-time faults 71-72, dynamic base 73; 60-79 reserved) so that parallel ctest runs
+# Multiprocess DDS tests: each on its own DDS domain id (fixed here, 61-65; kill tests 67-70, real-time faults 71-72, dynamic base 73; 60-79 reserved; run folders 80-82) so that parallel ctest runs
 # never cross-talk; they share one CPU lock because four participants already fill two cores.
 set(TANDEM_DDS_TEST_BIN ${CMAKE_BINARY_DIR}/bin)
 set(_dds_tests
@@ -50,8 +50,19 @@ foreach(i RANGE 0 2 2)
   set_tests_properties(dds.realtime_kill_${victim} PROPERTIES LABELS dds TIMEOUT 120 RESOURCE_LOCK tandem_dds_cpu)
 endforeach()
 
+# Run folders and outputs: a full disk under a distributed run (domain 80, needs root: else skipped), two launches
+# on one folder (domains 81 and 82).
+add_test(NAME dds.full_disk_gs
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_full_disk_gs.sh ${TANDEM_DDS_TEST_BIN} ${PROJECT_SOURCE_DIR} 80
+          ${CMAKE_CURRENT_BINARY_DIR}/work/full_disk_gs)
+add_test(NAME dds.two_launches
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_two_launches.sh ${TANDEM_DDS_TEST_BIN} ${PROJECT_SOURCE_DIR} 81
+          ${CMAKE_CURRENT_BINARY_DIR}/work/two_launches)
+set_tests_properties(dds.full_disk_gs dds.two_launches PROPERTIES LABELS dds TIMEOUT 150 RESOURCE_LOCK tandem_dds_cpu
+  SKIP_RETURN_CODE 77)
+
 # Pure parts of the DDS layer (conversions, validators, step ring, command parser): no processes.
-add_executable(tandem_dds_unit_tests test_dds_units.cpp test_validate_fuzz.cpp ${PROJECT_SOURCE_DIR}/ground_station/src/commands.cpp)
+add_executable(tandem_dds_unit_tests test_dds_units.cpp test_validate_fuzz.cpp test_command_log.cpp ${PROJECT_SOURCE_DIR}/ground_station/src/commands.cpp)
 target_include_directories(tandem_dds_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/ground_station/src)
 target_link_libraries(tandem_dds_unit_tests PRIVATE tandem_dds GTest::gtest_main)
 gtest_discover_tests(tandem_dds_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dds)
