@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "tandem/core/catenary.hpp"
+#include "tandem/core/limits.hpp"
 
 namespace tandem::base_uav {
 
@@ -47,11 +48,10 @@ core::VehicleSample BaseUavLogic::sample() const {
 
 core::CommandResult BaseUavLogic::apply(const core::DisturbanceCommand& cmd) {
   if (cmd.axis != 0 && cmd.axis != 1) return {false, "axis = " + std::to_string(cmd.axis) + ": must be 0 (x) or 1 (y)"};
-  try {
-    core::validate(cmd.disturbance, cmd.axis == 0 ? "disturbance.x" : "disturbance.y");
-  } catch (const std::invalid_argument& e) {
-    return {false, e.what()};
-  }
+  // The same rule as for the scenario file and the operator's lines (tandem/core/limits.hpp).
+  const std::string why = core::check_disturbance(cmd.disturbance, cmd.axis == 0 ? "disturbance.x" : "disturbance.y",
+                                                  core::command_limits(scenario_));
+  if (!why.empty()) return {false, why};
   disturbance_.axis[static_cast<std::size_t>(cmd.axis)] = cmd.disturbance;
   return {true, ""};
 }

@@ -718,7 +718,7 @@ void expect_rejected(const CableParams& p, const std::string& fragment) {
 TEST(CableValidate, AcceptsDefaultsAndInfiniteStiffness) {
   EXPECT_NO_THROW(validate(CableParams{}));
   EXPECT_NO_THROW(validate(paper_params(10, kInf)));
-  EXPECT_NO_THROW(validate(paper_params(1000)));
+  EXPECT_NO_THROW(validate(paper_params(256)));
   CableParams p;
   p.damping_ratio = 0.0;
   EXPECT_NO_THROW(validate(p));

@@ -85,7 +85,12 @@ TEST(BaseDisturbance, RefusesBadCommandsWithTheirName) {
   EXPECT_NE(base.apply(d).reason.find("axis = 2"), std::string::npos);
   d.axis = 0;
   d.disturbance = {core::DisturbanceKind::kSinusoid, NAN, 1.0, 0.0, 0.0};
-  EXPECT_NE(base.apply(d).reason.find("disturbance.x.amplitude = nan"), std::string::npos) << base.apply(d).reason;
+  EXPECT_NE(base.apply(d).reason.find("disturbance.x.amplitude_m = nan"), std::string::npos) << base.apply(d).reason;
+  // The shared limits: a 50 m step on the 10 m cable (meant: 0.50), a frequency beyond Nyquist.
+  d.disturbance = {core::DisturbanceKind::kStep, 50.0, 0.0, 0.0, 0.0};
+  EXPECT_EQ(base.apply(d).reason, "disturbance.x.amplitude_m = 50: |A| must be < cable.length_m = 10 m (peak displacement)");
+  d.disturbance = {core::DisturbanceKind::kSinusoid, 0.1, 1e12, 0.0, 0.0};
+  EXPECT_NE(base.apply(d).reason.find("disturbance.x.angular_frequency_radps = 1e+12"), std::string::npos);
   EXPECT_EQ(base.disturbance().axis[0].kind, core::DisturbanceKind::kSinusoid);
   EXPECT_EQ(base.disturbance().axis[0].amplitude, 0.1);
 }

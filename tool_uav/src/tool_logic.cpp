@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "tandem/core/catenary.hpp"
+#include "tandem/core/limits.hpp"
 
 namespace tandem::tool_uav {
 
@@ -85,9 +86,10 @@ core::CommandResult ToolUavLogic::apply(const core::TrajectoryCommand& cmd, cons
   for (std::size_t i = 0; i < cmd.waypoints.size(); ++i) {
     const core::Waypoint& w = cmd.waypoints[i];
     const std::string name = "waypoint " + std::to_string(i) + " " + fmt_point(w.p_m);
-    if (!w.p_m.allFinite()) return {false, name + ": position must be finite"};
-    if (!std::isfinite(w.duration_s) || !(w.duration_s > 0.0) || w.duration_s > 1e6)
-      return {false, name + ": duration_s = " + std::to_string(w.duration_s) + ": must be in (0, 1e6]"};
+    // The same rule as for the scenario file and the operator's lines (tandem/core/limits.hpp).
+    const std::string why =
+        core::check_waypoint(w, "waypoints[" + std::to_string(i) + "]", scenario_.control_period_s);
+    if (!why.empty()) return {false, why};
     const double d = (w.p_m - base_position_m).norm();
     // Segments are straight lines: the distance to the base is largest at an end point.
     if (!(d < l_star)) {

@@ -2,6 +2,7 @@
 /// Planar lumped-mass cable: discrete statics (complementary-energy Newton) and RK4 dynamics.
 #include "tandem/core/cable.hpp"
 
+#include "tandem/core/limits.hpp"
 #include "validate_util.hpp"
 
 #include <algorithm>
@@ -13,7 +14,7 @@ namespace tandem::core {
 
 namespace {
 
-constexpr int kMaxSegments = 1000;
+constexpr int kMaxSegments = limits::kMaxCableSegments;
 // Explicit RK4 is stable for h |lambda| up to ~2.62 anywhere in the left half plane (2.83 on the
 // imaginary axis, 2.79 on the negative real axis); 0.8 * 2.8 keeps a margin over the worst direction.
 constexpr double kRk4StableHOmega = 0.8 * 2.8;
@@ -190,7 +191,9 @@ void validate(const CableParams& p, const char* prefix) {
   detail::require_positive(prefix, "lambda_kgpm", p.lambda_kgpm);
   if (p.segments < 1) fail(join(prefix, "segments"), p.segments, "must be an integer >= 1");
   if (p.segments > kMaxSegments)
-    fail(join(prefix, "segments"), p.segments, "must be <= 1000");
+    fail(join(prefix, "segments"), p.segments,
+         "must be <= " + std::to_string(kMaxSegments) + " (CableState carries at most " +
+             std::to_string(kMaxSegments + 1) + " nodes)");
   // +inf is the inextensible chain (statics only); NaN fails the comparison.
   if (!(p.axial_stiffness_n > 0.0))
     fail(join(prefix, "axial_stiffness_n"), p.axial_stiffness_n, "must be > 0 (may be +inf)");
@@ -394,6 +397,20 @@ CableStatics solve_cable_statics(const CableParams& p, const Vec2& p_base_m, con
 // Dynamics.
 // ---------------------------------------------------------------------------------------------
 
+double cable_rk4_max_substep_s(const CableParams& p) {
+  // The same arithmetic as the constructor's link constants, so that validation predicts the sub-steps
+  // the cable will take exactly.
+  const double rest_len_m = p.length_m / p.segments;
+  const double node_mass_kg = p.lambda_kgpm * rest_len_m;
+  const double k_npm = p.axial_stiffness_n / rest_len_m;
+  const double omega_max = 2.0 * std::sqrt(k_npm / node_mass_kg);
+  // Highest axial mode has damping ratio 2 zeta (stiffness-proportional damping); overdamped, its
+  // fast real eigenvalue grows as omega (2 zeta + sqrt(4 zeta^2 - 1)).
+  const double z2 = 2.0 * p.damping_ratio;
+  const double lam = omega_max * (z2 > 1.0 ? z2 + std::sqrt(z2 * z2 - 1.0) : 1.0);
+  return kRk4StableHOmega / lam;
+}
+
 LumpedMassCable::LumpedMassCable(const CableParams& params) : p_(params) {
   validate(p_);
   if (!std::isfinite(p_.axial_stiffness_n)) {
@@ -405,12 +422,7 @@ LumpedMassCable::LumpedMassCable(const CableParams& params) : p_(params) {
   node_mass_kg_ = p_.lambda_kgpm * rest_len_m_;
   k_npm_ = p_.axial_stiffness_n / rest_len_m_;
   c_nspm_ = 2.0 * p_.damping_ratio * std::sqrt(k_npm_ * node_mass_kg_);
-  const double omega_max = 2.0 * std::sqrt(k_npm_ / node_mass_kg_);
-  // Highest axial mode has damping ratio 2 zeta (stiffness-proportional damping); overdamped, its
-  // fast real eigenvalue grows as omega (2 zeta + sqrt(4 zeta^2 - 1)).
-  const double z2 = 2.0 * p_.damping_ratio;
-  const double lam = omega_max * (z2 > 1.0 ? z2 + std::sqrt(z2 * z2 - 1.0) : 1.0);
-  h_max_s_ = kRk4StableHOmega / lam;
+  h_max_s_ = cable_rk4_max_substep_s(p_);
 
   pos_.assign(n + 1, Vec2::Zero());
   vel_.assign(n + 1, Vec2::Zero());

@@ -12,10 +12,11 @@ namespace tandem::core {
 const char* to_string(ControllerKind k) { return k == ControllerKind::kStateFeedback ? "sf" : "ehgo"; }
 
 void validate(const TrackingGains& g, const char* prefix) {
-  detail::require_positive(prefix, "k1", g.k1);
-  detail::require_positive(prefix, "k2", g.k2);
-  detail::require_positive(prefix, "k3", g.k3);
-  detail::require_positive(prefix, "k4", g.k4);
+  // Named as the scenario file writes them (the unit is part of the key).
+  detail::require_positive(prefix, "k1_per_s2", g.k1);
+  detail::require_positive(prefix, "k2_per_s", g.k2);
+  detail::require_positive(prefix, "k3_per_s2", g.k3);
+  detail::require_positive(prefix, "k4_per_s", g.k4);
 }
 
 void validate(const EhgoParams& e, const char* prefix) {

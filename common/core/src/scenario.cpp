@@ -3,6 +3,7 @@
 #include <cmath>
 #include <string>
 
+#include "tandem/core/limits.hpp"
 #include "validate_util.hpp"
 
 namespace tandem::core {
@@ -33,8 +34,15 @@ Vec2 initial_base_position(const Scenario& s) {
 
 namespace {
 void require_point(const std::string& path, const Vec2& p) {
-  if (!std::isfinite(p.x())) detail::fail(path + "[0]", p.x(), "must be finite");
-  if (!std::isfinite(p.y())) detail::fail(path + "[1]", p.y(), "must be finite");
+  for (int i = 0; i < 2; ++i) {
+    const std::string key = path + (i == 0 ? "[0]" : "[1]");
+    if (!std::isfinite(p[i])) detail::fail(key, p[i], "must be finite");
+    if (!(std::abs(p[i]) <= limits::kMaxAbsPositionM))
+      detail::fail(key, p[i], "|x| must be <= " + detail::fmt_value(limits::kMaxAbsPositionM) + " m");
+  }
+}
+void require(const std::string& why) {
+  if (!why.empty()) throw std::invalid_argument(why);
 }
 }  // namespace
 
@@ -43,12 +51,18 @@ void validate(const Scenario& s) {
   detail::require_positive("scenario", "duration_s", s.duration_s);
   detail::require_positive("scenario", "control_period_s", s.control_period_s);
   if (s.control_period_s > 0.1) fail("scenario.control_period_s", s.control_period_s, "must be <= 0.1");
-  if (s.duration_s / s.control_period_s > 1e9) fail("scenario.duration_s", s.duration_s, "gives more than 1e9 steps");
+  if (s.duration_s / s.control_period_s > limits::kMaxSteps)
+    fail("scenario.duration_s", s.duration_s, "gives more than 1e+09 control steps");
+  if (s.steps() < 1)
+    fail("scenario.duration_s", s.duration_s,
+         "gives 0 control steps of control_period_s = " + detail::fmt_value(s.control_period_s) +
+             " s; must give at least 1");
   detail::require_positive("scenario", "g_mps2", s.g_mps2);
   validate(s.cable, "scenario.cable");
   if (s.cable.g_mps2 != s.g_mps2) fail("scenario.cable.g_mps2", s.cable.g_mps2, "must equal scenario.g_mps2");
   if (!std::isfinite(s.cable.axial_stiffness_n))
     fail("scenario.cable.axial_stiffness_n", s.cable.axial_stiffness_n, "must be finite for the dynamic cable");
+  require(check_cable_substeps(s.cable, s.control_period_s, "scenario.cable"));
 
   detail::require_positive("scenario.guard", "max_distance_m", s.guard.max_distance_m);
   if (!(s.guard.max_distance_m < s.cable.length_m))
@@ -61,21 +75,31 @@ void validate(const Scenario& s) {
   validate(s.tool.gains, "scenario.tool.gains");
   validate(s.tool.ehgo, "scenario.tool.ehgo");
   require_point("scenario.tool.initial_position_m", s.tool.initial_position_m);
-  for (std::size_t i = 0; i < s.tool.waypoints.size(); ++i) {
-    const std::string path = "scenario.tool.waypoints[" + std::to_string(i) + "]";
-    require_point(path + ".position_m", s.tool.waypoints[i].p_m);
-    detail::require_positive(path.c_str(), "duration_s", s.tool.waypoints[i].duration_s);
-  }
+  if (s.tool.waypoints.size() > limits::kMaxWaypoints)
+    fail("scenario.tool.waypoints", static_cast<double>(s.tool.waypoints.size()),
+         "at most " + std::to_string(limits::kMaxWaypoints) + " waypoints (TrajectoryCommand's bound)");
+  for (std::size_t i = 0; i < s.tool.waypoints.size(); ++i)
+    require(check_waypoint(s.tool.waypoints[i], "scenario.tool.waypoints[" + std::to_string(i) + "]", s.control_period_s));
 
   require_point("scenario.base.hover_position_m", s.base.hover_position_m);
   validate(s.base.body, "scenario.base");
   validate(s.base.gains, "scenario.base.gains");
-  validate(s.base.disturbance.axis[0], "scenario.base.disturbance.x");
-  validate(s.base.disturbance.axis[1], "scenario.base.disturbance.y");
+  const CommandLimits lim = command_limits(s);
+  require(check_disturbance(s.base.disturbance.axis[0], "scenario.base.disturbance.x", lim));
+  require(check_disturbance(s.base.disturbance.axis[1], "scenario.base.disturbance.y", lim));
 
   const double d0 = (s.tool.initial_position_m - initial_base_position(s)).norm();
   if (!(d0 < s.guard.max_distance_m))
     fail("scenario.tool.initial_position_m", d0, "distance to the base must be < guard.max_distance_m");
+  // The tool's domain guard applies the same rule to the scenario's waypoints at start-up (the base where
+  // it is at t = 0); checked here so that every runner refuses the file before it starts.
+  const Vec2 base0 = initial_base_position(s);
+  for (std::size_t i = 0; i < s.tool.waypoints.size(); ++i) {
+    const double d = (s.tool.waypoints[i].p_m - base0).norm();
+    if (!(d < s.guard.max_distance_m))
+      fail("scenario.tool.waypoints[" + std::to_string(i) + "].position_m", d,
+           "distance to the base must be < guard.max_distance_m = " + detail::fmt_value(s.guard.max_distance_m) + " m");
+  }
 }
 
 }  // namespace tandem::core

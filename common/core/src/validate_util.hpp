@@ -7,9 +7,10 @@
 
 namespace tandem::core::detail {
 
+// At most 6 significant digits: a refused 1e300 is shown as 1e+300, never as 300 digits.
 inline std::string fmt_value(double v) {
   std::ostringstream os;
-  os.precision(17);
+  os.precision(6);
   os << v;
   return os.str();
 }

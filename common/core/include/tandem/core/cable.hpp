@@ -57,6 +57,10 @@ struct CableStatics {
 /// finite tension for an inextensible chain: distance >= L).
 CableStatics solve_cable_statics(const CableParams& p, const Vec2& p_base_m, const Vec2& p_tool_m);
 
+/// Longest stable RK4 sub-step [s] of the dynamics: kRk4StableHOmega / |lambda| of the highest axial mode
+/// ~ 2 N sqrt(EA / (lambda L^2)) (damping included). 0 or NaN for unusable parameters.
+double cable_rk4_max_substep_s(const CableParams& p);
+
 class LumpedMassCable {
  public:
   /// Throws std::invalid_argument (via validate) on bad params or infinite stiffness.

@@ -52,6 +52,9 @@ struct Scenario {
   GuardParams guard{};
   ToolScenario tool{};
   BaseScenario base{};
+  /// Key paths the scenario file omitted, whose defaults were used ("scenario.cable.damping_ratio").
+  /// A record of where the values came from, not a parameter: not part of the scenario's hash.
+  std::vector<std::string> defaults_used{};
 
   /// Number of control steps: round(duration / period).
   long long steps() const;

@@ -1,0 +1,72 @@
+#pragma once
+/// @file limits.hpp
+/// Input limits: the one set of rules that every scenario value and every operator command is checked
+/// against, wherever it comes from (scenario file, ground-station terminal, command port, commands file,
+/// or a command received over DDS). tandem-sim and the four participants call the same functions, so
+/// they accept and refuse exactly the same inputs. docs/MODEL.md, "Input limits", gives the reasons.
+///
+/// Messages name the key, the value (at most 6 significant digits) and the limit:
+///   "disturbance.x.amplitude_m = 50: |A| must be < cable.length_m = 10 (peak displacement)".
+#include <cstddef>
+#include <string>
+
+#include "tandem/core/cable.hpp"
+#include "tandem/core/disturbance.hpp"
+#include "tandem/core/trajectory.hpp"
+
+namespace tandem::core {
+
+struct Scenario;
+enum class BaseMode;
+
+namespace limits {
+
+/// Segments of the lumped-mass cable: the IDL's CableState carries at most 257 nodes (idl/tandem.idl).
+inline constexpr int kMaxCableSegments = 256;
+/// RK4 sub-steps of the cable per control step (LumpedMassCable::substeps); the paper's plant needs 1.
+inline constexpr int kMaxCableSubsteps = 10000;
+/// Control steps of a run.
+inline constexpr double kMaxSteps = 1e9;
+/// Any time given in a scenario or a command (waypoint durations, disturbance start times) [s].
+inline constexpr double kMaxTimeS = 1e6;
+/// |x|, |y| of any position given in a scenario or a command [m] (also the network samples' bound).
+inline constexpr double kMaxAbsPositionM = 1e4;
+/// |phase| of a sinusoidal disturbance [rad].
+inline constexpr double kMaxPhaseRad = 6.283185307179586;
+/// Dynamic base: |disturbance force| < this many times the base's weight M g.
+inline constexpr double kMaxDisturbanceForceWeights = 1.0;
+/// Waypoints in one command or scenario: the IDL's TrajectoryCommand sequence bound.
+inline constexpr std::size_t kMaxWaypoints = 64;
+
+}  // namespace limits
+
+/// What a command is checked against: the parts of the scenario the rules depend on.
+struct CommandLimits {
+  bool dynamic_base{false};       ///< disturbance amplitudes are forces [N] (else displacements [m])
+  double cable_length_m{10.0};    ///< kinematic base: peak displacement must stay below it
+  double base_weight_n{4.0 * 9.81};  ///< dynamic base: force bound = kMaxDisturbanceForceWeights * M g
+  double control_period_s{0.001};    ///< sinusoid frequency must not exceed pi / control_period_s
+};
+CommandLimits command_limits(const Scenario& s);
+
+/// Value with at most 6 significant digits ("1e+300", not 300 digits).
+std::string fmt_limited(double v);
+
+/// Checks one axis's disturbance. `prefix` is the key path of the axis ("scenario.base.disturbance.x");
+/// the amplitude is reported as amplitude_m or amplitude_n, as the file writes it. Returns "" when fine,
+/// else "<prefix>.<key> = <value>: <rule with the limit>".
+std::string check_disturbance(const AxisDisturbance& d, const std::string& prefix, const CommandLimits& lim);
+
+/// Checks one waypoint: position finite and within kMaxAbsPositionM, duration in
+/// [control_period_s, kMaxTimeS]. `prefix` like "scenario.tool.waypoints[0]". Returns "" when fine.
+std::string check_waypoint(const Waypoint& w, const std::string& prefix, double control_period_s);
+
+/// RK4 sub-steps per control step the cable needs (as LumpedMassCable::substeps), as a double so that
+/// absurd parameters give a large number instead of overflowing. +inf for non-finite parameters.
+double cable_substeps_needed(const CableParams& p, double control_period_s);
+
+/// Checks the cable's parameters against the sub-step bound. Returns "" when fine, else names
+/// axial_stiffness_n (or damping_ratio when the over-damped mode is what needs the sub-steps).
+std::string check_cable_substeps(const CableParams& p, double control_period_s, const std::string& prefix);
+
+}  // namespace tandem::core
