@@ -431,6 +431,7 @@ void write_summary(const std::filesystem::path& dir, const core::Scenario& scena
     j["sf_over_ehgo_rms_ratio"] = per_controller.at("sf").rms_error_m / per_controller.at("ehgo").rms_error_m;
   }
   j["parameters"] = scenario_to_json(scenario);
+  j["defaults_used"] = scenario.defaults_used;
   for (auto it = extra.begin(); extra.is_object() && it != extra.end(); ++it) j[it.key()] = it.value();
   std::ofstream f(dir / "summary.json", std::ios::trunc);
   if (!f) throw std::runtime_error("cannot write '" + (dir / "summary.json").string() + "'");

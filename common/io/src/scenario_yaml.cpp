@@ -1,5 +1,6 @@
 #include "tandem/io/scenario_yaml.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <fstream>
@@ -7,8 +8,12 @@
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <system_error>
+#include <vector>
 
 #include <yaml-cpp/yaml.h>
+
+#include "tandem/core/limits.hpp"
 
 namespace tandem::io {
 
@@ -16,55 +21,102 @@ using core::Vec2;
 
 namespace {
 
+// An input shown in a message: at most 40 bytes, then "…" (a 1 MB value is not echoed whole); control
+// bytes as '?'.
+std::string bounded(const std::string& text) {
+  constexpr std::size_t kMax = 40;
+  std::size_t n = std::min(text.size(), kMax);
+  if (n < text.size())
+    while (n > 0 && (static_cast<unsigned char>(text[n]) & 0xC0) == 0x80) --n;
+  std::string out;
+  for (std::size_t i = 0; i < n; ++i) {
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    out += (c < 0x20 || c == 0x7f) ? '?' : static_cast<char>(c);
+  }
+  return out + (n < text.size() ? "\u2026" : "");
+}
+std::string quote_value(const std::string& text) { return "'" + bounded(text) + "'"; }
+
 [[noreturn]] void bad(const std::string& path, const YAML::Node& n, const std::string& rule) {
   std::string shown;
-  if (n.IsScalar()) shown = "'" + n.Scalar() + "'";
+  if (n.IsScalar()) shown = quote_value(n.Scalar());
   else if (n.IsSequence()) shown = "<list>";
   else if (n.IsMap()) shown = "<map>";
   else shown = "<null>";
   throw std::invalid_argument(path + " = " + shown + ": " + rule);
 }
 
-// A YAML mapping whose keys must all be consumed: anything left over is an unknown key.
+std::string line_of(const YAML::Node& n) {
+  const YAML::Mark m = n.Mark();
+  return m.line >= 0 ? " (line " + std::to_string(m.line + 1) + ")" : "";
+}
+
+// A YAML mapping whose keys must all be consumed: anything left over is an unknown key. Keys appear once
+// (yaml-cpp keeps the first of two equal keys silently; a scenario refuses them). A section the file
+// omits (present = false) is an empty mapping: every key read from it takes its default. Keys that take
+// their default are recorded in *defaults by their path, when they matter.
 class Section {
  public:
-  Section(const YAML::Node& node, std::string path) : node_(node), path_(std::move(path)) {
+  Section(const YAML::Node& node, std::string path, std::vector<std::string>* defaults, bool present = true)
+      : node_(node), path_(std::move(path)), defaults_(defaults), present_(present) {
+    if (!present_) return;
     if (!node_.IsMap()) bad(path_, node_, "must be a mapping");
-  }
-  ~Section() noexcept(false) {
-    if (std::uncaught_exceptions() > 0) return;
+    std::set<std::string> seen;
     for (const auto& kv : node_) {
-      const std::string key = kv.first.as<std::string>();
-      if (!used_.count(key)) throw std::invalid_argument(path_ + "." + key + ": unknown key");
+      if (!kv.first.IsScalar()) throw std::invalid_argument(path_ + ": a key must be a plain word" + line_of(kv.first));
+      const std::string& key = kv.first.Scalar();
+      if (!seen.insert(key).second)
+        throw std::invalid_argument(path_ + "." + bounded(key) + ": duplicate key" +
+                                    line_of(kv.first));
     }
   }
-  bool has(const std::string& key) const { return static_cast<bool>(node_[key]); }
+  ~Section() noexcept(false) {
+    if (std::uncaught_exceptions() > 0 || !present_) return;
+    for (const auto& kv : node_) {
+      const std::string key = kv.first.Scalar();
+      if (!used_.count(key))
+        throw std::invalid_argument(path_ + "." + bounded(key) + ": unknown key");
+    }
+  }
+  bool has(const std::string& key) const { return present_ && static_cast<bool>(node_[key]); }
   YAML::Node get(const std::string& key) {
     used_.insert(key);
     return node_[key];
   }
   std::string path(const std::string& key) const { return path_ + "." + key; }
+  std::vector<std::string>* defaults() const { return defaults_; }
 
-  void number(const std::string& key, double& out) {
-    if (!has(key)) return;
+  /// A sub-section, empty when the file omits it.
+  Section child(const std::string& key) {
+    if (has(key)) return Section(get(key), path(key), defaults_);
+    used_.insert(key);
+    return Section(YAML::Node(), path(key), defaults_, false);
+  }
+  /// Records that `key` took its default (when it matters for this scenario).
+  void defaulted(const std::string& key, bool matters = true) {
+    if (matters && defaults_) defaults_->push_back(path(key));
+  }
+
+  void number(const std::string& key, double& out, bool matters = true) {
+    if (!has(key)) return defaulted(key, matters);
     const YAML::Node n = get(key);
     out = as_number(n, path(key));
   }
   void integer(const std::string& key, int& out) {
-    if (!has(key)) return;
+    if (!has(key)) return defaulted(key);
     const YAML::Node n = get(key);
     const double v = as_number(n, path(key));
     if (v != std::floor(v) || std::abs(v) > 1e9) bad(path(key), n, "must be an integer");
     out = static_cast<int>(v);
   }
-  void text(const std::string& key, std::string& out) {
-    if (!has(key)) return;
+  void text(const std::string& key, std::string& out, bool matters = true) {
+    if (!has(key)) return defaulted(key, matters);
     const YAML::Node n = get(key);
     if (!n.IsScalar()) bad(path(key), n, "must be a string");
     out = n.Scalar();
   }
   void point(const std::string& key, Vec2& out) {
-    if (!has(key)) return;
+    if (!has(key)) return defaulted(key);
     const YAML::Node n = get(key);
     out = as_point(n, path(key));
   }
@@ -79,6 +131,8 @@ class Section {
     double v = 0.0;
     try {
       v = std::stod(s, &used);
+    } catch (const std::out_of_range&) {
+      bad(path, n, "is beyond the range of a double");
     } catch (const std::exception&) {
       bad(path, n, "must be a number");
     }
@@ -93,62 +147,69 @@ class Section {
  private:
   YAML::Node node_;
   std::string path_;
+  std::vector<std::string>* defaults_;
+  bool present_;
   std::set<std::string> used_;
 };
 
-void parse_gains(Section& sec, const std::string& key, core::TrackingGains& g) {
-  if (!sec.has(key)) return;
-  Section s(sec.get(key), sec.path(key));
-  s.number("k1_per_s2", g.k1);
-  s.number("k2_per_s", g.k2);
-  s.number("k3_per_s2", g.k3);
-  s.number("k4_per_s", g.k4);
+void parse_gains(Section& sec, const std::string& key, core::TrackingGains& g, bool matters = true) {
+  Section s = sec.child(key);
+  s.number("k1_per_s2", g.k1, matters);
+  s.number("k2_per_s", g.k2, matters);
+  s.number("k3_per_s2", g.k3, matters);
+  s.number("k4_per_s", g.k4, matters);
 }
 
 void parse_disturbance(Section& sec, const std::string& key, core::BaseMode mode, core::AxisDisturbance& d) {
-  if (!sec.has(key)) return;
-  Section s(sec.get(key), sec.path(key));
+  if (!sec.has(key)) {
+    sec.child(key);
+    return sec.defaulted(key);  // the whole axis: off
+  }
+  Section s = sec.child(key);
   std::string kind = "off";
   s.text("kind", kind);
   if (kind == "off") d.kind = core::DisturbanceKind::kOff;
   else if (kind == "sinusoid") d.kind = core::DisturbanceKind::kSinusoid;
   else if (kind == "step") d.kind = core::DisturbanceKind::kStep;
-  else throw std::invalid_argument(s.path("kind") + " = '" + kind + "': must be off, sinusoid or step");
+  else throw std::invalid_argument(s.path("kind") + " = " + quote_value(kind) + ": must be off, sinusoid or step");
   // The amplitude is a position for the kinematic base and a force for the dynamic one.
   const char* amp_key = mode == core::BaseMode::kKinematic ? "amplitude_m" : "amplitude_n";
   const char* wrong_key = mode == core::BaseMode::kKinematic ? "amplitude_n" : "amplitude_m";
   if (s.has(wrong_key))
     throw std::invalid_argument(s.path(wrong_key) + ": not valid for base.mode = " + core::to_string(mode) +
                                 " (use " + amp_key + ")");
-  s.number(amp_key, d.amplitude);
-  s.number("angular_frequency_radps", d.angular_frequency_radps);
-  s.number("phase_rad", d.phase_rad);
-  s.number("start_s", d.start_s);
+  const bool on = d.kind != core::DisturbanceKind::kOff;
+  const bool sin = d.kind == core::DisturbanceKind::kSinusoid;
+  s.number(amp_key, d.amplitude, on);
+  s.number("angular_frequency_radps", d.angular_frequency_radps, sin);
+  s.number("phase_rad", d.phase_rad, sin);
+  s.number("start_s", d.start_s, on);
 }
 
 core::Scenario parse_root(const YAML::Node& root) {
   core::Scenario sc;
+  std::vector<std::string> defaults;
   {
-    Section top(root, "scenario");
+    Section top(root, "scenario", &defaults);
     top.text("name", sc.name);
     top.number("duration_s", sc.duration_s);
     top.number("control_period_s", sc.control_period_s);
     top.number("g_mps2", sc.g_mps2);
-    if (top.has("cable")) {
-      Section c(top.get("cable"), "scenario.cable");
+    {
+      Section c = top.child("cable");
       c.number("length_m", sc.cable.length_m);
       c.number("lambda_kgpm", sc.cable.lambda_kgpm);
       c.integer("segments", sc.cable.segments);
       c.number("axial_stiffness_n", sc.cable.axial_stiffness_n);
       c.number("damping_ratio", sc.cable.damping_ratio);
     }
-    if (top.has("guard")) {
-      Section g(top.get("guard"), "scenario.guard");
+    {
+      Section g = top.child("guard");
       g.number("max_distance_m", sc.guard.max_distance_m);
       g.number("tilt_margin_rad", sc.guard.tilt_margin_rad);
     }
-    if (top.has("tool")) {
-      Section t(top.get("tool"), "scenario.tool");
+    {
+      Section t = top.child("tool");
       t.number("mass_kg", sc.tool.body.mass_kg);
       t.number("inertia_kgm2", sc.tool.body.inertia_kgm2);
       t.point("initial_position_m", sc.tool.initial_position_m);
@@ -156,10 +217,12 @@ core::Scenario parse_root(const YAML::Node& root) {
       t.text("controller", ctl);
       if (ctl == "ehgo") sc.tool.controller = core::ControllerKind::kEhgo;
       else if (ctl == "sf") sc.tool.controller = core::ControllerKind::kStateFeedback;
-      else throw std::invalid_argument("scenario.tool.controller = '" + ctl + "': must be sf or ehgo");
+      else throw std::invalid_argument("scenario.tool.controller = " + quote_value(ctl) + ": must be sf or ehgo");
       parse_gains(t, "gains", sc.tool.gains);
-      if (t.has("ehgo")) {
-        Section e(t.get("ehgo"), "scenario.tool.ehgo");
+      {
+        // The observer's parameters matter to the EHGO controller only (tandem-tool-uav --controller can
+        // still choose it, so they are listed whatever the scenario's controller).
+        Section e = t.child("ehgo");
         e.number("epsilon_s", sc.tool.ehgo.epsilon_s);
         e.number("rho1", sc.tool.ehgo.rho1);
         e.number("rho2", sc.tool.ehgo.rho2);
@@ -172,8 +235,11 @@ core::Scenario parse_root(const YAML::Node& root) {
       if (t.has("waypoints")) {
         const YAML::Node list = t.get("waypoints");
         if (!list.IsSequence()) bad("scenario.tool.waypoints", list, "must be a list");
+        if (list.size() > core::limits::kMaxWaypoints)
+          throw std::invalid_argument("scenario.tool.waypoints: " + std::to_string(list.size()) +
+                                      " waypoints, at most " + std::to_string(core::limits::kMaxWaypoints));
         for (std::size_t i = 0; i < list.size(); ++i) {
-          Section w(list[i], "scenario.tool.waypoints[" + std::to_string(i) + "]");
+          Section w(list[i], "scenario.tool.waypoints[" + std::to_string(i) + "]", nullptr);
           core::Waypoint wp;
           if (!w.has("position_m")) throw std::invalid_argument(w.path("position_m") + ": missing");
           w.point("position_m", wp.p_m);
@@ -181,56 +247,85 @@ core::Scenario parse_root(const YAML::Node& root) {
           w.number("duration_s", wp.duration_s);
           sc.tool.waypoints.push_back(wp);
         }
+      } else {
+        t.child("waypoints");
+        t.defaulted("waypoints");  // none: the tool holds its initial position
       }
     }
-    if (top.has("base")) {
-      Section b(top.get("base"), "scenario.base");
+    {
+      Section b = top.child("base");
       std::string mode = "kinematic";
       b.text("mode", mode);
       if (mode == "kinematic") sc.base.mode = core::BaseMode::kKinematic;
       else if (mode == "dynamic") sc.base.mode = core::BaseMode::kDynamic;
-      else throw std::invalid_argument("scenario.base.mode = '" + mode + "': must be kinematic or dynamic");
+      else throw std::invalid_argument("scenario.base.mode = " + quote_value(mode) + ": must be kinematic or dynamic");
+      const bool dynamic = sc.base.mode == core::BaseMode::kDynamic;
       b.point("hover_position_m", sc.base.hover_position_m);
-      b.number("mass_kg", sc.base.body.mass_kg);
-      b.number("inertia_kgm2", sc.base.body.inertia_kgm2);
-      parse_gains(b, "gains", sc.base.gains);
-      if (b.has("disturbance")) {
-        Section d(b.get("disturbance"), "scenario.base.disturbance");
-        parse_disturbance(d, "x", sc.base.mode, sc.base.disturbance.axis[0]);
-        parse_disturbance(d, "y", sc.base.mode, sc.base.disturbance.axis[1]);
-      }
+      b.number("mass_kg", sc.base.body.mass_kg, dynamic);
+      b.number("inertia_kgm2", sc.base.body.inertia_kgm2, dynamic);
+      parse_gains(b, "gains", sc.base.gains, dynamic);
+      Section d = b.child("disturbance");
+      parse_disturbance(d, "x", sc.base.mode, sc.base.disturbance.axis[0]);
+      parse_disturbance(d, "y", sc.base.mode, sc.base.disturbance.axis[1]);
     }
   }
   sc.cable.g_mps2 = sc.g_mps2;
   sc.tool.body.g_mps2 = sc.g_mps2;
   sc.base.body.g_mps2 = sc.g_mps2;
   core::validate(sc);
+  sc.defaults_used = std::move(defaults);
   return sc;
 }
 
 }  // namespace
 
 core::Scenario parse_scenario(const std::string& yaml_text) {
-  YAML::Node root;
+  if (yaml_text.size() > kMaxScenarioBytes)
+    throw std::invalid_argument("scenario: " + std::to_string(yaml_text.size()) + " bytes: at most " +
+                                std::to_string(kMaxScenarioBytes) + " (1 MiB)");
+  std::vector<YAML::Node> docs;
   try {
-    root = YAML::Load(yaml_text);
+    docs = YAML::LoadAll(yaml_text);
   } catch (const YAML::Exception& e) {
     throw std::invalid_argument(std::string("scenario: YAML syntax error: ") + e.what());
   }
-  if (!root || root.IsNull()) throw std::invalid_argument("scenario: empty document");
-  return parse_root(root);
+  if (docs.size() > 1)
+    throw std::invalid_argument("scenario: " + std::to_string(docs.size()) +
+                                " YAML documents: a scenario file holds exactly one (the second starts" +
+                                line_of(docs[1]) + ")");
+  if (docs.empty() || !docs[0] || docs[0].IsNull()) throw std::invalid_argument("scenario: empty document");
+  return parse_root(docs[0]);
 }
 
 core::Scenario load_scenario(const std::filesystem::path& path) {
-  std::ifstream in(path);
+  // The size first: an oversized file is refused before a byte of it is read or parsed.
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status)) throw std::runtime_error("cannot open scenario file '" + path.string() + "'");
+  if (!std::filesystem::is_regular_file(status))
+    throw std::invalid_argument(path.string() + ": not a regular file");
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (ec) throw std::runtime_error("cannot read scenario file '" + path.string() + "': " + ec.message());
+  if (size > kMaxScenarioBytes)
+    throw std::invalid_argument(path.string() + ": scenario file of " + std::to_string(size) + " bytes: at most " +
+                                std::to_string(kMaxScenarioBytes) + " (1 MiB)");
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error("cannot open scenario file '" + path.string() + "'");
-  std::stringstream ss;
-  ss << in.rdbuf();
+  // Read at most one byte past the limit, in case the file grew since its size was taken.
+  std::string text(kMaxScenarioBytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(in.gcount()));
   try {
-    return parse_scenario(ss.str());
+    return parse_scenario(text);
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(path.string() + ": " + e.what());
   }
+}
+
+std::string join_keys(const std::vector<std::string>& keys) {
+  std::string out;
+  for (const auto& k : keys) out += (out.empty() ? "" : ", ") + k;
+  return out;
 }
 
 namespace {
