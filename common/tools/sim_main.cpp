@@ -59,7 +59,7 @@ int main(int argc, char** argv) {
     scenario = io::load_scenario(scenario_path);
   } catch (const std::exception& e) {
     std::cerr << "tandem-sim: " << e.what() << "\n";
-    return 1;
+    return 2;
   }
 
   std::vector<core::ControllerKind> kinds;

@@ -56,6 +56,7 @@ int main(int argc, char** argv) {
     log->error("{}", e.what());
     return 2;
   }
+  if (!scenario.defaults_used.empty()) log->info("defaults used for keys the scenario omits: {}", tandem::io::join_keys(scenario.defaults_used));
   td::NodeSync sync;
   td::SignalWatcher signals([&](int) {
     sync.interrupted.store(true);

@@ -228,6 +228,7 @@ int participant_main(int argc, char** argv, Role role, const std::string& name, 
     log->error("{}", e.what());
     return 2;
   }
+  if (!scenario.defaults_used.empty()) log->info("defaults used for keys the scenario omits: {}", io::join_keys(scenario.defaults_used));
   // Before any thread exists: the signal thread and Fast DDS's threads inherit the policy.
   raise_thread_priority(opts->rt_priority, *log);
   NodeSync sync;
@@ -237,6 +238,9 @@ int participant_main(int argc, char** argv, Role role, const std::string& name, 
   });
   try {
     return run_node(*opts, scenario, sync, *log);
+  } catch (const std::invalid_argument& e) {  // the logic refused the scenario: a configuration error
+    log->error("{}", e.what());
+    return 2;
   } catch (const std::exception& e) {
     log->error("{}", e.what());
     return 1;
