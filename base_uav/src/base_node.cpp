@@ -58,7 +58,7 @@ void BaseNode::on_cable(const msg::CableState& m) {
 void BaseNode::on_command(const msg::DisturbanceCommand& m) {
   td::PendingCommand<core::DisturbanceCommand> p{m.command_id(), core::DisturbanceCommand{}, ""};
   if (!td::from_msg(m, *p.cmd, &p.reason)) p.cmd.reset();
-  else if (std::string why = td::check(*p.cmd); !why.empty()) {
+  else if (std::string why = td::check(*p.cmd, limits_); !why.empty()) {
     p.reason = why;
     p.cmd.reset();
   }

@@ -118,13 +118,13 @@ TEST(Validate, CommandsGetReasons) {
   t.waypoints.push_back({core::Vec2(1, 2), 0.0});
   EXPECT_NE(td::check(t, lim).find("duration_s"), std::string::npos);
   t.waypoints[0] = {core::Vec2(std::nan(""), 2), 1.0};
-  EXPECT_NE(td::check(t, lim).find("not finite"), std::string::npos);
+  EXPECT_NE(td::check(t, lim).find("waypoints[0].position_m[0] = nan: must be finite"), std::string::npos);
   t.waypoints[0] = {core::Vec2(1, 2), 1.0};
   EXPECT_EQ(td::check(t, lim), "");
   core::DisturbanceCommand d;
   d.command_id = 2;
   d.disturbance.amplitude = std::numeric_limits<double>::infinity();
-  EXPECT_EQ(td::check(d), "non-finite disturbance parameter");
+  EXPECT_EQ(td::check(d, lim), "disturbance.x.amplitude_m = inf: must be finite");
 }
 
 TEST(StepRing, NewDuplicateStaleAhead) {
@@ -179,7 +179,7 @@ TEST(Commands, ParsesEveryForm) {
 TEST(Commands, ErrorsNameTheProblem) {
   EXPECT_EQ(gs::parse_command("waypoint 1 two 3").error, "waypoint: Y = 'two' is not a finite number");
   EXPECT_EQ(gs::parse_command("waypoint 1 2").error, "waypoint: expected X Y DURATION [X Y DURATION ...]");
-  EXPECT_EQ(gs::parse_command("waypoint 1 2 -1").error, "waypoint: DURATION = -1: must be > 0");
+  EXPECT_EQ(gs::parse_command("waypoint 1 2 -1").error, "waypoint: waypoints[0].duration_s = -1: must be > 0 and finite");
   EXPECT_EQ(gs::parse_command("waypoint 1 2 nan").error, "waypoint: DURATION = 'nan' is not a finite number");
   EXPECT_EQ(gs::parse_command("disturb z sin 1 1 0").error, "disturb: AXIS = 'z': must be x or y");
   EXPECT_EQ(gs::parse_command("disturb x wobble").error, "disturb: KIND = 'wobble': must be sin, step or off");

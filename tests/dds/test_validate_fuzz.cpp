@@ -198,7 +198,7 @@ TEST(FuzzFields, CommandsWithWildValuesAreRefusedWithAReason) {
                        std::isfinite(d.disturbance.angular_frequency_radps) && d.disturbance.angular_frequency_radps >= 0 &&
                        std::isfinite(d.disturbance.start_s) && d.disturbance.start_s >= 0;
     if (!dgood) {
-      EXPECT_FALSE(td::check(d).empty()) << "accepted a bad disturbance, case " << i;
+      EXPECT_FALSE(td::check(d, lim).empty()) << "accepted a bad disturbance, case " << i;
     }
   }
 }

@@ -97,7 +97,7 @@ SteppingNode::SteppingNode(Role role, const NodeOptions& opts, const core::Scena
                            spdlog::logger& log, const std::string& controller)
     : opts_(opts), scenario_(scenario), sync_(sync), log_(log), hash_(io::scenario_hash(scenario)),
       peers_(peers_of(role)), flow_controlled_(role != Role::kCable) {
-  limits_.period_s = scenario.control_period_s;
+  limits_ = sample_limits(scenario);
   ParticipantConfig cfg;
   cfg.name = participant_name(role);
   cfg.domain = opts.domain;

@@ -2,7 +2,20 @@
 
 #include <cmath>
 
+#include "tandem/dds/convert.hpp"
+
 namespace tandem::dds {
+
+static_assert(kMaxCableNodes == static_cast<std::size_t>(core::limits::kMaxCableSegments) + 1,
+              "the core's segment limit must be what CableState carries");
+static_assert(kMaxWaypoints == core::limits::kMaxWaypoints, "the core's waypoint limit must be TrajectoryCommand's");
+
+SampleLimits sample_limits(const core::Scenario& s) {
+  SampleLimits l;
+  l.period_s = s.control_period_s;
+  l.commands = core::command_limits(s);
+  return l;
+}
 
 namespace {
 
@@ -73,30 +86,20 @@ Verdict check(const core::ToolTelemetry& s, const SampleLimits& lim) {
 std::string check(const core::TrajectoryCommand& c, const SampleLimits& lim) {
   if (c.command_id == 0) return "command_id = 0: must be > 0";
   if (!c.hold && c.waypoints.empty()) return "no waypoint given";
+  if (c.waypoints.size() > core::limits::kMaxWaypoints)
+    return "waypoints: " + std::to_string(c.waypoints.size()) + " given, at most " +
+           std::to_string(core::limits::kMaxWaypoints);
   for (std::size_t i = 0; i < c.waypoints.size(); ++i) {
-    const auto& w = c.waypoints[i];
-    const std::string where = "waypoints[" + std::to_string(i) + "]";
-    if (!finite(w.p_m)) return where + ".position_m is not finite";
-    if (!within(w.p_m, lim.max_abs_position_m)) return where + ".position_m is out of range";
-    if (!std::isfinite(w.duration_s) || !(w.duration_s > 0.0))
-      return where + ".duration_s = " + std::to_string(w.duration_s) + ": must be > 0 and finite";
+    const std::string why = core::check_waypoint(c.waypoints[i], "waypoints[" + std::to_string(i) + "]", lim.period_s);
+    if (!why.empty()) return why;
   }
   return "";
 }
 
-std::string check(const core::DisturbanceCommand& c) {
+std::string check(const core::DisturbanceCommand& c, const SampleLimits& lim) {
   if (c.command_id == 0) return "command_id = 0: must be > 0";
-  const auto& d = c.disturbance;
-  if (!std::isfinite(d.amplitude) || !std::isfinite(d.angular_frequency_radps) || !std::isfinite(d.phase_rad) ||
-      !std::isfinite(d.start_s))
-    return "non-finite disturbance parameter";
   if (c.axis != 0 && c.axis != 1) return "axis = " + std::to_string(c.axis) + ": must be 0 (x) or 1 (y)";
-  try {
-    core::validate(d, c.axis == 0 ? "disturbance.x" : "disturbance.y");
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "";
+  return core::check_disturbance(c.disturbance, c.axis == 0 ? "disturbance.x" : "disturbance.y", lim.commands);
 }
 
 }  // namespace tandem::dds

@@ -6,7 +6,9 @@
 #include <cstdint>
 #include <string>
 
+#include "tandem/core/limits.hpp"
 #include "tandem/core/samples.hpp"
+#include "tandem/core/scenario.hpp"
 
 namespace tandem::dds {
 
@@ -21,21 +23,27 @@ const char* to_string(Verdict v);
 
 struct SampleLimits {
   double period_s{0.001};
-  double max_abs_position_m{1.0e4};
+  double max_abs_position_m{core::limits::kMaxAbsPositionM};
   double max_abs_velocity_mps{1.0e3};
   double max_abs_angle_rad{1.0e3};
   double max_abs_rate_radps{1.0e4};
   double max_abs_force_n{1.0e7};
-  std::size_t max_cable_nodes{257};
+  std::size_t max_cable_nodes{core::limits::kMaxCableSegments + 1};
+  core::CommandLimits commands{};  ///< what received commands are checked against (the scenario's)
 };
+
+/// The limits of a run of scenario `s` (its control period, its command limits).
+SampleLimits sample_limits(const core::Scenario& s);
 
 Verdict check(const core::VehicleSample& s, core::VehicleId expected, const SampleLimits& lim);
 Verdict check(const core::CableSample& s, const SampleLimits& lim);
 Verdict check(const core::ToolTelemetry& s, const SampleLimits& lim);
 
 /// Commands are not dropped silently: a problem comes back as a reason for the refusal ("" = fine).
+/// The rules are core's (tandem/core/limits.hpp), the same as for the scenario file and the operator's
+/// lines, so a command is refused the same way wherever it comes from.
 std::string check(const core::TrajectoryCommand& c, const SampleLimits& lim);
-std::string check(const core::DisturbanceCommand& c);
+std::string check(const core::DisturbanceCommand& c, const SampleLimits& lim);
 
 /// What the validators and the step bookkeeping dropped, per node.
 struct DropCounts {
