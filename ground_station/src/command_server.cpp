@@ -1,5 +1,8 @@
 #include "command_server.hpp"
 
+#include "commands.hpp"
+
+#include <array>
 #include <cstdio>
 #include <deque>
 #include <iostream>
@@ -7,8 +10,6 @@
 #include <poll.h>
 #include <unistd.h>
 
-#include <boost/asio/read_until.hpp>
-#include <boost/asio/streambuf.hpp>
 #include <boost/asio/write.hpp>
 #include <boost/asio/post.hpp>
 
@@ -19,10 +20,15 @@ using asio::ip::tcp;
 
 namespace {
 
-/// One client connection: reads lines, writes replies in order (replies may come from any thread).
+/// One client connection: reads lines (bounded: an over-long line is refused and skipped, never buffered
+/// whole), writes replies in order (replies may come from any thread).
 class Connection : public std::enable_shared_from_this<Connection> {
  public:
-  Connection(tcp::socket s, Submit& submit) : socket_(std::move(s)), submit_(submit) {}
+  Connection(tcp::socket s, Submit& submit)
+      : socket_(std::move(s)),
+        submit_(submit),
+        lines_([this](const std::string& line) { on_line(line); },
+               [this](const std::string& error) { send("error: " + error); }) {}
   void start() {
     send("tandem-ground-station command port; 'help' lists the commands");
     read();
@@ -31,24 +37,23 @@ class Connection : public std::enable_shared_from_this<Connection> {
     auto self = shared_from_this();
     asio::post(socket_.get_executor(), [self, text] {
       const bool idle = self->out_.empty();
-      self->out_.push_back(text.back() == '\n' ? text : text + "\n");
+      self->out_.push_back(!text.empty() && text.back() == '\n' ? text : text + "\n");
       if (idle) self->write();
     });
   }
 
  private:
+  void on_line(const std::string& line) {
+    std::weak_ptr<Connection> weak = shared_from_this();
+    submit_(line, [weak](const std::string& reply) {
+      if (auto c = weak.lock()) c->send(reply);
+    });
+  }
   void read() {
     auto self = shared_from_this();
-    asio::async_read_until(socket_, in_, '\n', [self](const boost::system::error_code& ec, std::size_t) {
+    socket_.async_read_some(asio::buffer(chunk_), [self](const boost::system::error_code& ec, std::size_t n) {
       if (ec) return;  // closed
-      std::istream is(&self->in_);
-      std::string line;
-      std::getline(is, line);
-      if (!line.empty() && line.back() == '\r') line.pop_back();
-      std::weak_ptr<Connection> weak = self;
-      self->submit_(line, [weak](const std::string& reply) {
-        if (auto c = weak.lock()) c->send(reply);
-      });
+      self->lines_.feed(self->chunk_.data(), n);
       self->read();
     });
   }
@@ -63,7 +68,8 @@ class Connection : public std::enable_shared_from_this<Connection> {
 
   tcp::socket socket_;
   Submit& submit_;
-  asio::streambuf in_;
+  std::array<char, 4096> chunk_{};
+  LineReader lines_;
   std::deque<std::string> out_;
 };
 
@@ -98,20 +104,19 @@ StdinReader::StdinReader(Submit submit) : submit_(std::move(submit)) {
       if (text.empty() || text.back() != '\n') std::fputc('\n', stdout);
       std::fflush(stdout);
     };
-    std::string buf;
+    LineReader lines([&](const std::string& line) { submit_(line, reply); },
+                     [&](const std::string& error) { reply("error: " + error); });
     while (!quit_.load()) {
       pollfd p{STDIN_FILENO, POLLIN, 0};
       const int r = poll(&p, 1, 100);
       if (r <= 0) continue;
-      char chunk[512];
+      char chunk[4096];
       const ssize_t n = ::read(STDIN_FILENO, chunk, sizeof chunk);
-      if (n <= 0) return;  // end of input: no more commands from the terminal
-      buf.append(chunk, static_cast<std::size_t>(n));
-      for (std::size_t nl; (nl = buf.find('\n')) != std::string::npos;) {
-        const std::string line = buf.substr(0, nl);
-        buf.erase(0, nl + 1);
-        submit_(line, reply);
+      if (n <= 0) {  // end of input: no more commands from the terminal
+        lines.finish();
+        return;
       }
+      lines.feed(chunk, static_cast<std::size_t>(n));
     }
   });
 }

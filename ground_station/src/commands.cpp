@@ -1,7 +1,10 @@
 #include "commands.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <sstream>
 #include <vector>
 
@@ -22,30 +25,117 @@ const char* const kCommandHelp =
 namespace {
 
 bool number(const std::string& w, double* out) {
+  // The whole word must be the number: strtod stops at the first byte it cannot use (the line was
+  // checked for NUL and control bytes before, so c_str() holds all of it).
   char* end = nullptr;
   *out = std::strtod(w.c_str(), &end);
-  return !w.empty() && end && *end == '\0' && std::isfinite(*out);
+  return !w.empty() && end == w.c_str() + w.size() && std::isfinite(*out);
 }
 
 }  // namespace
 
-ParseResult parse_command(const std::string& line) {
+std::string bounded_quote(const std::string& text, std::size_t max_bytes) {
+  std::size_t n = std::min(text.size(), max_bytes);
+  // Do not cut a UTF-8 sequence: back up to the start of the character that would be cut.
+  if (n < text.size())
+    while (n > 0 && (static_cast<unsigned char>(text[n]) & 0xC0) == 0x80) --n;
+  std::string out = "'";
+  for (std::size_t i = 0; i < n; ++i) {
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    if (c < 0x20 || c == 0x7f) {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "\\x%02x", c);
+      out += hex;
+    } else {
+      out += static_cast<char>(c);
+    }
+  }
+  out += n < text.size() ? "\u2026'" : "'";
+  return out;
+}
+
+std::string check_line_bytes(const std::string& line) {
+  if (line.size() > kMaxLineBytes)
+    return "line of " + std::to_string(line.size()) + " bytes: at most " + std::to_string(kMaxLineBytes);
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const unsigned char c = static_cast<unsigned char>(line[i]);
+    if ((c < 0x20 && c != '\t') || c == 0x7f) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "control byte 0x%02x at column %zu", c, i + 1);
+      return std::string(buf) + ": refused";
+    }
+  }
+  return "";
+}
+
+LineReader::LineReader(OnLine on_line, OnError on_error, std::size_t max_line_bytes)
+    : on_line_(std::move(on_line)), on_error_(std::move(on_error)), max_(max_line_bytes) {}
+
+void LineReader::feed(const char* data, std::size_t n) {
+  // At most max_ + 1 bytes are held: the line and a "\r" before its newline.
+  for (std::size_t i = 0; i < n;) {
+    const char* nl = static_cast<const char*>(std::memchr(data + i, '\n', n - i));
+    const std::size_t end = nl ? static_cast<std::size_t>(nl - data) : n;
+    if (!discarding_) {
+      const std::size_t take = end - i;
+      if (buf_.size() + take > max_ + 1) {
+        buf_.append(data + i, max_ + 1 - buf_.size());
+        on_error_("line longer than " + std::to_string(max_) + " bytes refused (discarded up to its newline): " +
+                  bounded_quote(buf_));
+        std::string().swap(buf_);
+        discarding_ = true;
+      } else {
+        buf_.append(data + i, take);
+      }
+    }
+    if (!nl) return;
+    if (!discarding_) {
+      std::string line;
+      line.swap(buf_);
+      if (!line.empty() && line.back() == '\r') line.pop_back();
+      if (line.size() > max_)
+        on_error_("line longer than " + std::to_string(max_) + " bytes refused: " + bounded_quote(line));
+      else
+        on_line_(line);
+    }
+    discarding_ = false;
+    i = end + 1;
+  }
+}
+
+void LineReader::finish() {
+  if (!discarding_ && !buf_.empty()) {
+    std::string line = std::move(buf_);
+    buf_.clear();
+    if (line.back() == '\r') line.pop_back();
+    on_line_(line);
+  }
+  buf_.clear();
+  discarding_ = false;
+}
+
+ParseResult parse_command(const std::string& line, const core::CommandLimits& lim) {
+  ParseResult r;
+  if (std::string why = check_line_bytes(line); !why.empty()) {
+    r.error = why;
+    return r;
+  }
   std::istringstream in(line.substr(0, line.find('#')));
   std::vector<std::string> w;
   for (std::string s; in >> s;) w.push_back(s);
-  ParseResult r;
   if (w.empty()) return r;
+  const std::string verb_shown = w[0].size() > kMaxQuoteBytes ? bounded_quote(w[0]) : w[0];
   auto fail = [&](const std::string& msg) {
-    r.error = w[0] + ": " + msg;
+    r.error = verb_shown + ": " + msg;
     return r;
   };
   auto num = [&](std::size_t i, const char* what, double* out) {
     if (i >= w.size()) {
-      r.error = w[0] + ": missing " + what;
+      r.error = verb_shown + ": missing " + what;
       return false;
     }
     if (!number(w[i], out)) {
-      r.error = w[0] + ": " + what + " = '" + w[i] + "' is not a finite number";
+      r.error = verb_shown + ": " + what + " = " + bounded_quote(w[i]) + " is not a finite number";
       return false;
     }
     return true;
@@ -65,12 +155,18 @@ ParseResult parse_command(const std::string& line) {
   }
   if (verb == "waypoint") {
     if (w.size() < 4 || (w.size() - 1) % 3 != 0) return fail("expected X Y DURATION [X Y DURATION ...]");
+    if ((w.size() - 1) / 3 > core::limits::kMaxWaypoints)
+      return fail(std::to_string((w.size() - 1) / 3) + " waypoints: at most " +
+                  std::to_string(core::limits::kMaxWaypoints) + " per command");
     core::TrajectoryCommand c;
     for (std::size_t i = 1; i + 2 < w.size(); i += 3) {
       double x = 0, y = 0, d = 0;
       if (!num(i, "X", &x) || !num(i + 1, "Y", &y) || !num(i + 2, "DURATION", &d)) return r;
-      if (!(d > 0.0)) return fail("DURATION = " + w[i + 2] + ": must be > 0");
-      c.waypoints.push_back(core::Waypoint{core::Vec2(x, y), d});
+      const core::Waypoint wp{core::Vec2(x, y), d};
+      const std::string why = core::check_waypoint(wp, "waypoints[" + std::to_string(c.waypoints.size()) + "]",
+                                                   lim.control_period_s);
+      if (!why.empty()) return fail(why);
+      c.waypoints.push_back(wp);
     }
     r.command = c;
     return r;
@@ -80,7 +176,7 @@ ParseResult parse_command(const std::string& line) {
     DisturbanceRequest d;
     if (w[1] == "x") d.cmd.axis = 0;
     else if (w[1] == "y") d.cmd.axis = 1;
-    else return fail("AXIS = '" + w[1] + "': must be x or y");
+    else return fail("AXIS = " + bounded_quote(w[1]) + ": must be x or y");
     auto& a = d.cmd.disturbance;
     std::size_t start_at = 0;
     if (w[2] == "sin") {
@@ -97,14 +193,15 @@ ParseResult parse_command(const std::string& line) {
       a.kind = core::DisturbanceKind::kOff;
       start_at = 3;
     } else {
-      return fail("KIND = '" + w[2] + "': must be sin, step or off");
+      return fail("KIND = " + bounded_quote(w[2]) + ": must be sin, step or off");
     }
     if (w.size() > start_at + 1) return fail("too many arguments");
     if (w.size() == start_at + 1) {
       if (!num(start_at, "START_S", &a.start_s)) return r;
-      if (a.start_s < 0) return fail("START_S = " + w[start_at] + ": must be >= 0");
       d.start_given = true;
     }
+    const std::string why = core::check_disturbance(a, d.cmd.axis == 0 ? "disturbance.x" : "disturbance.y", lim);
+    if (!why.empty()) return fail(why);
     r.command = d;
     return r;
   }

@@ -10,10 +10,13 @@
 ///   disturb AXIS off [START]                   that axis undisturbed
 ///   status | stop | help
 /// START is simulation time [s]; without it, the command starts at the latest recorded time.
+#include <cstddef>
+#include <functional>
 #include <optional>
 #include <string>
 #include <variant>
 
+#include "tandem/core/limits.hpp"
 #include "tandem/core/samples.hpp"
 
 namespace tandem::ground_station {
@@ -32,8 +35,43 @@ struct ParseResult {
   std::string error;               ///< non-empty: what is wrong, naming the word
 };
 
-/// Parses one line. Never throws.
-ParseResult parse_command(const std::string& line);
+/// Longest operator line [bytes], newline excluded (terminal, command port, commands file).
+inline constexpr std::size_t kMaxLineBytes = 4096;
+/// Longest part of an input quoted back in an error message [bytes]; longer ones end in "…".
+inline constexpr std::size_t kMaxQuoteBytes = 40;
+
+/// 'text' cut to kMaxQuoteBytes (at a UTF-8 boundary) with "…" when cut; control bytes shown as \xHH.
+std::string bounded_quote(const std::string& text, std::size_t max_bytes = kMaxQuoteBytes);
+
+/// "" when every byte of `line` is printable or a tab and it is at most kMaxLineBytes long; else the
+/// reason, naming the byte and its column: "control byte 0x00 at column 11".
+std::string check_line_bytes(const std::string& line);
+
+/// Parses one line and checks its values against `lim` (the scenario's: the same rules as for the scenario
+/// file and for commands received over DDS, tandem/core/limits.hpp). Never throws.
+ParseResult parse_command(const std::string& line, const core::CommandLimits& lim = {});
+
+/// Splits a byte stream into lines with bounded memory: a line longer than max_line_bytes is refused as soon
+/// as it passes the limit (on_error with a bounded quote of its start) and discarded up to its newline
+/// without being buffered. "\r\n" ends a line as "\n" does.
+class LineReader {
+ public:
+  using OnLine = std::function<void(const std::string& line)>;
+  using OnError = std::function<void(const std::string& message)>;
+  LineReader(OnLine on_line, OnError on_error, std::size_t max_line_bytes = kMaxLineBytes);
+  void feed(const char* data, std::size_t n);
+  /// End of input: a last line without a newline is delivered.
+  void finish();
+  /// Bytes held for the line in progress (never more than max_line_bytes).
+  std::size_t buffered() const { return buf_.size(); }
+
+ private:
+  OnLine on_line_;
+  OnError on_error_;
+  std::size_t max_;
+  std::string buf_;
+  bool discarding_{false};
+};
 
 /// One-line description of a parsed command, e.g. "waypoint (7, 2) in 5 s".
 std::string describe(const Command& c);

@@ -33,7 +33,7 @@ std::string timestamp_run_id() {
 GroundStation::GroundStation(const td::NodeOptions& opts, const core::Scenario& scenario, td::NodeSync& sync,
                              spdlog::logger& log)
     : opts_(opts), scenario_(scenario), hash_(io::scenario_hash(scenario)), sync_(sync), log_(log) {
-  limits_.period_s = scenario.control_period_s;
+  limits_ = td::sample_limits(scenario);
   td::ParticipantConfig cfg;
   cfg.name = td::participant_name(td::Role::kGroundStation);
   cfg.domain = opts.domain;
@@ -173,7 +173,7 @@ void GroundStation::on_ack(const msg::CommandAck& m) {
 // ---- operator commands ----
 
 void GroundStation::submit(const std::string& line, const Reply& reply) {
-  const ParseResult p = parse_command(line);
+  const ParseResult p = parse_command(line, limits_.commands);
   if (!p.error.empty()) {
     reply("error: " + p.error);
     return;

@@ -55,3 +55,10 @@ add_executable(tandem_dds_unit_tests test_dds_units.cpp test_validate_fuzz.cpp $
 target_include_directories(tandem_dds_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/ground_station/src)
 target_link_libraries(tandem_dds_unit_tests PRIVATE tandem_dds GTest::gtest_main)
 gtest_discover_tests(tandem_dds_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dds)
+
+# The ground station's operator input without DDS (parser, bounded line reader, the command port on a socket).
+add_executable(tandem_command_input_tests test_command_input.cpp ${PROJECT_SOURCE_DIR}/ground_station/src/commands.cpp
+               ${PROJECT_SOURCE_DIR}/ground_station/src/command_server.cpp)
+target_include_directories(tandem_command_input_tests PRIVATE ${PROJECT_SOURCE_DIR}/ground_station/src)
+target_link_libraries(tandem_command_input_tests PRIVATE tandem_core Boost::headers GTest::gtest_main)
+gtest_discover_tests(tandem_command_input_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
