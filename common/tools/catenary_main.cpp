@@ -3,7 +3,9 @@
 //
 // Thin adapter: read a line -> validate every key (naming it) -> convert -> call the core -> write a line.
 // One output line per input line, flushed, and a bad line never stops the stream.
-#include <charconv>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <exception>
@@ -50,11 +52,39 @@ constexpr const char* kUsage =
     "Example:\n"
     "  echo '{\"p_base\":[0,0],\"p_tool\":[7,2],\"length_m\":10,\"lambda_kgpm\":0.5}' | tandem-catenary\n";
 
-// Shortest representation that round-trips (like the numbers nlohmann writes).
+// Longest input line [bytes], newline excluded; longest part of an input quoted in an error [bytes].
+constexpr std::size_t kMaxLineBytes = 4096;
+constexpr std::size_t kMaxQuoteBytes = 40;
+
+// A number in an error message: at most 6 significant digits (1e+300, never 300 digits).
 std::string fmt(double v) {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof(buf), v);
-  return std::string(buf, r.ptr);
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+// At most kMaxQuoteBytes of `text` (not cutting a UTF-8 sequence), then "…".
+std::string bounded(const std::string& text) {
+  if (text.size() <= kMaxQuoteBytes) return text;
+  std::size_t n = kMaxQuoteBytes;
+  while (n > 0 && (static_cast<unsigned char>(text[n]) & 0xC0) == 0x80) --n;
+  return text.substr(0, n) + "\u2026";
+}
+
+// Every '...' span of a library message cut to kMaxQuoteBytes (nlohmann quotes the token it stopped at,
+// which can be a whole line of digits).
+std::string bound_quotes(const std::string& msg) {
+  std::string out;
+  std::size_t i = 0;
+  while (i < msg.size()) {
+    const std::size_t open = msg.find('\'', i);
+    if (open == std::string::npos) break;
+    const std::size_t close = msg.find('\'', open + 1);
+    if (close == std::string::npos) break;
+    out += msg.substr(i, open + 1 - i) + bounded(msg.substr(open + 1, close - open - 1)) + "'";
+    i = close + 1;
+  }
+  return out + (i < msg.size() ? bounded(msg.substr(i)) : "");
 }
 
 // A rejected line: the message names the key and the value.
@@ -70,9 +100,7 @@ const char* type_name(const json& j) {
 
 std::string value_text(const json& j) {
   if (j.is_number_float()) return fmt(j.get<double>());
-  std::string s = j.dump();
-  if (s.size() > 40) s = s.substr(0, 37) + "...";
-  return s;
+  return bounded(j.dump(-1, ' ', false, json::error_handler_t::replace));
 }
 
 double get_positive(const json& obj, const char* key, std::optional<double> fallback) {
@@ -186,7 +214,7 @@ ordered_json solve_line(const json& in) {
   for (const auto& item : in.items()) {
     bool known = false;
     for (const auto k : kKeys) known = known || item.key() == k;
-    if (!known) throw LineError("unknown key \"" + item.key() + "\"");
+    if (!known) throw LineError("unknown key \"" + bounded(item.key()) + "\"");
   }
   const std::vector<double> pb = get_point(in, "p_base");
   const std::vector<double> pt = get_point(in, "p_tool");
@@ -249,21 +277,44 @@ std::string parse_error_text(const json::parse_error& e) {
   return "parse error at column " + std::to_string(e.byte) + ": " + reason;
 }
 
+// "" or why the line's bytes are refused before parsing: NUL and other control bytes (tab excepted).
+std::string check_bytes(const std::string& line) {
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const unsigned char c = static_cast<unsigned char>(line[i]);
+    if ((c < 0x20 && c != '\t') || c == 0x7f) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "control byte 0x%02x at column %zu: refused", c, i + 1);
+      return buf;
+    }
+  }
+  return "";
+}
+
+std::string error_line(long long line_no, const std::string& msg) {
+  ordered_json out = ordered_json::object();
+  out["status"] = "invalid";
+  out["error"] = "line " + std::to_string(line_no) + ": " + msg;
+  return out.dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
 std::string process_line(std::string line, long long line_no) {
   if (!line.empty() && line.back() == '\r') line.pop_back();
   const std::string prefix = "line " + std::to_string(line_no) + ": ";
   ordered_json out;
   try {
+    if (line.size() > kMaxLineBytes)
+      throw LineError("line of " + std::to_string(line.size()) + " bytes: at most " + std::to_string(kMaxLineBytes));
+    if (std::string why = check_bytes(line); !why.empty()) throw LineError(why);
     if (line.find_first_not_of(" \t") == std::string::npos) throw LineError("empty line");
     json in;
     try {
       in = json::parse(line);
     } catch (const json::parse_error& e) {
-      throw LineError(parse_error_text(e));
+      throw LineError(bound_quotes(parse_error_text(e)));
     } catch (const json::exception& e) {  // e.g. out_of_range.406: number overflow parsing '1e999'
       const std::string what = e.what();
       const auto close = what.find("] ");
-      throw LineError("parse error: " + (close == std::string::npos ? what : what.substr(close + 2)));
+      throw LineError("parse error: " + bound_quotes(close == std::string::npos ? what : what.substr(close + 2)));
     }
     out = solve_line(in);
   } catch (const LineError& e) {
@@ -291,11 +342,38 @@ int main(int argc, char** argv) {
     std::cerr << "tandem-catenary: unknown argument '" << a << "'\n\n" << kUsage;
     return 2;
   }
+  // Lines are read with bounded memory: at most kMaxLineBytes + 1 bytes ("\r") are held; a longer line
+  // gets one refusal, as soon as it passes the limit, and is skipped up to its newline.
   std::string line;
   long long line_no = 0;
-  while (std::getline(std::cin, line)) {
-    ++line_no;
-    std::cout << process_line(std::move(line), line_no) << '\n' << std::flush;
+  bool skipping = false;
+  char chunk[65536];
+  for (;;) {
+    const ssize_t got = ::read(STDIN_FILENO, chunk, sizeof chunk);  // what is there: replies stay per line
+    if (got < 0 && errno == EINTR) continue;
+    if (got <= 0) break;  // end of input (or a read error)
+    const std::size_t n = static_cast<std::size_t>(got);
+    for (std::size_t i = 0; i < n; ++i) {
+      const char c = chunk[i];
+      if (c == '\n') {
+        ++line_no;
+        if (!skipping) std::cout << process_line(std::move(line), line_no) << '\n' << std::flush;
+        line.clear();
+        skipping = false;
+        continue;
+      }
+      if (skipping) continue;
+      if (line.size() == kMaxLineBytes + 1) {
+        std::cout << error_line(line_no + 1, "line longer than " + std::to_string(kMaxLineBytes) +
+                                                 " bytes refused (skipped up to its newline): '" + bounded(line) + "'")
+                  << '\n' << std::flush;
+        std::string().swap(line);
+        skipping = true;
+        continue;
+      }
+      line += c;
+    }
   }
+  if (!skipping && !line.empty()) std::cout << process_line(std::move(line), ++line_no) << '\n' << std::flush;
   return 0;
 }

@@ -345,3 +345,53 @@ TEST(CatenaryCli, SegmentsLumpedMassStatics) {
 }
 
 }  // namespace
+
+namespace {
+
+// Bounded input: the line, the bytes in it, and what an error quotes of it.
+TEST(CatenaryCli, LinesAreBoundedAndRefusalsQuoteABoundedPrefix) {
+  const std::string good = R"({"p_base":[0,0],"p_tool":[7,2],"length_m":10,"lambda_kgpm":0.5})";
+  Child c({});
+  ASSERT_TRUE(c.started());
+  // A 16 MB number: one refusal, short, and the stream goes on.
+  const std::string big = R"({"p_base":[0,0],"p_tool":[7,2],"length_m":)" + std::string(16u << 20, '1') + "}";
+  ASSERT_TRUE(c.send(big + "\n"));
+  auto reply = c.read_line();
+  ASSERT_TRUE(reply.has_value());
+  EXPECT_LT(reply->size(), 300u) << reply->substr(0, 300);
+  json j = json::parse(*reply);
+  EXPECT_EQ(j.value("status", ""), "invalid");
+  EXPECT_EQ(j.value("error", "").rfind("line 1: line longer than 4096 bytes refused (skipped up to its newline): '", 0), 0u)
+      << j.value("error", "");
+  EXPECT_EQ(ask(c, good).value("status", ""), "ok");
+  // At the limit: 4096 bytes parse (padded with blanks); 4097 do not.
+  std::string at_limit = good + std::string(4096 - good.size(), ' ');
+  EXPECT_EQ(ask(c, at_limit).value("status", ""), "ok");
+  j = ask(c, at_limit + " ");
+  EXPECT_EQ(j.value("error", ""), "line 4: line of 4097 bytes: at most 4096");
+  EXPECT_EQ(ask(c, at_limit + "\r").value("status", ""), "ok");  // CR LF ends the line like LF
+  // NUL and control bytes, by column.
+  using namespace std::string_literals;
+  j = ask(c, R"({"p_base":[0,0],"p_tool":[7,2],"length_m":1)"s + "\0"s + R"(garbage,"lambda_kgpm":0.5})");
+  EXPECT_EQ(j.value("error", ""), "line 6: control byte 0x00 at column 44: refused");
+  j = ask(c, "\x1b[2J" + good);
+  EXPECT_EQ(j.value("error", ""), "line 7: control byte 0x1b at column 1: refused");
+  EXPECT_EQ(ask(c, "\t" + good).value("status", ""), "ok");
+  // Numbers in messages: at most 6 significant digits; long keys and tokens quoted to 40 bytes.
+  j = ask(c, R"({"p_base":[0,0],"p_tool":[7,2],"length_m":-1e300,"lambda_kgpm":0.5})");
+  EXPECT_EQ(j.value("error", ""), "line 9: length_m = -1e+300: must be > 0");
+  j = ask(c, R"({"p_base":[0,0],"p_tool":[7,2],"length_m":10,"lambda_kgpm":0.5,")" + std::string(3000, 'k') + R"(":1})");
+  EXPECT_EQ(j.value("error", ""), "line 10: unknown key \"" + std::string(40, 'k') + "\u2026\"");
+  j = ask(c, R"({"p_base":[0,0],"p_tool":[7,2],"length_m":1)" + std::string(3000, '0') + R"(,"lambda_kgpm":0.5})");
+  EXPECT_LT(j.value("error", "").size(), 200u) << j.value("error", "");
+  EXPECT_NE(j.value("error", "").find("number overflow"), std::string::npos) << j.value("error", "");
+  j = ask(c, R"({"p_base":[0,0],"p_tool":[7,2],"length_m":10,"lambda_kgpm":0.5,"segments":257})");
+  EXPECT_EQ(j.value("error", ""), "line 12: cable.segments = 257: must be <= 256 (CableState carries at most 257 nodes)");
+  EXPECT_EQ(ask(c, R"({"p_base":[0,0],"p_tool":[7,2],"length_m":10,"lambda_kgpm":0.5,"segments":256})").value("status", ""),
+            "ok");
+  std::string rest;
+  EXPECT_EQ(c.finish(&rest), 0);
+  EXPECT_EQ(rest, "");
+}
+
+}  // namespace
