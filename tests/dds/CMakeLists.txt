@@ -62,3 +62,10 @@ add_executable(tandem_command_input_tests test_command_input.cpp ${PROJECT_SOURC
 target_include_directories(tandem_command_input_tests PRIVATE ${PROJECT_SOURCE_DIR}/ground_station/src)
 target_link_libraries(tandem_command_input_tests PRIVATE tandem_core Boost::headers GTest::gtest_main)
 gtest_discover_tests(tandem_command_input_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+
+# The in-process and distributed runners refuse the same bad scenarios, exit 2, naming the same key (domain 85:
+# used only if a participant wrongly accepted one).
+add_test(NAME dds.scenario_parity
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_scenario_parity.sh ${TANDEM_DDS_TEST_BIN} ${PROJECT_SOURCE_DIR} 85
+          ${CMAKE_CURRENT_BINARY_DIR}/work/scenario_parity)
+set_tests_properties(dds.scenario_parity PROPERTIES LABELS dds TIMEOUT 300 RESOURCE_LOCK tandem_dds_cpu)
