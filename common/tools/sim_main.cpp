@@ -61,6 +61,7 @@ int main(int argc, char** argv) {
     std::cerr << "tandem-sim: " << e.what() << "\n";
     return 2;
   }
+  if (!scenario.defaults_used.empty()) std::cerr << "tandem-sim: defaults used for keys the scenario omits: " << io::join_keys(scenario.defaults_used) << "\n";
 
   std::vector<core::ControllerKind> kinds;
   if (controller.empty()) kinds = {scenario.tool.controller};
