@@ -69,3 +69,9 @@ add_test(NAME dds.scenario_parity
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_scenario_parity.sh ${TANDEM_DDS_TEST_BIN} ${PROJECT_SOURCE_DIR} 85
           ${CMAKE_CURRENT_BINARY_DIR}/work/scenario_parity)
 set_tests_properties(dds.scenario_parity PROPERTIES LABELS dds TIMEOUT 300 RESOURCE_LOCK tandem_dds_cpu)
+
+# Commands beyond the shared limits refused at the ground station, the run completing (domain 86).
+add_test(NAME dds.command_limits
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_command_limits.sh ${TANDEM_DDS_TEST_BIN} ${PROJECT_SOURCE_DIR} 86
+          ${CMAKE_CURRENT_BINARY_DIR}/work/command_limits)
+set_tests_properties(dds.command_limits PROPERTIES LABELS dds TIMEOUT 150 RESOURCE_LOCK tandem_dds_cpu)
