@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -96,7 +97,7 @@ int main(int argc, char** argv) {
     write_summary(out, scenario, metrics, extra);
   } catch (const std::exception& e) {
     std::cerr << "tandem-sim: " << e.what() << "\n";
-    return 1;
+    return dynamic_cast<const std::invalid_argument*>(&e) ? 2 : 1;  // the logic refused the scenario: as the participants
   }
   std::string why;
   if (!io::write_tracking_plot(out / "tracking.png", run_dirs, &why)) std::cerr << "tandem-sim: no figure: " << why << "\n";

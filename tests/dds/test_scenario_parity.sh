@@ -22,6 +22,7 @@ bad second_document '$ a ---\nname: other'
 bad gain_negative 's/k1_per_s2: 4.0/k1_per_s2: -4/'
 bad waypoint_beyond_guard 's/position_m: \[7.0, 2.0\]/position_m: [9.5, 1.0]/'
 bad waypoint_duration_1e300 's/duration_s: 5.0}/duration_s: 1e300}/'
+bad waypoint_tilt 's/duration_s: 5.0}/duration_s: 0.05}/'
 bad waypoint_far 's/position_m: \[7.0, 2.0\]/position_m: [1e300, 2.0]/'
 bad step_50m_on_10m_cable 's/x: {kind: sinusoid, amplitude_m: 0.1, angular_frequency_radps: 1.0, phase_rad: 0.0, start_s: 0.0}/x: {kind: step, amplitude_m: 50, start_s: 1.0}/'
 bad amplitude_1e300 's/amplitude_m: 0.1/amplitude_m: 1e300/'
@@ -59,5 +60,5 @@ for f in "$S"/*.yaml; do
   echo "$name: all five refuse it, exit 2, naming '$want'"
   n=$((n + 1))
 done
-[ $n -ge 16 ] || fail "only $n scenarios tried"
+[ $n -ge 17 ] || fail "only $n scenarios tried"
 pass "$n bad scenarios refused alike by tandem-sim and the four participants"

@@ -12,13 +12,6 @@ namespace tandem::tool_uav {
 
 using core::Vec2;
 
-namespace {
-std::string fmt_point(const Vec2& p) {
-  std::ostringstream os;
-  os << "(" << p.x() << ", " << p.y() << ")";
-  return os.str();
-}
-}  // namespace
 
 ToolUavLogic::ToolUavLogic(const core::Scenario& scenario, core::ControllerKind kind)
     : scenario_(scenario),
@@ -81,46 +74,23 @@ core::CommandResult ToolUavLogic::apply(const core::TrajectoryCommand& cmd, cons
   }
   if (cmd.waypoints.empty()) return {false, "waypoints: empty (send hold to stop)"};
   if (!base_position_m.allFinite()) return {false, "base position unknown"};
-  const double l_star = scenario_.guard.max_distance_m;
-  const double max_tilt = cparams_.max_tilt_rad;
   for (std::size_t i = 0; i < cmd.waypoints.size(); ++i) {
-    const core::Waypoint& w = cmd.waypoints[i];
-    const std::string name = "waypoint " + std::to_string(i) + " " + fmt_point(w.p_m);
     // The same rule as for the scenario file and the operator's lines (tandem/core/limits.hpp).
     const std::string why =
-        core::check_waypoint(w, "waypoints[" + std::to_string(i) + "]", scenario_.control_period_s);
+        core::check_waypoint(cmd.waypoints[i], "waypoints[" + std::to_string(i) + "]", scenario_.control_period_s);
     if (!why.empty()) return {false, why};
-    const double d = (w.p_m - base_position_m).norm();
-    // Segments are straight lines: the distance to the base is largest at an end point.
-    if (!(d < l_star)) {
-      std::ostringstream os;
-      os << name << ": distance to the base " << d << " m reaches L* = " << l_star << " m";
-      return {false, os.str()};
-    }
   }
+  // The domain guard, the same function the scenario's validation applies to the scenario's waypoints.
+  core::GuardContext g;
+  g.base_m = base_position_m;
+  g.catenary = catenary_;
+  g.mass_kg = cparams_.mass_kg;
+  g.g_mps2 = cparams_.g_mps2;
+  g.max_distance_m = scenario_.guard.max_distance_m;
+  g.max_tilt_rad = cparams_.max_tilt_rad;
   core::Trajectory candidate = trajectory_;
-  const std::size_t first_new = candidate.segments().size();
-  candidate.append(cmd.waypoints, t_now);
-  // Predicted feed-forward tilt along each new segment, with the base where it is now.
-  for (std::size_t i = first_new; i < candidate.segments().size(); ++i) {
-    const auto& seg = candidate.segments()[i];
-    constexpr int kSamples = 64;
-    for (int j = 0; j <= kSamples; ++j) {
-      const double t = seg.t0_s + seg.duration_s * j / kSamples;
-      const core::FlatOutput d = candidate.evaluate(t);
-      const auto cat = core::solve_catenary(base_position_m, d.p_m, catenary_);
-      if (cat.status != core::CatenaryStatus::kOk) return {false, "segment to " + fmt_point(seg.to_m) + ": cable taut"};
-      Vec2 f = cparams_.mass_kg * d.a_mps2 - cat.force_on_tool_n;
-      f.y() += cparams_.mass_kg * cparams_.g_mps2;
-      const double tilt = core::commanded_tilt(f);
-      if (!(std::abs(tilt) < max_tilt)) {
-        std::ostringstream os;
-        os << "segment to " << fmt_point(seg.to_m) << ": commanded |beta^c| = " << std::abs(tilt)
-           << " rad reaches pi/2 - delta = " << max_tilt << " rad";
-        return {false, os.str()};
-      }
-    }
-  }
+  if (std::string why = core::check_guard(trajectory_, cmd.waypoints, t_now, g, &candidate); !why.empty())
+    return {false, why};
   trajectory_ = std::move(candidate);
   return {true, ""};
 }

@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <string>
+
+#include "tandem/core/controller.hpp"
 
 #include "tandem/core/scenario.hpp"
 #include "validate_util.hpp"
@@ -95,6 +98,54 @@ std::string check_cable_substeps(const CableParams& p, double control_period_s, 
               "needs " + fmt_limited(m) + " RK4 sub-steps per control step (segments = " + std::to_string(p.segments) +
                   ", control_period_s = " + fmt_limited(control_period_s) + "); the limit is " +
                   std::to_string(limits::kMaxCableSubsteps));
+}
+
+namespace {
+std::string fmt_point(const Vec2& p) {
+  std::ostringstream os;
+  os << "(" << p.x() << ", " << p.y() << ")";
+  return os.str();
+}
+}  // namespace
+
+std::string check_guard(const Trajectory& current, const std::vector<Waypoint>& waypoints, double t_now_s,
+                        const GuardContext& g, Trajectory* appended) {
+  for (std::size_t i = 0; i < waypoints.size(); ++i) {
+    const Waypoint& w = waypoints[i];
+    const double d = (w.p_m - g.base_m).norm();
+    // Segments are straight lines: the distance to the base is largest at an end point.
+    if (!(d < g.max_distance_m)) {
+      std::ostringstream os;
+      os << "waypoint " << i << " " << fmt_point(w.p_m) << ": distance to the base " << d << " m reaches L* = "
+         << g.max_distance_m << " m";
+      return os.str();
+    }
+  }
+  Trajectory candidate = current;
+  const std::size_t first_new = candidate.segments().size();
+  candidate.append(waypoints, t_now_s);
+  // Predicted feed-forward tilt along each new segment, with the base where it is now.
+  for (std::size_t i = first_new; i < candidate.segments().size(); ++i) {
+    const auto& seg = candidate.segments()[i];
+    constexpr int kSamples = 64;
+    for (int j = 0; j <= kSamples; ++j) {
+      const double t = seg.t0_s + seg.duration_s * j / kSamples;
+      const FlatOutput d = candidate.evaluate(t);
+      const auto cat = solve_catenary(g.base_m, d.p_m, g.catenary);
+      if (cat.status != CatenaryStatus::kOk) return "segment to " + fmt_point(seg.to_m) + ": cable taut";
+      Vec2 f = g.mass_kg * d.a_mps2 - cat.force_on_tool_n;
+      f.y() += g.mass_kg * g.g_mps2;
+      const double tilt = commanded_tilt(f);
+      if (!(std::abs(tilt) < g.max_tilt_rad)) {
+        std::ostringstream os;
+        os << "segment to " << fmt_point(seg.to_m) << ": commanded |beta^c| = " << std::abs(tilt)
+           << " rad reaches pi/2 - delta = " << g.max_tilt_rad << " rad";
+        return os.str();
+      }
+    }
+  }
+  if (appended) *appended = std::move(candidate);
+  return "";
 }
 
 }  // namespace tandem::core

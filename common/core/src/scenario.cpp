@@ -100,6 +100,19 @@ void validate(const Scenario& s) {
       fail("scenario.tool.waypoints[" + std::to_string(i) + "].position_m", d,
            "distance to the base must be < guard.max_distance_m = " + detail::fmt_value(s.guard.max_distance_m) + " m");
   }
+  // And the rest of the guard, the predicted tilt along the segments (the tool's start-up check, so that
+  // tandem-sim and every participant refuse such a file alike, before they start).
+  if (!s.tool.waypoints.empty()) {
+    GuardContext g;
+    g.base_m = base0;
+    g.catenary = s.catenary();
+    g.mass_kg = s.tool.body.mass_kg;
+    g.g_mps2 = s.g_mps2;
+    g.max_distance_m = s.guard.max_distance_m;
+    g.max_tilt_rad = M_PI / 2.0 - s.guard.tilt_margin_rad;
+    const std::string why = check_guard(Trajectory(s.tool.initial_position_m), s.tool.waypoints, 0.0, g, nullptr);
+    if (!why.empty()) throw std::invalid_argument("scenario.tool.waypoints: " + why);
+  }
 }
 
 }  // namespace tandem::core

@@ -20,7 +20,9 @@ struct AxisDisturbance {
   double start_s{0.0};
 };
 
-/// Throws std::invalid_argument naming "<prefix>.<field> = <value>: ...".
+/// Throws std::invalid_argument naming "<prefix>.<field> = <value>: ...". The context-free part only
+/// (finite, non-negative frequency and start); scenarios and commands are checked against the physical
+/// limits with check_disturbance (tandem/core/limits.hpp).
 void validate(const AxisDisturbance& d, const char* prefix);
 
 /// Value and time derivative of one axis at t_s.

@@ -10,7 +10,10 @@
 #include <cstddef>
 #include <string>
 
+#include <vector>
+
 #include "tandem/core/cable.hpp"
+#include "tandem/core/catenary.hpp"
 #include "tandem/core/disturbance.hpp"
 #include "tandem/core/trajectory.hpp"
 
@@ -68,5 +71,22 @@ double cable_substeps_needed(const CableParams& p, double control_period_s);
 /// Checks the cable's parameters against the sub-step bound. Returns "" when fine, else names
 /// axial_stiffness_n (or damping_ratio when the over-damped mode is what needs the sub-steps).
 std::string check_cable_substeps(const CableParams& p, double control_period_s, const std::string& prefix);
+
+/// What the tool's domain guard (Section IV-A) checks new waypoints against.
+struct GuardContext {
+  Vec2 base_m{Vec2::Zero()};       ///< where the base is when the waypoints are appended
+  CatenaryParams catenary{};
+  double mass_kg{1.5};             ///< the tool's
+  double g_mps2{9.81};
+  double max_distance_m{9.5};      ///< L*
+  double max_tilt_rad{1.37};       ///< pi/2 - delta
+};
+
+/// The domain guard: each waypoint's distance to the base must stay below L*, and the predicted
+/// feed-forward |beta^c| along each new segment (64 samples, the base where it is) below pi/2 - delta.
+/// "" when fine, and *appended is `current` with the waypoints appended at t_now_s; else the reason.
+/// The tool applies it to every command; the scenario's validate() to the scenario's waypoints.
+std::string check_guard(const Trajectory& current, const std::vector<Waypoint>& waypoints, double t_now_s,
+                        const GuardContext& g, Trajectory* appended);
 
 }  // namespace tandem::core
