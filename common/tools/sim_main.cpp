@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -70,6 +71,7 @@ int main(int argc, char** argv) {
     std::cerr << "tandem-sim: " << e.what() << "\n";
     return 2;
   }
+  if (!scenario.defaults_used.empty()) std::cerr << "tandem-sim: defaults used for keys the scenario omits: " << io::join_keys(scenario.defaults_used) << "\n";
 
   std::vector<core::ControllerKind> kinds;
   if (controller.empty()) kinds = {scenario.tool.controller};
@@ -112,7 +114,7 @@ int main(int argc, char** argv) {
     write_summary(out, scenario, metrics, extra);
   } catch (const std::exception& e) {
     std::cerr << "tandem-sim: " << e.what() << "\n";
-    return 1;
+    return dynamic_cast<const std::invalid_argument*>(&e) ? 2 : 1;  // the logic refused the scenario: as the participants
   }
   std::string why;
   try {

@@ -66,3 +66,23 @@ add_executable(tandem_dds_unit_tests test_dds_units.cpp test_validate_fuzz.cpp t
 target_include_directories(tandem_dds_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/ground_station/src)
 target_link_libraries(tandem_dds_unit_tests PRIVATE tandem_dds GTest::gtest_main)
 gtest_discover_tests(tandem_dds_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dds)
+
+# The ground station's operator input without DDS (parser, bounded line reader, the command port on a socket).
+add_executable(tandem_command_input_tests test_command_input.cpp ${PROJECT_SOURCE_DIR}/ground_station/src/commands.cpp
+               ${PROJECT_SOURCE_DIR}/ground_station/src/command_server.cpp)
+target_include_directories(tandem_command_input_tests PRIVATE ${PROJECT_SOURCE_DIR}/ground_station/src)
+target_link_libraries(tandem_command_input_tests PRIVATE tandem_core Boost::headers GTest::gtest_main)
+gtest_discover_tests(tandem_command_input_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+
+# The in-process and distributed runners refuse the same bad scenarios, exit 2, naming the same key (domain 85:
+# used only if a participant wrongly accepted one).
+add_test(NAME dds.scenario_parity
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_scenario_parity.sh ${TANDEM_DDS_TEST_BIN} ${PROJECT_SOURCE_DIR} 85
+          ${CMAKE_CURRENT_BINARY_DIR}/work/scenario_parity)
+set_tests_properties(dds.scenario_parity PROPERTIES LABELS dds TIMEOUT 300 RESOURCE_LOCK tandem_dds_cpu)
+
+# Commands beyond the shared limits refused at the ground station, the run completing (domain 86).
+add_test(NAME dds.command_limits
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_command_limits.sh ${TANDEM_DDS_TEST_BIN} ${PROJECT_SOURCE_DIR} 86
+          ${CMAKE_CURRENT_BINARY_DIR}/work/command_limits)
+set_tests_properties(dds.command_limits PROPERTIES LABELS dds TIMEOUT 150 RESOURCE_LOCK tandem_dds_cpu)

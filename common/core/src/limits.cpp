@@ -1,0 +1,151 @@
+#include "tandem/core/limits.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <string>
+
+#include "tandem/core/controller.hpp"
+
+#include "tandem/core/scenario.hpp"
+#include "validate_util.hpp"
+
+namespace tandem::core {
+
+CommandLimits command_limits(const Scenario& s) {
+  CommandLimits l;
+  l.dynamic_base = s.base.mode == BaseMode::kDynamic;
+  l.cable_length_m = s.cable.length_m;
+  l.base_weight_n = s.base.body.mass_kg * s.g_mps2;
+  l.control_period_s = s.control_period_s;
+  return l;
+}
+
+std::string fmt_limited(double v) { return detail::fmt_value(v); }
+
+namespace {
+std::string said(const std::string& path, double v, const std::string& rule) {
+  return path + " = " + fmt_limited(v) + ": " + rule;
+}
+}  // namespace
+
+std::string check_disturbance(const AxisDisturbance& d, const std::string& prefix, const CommandLimits& lim) {
+  const std::string amp = prefix + (lim.dynamic_base ? ".amplitude_n" : ".amplitude_m");
+  const std::string freq = prefix + ".angular_frequency_radps";
+  const std::string phase = prefix + ".phase_rad";
+  const std::string start = prefix + ".start_s";
+  if (!std::isfinite(d.amplitude)) return said(amp, d.amplitude, "must be finite");
+  if (!std::isfinite(d.angular_frequency_radps) || d.angular_frequency_radps < 0.0)
+    return said(freq, d.angular_frequency_radps, "must be >= 0 and finite");
+  if (!std::isfinite(d.phase_rad)) return said(phase, d.phase_rad, "must be finite");
+  if (!std::isfinite(d.start_s) || d.start_s < 0.0) return said(start, d.start_s, "must be >= 0 and finite");
+  if (d.start_s > limits::kMaxTimeS) return said(start, d.start_s, "must be <= " + fmt_limited(limits::kMaxTimeS) + " s");
+  if (d.kind == DisturbanceKind::kOff) return "";
+  // Peak of A sin(.) and of the step A is |A|.
+  if (lim.dynamic_base) {
+    const double max_n = limits::kMaxDisturbanceForceWeights * lim.base_weight_n;
+    if (!(std::abs(d.amplitude) < max_n))
+      return said(amp, d.amplitude, "|A| must be < the base's weight M g = " + fmt_limited(max_n) + " N");
+  } else if (!(std::abs(d.amplitude) < lim.cable_length_m)) {
+    return said(amp, d.amplitude,
+                "|A| must be < cable.length_m = " + fmt_limited(lim.cable_length_m) + " m (peak displacement)");
+  }
+  if (d.kind == DisturbanceKind::kSinusoid) {
+    const double nyquist = M_PI / lim.control_period_s;
+    if (!(d.angular_frequency_radps <= nyquist))
+      return said(freq, d.angular_frequency_radps,
+                  "must be <= pi / control_period_s = " + fmt_limited(nyquist) + " rad/s (Nyquist)");
+    if (!(std::abs(d.phase_rad) <= limits::kMaxPhaseRad))
+      return said(phase, d.phase_rad, "|phase| must be <= 2 pi");
+  }
+  return "";
+}
+
+std::string check_waypoint(const Waypoint& w, const std::string& prefix, double control_period_s) {
+  const char* axis[] = {"[0]", "[1]"};
+  for (int i = 0; i < 2; ++i) {
+    const double v = w.p_m[i];
+    const std::string path = prefix + ".position_m" + axis[i];
+    if (!std::isfinite(v)) return said(path, v, "must be finite");
+    if (!(std::abs(v) <= limits::kMaxAbsPositionM))
+      return said(path, v, "|x| must be <= " + fmt_limited(limits::kMaxAbsPositionM) + " m");
+  }
+  const std::string path = prefix + ".duration_s";
+  if (!std::isfinite(w.duration_s) || !(w.duration_s > 0.0)) return said(path, w.duration_s, "must be > 0 and finite");
+  if (!(w.duration_s >= control_period_s))
+    return said(path, w.duration_s, "must be >= control_period_s = " + fmt_limited(control_period_s) + " s");
+  if (!(w.duration_s <= limits::kMaxTimeS))
+    return said(path, w.duration_s, "must be <= " + fmt_limited(limits::kMaxTimeS) + " s");
+  return "";
+}
+
+double cable_substeps_needed(const CableParams& p, double control_period_s) {
+  const double h = cable_rk4_max_substep_s(p);
+  if (!(h > 0.0) || !std::isfinite(h)) return HUGE_VAL;
+  return std::max(1.0, std::ceil(control_period_s / h));
+}
+
+std::string check_cable_substeps(const CableParams& p, double control_period_s, const std::string& prefix) {
+  const double m = cable_substeps_needed(p, control_period_s);
+  if (m <= limits::kMaxCableSubsteps) return "";
+  // Which key needs them: the stiffness alone (damping up to critical adds nothing), or the damping.
+  CableParams undamped = p;
+  undamped.damping_ratio = std::min(p.damping_ratio, 0.5);
+  const bool stiffness = cable_substeps_needed(undamped, control_period_s) > limits::kMaxCableSubsteps;
+  const std::string key = stiffness ? ".axial_stiffness_n" : ".damping_ratio";
+  const double value = stiffness ? p.axial_stiffness_n : p.damping_ratio;
+  return said(prefix + key, value,
+              "needs " + fmt_limited(m) + " RK4 sub-steps per control step (segments = " + std::to_string(p.segments) +
+                  ", control_period_s = " + fmt_limited(control_period_s) + "); the limit is " +
+                  std::to_string(limits::kMaxCableSubsteps));
+}
+
+namespace {
+std::string fmt_point(const Vec2& p) {
+  std::ostringstream os;
+  os << "(" << p.x() << ", " << p.y() << ")";
+  return os.str();
+}
+}  // namespace
+
+std::string check_guard(const Trajectory& current, const std::vector<Waypoint>& waypoints, double t_now_s,
+                        const GuardContext& g, Trajectory* appended) {
+  for (std::size_t i = 0; i < waypoints.size(); ++i) {
+    const Waypoint& w = waypoints[i];
+    const double d = (w.p_m - g.base_m).norm();
+    // Segments are straight lines: the distance to the base is largest at an end point.
+    if (!(d < g.max_distance_m)) {
+      std::ostringstream os;
+      os << "waypoint " << i << " " << fmt_point(w.p_m) << ": distance to the base " << d << " m reaches L* = "
+         << g.max_distance_m << " m";
+      return os.str();
+    }
+  }
+  Trajectory candidate = current;
+  const std::size_t first_new = candidate.segments().size();
+  candidate.append(waypoints, t_now_s);
+  // Predicted feed-forward tilt along each new segment, with the base where it is now.
+  for (std::size_t i = first_new; i < candidate.segments().size(); ++i) {
+    const auto& seg = candidate.segments()[i];
+    constexpr int kSamples = 64;
+    for (int j = 0; j <= kSamples; ++j) {
+      const double t = seg.t0_s + seg.duration_s * j / kSamples;
+      const FlatOutput d = candidate.evaluate(t);
+      const auto cat = solve_catenary(g.base_m, d.p_m, g.catenary);
+      if (cat.status != CatenaryStatus::kOk) return "segment to " + fmt_point(seg.to_m) + ": cable taut";
+      Vec2 f = g.mass_kg * d.a_mps2 - cat.force_on_tool_n;
+      f.y() += g.mass_kg * g.g_mps2;
+      const double tilt = commanded_tilt(f);
+      if (!(std::abs(tilt) < g.max_tilt_rad)) {
+        std::ostringstream os;
+        os << "segment to " << fmt_point(seg.to_m) << ": commanded |beta^c| = " << std::abs(tilt)
+           << " rad reaches pi/2 - delta = " << g.max_tilt_rad << " rad";
+        return os.str();
+      }
+    }
+  }
+  if (appended) *appended = std::move(candidate);
+  return "";
+}
+
+}  // namespace tandem::core
