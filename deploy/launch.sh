@@ -40,8 +40,13 @@ for b in tandem-ground-station tandem-base-uav tandem-tool-uav tandem-cable-sim;
   [ -x "$bin/$b" ] || { echo "launch.sh: $bin/$b not found (build first, or set TANDEM_BIN_DIR)" >&2; exit 2; }
 done
 [ -n "$out" ] || out="runs/$(date +%Y%m%d-%H%M%S)"
-mkdir -p "$out/logs"
+mkdir -p "$out/logs" || { echo "launch.sh: cannot create the run folder '$out/logs'" >&2; exit 2; }
 logs="$out/logs"
+names=(tandem-cable-sim tandem-base-uav tandem-tool-uav tandem-ground-station)
+for b in "${names[@]}"; do
+  # The console output of each process goes to its own file: a folder that takes no file stops here.
+  : 2>/dev/null >"$logs/$b.out" || { echo "launch.sh: cannot write '$logs/$b.out': $( (: >"$logs/$b.out") 2>&1 | sed 's/.*: //')" >&2; exit 2; }
+done
 
 common=(--scenario "$scenario" --domain "$domain" --mode "$mode" --log-dir "$logs" "${common_extra[@]}")
 tool_args=()

@@ -48,7 +48,13 @@ int main(int argc, char** argv) {
   int code = 0;
   const auto opts = td::parse_node_options(argc, argv, td::Role::kGroundStation, kUsage, &code);
   if (!opts) return code;
-  auto log = td::make_logger("tandem-ground-station", opts->log_dir);
+  std::shared_ptr<spdlog::logger> log;
+  try {
+    log = td::make_logger("tandem-ground-station", opts->log_dir);
+  } catch (const std::exception& e) {
+    std::cerr << "tandem-ground-station: " << e.what() << "\n";
+    return 2;
+  }
   tandem::core::Scenario scenario;
   try {
     scenario = tandem::io::load_scenario(opts->scenario_path);

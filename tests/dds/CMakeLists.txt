@@ -55,3 +55,24 @@ add_executable(tandem_dds_unit_tests test_dds_units.cpp test_validate_fuzz.cpp $
 target_include_directories(tandem_dds_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/ground_station/src)
 target_link_libraries(tandem_dds_unit_tests PRIVATE tandem_dds GTest::gtest_main)
 gtest_discover_tests(tandem_dds_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dds)
+
+# Processes, run control and the launcher (domains 90-96; the shared-memory test uses 93 and 94):
+#   second_gs           a second ground station on a domain with a lockstep run going: exit 2, the run unharmed
+#   launch_twice        two whole launch.sh on one domain: the second refuses, the first equals tandem-sim
+#   log_dir_readonly    --log-dir / --out on a read-only folder: exit 2 naming the folder and the OS error
+#   launch_shm_kill     a participant SIGKILLed: launch.sh removes its run's /dev/shm files, nobody else's
+#   launch_pipe         launch.sh | head -1: the run completes, status 0, /dev/shm clean
+#   launch_startup_fail a participant exiting at start-up: reported at once with its status and last line
+set(_run_control_tests
+  log_dir_readonly 92)
+list(LENGTH _run_control_tests _n)
+math(EXPR _last "${_n} - 1")
+foreach(i RANGE 0 ${_last} 2)
+  math(EXPR j "${i} + 1")
+  list(GET _run_control_tests ${i} name)
+  list(GET _run_control_tests ${j} domain)
+  add_test(NAME dds.${name}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_${name}.sh ${TANDEM_DDS_TEST_BIN} ${PROJECT_SOURCE_DIR} ${domain}
+            ${CMAKE_CURRENT_BINARY_DIR}/work/${name})
+  set_tests_properties(dds.${name} PROPERTIES LABELS dds TIMEOUT 180 RESOURCE_LOCK tandem_dds_cpu SKIP_RETURN_CODE 77)
+endforeach()

@@ -1,13 +1,16 @@
 #include "tandem/dds/node.hpp"
 #include "tandem/dds/lockstep.hpp"
 
+#include <cerrno>
 #include <csignal>
+#include <cstdio>
 #include <cstring>
 #include <sched.h>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <pthread.h>
+#include <stdexcept>
 #include <time.h>
 
 #include <spdlog/sinks/basic_file_sink.h>
@@ -149,9 +152,21 @@ std::shared_ptr<spdlog::logger> make_logger(const std::string& name, const std::
   std::vector<spdlog::sink_ptr> sinks;
   sinks.push_back(std::make_shared<spdlog::sinks::stderr_color_sink_mt>());
   if (!log_dir.empty()) {
-    std::filesystem::create_directories(log_dir);
-    sinks.push_back(std::make_shared<spdlog::sinks::basic_file_sink_mt>(
-        (std::filesystem::path(log_dir) / (name + ".log")).string(), true));
+    // A folder that cannot be written is a configuration error to report, not an uncaught exception (abort).
+    const std::filesystem::path file = std::filesystem::path(log_dir) / (name + ".log");
+    std::error_code ec;
+    std::filesystem::create_directories(log_dir, ec);
+    if (ec) throw std::runtime_error("--log-dir '" + log_dir + "': cannot create the folder: " + ec.message());
+    if (std::FILE* f = std::fopen(file.c_str(), "a")) {
+      std::fclose(f);
+    } else {
+      throw std::runtime_error("--log-dir '" + log_dir + "': cannot write " + file.string() + ": " + std::strerror(errno));
+    }
+    try {
+      sinks.push_back(std::make_shared<spdlog::sinks::basic_file_sink_mt>(file.string(), true));
+    } catch (const std::exception& e) {
+      throw std::runtime_error("--log-dir '" + log_dir + "': " + e.what());
+    }
   }
   auto log = std::make_shared<spdlog::logger>(name, sinks.begin(), sinks.end());
   log->set_pattern("[%H:%M:%S.%e] [%n] [%l] %v");

@@ -5,6 +5,7 @@
 #include <atomic>
 #include <condition_variable>
 #include <functional>
+#include <iostream>
 #include <map>
 #include <set>
 #include <memory>
@@ -76,7 +77,9 @@ inline double sample_age_s(std::int64_t step, std::int64_t sample_step, double p
   return step > sample_step ? static_cast<double>(step - sample_step) * period_s : 0.0;
 }
 
-/// Console (stderr) + <log_dir>/<name>.log when log_dir is set.
+/// Console (stderr) + <log_dir>/<name>.log when log_dir is set. Throws std::runtime_error naming the folder and
+/// the OS error when the folder cannot be created or the log file cannot be written (a configuration error: the
+/// caller prints it and exits 2).
 std::shared_ptr<spdlog::logger> make_logger(const std::string& name, const std::string& log_dir);
 
 /// SIGINT / SIGTERM handling without globals: blocks both in every thread (construct it before any other
@@ -220,7 +223,13 @@ int participant_main(int argc, char** argv, Role role, const std::string& name, 
   int code = 0;
   const auto opts = parse_node_options(argc, argv, role, usage, &code);
   if (!opts) return code;
-  auto log = make_logger(name, opts->log_dir);
+  std::shared_ptr<spdlog::logger> log;
+  try {
+    log = make_logger(name, opts->log_dir);
+  } catch (const std::exception& e) {
+    std::cerr << name << ": " << e.what() << "\n";
+    return 2;
+  }
   core::Scenario scenario;
   try {
     scenario = io::load_scenario(opts->scenario_path);
