@@ -4,6 +4,12 @@
 #                    [--command-port N] [--commands FILE] [--peer-timeout-s S] [--join-timeout-s S] [--no-pin]
 # Starts tandem-cable-sim, tandem-base-uav, tandem-tool-uav and tandem-ground-station, waits for the
 # ground station, then stops the others (SIGTERM; SIGKILL after 10 s) and exits with the ground station's status.
+# A participant that fails (exits non-zero) while the ground station runs is reported at once with its name,
+# status and the last line of its output; the others are stopped (at start-up at once, during the run after a
+# few seconds in which the ground station reports the loss itself) and launch.sh exits non-zero (2 when that
+# participant refused its configuration or a run in progress that is not this launch's, else 1).
+# However they ended, the shared-memory files (/dev/shm) of this launch's participants are removed once no
+# live process holds them; files of other participants are never touched.
 # Every process logs into the run folder (DIR/logs/<name>.log). Binaries: $TANDEM_BIN_DIR (default
 # build/bin next to this repository). The ground station reads commands from this terminal.
 # Lockstep with two CPUs or more: the three stepping participants share the last CPU and the ground station
@@ -11,6 +17,10 @@
 # processes on one CPU costs far less than a cross-CPU wake-up (docs/ARCHITECTURE.md, "Placement and scheduling"). In real
 # time the participants run concurrently and are not pinned.
 set -u
+# A closed standard output (launch.sh ... | head -1) must not end the launcher: its own lines then fail (EPIPE)
+# instead of killing it by SIGPIPE, and the participants inherit the ignored signal too.
+trap '' PIPE
+say() { { echo "$@"; } 2>/dev/null; }
 
 usage() { sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//'; }
 
@@ -59,36 +69,105 @@ if [ "$pin" = 1 ] && [ "$mode" = lockstep ] && [ "$ncpu" -ge 2 ] && command -v t
   gs_cpus=(taskset -c "0-$((ncpu - 2))")
 fi
 
-pids=()
+declare -A pid_of=() shm_files=()
+pids=() status=""
+# Shared-memory files this launch's participants have open or mapped (their segments and "_el" lock files, the
+# domain's port segments fastrtps_port<N> with their locks and semaphores): noted while they run, so that they
+# can be removed however the participants end (a SIGKILLed participant cannot remove its own).
+note_shm() {
+  local p f fds=() maps=()
+  for p in "${pids[@]}"; do [ -d "/proc/$p" ] && fds+=("/proc/$p/fd") && maps+=("/proc/$p/maps"); done
+  [ ${#fds[@]} -gt 0 ] || return 0
+  while read -r f; do shm_files[$f]=1; done < <(
+    find "${fds[@]}" -lname '/dev/shm/*' -printf '%l\n' 2>/dev/null
+    awk '$6 ~ /^\/dev\/shm\// {print $6}' "${maps[@]}" 2>/dev/null)
+}
+# Removes the noted files that no live process holds (open or mapped), on this host.
+remove_shm() {
+  [ ${#shm_files[@]} -gt 0 ] || return 0
+  local -A held=()
+  local f
+  while read -r f; do held[$f]=1; done < <(
+    find /proc/[0-9]*/fd -lname '/dev/shm/*' -printf '%l\n' 2>/dev/null
+    awk '$6 ~ /^\/dev\/shm\// {print $6}' /proc/[0-9]*/maps 2>/dev/null)
+  for f in "${!shm_files[@]}"; do
+    [ -e "$f" ] && [ -z "${held[$f]:-}" ] && rm -f -- "$f"
+  done
+}
 cleanup() {
+  note_shm
   for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null; done
-  # A participant that does not stop within 10 s of SIGTERM (stuck, or starved on its CPU) is killed, and the
-  # shared-memory segments it leaves are removed.
-  local end=$((SECONDS + 10)) killed=0
+  # A participant that does not stop within 10 s of SIGTERM (stuck, or starved on its CPU) is killed.
+  local end=$((SECONDS + 10))
   for p in "${pids[@]}"; do
     while kill -0 "$p" 2>/dev/null && [ $SECONDS -lt $end ]; do sleep 0.1; done
     if kill -0 "$p" 2>/dev/null; then
       echo "launch.sh: process $p ignored SIGTERM for 10 s; killing it" >&2
-      kill -KILL "$p" 2>/dev/null; killed=1
+      kill -KILL "$p" 2>/dev/null
     fi
     wait "$p" 2>/dev/null
+    local st=$?
+    [ "$p" != "${gs:-}" ] || [ -n "$status" ] || status=$st
   done
-  [ $killed = 0 ] || ! command -v fastdds >/dev/null || fastdds shm clean >/dev/null 2>&1
+  remove_shm
 }
 trap 'cleanup; exit 130' INT
 trap 'cleanup; exit 143' TERM
 
+start() {  # start NAME CMD...: in the background, console output in $logs/NAME.out
+  local name=$1; shift
+  "$@" >"$logs/$name.out" 2>&1 &
+  pid_of[$name]=$!; pids+=($!)
+}
 # Console output of each process also goes to its own file (the spdlog file log has the same lines).
-"${node_cpus[@]}" "$bin/tandem-cable-sim" "${common[@]}" >"$logs/tandem-cable-sim.out" 2>&1 & pids+=($!)
-"${node_cpus[@]}" "$bin/tandem-base-uav" "${common[@]}" >"$logs/tandem-base-uav.out" 2>&1 & pids+=($!)
-"${node_cpus[@]}" "$bin/tandem-tool-uav" "${common[@]}" "${tool_args[@]}" >"$logs/tandem-tool-uav.out" 2>&1 & pids+=($!)
+start tandem-cable-sim "${node_cpus[@]}" "$bin/tandem-cable-sim" "${common[@]}"
+start tandem-base-uav "${node_cpus[@]}" "$bin/tandem-base-uav" "${common[@]}"
+start tandem-tool-uav "${node_cpus[@]}" "$bin/tandem-tool-uav" "${common[@]}" "${tool_args[@]}"
 
 stdin_flag=()
 [ -t 0 ] || stdin_flag=(--no-stdin)
 "${gs_cpus[@]}" "$bin/tandem-ground-station" "${common[@]}" --out "$out" "${gs_extra[@]}" "${stdin_flag[@]}" &
 gs=$!
-wait "$gs"
-status=$?
+pids+=("$gs")
+
+# Watch all four until the ground station ends. A participant that ends with a non-zero status is reported at
+# once; the others are stopped at once during start-up, and after a grace period once the run is going (the
+# ground station then names the loss itself and writes its results).
+failed="" failed_status=0 grace_end=""
+watching=(tandem-cable-sim tandem-base-uav tandem-tool-uav)
+tick=0
+while [ -z "$status" ]; do
+  [ $((tick % 5)) = 0 ] && note_shm
+  if ! kill -0 "$gs" 2>/dev/null; then wait "$gs"; status=$?; break; fi
+  left=()
+  for n in "${watching[@]}"; do
+    p=${pid_of[$n]}
+    if kill -0 "$p" 2>/dev/null; then left+=("$n"); continue; fi
+    wait "$p"; s=$?
+    [ "$s" -ne 0 ] || continue
+    last=$(grep -v '^[[:space:]]*$' "$logs/$n.out" 2>/dev/null | tail -n 1)
+    how="status $s"; [ "$s" -gt 128 ] && how="status $s (signal $((s - 128)))"
+    echo "launch.sh: $n exited with $how: ${last:-(no output)}" >&2
+    if [ -z "$failed" ]; then
+      failed=$n failed_status=$s
+      if grep -q "starting run\|rejoining run" "$logs/tandem-ground-station.log" 2>/dev/null; then
+        grace_end=$((SECONDS + 5))
+      else
+        grace_end=$SECONDS
+      fi
+    fi
+  done
+  watching=("${left[@]}")
+  [ -z "$grace_end" ] || [ $SECONDS -lt "$grace_end" ] || break  # cleanup stops the ground station too
+  sleep 0.1  # poll period of the watch
+  tick=$((tick + 1))
+done
 cleanup
-echo "launch.sh: ground station exited with status $status; logs in $logs"
+say "launch.sh: ground station exited with status $status; logs in $logs"
+if [ -n "$failed" ]; then
+  say "launch.sh: $failed failed (status $failed_status)"
+  [ "$failed_status" = 2 ] && exit 2
+  [ "$status" -ne 0 ] && exit "$status"
+  exit 1
+fi
 exit "$status"

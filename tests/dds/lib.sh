@@ -58,3 +58,39 @@ scenario_with_duration() {
   [ "$(diff "$PAPER" "$out" | grep -c '^>')" = 1 ] && grep -qx "duration_s: $d" "$out" ||
     fail "$PAPER: no single top-level duration_s line to change"
 }
+
+# shm_files_of PID...: the /dev/shm files these processes hold open or mapped (Fast DDS segments, their "_el"
+# lock files, port segments and semaphores), one a line.
+shm_files_of() {
+  local p fds=() maps=()
+  for p in "$@"; do [ -d "/proc/$p" ] && fds+=("/proc/$p/fd") && maps+=("/proc/$p/maps"); done
+  [ ${#fds[@]} -gt 0 ] || return 0
+  { find "${fds[@]}" -lname '/dev/shm/*' -printf '%l\n' 2>/dev/null
+    awk '$6 ~ /^\/dev\/shm\// {print $6}' "${maps[@]}" 2>/dev/null; } | sort -u
+}
+
+# domain_port_files DOMAIN: Fast DDS port files in /dev/shm of DOMAIN (ports 7400 + 250 * DOMAIN + 0..249).
+domain_port_files() {
+  local lo=$((7400 + 250 * $1)) f n
+  for f in /dev/shm/fastrtps_port* /dev/shm/sem.fastrtps_port*; do
+    [ -e "$f" ] || continue
+    n=${f##*fastrtps_port}; n=${n%%[!0-9]*}
+    [ -n "$n" ] && [ "$n" -ge "$lo" ] && [ "$n" -lt $((lo + 250)) ] && echo "$f"
+  done
+}
+
+# held_shm: every /dev/shm file some live process on this host holds open or mapped, one a line.
+held_shm() {
+  { find /proc/[0-9]*/fd -lname '/dev/shm/*' -printf '%l\n' 2>/dev/null
+    awk '$6 ~ /^\/dev\/shm\// {print $6}' /proc/[0-9]*/maps 2>/dev/null; } | sort -u
+}
+
+# clear_stale_domain_files DOMAIN: removes the port files of this test's own DOMAIN that no live process holds
+# (left by an earlier, failed run of this very test), so that they are not taken for this run's.
+clear_stale_domain_files() {
+  local held f
+  held=$(held_shm)
+  while read -r f; do
+    [ -n "$f" ] && ! grep -qx -- "$f" <<<"$held" && rm -f -- "$f"
+  done < <(domain_port_files "$1")
+}

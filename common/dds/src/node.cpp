@@ -181,6 +181,8 @@ SignalWatcher::SignalWatcher(std::function<void(int)> on_signal) : cb_(std::move
   sigaddset(&set, SIGINT);
   sigaddset(&set, SIGTERM);
   pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  // A closed standard output must not end the run: writes to it then fail with EPIPE and are dropped.
+  std::signal(SIGPIPE, SIG_IGN);
   thread_ = std::thread([this, set] {
     const timespec tick{0, 50'000'000};
     while (!quit_.load()) {

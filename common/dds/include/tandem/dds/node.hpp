@@ -83,7 +83,9 @@ inline double sample_age_s(std::int64_t step, std::int64_t sample_step, double p
 std::shared_ptr<spdlog::logger> make_logger(const std::string& name, const std::string& log_dir);
 
 /// SIGINT / SIGTERM handling without globals: blocks both in every thread (construct it before any other
-/// thread, i.e. before the DDS participant) and waits for them on its own thread.
+/// thread, i.e. before the DDS participant) and waits for them on its own thread. It also ignores SIGPIPE: a
+/// closed standard output (`launch.sh ... | head -1`) only makes console writes fail (EPIPE), and the run
+/// goes on, logging to its file and writing every output.
 class SignalWatcher {
  public:
   explicit SignalWatcher(std::function<void(int)> on_signal);
