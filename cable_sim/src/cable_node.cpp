@@ -90,7 +90,7 @@ int CableNode::run() { return opts_.mode == td::Mode::kLockstep ? run_lockstep()
 
 int CableNode::run_lockstep() {
   std::unique_lock<std::mutex> lk(sync_.mu);
-  if (!join_locked(lk).ok) return 1;
+  if (const td::JoinResult join = join_locked(lk); !join.ok) return join.exit_status();
   const auto t0 = std::chrono::steady_clock::now();
   return end_run_locked(lk, t0, drive_locked(lk));
 }
@@ -98,7 +98,7 @@ int CableNode::run_lockstep() {
 int CableNode::run_realtime() {
   std::unique_lock<std::mutex> lk(sync_.mu);
   const td::JoinResult join = join_locked(lk);
-  if (!join.ok) return 1;
+  if (!join.ok) return join.exit_status();
   const std::int64_t n = scenario_.steps();
   // Half a period after the vehicles: their state k has normally arrived when the cable steps k.
   const auto period = td::to_period(scenario_.control_period_s);

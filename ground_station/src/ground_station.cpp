@@ -273,6 +273,10 @@ std::string GroundStation::wait_for_peers(std::unique_lock<std::mutex>& lk) {
   for (;;) {
     std::optional<msg::RunControl> running;  // a peer's RUN_RUNNING: a real-time run is in progress
     if (sync_.interrupted.load()) return "interrupted while waiting for the participants";
+    if (std::string holder = session_->role_holder(); !holder.empty()) {
+      foreign_run_ = true;  // another live ground station runs this domain's run: leave it alone
+      return holder + "; this ground station leaves it alone";
+    }
     // Missing: not announced (the cause); not ready: announced, waiting for their own peers (a consequence).
     std::vector<std::string> missing, not_ready;
     for (td::Role r : kPeers) {
@@ -292,9 +296,12 @@ std::string GroundStation::wait_for_peers(std::unique_lock<std::mutex>& lk) {
       }
       if (p.last->state() == msg::RUN_ABORT) return name + " gave up: " + p.last->message().to_string();
       if (p.last->state() == msg::RUN_RUNNING) {
-        if (opts_.mode == td::Mode::kLockstep)
+        if (opts_.mode == td::Mode::kLockstep) {
+          foreign_run_ = true;
           return name + " is already stepping lockstep run " + p.last->run_id().to_string() +
-                 " (a lockstep run stops once it loses its ground station; start the participants again)";
+                 " (a lockstep run stops once it loses its ground station; start the participants again); "
+                 "this ground station leaves it alone";
+        }
         if (!running) running = p.last;
         else if (running->run_id() != p.last->run_id())
           return "participants run different runs (" + running->run_id().to_string() + ", " + p.last->run_id().to_string() + ")";
@@ -598,12 +605,16 @@ int GroundStation::run() {
   lk.lock();
   if (std::string why = wait_for_peers(lk); !why.empty()) {
     phase_ = Phase::kOver;
+    const bool foreign = foreign_run_;
     lk.unlock();
     log_.error("{}", why);
     std::fprintf(stderr, "tandem-ground-station: %s\n", why.c_str());
+    // A run in progress that is not ours: no stop, no command, nothing more published into it.
+    if (foreign) return 2;
     session_->publish(msg::RUN_STOP, why, false);
     return 1;
   }
+  session_->lock_peers();  // the peers accepted now are the run's
   controller_ = session_->peer(td::Role::kTool).last->controller().to_string();
   run_id_ = rejoin_ ? rejoin_->run_id().to_string() : timestamp_run_id();
   dir_ = opts_.out_dir.empty() ? std::filesystem::path("runs") / run_id_ : std::filesystem::path(opts_.out_dir);

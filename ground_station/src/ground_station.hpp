@@ -92,6 +92,7 @@ class GroundStation {
   double wall_time_s_{0.0};
   /// Rejoining a real-time run already in progress (a restarted ground station): a vehicle's RUN_RUNNING.
   std::optional<msg::RunControl> rejoin_;
+  bool foreign_run_{false};  // wait_for_peers found a run in progress that is not this station's (exit 2)
   std::int64_t resumed_rows_{0};  // steps already on disk in the continued run folder
   std::int64_t joined_at_step_{0};  // first step this ground station could see (rejoining: the clock's step then)
   std::chrono::steady_clock::time_point t0_{};

@@ -64,6 +64,8 @@ gtest_discover_tests(tandem_dds_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABEL
 #   launch_pipe         launch.sh | head -1: the run completes, status 0, /dev/shm clean
 #   launch_startup_fail a participant exiting at start-up: reported at once with its status and last line
 set(_run_control_tests
+  second_gs 90
+  launch_twice 91
   log_dir_readonly 92
   launch_shm_kill 93
   launch_pipe 95

@@ -146,7 +146,7 @@ int ToolNode::run() {
 
 int ToolNode::run_lockstep() {
   std::unique_lock<std::mutex> lk(sync_.mu);
-  if (!join_locked(lk).ok) return 1;
+  if (const td::JoinResult join = join_locked(lk); !join.ok) return join.exit_status();
   const auto t0 = Clock::now();
   {
     const core::VehicleSample s0 = logic_.sample();
@@ -164,7 +164,7 @@ int ToolNode::run_lockstep() {
 int ToolNode::run_realtime() {
   std::unique_lock<std::mutex> lk(sync_.mu);
   const td::JoinResult join = join_locked(lk);
-  if (!join.ok) return 1;
+  if (!join.ok) return join.exit_status();
   const std::int64_t n = scenario_.steps();
   // From the ground station's start time: the same instant for every participant.
   td::Pacer pacer(join.t0, td::to_period(scenario_.control_period_s));

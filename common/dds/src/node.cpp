@@ -203,7 +203,14 @@ Session::Session(Participant& p, Role self, std::mutex& mu, std::condition_varia
     : p_(p), self_(self), mu_(mu), cv_(cv), log_(log) {
   out_.role(static_cast<msg::RunRole>(self));
   out_.ok(true);
+  own_guid_ = p.guid_prefix();
   writer_ = std::make_unique<Writer<msg::RunControlPubSubType>>(p, run_control_topic(self), run_control_writer_qos());
+  // This role's own topic: any other writer is another participant claiming the role (a second launch).
+  own_role_reader_ = std::make_unique<Reader<msg::RunControlPubSubType>>(
+      p, run_control_topic(self), run_control_reader_qos(),
+      Reader<msg::RunControlPubSubType>::InfoCallback([this](const msg::RunControl& m, const fdds::SampleInfo& info) {
+        on_sample(m, self_, writer_participant(info));
+      }));
   for (Role r : {Role::kGroundStation, Role::kBase, Role::kTool, Role::kCable}) {
     if (r == self) continue;
     readers_.push_back(std::make_unique<Reader<msg::RunControlPubSubType>>(
@@ -219,6 +226,7 @@ Session::Session(Participant& p, Role self, std::mutex& mu, std::condition_varia
 Session::~Session() {
   p_.set_peer_callback({});
   readers_.clear();
+  own_role_reader_.reset();
   writer_.reset();
 }
 
@@ -295,27 +303,82 @@ void Session::on_sample(const msg::RunControl& m, Role topic_role, const std::st
       log_.warn("run control: dropped {} sample(s) whose role {} disagrees with topic {}", n, r, run_control_topic(topic_role));
     return;
   }
+  if (topic_role == self_) {
+    if (writer_guid == own_guid_) return;
+    {
+      std::lock_guard<std::mutex> lk(mu_);
+      same_role_[writer_guid] = m;
+    }
+    cv_.notify_all();
+    return;
+  }
+  std::string ignored;
   {
     std::lock_guard<std::mutex> lk(mu_);
     auto& peer = peers_[r];
-    if (peer.guid != writer_guid) {
-      // A (re)started participant of this role: from now on it is the one whose loss counts.
-      peer.discovered = true;
-      peer.lost = false;
-      peer.lost_detail.clear();
+    if (peer.proven && peer.guid != writer_guid) {
+      // Another participant writing this role's run control. Once the run is locked it is never the run's: the one
+      // exception is a ground station replacing a lost one in this very run (real-time rejoin). Unlocked, a live
+      // peer already in a run (stepping, started, done) is not displaced either: a second launch on the domain
+      // must not take over a run in progress.
+      bool keep = false;
+      if (locked_) {
+        keep = !(peer.lost && r == static_cast<std::uint32_t>(Role::kGroundStation) && m.state() == msg::RUN_START &&
+                 m.run_id().to_string() == locked_run_id_);
+      } else if (!peer.lost && peer.last) {
+        const auto st = peer.last->state();
+        keep = st == msg::RUN_RUNNING || st == msg::RUN_START || st == msg::RUN_DONE;
+      }
+      if (keep) {
+        if (ignored_.insert(writer_guid).second)
+          ignored = std::string(participant_name(static_cast<Role>(r))) + " " + writer_guid + " (run '" +
+                    m.run_id().to_string() + "'): the role is held by " + peer.guid +
+                    (locked_ ? " in run " + locked_run_id_ : " in a run in progress");
+        else
+          return;
+      }
     }
-    peer.guid = writer_guid;
-    peer.proven = true;
-    peer.last = m;
-    if (r == static_cast<std::uint32_t>(Role::kGroundStation)) {
-      if (m.state() == msg::RUN_START && !start_) start_ = m;
-      if (m.state() == msg::RUN_STOP && !stop_) {
-        stop_ = m;
-        ending_.store(true);
+    if (ignored.empty()) {
+      if (peer.guid != writer_guid) {
+        // A (re)started participant of this role: from now on it is the one whose loss counts.
+        peer.discovered = true;
+        peer.lost = false;
+        peer.lost_detail.clear();
+      }
+      peer.guid = writer_guid;
+      peer.proven = true;
+      peer.last = m;
+      if (r == static_cast<std::uint32_t>(Role::kGroundStation)) {
+        if (m.state() == msg::RUN_START && !start_) {
+          start_ = m;
+          // The run's ground station is the one that started it: from now on only its run control counts.
+          locked_ = true;
+          locked_run_id_ = m.run_id().to_string();
+        }
+        if (m.state() == msg::RUN_STOP && !stop_) {
+          stop_ = m;
+          ending_.store(true);
+        }
       }
     }
   }
+  if (!ignored.empty()) {
+    log_.warn("run control: ignoring {}; its run control is dropped", ignored);
+    return;
+  }
   cv_.notify_all();
+}
+
+void Session::lock_peers() { locked_ = true; }
+
+std::string Session::role_holder() const {
+  for (const auto& [guid, m] : same_role_) {
+    const auto st = m.state();
+    if (st != msg::RUN_RUNNING && st != msg::RUN_START && st != msg::RUN_DONE) continue;
+    return std::string(participant_name(self_)) + " " + guid + " already holds this role in run " +
+           m.run_id().to_string() + " (in progress on this domain)";
+  }
+  return "";
 }
 
 void Session::accept_locked(Role r, const std::string& guid) {
@@ -354,6 +417,14 @@ void Session::on_peer(const std::string& name, const std::string& guid, PeerEven
     return;
   }
   const auto role = role_from_name(name);
+  if (role && *role == self_ && e == PeerEvent::kLost) {  // another participant of this role went away
+    {
+      std::lock_guard<std::mutex> lk(mu_);
+      same_role_.erase(guid);
+    }
+    cv_.notify_all();
+    return;
+  }
   if (!role || *role == self_) return;  // e.g. a discovery server, a tool, ourselves
   bool counted = true;
   {
@@ -408,6 +479,11 @@ JoinResult join_run(Session& session, NodeSync& sync, std::unique_lock<std::mute
       r.error = "interrupted before the run started";
       return r;
     }
+    if (std::string holder = session.role_holder(); !holder.empty()) {
+      r.error = holder + ": this one leaves that run alone";
+      r.refused = true;
+      return r;
+    }
     if (session.stop()) {
       r.error = "the ground station stopped the run before it started: " + session.stop()->message().to_string();
       return r;
@@ -426,6 +502,15 @@ JoinResult join_run(Session& session, NodeSync& sync, std::unique_lock<std::mute
     }
     if (session.start()) {
       const auto& s = *session.start();
+      if (s.step() > 0) {
+        // The start of a run that has recorded steps already went out before this node was there: another
+        // launch's run on this domain. Stepping into it would corrupt it.
+        r.error = "run " + s.run_id().to_string() + " of " + participant_name(Role::kGroundStation) + " " + gs.guid +
+                  " is in progress (" + std::to_string(s.step()) + " steps recorded) and was started without this " +
+                  "participant: this one leaves that run alone";
+        r.refused = true;
+        return r;
+      }
       if (s.scenario_hash().to_string() != scenario_hash) {
         r.error = "the ground station runs scenario " + s.scenario_hash().to_string() + ", this node " + scenario_hash;
         return r;

@@ -70,6 +70,12 @@ std::string writer_participant(const fdds::SampleInfo& info) {
   return o.str();
 }
 
+std::string Participant::guid_prefix() const {
+  std::ostringstream o;
+  o << participant_->guid().guidPrefix;
+  return o.str();
+}
+
 void Participant::set_peer_callback(PeerCallback cb) { listener_->set(std::move(cb)); }
 
 Participant::~Participant() {

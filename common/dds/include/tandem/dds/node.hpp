@@ -2,6 +2,7 @@
 /// @file node.hpp
 /// What the four executables share: command line, logging, signals, and the run-control session
 /// (announce / ready / start / stop / done over the RunControl topic, peer discovery and loss).
+#include <algorithm>
 #include <atomic>
 #include <condition_variable>
 #include <functional>
@@ -157,8 +158,19 @@ class Session {
     return gs && gs->state() == msg::RUN_START ? gs->step() : 0;
   }
   const std::optional<msg::RunControl>& stop() const { return stop_; }
-  /// Readers of this participant's run-control topic matched so far (one per peer role once all are up).
-  int control_readers() const { return writer_->matched(); }
+  /// Readers of this participant's run-control topic matched so far (one per peer role once all are up). Its own
+  /// reader of that topic (which watches for other participants claiming the role) matches locally, on creation,
+  /// and is not counted.
+  int control_readers() const { return std::max(0, writer_->matched() - 1); }
+  /// Guarded by the node's mutex. Another live participant of this participant's own role that holds it in a
+  /// run (stepping, started, done: its latest state on this role's topic), named with its GUID and run id;
+  /// "" when there is none. A participant that finds one leaves that run alone.
+  std::string role_holder() const;
+  /// Guarded by the node's mutex. From now on the peers accepted so far are the run's: run control from any other
+  /// participant of their roles is dropped (logged once per GUID). A node locks itself when it takes the ground
+  /// station's RUN_START; the ground station calls this when it starts (or rejoins) the run. The one exception:
+  /// a ground station that replaces a lost one with a RUN_START of this very run (real-time rejoin).
+  void lock_peers();
 
  private:
   void on_sample(const msg::RunControl& m, Role topic_role, const std::string& writer_guid);
@@ -180,6 +192,12 @@ class Session {
   std::map<std::string, Role> pending_;  // discovered under a role name, not yet authenticated (guarded by mu_)
   std::map<std::string, bool> auth_;     // authentication outcome by GUID prefix (guarded by mu_)
   std::uint64_t wrong_topic_{0};         // RunControl samples whose role disagreed with their topic
+  std::string own_guid_;                 // this participant's GUID prefix
+  std::unique_ptr<Reader<msg::RunControlPubSubType>> own_role_reader_;  // others claiming this role
+  std::map<std::string, msg::RunControl> same_role_;  // their latest state by GUID (guarded by mu_)
+  bool locked_{false};                   // see lock_peers() (guarded by mu_)
+  std::string locked_run_id_;            // the run the peers were locked for (guarded by mu_)
+  std::set<std::string> ignored_;        // GUIDs whose run control was dropped, logged once (guarded by mu_)
 };
 
 /// Everything a node's thread waits on shares one mutex and one condition variable.
@@ -193,6 +211,10 @@ struct JoinResult {
   bool ok{false};
   std::string error;   ///< why the run could not start
   std::string run_id;  ///< from the ground station's RUN_START
+  /// The run in progress is not this node's (its role is held by another participant, or the run started
+  /// without it): the node leaves it alone, publishes nothing more and exits 2.
+  bool refused{false};
+  int exit_status() const { return ok ? 0 : refused ? 2 : 1; }
   /// Real time: when step 0 runs (the ground station's start time, mapped onto the steady clock).
   std::chrono::steady_clock::time_point t0{};
 };

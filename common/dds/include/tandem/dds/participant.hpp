@@ -81,6 +81,8 @@ class Participant {
   const std::string& qos_origin() const { return qos_origin_; }
   /// True if the participant runs with DDS-Security (from --security-dir or a secure profile).
   bool secure() const { return secure_; }
+  /// This participant's GUID prefix, spelled as writer_participant() and the peer callback spell others'.
+  std::string guid_prefix() const;
 
  private:
   class Listener;
