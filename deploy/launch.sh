@@ -82,20 +82,28 @@ note_shm() {
     find "${fds[@]}" -lname '/dev/shm/*' -printf '%l\n' 2>/dev/null
     awk '$6 ~ /^\/dev\/shm\// {print $6}' "${maps[@]}" 2>/dev/null)
 }
-# Removes the noted files that no live process holds (open or mapped), on this host.
+# Removes the noted files once nothing on this host uses them. Files come in groups: a segment or port segment
+# with its "_el" / "_sl" lock files and its semaphore sem.<name>_mutex. The locks and semaphores are opened only
+# for a moment, so a group is removed only when no live process holds (open or mapped) any file of it: a port
+# of another run on the domain (mapped by its listener) is never touched, nor its semaphore.
+shm_group() { local b=${1#/dev/shm/}; b=${b#sem.}; b=${b%_mutex}; b=${b%_el}; b=${b%_sl}; echo "$b"; }
 remove_shm() {
   [ ${#shm_files[@]} -gt 0 ] || return 0
-  local -A held=()
-  local f
-  while read -r f; do held[$f]=1; done < <(
+  local -A held=() groups=()
+  local f g
+  while read -r f; do held[$(shm_group "$f")]=1; done < <(
     find /proc/[0-9]*/fd -lname '/dev/shm/*' -printf '%l\n' 2>/dev/null
     awk '$6 ~ /^\/dev\/shm\// {print $6}' /proc/[0-9]*/maps 2>/dev/null)
-  for f in "${!shm_files[@]}"; do
-    [ -e "$f" ] && [ -z "${held[$f]:-}" ] && rm -f -- "$f"
+  for f in "${!shm_files[@]}"; do groups[$(shm_group "$f")]=1; done
+  for g in "${!groups[@]}"; do
+    [ -z "${held[$g]:-}" ] || continue
+    rm -f -- "/dev/shm/$g" "/dev/shm/${g}_el" "/dev/shm/${g}_sl" "/dev/shm/sem.${g}_mutex"
   done
 }
 cleanup() {
   note_shm
+  # The ground station first: stopped while waiting, it tells the others (RUN_STOP) and names why.
+  [ -z "${gs:-}" ] || kill -TERM "$gs" 2>/dev/null
   for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null; done
   # A participant that does not stop within 10 s of SIGTERM (stuck, or starved on its CPU) is killed.
   local end=$((SECONDS + 10))

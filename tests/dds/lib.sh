@@ -85,12 +85,16 @@ held_shm() {
     awk '$6 ~ /^\/dev\/shm\// {print $6}' /proc/[0-9]*/maps 2>/dev/null; } | sort -u
 }
 
-# clear_stale_domain_files DOMAIN: removes the port files of this test's own DOMAIN that no live process holds
-# (left by an earlier, failed run of this very test), so that they are not taken for this run's.
+# shm_group FILE: the segment a /dev/shm file belongs to (its lock files "_el"/"_sl" and semaphore
+# sem.<segment>_mutex with it).
+shm_group() { local b=${1#/dev/shm/}; b=${b#sem.}; b=${b%_mutex}; b=${b%_el}; b=${b%_sl}; echo "$b"; }
+
+# clear_stale_domain_files DOMAIN: removes the port files of this test's own DOMAIN whose group no live process
+# holds (left by an earlier, failed run of this very test), so that they are not taken for this run's.
 clear_stale_domain_files() {
   local held f
-  held=$(held_shm)
+  held=$(held_shm | while read -r f; do shm_group "$f"; done | sort -u)
   while read -r f; do
-    [ -n "$f" ] && ! grep -qx -- "$f" <<<"$held" && rm -f -- "$f"
+    [ -n "$f" ] && ! grep -qx -- "$(shm_group "$f")" <<<"$held" && rm -f -- "$f"
   done < <(domain_port_files "$1")
 }

@@ -21,8 +21,9 @@ wait_pid "$pipeline" 60; s=$?
 [ -s "$WORK/head.out" ] || fail "head got no line"
 status=$(cat "$WORK/launch.status")
 [ "$status" = 0 ] || fail "launch.sh exited $status with its output closed (141 = SIGPIPE): $(tail -5 "$WORK/launch.err")"
-grep -q "run complete" "$WORK/run/logs/tandem-ground-station.log" || fail "the ground station did not complete: $(tail -3 "$WORK/run/logs/tandem-ground-station.log")"
-[ -s "$WORK/run/summary.json" ] || fail "no summary.json"
+[ -s "$WORK/run/summary.json" ] || fail "no summary.json: $(tail -3 "$WORK/run/logs/tandem-ground-station.log")"
+grep -q '^  "completed": true' "$WORK/run/summary.json" && grep -q '^  "ok": true' "$WORK/run/summary.json" ||
+  fail "summary.json: the run did not complete: $(grep -E '"(ok|completed|error)"' "$WORK/run/summary.json" | tr -s ' ')"
 grep -q '"steps_recorded": 10000' "$WORK/run/summary.json" || fail "summary.json: $(grep steps_recorded "$WORK/run/summary.json")"
 for f in tool.csv base.csv cable.csv; do
   cmp "$WORK/ref/$f" "$WORK/run/$f" || fail "$f differs from tandem-sim's ($(wc -l <"$WORK/run/$f") lines)"
