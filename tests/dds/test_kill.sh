@@ -49,6 +49,7 @@ for r in cable base tool gs; do
   kill -0 "${PID[$r]}" 2>/dev/null || fail "$r ended before the kill: $(tail -3 "$WORK/$r.out")"
 done
 ! grep -q "done: " "$WORK/tool.out" || fail "the run was over before the kill"
+shm_files_of "${PID[$VICTIM]}" >"$WORK/victim.files"  # what the victim holds: removed at the end, nothing else
 kill -KILL "${PID[$VICTIM]}"
 t_kill=$(date +%s%N)
 # Each survivor: when its output first names the victim (any line saying it is lost/gone/missing), and its exit.
@@ -108,5 +109,8 @@ done
 # Fast DDS 2.9 cannot reclaim a port segment whose last other user died (its lock file is gone, so
 # `fastdds shm clean` does not see it): remove the ones this run made, now that no process maps them.
 for f in "${owned[@]}"; do case "$f" in /dev/shm/fastrtps_port*) rm -f "$f" "/dev/shm/sem.${f#/dev/shm/}_mutex" ;; esac; done
-command -v fastdds >/dev/null && fastdds shm clean >"$WORK/shm_clean.out" 2>&1
+# The victim's own files (its segment and lock file), once no live process holds them: never a global
+# `fastdds shm clean`, which would reach other runs' files on this machine.
+held=$(held_shm)
+while read -r f; do [ -e "$f" ] && ! grep -qx -- "$f" <<<"$held" && rm -f -- "$f"; done <"$WORK/victim.files"
 pass "killed $victim_name: every survivor named it within $last ms (${summary%, }); all stopped with errors$rows_msg; no segment of a survivor left"
