@@ -15,7 +15,7 @@ run_id=$(grep -oE "run [0-9-]+ started" "$WORK/run1/logs/tandem-tool-uav.log" | 
 "$SRC/deploy/launch.sh" "$SCENARIO" --domain "$DOMAIN" --out "$WORK/run2" --join-timeout-s 10 </dev/null >"$WORK/launch2.out" 2>&1 &
 l2=$!
 wait_pid "$l2" 40; s2=$?
-kill -0 "$l1" 2>/dev/null || fail "the first launch ended before the second was done (lengthen the scenario)"
+kill -0 "$l1" 2>/dev/null || fail "the first launch ended while the second was there (stopped by it, or too short): $(tail -2 "$WORK/launch1.out")"
 ! grep -q "done: " "$WORK/run1/logs/tandem-tool-uav.log" || fail "the first run was over before the second launch was done"
 [ "$s2" != 0 ] && [ "$s2" != 124 ] || fail "second launch.sh exited $s2 (want a refusal, in time): $(tail -5 "$WORK/launch2.out")"
 grep -q "run $run_id" "$WORK/launch2.out" || fail "second launch.sh did not name run $run_id in progress: $(tail -5 "$WORK/launch2.out")"

@@ -21,7 +21,7 @@ run_id=$(grep -oE "run [0-9-]+ started" "$WORK/tool.out" | head -1 | cut -d' ' -
 gs2=$!
 wait_pid "$gs2" 20; s2=$?
 # The check is only meaningful while the first run still goes on.
-kill -0 "$gs" 2>/dev/null || fail "the first run ended before the second ground station was done (lengthen the scenario)"
+kill -0 "$gs" 2>/dev/null || fail "the first run ended while the second ground station was there (stopped by it, or too short): $(tail -2 "$WORK/gs.out")"
 ! grep -q "done: " "$WORK/tool.out" || fail "the first run was over before the second ground station was done"
 [ "$s2" = 2 ] || fail "second ground station exited $s2 (want 2): $(tail -3 "$WORK/gs2.out")"
 grep -Eq "is already stepping lockstep run $run_id|already holds this role in run $run_id" "$WORK/gs2.out" ||
