@@ -205,12 +205,16 @@ Session::Session(Participant& p, Role self, std::mutex& mu, std::condition_varia
   out_.ok(true);
   own_guid_ = p.guid_prefix();
   writer_ = std::make_unique<Writer<msg::RunControlPubSubType>>(p, run_control_topic(self), run_control_writer_qos());
-  // This role's own topic: any other writer is another participant claiming the role (a second launch).
-  own_role_reader_ = std::make_unique<Reader<msg::RunControlPubSubType>>(
-      p, run_control_topic(self), run_control_reader_qos(),
-      Reader<msg::RunControlPubSubType>::InfoCallback([this](const msg::RunControl& m, const fdds::SampleInfo& info) {
-        on_sample(m, self_, writer_participant(info));
-      }));
+  // This role's own topic: any other writer is another participant claiming the role (a second launch). With
+  // DDS-Security the permissions grant each role only its own writer there (deploy/security/policy.conf), so a
+  // secure participant does not read it; the lock on the run's peers (lock_peers) still keeps a run its own.
+  if (!p.secure()) {
+    own_role_reader_ = std::make_unique<Reader<msg::RunControlPubSubType>>(
+        p, run_control_topic(self), run_control_reader_qos(),
+        Reader<msg::RunControlPubSubType>::InfoCallback([this](const msg::RunControl& m, const fdds::SampleInfo& info) {
+          on_sample(m, self_, writer_participant(info));
+        }));
+  }
   for (Role r : {Role::kGroundStation, Role::kBase, Role::kTool, Role::kCable}) {
     if (r == self) continue;
     readers_.push_back(std::make_unique<Reader<msg::RunControlPubSubType>>(

@@ -159,9 +159,9 @@ class Session {
   }
   const std::optional<msg::RunControl>& stop() const { return stop_; }
   /// Readers of this participant's run-control topic matched so far (one per peer role once all are up). Its own
-  /// reader of that topic (which watches for other participants claiming the role) matches locally, on creation,
-  /// and is not counted.
-  int control_readers() const { return std::max(0, writer_->matched() - 1); }
+  /// reader of that topic (which watches for other participants claiming the role; not with DDS-Security) matches
+  /// locally, on creation, and is not counted.
+  int control_readers() const { return std::max(0, writer_->matched() - (own_role_reader_ ? 1 : 0)); }
   /// Guarded by the node's mutex. Another live participant of this participant's own role that holds it in a
   /// run (stepping, started, done: its latest state on this role's topic), named with its GUID and run id;
   /// "" when there is none. A participant that finds one leaves that run alone.
