@@ -33,4 +33,23 @@ left=()
 while read -r f; do [ -e "$f" ] && left+=("$f"); done <"$WORK/run.files"
 while read -r f; do [ -n "$f" ] && left+=("$f"); done < <(domain_port_files "$DOMAIN")
 [ ${#left[@]} -eq 0 ] || fail "the run left shared-memory files: ${left[*]}"
-pass "launch.sh | head -1: status 0, 10000 rows equal to tandem-sim's, summary.json, /dev/shm clean"
+
+# The ground station alone, with SIGPIPE at its default (not inherited as ignored from launch.sh): its own
+# handling must keep it alive too.
+spawn cable $(node_cmd tandem-cable-sim --scenario "$PAPER")
+spawn base $(node_cmd tandem-base-uav --scenario "$PAPER")
+spawn tool $(node_cmd tandem-tool-uav --scenario "$PAPER")
+(
+  trap - PIPE
+  $(node_cmd tandem-ground-station --scenario "$PAPER" --out "$WORK/run_gs" --no-stdin) 2>"$WORK/gs.err" | head -1 >"$WORK/gs_head.out"
+  echo "${PIPESTATUS[0]}" >"$WORK/gs.status"
+) &
+gs_pipeline=$!
+SPAWNED+=("$gs_pipeline")
+wait_pid "$gs_pipeline" 60; s=$?
+[ "$s" != 124 ] || fail "tandem-ground-station | head -1 did not end within 60 s"
+gs_status=$(cat "$WORK/gs.status")
+[ "$gs_status" = 0 ] || fail "tandem-ground-station | head -1 exited $gs_status (141 = SIGPIPE): $(tail -3 "$WORK/gs.err")"
+grep -q '^  "completed": true' "$WORK/run_gs/summary.json" || fail "tandem-ground-station | head -1: no complete summary.json"
+cmp "$WORK/ref/tool.csv" "$WORK/run_gs/tool.csv" || fail "tandem-ground-station | head -1: tool.csv differs from tandem-sim's"
+pass "launch.sh | head -1 and tandem-ground-station | head -1: status 0, every row equal to tandem-sim's, summary.json, /dev/shm clean"
