@@ -35,6 +35,6 @@ for n in tandem-cable-sim tandem-base-uav tandem-tool-uav tandem-ground-station;
 done
 s=$(awk '$1 == "launch" {print $2}' "$WORK/status")
 [ "$s" = 2 ] || fail "launch.sh with --out on a read-only folder exited ${s:-?} (want 2): $(tail -5 "$WORK/launch.out")"
-grep -q "cannot create the run folder '$WORK/ro/run/logs'" "$WORK/launch.out" || fail "launch.sh did not name the folder: $(tail -5 "$WORK/launch.out")"
+grep -q "cannot create run folder '$WORK/ro/run'" "$WORK/launch.out" || fail "launch.sh did not name the folder: $(tail -5 "$WORK/launch.out")"
 ! grep -q "ground station exited" "$WORK/launch.out" || fail "launch.sh started the participants anyway: $(tail -5 "$WORK/launch.out")"
 pass "every participant and launch.sh stop with exit 2 naming the read-only folder and the OS error"
