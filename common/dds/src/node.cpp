@@ -137,14 +137,32 @@ std::optional<NodeOptions> parse_node_options(int argc, char** argv, Role role, 
   return o;
 }
 
-void raise_thread_priority(int priority, spdlog::logger& log) {
+void raise_process_priority(int priority, spdlog::logger& log) {
   if (priority <= 0) return;
   sched_param sp{};
   sp.sched_priority = priority;
-  if (const int e = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp); e != 0) {
-    log.warn("cannot use SCHED_FIFO priority {} ({}); running with normal scheduling", priority, std::strerror(e));
+  // Every thread that exists now (Fast DDS's, the signal thread, this one); threads created later inherit it.
+  int done = 0, failed = 0, first_error = 0;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator("/proc/self/task", ec)) {
+    const pid_t tid = static_cast<pid_t>(std::strtol(e.path().filename().c_str(), nullptr, 10));
+    if (tid <= 0) continue;
+    if (sched_setscheduler(tid, SCHED_FIFO, &sp) == 0) {
+      ++done;
+    } else if (errno != ESRCH) {  // a thread that ended meanwhile is no failure
+      if (failed++ == 0) first_error = errno;
+    }
+  }
+  if (ec || done == 0) {
+    // No /proc: at least this thread, and what it creates.
+    if (const int e = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp); e != 0) first_error = e, failed = 1;
+    else done = 1, failed = 0;
+  }
+  if (failed > 0) {
+    log.warn("cannot use SCHED_FIFO priority {} ({}); running with normal scheduling", priority,
+             std::strerror(first_error));
   } else {
-    log.info("threads at SCHED_FIFO priority {}", priority);
+    log.info("threads at SCHED_FIFO priority {} ({} threads)", priority, done);
   }
 }
 

@@ -150,12 +150,14 @@ std::string SteppingNode::check_abort_locked(bool lost_peers_end_the_run) const 
 JoinResult SteppingNode::join_locked(std::unique_lock<std::mutex>& lk) {
   JoinResult join = join_run(*session_, sync_, lk, [this] { return endpoints_matched(); }, hash_,
                              opts_.join_timeout_s, log_);
-  if (!join.ok && join.refused) {
-    log_.error("{}", join.error);  // not our run: publish nothing more (no RUN_ABORT into it)
-  } else if (!join.ok) {
+  if (!join.ok) {
     log_.error("{}", join.error);
-    finish_run(*session_, sync_, lk, false, join.error, stats_, 0.0, opts_.resend_interval_s, {}, log_);
-  } else if (opts_.mode == Mode::kLockstep) {
+    // Not our run (refused): publish nothing more, no RUN_ABORT into it.
+    if (!join.refused) finish_run(*session_, sync_, lk, false, join.error, stats_, 0.0, opts_.resend_interval_s, {}, log_);
+    return join;
+  }
+  raise_process_priority(opts_.rt_priority, log_);  // our run: from here on at real-time priority
+  if (opts_.mode == Mode::kLockstep) {
     log_.info("run {} started (lockstep, {} steps)", join.run_id, scenario_.steps());
   } else {
     log_.info("run {} started (real time, {} steps of {} s)", join.run_id, scenario_.steps(),

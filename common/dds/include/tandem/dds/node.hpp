@@ -65,12 +65,15 @@ struct NodeOptions {
 std::optional<NodeOptions> parse_node_options(int argc, char** argv, Role role, const std::string& usage,
                                               int* exit_code);
 
-/// Puts the calling thread — and so every thread it creates afterwards — under SCHED_FIFO `priority` (1..99);
-/// logs and goes on without it when not permitted; 0 leaves it alone. Call it first in main. Lockstep: the
+/// Puts every thread of this process — and so every thread they create afterwards — under SCHED_FIFO
+/// `priority` (1..99); logs and goes on without it when not permitted; 0 leaves them alone. Lockstep: the
 /// participants' threads run until they block, so a write to several readers is not preempted half-way by
 /// each woken reader (fewer context switches per step); real time: a period is not delayed by ordinary load.
 /// Nothing in the nodes busy-waits, and the kernel's real-time throttling still leaves time to others.
-void raise_thread_priority(int priority, spdlog::logger& log);
+/// Called once the node has joined its run, not at start-up: a participant that starts on a domain (and a CPU)
+/// where another run goes on, and leaves because its role is held, then never competes at real-time priority
+/// with that run's participants while it creates its DDS participant (which took them past their lease).
+void raise_process_priority(int priority, spdlog::logger& log);
 
 /// Age [s] of an input sample of step `sample_step` used at step `step` (never negative: the processes'
 /// clocks start a fraction of a period apart).
@@ -262,8 +265,6 @@ int participant_main(int argc, char** argv, Role role, const std::string& name, 
     return 2;
   }
   if (!scenario.defaults_used.empty()) log->info("defaults used for keys the scenario omits: {}", io::join_keys(scenario.defaults_used));
-  // Before any thread exists: the signal thread and Fast DDS's threads inherit the policy.
-  raise_thread_priority(opts->rt_priority, *log);
   NodeSync sync;
   SignalWatcher signals([&](int) {
     sync.interrupted.store(true);
