@@ -12,34 +12,11 @@
 
 #include "tandem/io/run_folder.hpp"
 
+#include "temp_dir.hpp"
+
 using namespace tandem;
+using tandem::test_support::TempDir;
 namespace fs = std::filesystem;
-
-namespace {
-
-class TempDir {
- public:
-  TempDir() {
-    static std::atomic<int> counter{0};
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::temp_directory_path() / ("tandem_runfolder_" + std::string(info->name()) + "_" +
-                                         std::to_string(::getpid()) + "_" + std::to_string(counter++));
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
-
-}  // namespace
 
 TEST(RunFolder, SecondClaimOfALockedFolderIsRefused) {
   TempDir d;
