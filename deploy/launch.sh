@@ -104,7 +104,20 @@ note_shm() {
 # for a moment, so a group is removed only when no live process holds (open or mapped) any file of it: a port
 # of another run on the domain (mapped by its listener) is never touched, nor its semaphore.
 shm_group() { local b=${1#/dev/shm/}; b=${b#sem.}; b=${b%_mutex}; b=${b%_el}; b=${b%_sl}; echo "$b"; }
+# The unicast port segments of each participant follow from the domain and the participant id it logged
+# ("participant id N": fastrtps_port<7400 + 250 domain + 10 + 2 N> and the next one): noted from its log too, so
+# that a participant that ended between two looks at /proc still has its ports removed.
+note_ports() {
+  local n id base=$((7400 + 250 * domain))
+  for n in "${names[@]}"; do
+    id=$(grep -m1 -oE "participant id [0-9]+" "$logs/$n.out" "$logs/$n.log" 2>/dev/null | head -n 1 | grep -oE "[0-9]+$")
+    [ -n "$id" ] || continue
+    shm_files[/dev/shm/fastrtps_port$((base + 10 + 2 * id))]=1
+    shm_files[/dev/shm/fastrtps_port$((base + 11 + 2 * id))]=1
+  done
+}
 remove_shm() {
+  note_ports
   [ ${#shm_files[@]} -gt 0 ] || return 0
   local -A held=() groups=()
   local f g

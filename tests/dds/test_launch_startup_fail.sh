@@ -23,9 +23,12 @@ grep -q "tandem-tool-uav exited with status 3: tandem-tool-uav: refusing to star
   fail "launch.sh did not name the participant, its status and its last line: $(tail -5 "$WORK/launch.out")"
 gs_log="$WORK/run/logs/tandem-ground-station.log"
 ! grep -q "timed out" "$gs_log" "$WORK/launch.out" || fail "the ground station waited out its join timeout: $(grep "timed out" "$gs_log" "$WORK/launch.out")"
-# Stopped while it waited: by launch.sh's SIGTERM, or by a peer's report of the same stop.
-grep -Eq "interrupted while waiting for the participants|gave up: interrupted before the run started" "$gs_log" ||
-  fail "the ground station was not stopped while waiting: $(tail -3 "$gs_log")"
+# Stopped while it waited: by launch.sh's SIGTERM (logged, or — when it came before the ground station had set
+# up its logger and signal handling, on a loaded machine — by the signal itself: status 143), or by a peer's
+# report of the same stop.
+grep -Eq "interrupted while waiting for the participants|gave up: interrupted before the run started" "$gs_log" 2>/dev/null ||
+  grep -q "ground station exited with status 143" "$WORK/launch.out" ||
+  fail "the ground station was not stopped while waiting: $(tail -3 "$gs_log" 2>&1; tail -3 "$WORK/launch.out")"
 for n in tandem-base-uav tandem-cable-sim; do
   grep -Eq "interrupted|stopped the run before it started" "$WORK/run/logs/$n.log" || fail "$n was not stopped: $(tail -2 "$WORK/run/logs/$n.log")"
 done
