@@ -11,6 +11,7 @@ if(TANDEM_UNIT_TESTS)
 endif()
 
 add_subdirectory(integration)
+add_subdirectory(ground_station)
 if(TANDEM_BUILD_DDS)
   add_subdirectory(dds)
   add_subdirectory(netns)
