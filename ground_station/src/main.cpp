@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "command_server.hpp"
-#include "ground_station.hpp"
+#include "station_node.hpp"
 #include "tandem/io/scenario_yaml.hpp"
 
 namespace {
@@ -84,7 +84,7 @@ int main(int argc, char** argv) {
     sync.cv.notify_all();
   });
   try {
-    gs::GroundStation station(*opts, scenario, sync, *log, overwrite);
+    gs::StationNode station(*opts, scenario, sync, *log, overwrite);
     auto submit = [&station](const std::string& line, const std::function<void(const std::string&)>& reply) {
       station.submit(line, reply);
     };

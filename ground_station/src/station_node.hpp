@@ -1,15 +1,17 @@
 #pragma once
-/// @file ground_station.hpp
-/// tandem-ground-station: waits for the three other participants, checks they run the same scenario,
-/// starts the run, records every step topic into a run folder with io::RunRecorder (the same files as
-/// tandem-sim), takes operator commands and reports their acknowledgements, stops the run and writes
-/// summary.json and tracking.png.
+/// @file station_node.hpp
+/// tandem-ground-station's DDS node: waits for the three other participants, checks they run the same scenario,
+/// starts (or, in real time, rejoins) the run, files every step topic into the station logic's step assembly
+/// and records what it releases into a run folder with io::RunRecorder (the same files as tandem-sim), raises
+/// the stream alarms, takes operator commands and reports their acknowledgements, stops the run and writes
+/// summary.json and tracking.png. What it decides lives in tandem_station_logic (step_assembly.hpp,
+/// stream_alarms.hpp, run_report.hpp, station_folder.hpp); this class holds the endpoints and the threads.
+#include <chrono>
 #include <functional>
 #include <map>
 #include <memory>
 #include <optional>
 #include <string>
-#include <vector>
 
 #include <nlohmann/json.hpp>
 #include <spdlog/logger.h>
@@ -18,6 +20,9 @@
 #include "commands.hpp"
 #include "tandem/dds/node.hpp"
 #include "tandem/dds/validate.hpp"
+#include "tandem/ground_station/run_report.hpp"
+#include "tandem/ground_station/step_assembly.hpp"
+#include "tandem/ground_station/stream_alarms.hpp"
 #include "tandem/io/recorder.hpp"
 #include "tandem/io/run_folder.hpp"
 
@@ -26,17 +31,17 @@ namespace tandem::ground_station {
 /// Where a command's answers go (stdout, a TCP connection). Called from any thread.
 using Reply = std::function<void(const std::string&)>;
 
-class GroundStation {
+class StationNode {
  public:
   /// overwrite: a run folder that already holds a run's outputs is written over (else refused).
-  GroundStation(const dds::NodeOptions& opts, const core::Scenario& scenario, dds::NodeSync& sync, spdlog::logger& log,
-                bool overwrite = false);
-  ~GroundStation();
-  GroundStation(const GroundStation&) = delete;
-  GroundStation& operator=(const GroundStation&) = delete;
+  StationNode(const dds::NodeOptions& opts, const core::Scenario& scenario, dds::NodeSync& sync, spdlog::logger& log,
+              bool overwrite = false);
+  ~StationNode();
+  StationNode(const StationNode&) = delete;
+  StationNode& operator=(const StationNode&) = delete;
 
   /// The whole run; returns the exit status (0: completed, 1: failed, a failed write included, 2: run folder
-  /// refused).
+  /// refused or a run in progress that is not this station's).
   int run();
 
   /// One operator line (any thread): parsed, published with a fresh command id; `reply` gets the immediate
@@ -44,48 +49,36 @@ class GroundStation {
   void submit(const std::string& line, const Reply& reply);
 
  private:
-  struct Partial {
-    std::optional<core::VehicleSample> tool, base;
-    std::optional<core::CableSample> cable;
-    std::optional<core::ToolTelemetry> telemetry;
-    bool complete() const { return tool && base && cable && telemetry; }
-  };
   struct SentCommand {
     std::string text;
     std::string responder;
     Reply reply;
   };
   enum class Phase { kWaiting, kRunning, kOver };
-  /// Real time: one input stream, for the alarms (a stream that stops) and for the partial records.
-  enum Stream { kBaseState = 0, kToolState, kCableState, kTelemetry, kStreams };
-  struct Alarm {
-    Stream stream;
-    std::int64_t raised_at_step;
-    std::string detail;
-    std::optional<std::int64_t> cleared_at_step;
-  };
 
+  // station_node.cpp: the endpoints' callbacks (validate, file, notify).
   void on_vehicle(const msg::VehicleState& m, core::VehicleId topic_vehicle);
   void on_cable(const msg::CableState& m);
   void on_telemetry(const msg::ToolTelemetry& m);
   void on_ack(const msg::CommandAck& m);
-  /// Stores one part of step `step`'s record (lock held); returns true if the next record is now complete.
-  template <class T>
-  bool store_locked(Stream stream, std::int64_t step, std::optional<T> Partial::*field, const T& value);
+  /// A validated sample (verdict v) filed by `file` under the lock: counts what is dropped or not kept, and
+  /// wakes the run thread when the next step is complete.
+  void take(dds::Verdict v, const std::function<Filed()>& file);
   bool endpoints_matched() const;
+
+  // station_run.cpp: the run's phases, on the run thread.
   std::string wait_for_peers(std::unique_lock<std::mutex>& lk);
-  std::string record(std::unique_lock<std::mutex>& lk, bool* operator_stop);
-  /// Real time: raises or clears the alarm of each stream at step `now_step` (the wall clock's step).
-  void update_alarms_locked(std::int64_t now_step);
-  /// Locks the --out folder before the run starts, and refuses it when it holds a run that cannot be this
-  /// ground station's own (sets folder_refused_).
-  std::string claim_out_folder();
-  /// Opens the run folder: a new one, or (rejoining) the one the previous ground station left, continued.
-  /// A refused folder sets folder_refused_.
+  /// Opens the run folder (new, or rejoining the one the previous ground station left); sets folder_refused_.
   std::string open_recorder();
-  std::string missing_for_locked(std::int64_t step) const;
+  /// Submits each line of --commands FILE, its answers printed with FILE:LINE; false if it cannot be read.
+  bool submit_commands_file();
+  std::string record(std::unique_lock<std::mutex>& lk, bool* operator_stop);
+  /// Real time: raises or clears the stream alarms at step now_step (the newest step of any stream).
+  void update_alarms_locked(std::int64_t now_step);
   void gather_reports(std::unique_lock<std::mutex>& lk);
-  nlohmann::json extras_locked(bool ok, const std::string& error, bool operator_stop) const;
+  ReportInputs report_inputs_locked(bool ok, const std::string& error, bool operator_stop) const;
+  /// Summary, figure and console report after the run; returns the exit status.
+  int finish(bool ok, const std::string& error, const nlohmann::json& extra);
 
   dds::NodeOptions opts_;
   core::Scenario scenario_;
@@ -106,21 +99,15 @@ class GroundStation {
   bool foreign_run_{false};  // wait_for_peers found a run in progress that is not this station's (exit 2)
   std::int64_t resumed_rows_{0};  // steps already on disk in the continued run folder
   std::int64_t joined_at_step_{0};  // first step this ground station could see (rejoining: the clock's step then)
-  std::chrono::steady_clock::time_point t0_{};
-  std::int64_t start_ns_{0};  // the run's start time, system clock [ns]  // when step 0 ran (real time: the run's start time)
+  std::int64_t start_ns_{0};  // when step 0 runs, system clock [ns] (real time: the run's start instant)
 
   // Guarded by sync_.mu:
   Phase phase_{Phase::kWaiting};
-  std::map<std::int64_t, Partial> partial_;
-  std::int64_t next_{0};  // next step to record (written by the run thread only)
+  StepAssembler assembly_;
+  StreamAlarms alarms_;
   std::int64_t reported_{0};  // progress last published (run thread only)
-  double latest_t_s_{0.0};
   bool stop_requested_{false};
   dds::DropCounts drops_;
-  std::int64_t last_step_[kStreams]{-1, -1, -1, -1};  // newest step seen per stream
-  std::vector<Alarm> alarms_;
-  std::int64_t missing_steps_{0};     // real time: steps of which nothing arrived (e.g. while restarting)
-  std::int64_t estimated_steps_{0};   // recorded steps the tool flew on the catenary estimate
   std::uint64_t next_command_id_{0};
   std::map<std::uint64_t, SentCommand> commands_;
   CommandLog command_log_;  // summary.json "commands"

@@ -1,0 +1,219 @@
+#include "station_node.hpp"
+
+#include "tandem/dds/convert.hpp"
+#include "tandem/io/scenario_yaml.hpp"
+
+namespace tandem::ground_station {
+
+namespace td = tandem::dds;
+
+StationNode::StationNode(const td::NodeOptions& opts, const core::Scenario& scenario, td::NodeSync& sync,
+                         spdlog::logger& log, bool overwrite)
+    : opts_(opts),
+      scenario_(scenario),
+      hash_(io::scenario_hash(scenario)),
+      sync_(sync),
+      log_(log),
+      overwrite_(overwrite),
+      // Real time: a step is recorded once complete, or with what arrived once every stream is 2 x stale-after past it.
+      assembly_({scenario.steps(), opts.mode == td::Mode::kRealtime, margin_steps(2.0 * opts.stale_after_s, scenario.control_period_s)}),
+      alarms_(margin_steps(opts.stale_after_s, scenario.control_period_s)) {
+  limits_ = td::sample_limits(scenario);
+  td::ParticipantConfig cfg;
+  cfg.name = td::participant_name(td::Role::kGroundStation);
+  cfg.domain = opts.domain;
+  cfg.role_slot = static_cast<int>(td::Role::kGroundStation);
+  cfg.profile_file = opts.dds_profile;
+  cfg.security_dir = opts.security_dir;
+  cfg.security_role = td::security_role(td::Role::kGroundStation);
+  participant_ = std::make_unique<td::Participant>(cfg);
+  log_.info("DDS participant '{}' on domain {}; QoS: {}", cfg.name, cfg.domain, participant_->qos_origin());
+  session_ = std::make_unique<td::Session>(*participant_, td::Role::kGroundStation, sync_.mu, sync_.cv, log_);
+  session_->set_identity(hash_, opts.mode, "");
+  trajectory_writer_ = std::make_unique<td::Writer<msg::TrajectoryCommandPubSubType>>(
+      *participant_, td::kTrajectoryCommandTopic, td::command_writer_qos());
+  disturbance_writer_ = std::make_unique<td::Writer<msg::DisturbanceCommandPubSubType>>(
+      *participant_, td::kDisturbanceCommandTopic, td::command_writer_qos());
+  // The recorder reads the step topics RELIABLE: every step reaches the CSV files.
+  // One topic per vehicle (security grants are per topic); a sample whose id disagrees with its topic is dropped.
+  vehicle_reader_ = std::make_unique<td::Reader<msg::VehicleStatePubSubType>>(
+      *participant_, td::kVehicleStateBaseTopic, td::step_reader_qos(true),
+      [this](const msg::VehicleState& m) { on_vehicle(m, core::VehicleId::kBase); });
+  tool_vehicle_reader_ = std::make_unique<td::Reader<msg::VehicleStatePubSubType>>(
+      *participant_, td::kVehicleStateToolTopic, td::step_reader_qos(true),
+      [this](const msg::VehicleState& m) { on_vehicle(m, core::VehicleId::kTool); });
+  cable_reader_ = std::make_unique<td::Reader<msg::CableStatePubSubType>>(
+      *participant_, td::kCableStateTopic, td::step_reader_qos(true), [this](const msg::CableState& m) { on_cable(m); });
+  telemetry_reader_ = std::make_unique<td::Reader<msg::ToolTelemetryPubSubType>>(
+      *participant_, td::kToolTelemetryTopic, td::step_reader_qos(true),
+      [this](const msg::ToolTelemetry& m) { on_telemetry(m); });
+  ack_reader_ = std::make_unique<td::Reader<msg::CommandAckPubSubType>>(
+      *participant_, td::kCommandAckTopic, td::command_reader_qos(), [this](const msg::CommandAck& m) { on_ack(m); });
+}
+
+StationNode::~StationNode() {
+  ack_reader_.reset();
+  telemetry_reader_.reset();
+  cable_reader_.reset();
+  tool_vehicle_reader_.reset();
+  vehicle_reader_.reset();
+  disturbance_writer_.reset();
+  trajectory_writer_.reset();
+  session_.reset();
+  participant_.reset();
+}
+
+// ---- DDS callbacks: validate, store, notify ----
+
+void StationNode::take(td::Verdict v, const std::function<Filed()>& file) {
+  bool wake = false;
+  {
+    std::lock_guard<std::mutex> lk(sync_.mu);
+    if (v != td::Verdict::kOk) {
+      drops_.count(v);
+      return;
+    }
+    const Filed f = file();
+    if (f == Filed::kDuplicate) ++drops_.duplicate;  // already recorded (a lockstep resend), or held
+    if (f == Filed::kAhead) ++drops_.ahead;
+    wake = f == Filed::kCompletesNext;
+  }
+  if (wake) sync_.cv.notify_all();  // the recorder's next step is complete
+}
+
+void StationNode::on_vehicle(const msg::VehicleState& m, core::VehicleId topic_vehicle) {
+  const core::VehicleSample s = td::from_msg(m);
+  // check() drops a sample whose vehicle id is not its topic's (kBadId).
+  const td::Verdict v = m.vehicle_id() != static_cast<std::uint8_t>(topic_vehicle) ? td::Verdict::kBadId
+                                                                                     : td::check(s, topic_vehicle, limits_);
+  take(v, [&] { return topic_vehicle == core::VehicleId::kBase ? assembly_.file_base(s) : assembly_.file_tool(s); });
+}
+
+void StationNode::on_cable(const msg::CableState& m) {
+  core::CableSample s;
+  td::from_msg(m, s);
+  take(td::check(s, limits_), [&] { return assembly_.file_cable(s); });
+}
+
+void StationNode::on_telemetry(const msg::ToolTelemetry& m) {
+  const core::ToolTelemetry t = td::from_msg(m);
+  take(td::check(t, limits_), [&] { return assembly_.file_telemetry(t); });
+}
+
+void StationNode::on_ack(const msg::CommandAck& m) {
+  const auto role = static_cast<td::Role>(m.responder_role());
+  const std::string who = m.responder_role() <= 3 ? td::participant_name(role) : "unknown participant";
+  std::string text = "ack " + std::to_string(m.command_id()) + ": " + (m.accepted() ? "accepted" : "refused") +
+                     " by " + who + " at step " + std::to_string(m.step());
+  if (!m.accepted()) text += ": " + m.reason().to_string();
+  Reply reply;
+  {
+    std::lock_guard<std::mutex> lk(sync_.mu);
+    auto it = commands_.find(m.command_id());
+    if (it == commands_.end()) {
+      log_.warn("acknowledgement for unknown command {} from {}", m.command_id(), who);
+      return;
+    }
+    command_log_.acked(m.command_id(), {{"accepted", m.accepted()}, {"reason", m.reason().to_string()}, {"by", who},
+                                        {"step", m.step()}, {"t_s", m.t_s()}});
+    reply = it->second.reply;
+  }
+  log_.info("{}", text);
+  if (reply) reply(text);
+}
+
+// ---- operator commands ----
+
+void StationNode::submit(const std::string& line, const Reply& reply) {
+  const ParseResult p = parse_command(line, limits_.commands);
+  if (!p.error.empty()) {
+    reply("error: " + p.error);
+    return;
+  }
+  if (!p.command) return;
+  const Command& c = *p.command;
+  if (std::holds_alternative<HelpCommand>(c)) {
+    reply(kCommandHelp);
+    return;
+  }
+  std::unique_lock<std::mutex> lk(sync_.mu);
+  if (std::holds_alternative<StatusCommand>(c)) {
+    const std::int64_t next = assembly_.next();
+    const Phase ph = phase_;
+    lk.unlock();
+    reply(std::string(ph == Phase::kWaiting ? "waiting for the participants" : ph == Phase::kRunning ? "running" : "over") +
+          ": " + std::to_string(next) + " of " + std::to_string(scenario_.steps()) + " steps recorded");
+    return;
+  }
+  if (phase_ == Phase::kOver) {
+    lk.unlock();
+    reply("error: the run is over");
+    return;
+  }
+  if (std::holds_alternative<StopCommand>(c)) {
+    stop_requested_ = true;
+    lk.unlock();
+    sync_.cv.notify_all();
+    reply("stopping the run");
+    return;
+  }
+  const std::uint64_t id = ++next_command_id_;
+  const std::int64_t step = assembly_.next() > 0 ? assembly_.next() - 1 : 0;
+  const double t_s = assembly_.latest_t_s();
+  SentCommand sent;
+  sent.reply = reply;
+  bool ok = false;
+  if (const auto* t = std::get_if<core::TrajectoryCommand>(&c)) {
+    core::TrajectoryCommand cmd = *t;
+    cmd.command_id = id;
+    if (cmd.waypoints.size() > td::kMaxWaypoints) {
+      lk.unlock();
+      reply("error: at most " + std::to_string(td::kMaxWaypoints) + " waypoints per command");
+      return;
+    }
+    sent.text = describe(c);
+    sent.responder = td::participant_name(td::Role::kTool);
+    msg::TrajectoryCommand m;
+    td::to_msg(cmd, m);
+    m.step(step);
+    m.t_s(t_s);
+    commands_[id] = sent;
+    command_log_.open(id);
+    lk.unlock();
+    ok = trajectory_writer_->matched() > 0 && trajectory_writer_->write(m);
+  } else if (const auto* d = std::get_if<DisturbanceRequest>(&c)) {
+    DisturbanceRequest req = *d;
+    req.cmd.command_id = id;
+    if (!req.start_given) req.cmd.disturbance.start_s = t_s;
+    sent.text = describe(Command{req});
+    sent.responder = td::participant_name(td::Role::kBase);
+    msg::DisturbanceCommand m;
+    td::to_msg(req.cmd, m);
+    m.step(step);
+    m.t_s(t_s);
+    commands_[id] = sent;
+    command_log_.open(id);
+    lk.unlock();
+    ok = disturbance_writer_->matched() > 0 && disturbance_writer_->write(m);
+  }
+  lk.lock();
+  auto& entry = commands_[id];
+  // The acknowledgement may already be in (the responder was faster than this thread): kept, not overwritten.
+  command_log_.sent(id, entry.text, step, ok);
+  lk.unlock();
+  if (ok) {
+    log_.info("command {} sent to {}: {}", id, entry.responder, entry.text);
+    reply("command " + std::to_string(id) + " sent to " + entry.responder + ": " + entry.text);
+  } else {
+    reply("error: command " + std::to_string(id) + " not delivered: " + entry.responder + " is not connected");
+  }
+}
+
+bool StationNode::endpoints_matched() const {
+  // The run-control writer too: RUN_START must not go out before every peer's reader has matched it (under
+  // loss, discovery of one endpoint can lag the others by a builtin heartbeat period, seconds).
+  return session_->control_readers() >= 3 && vehicle_reader_->matched() >= 1 && tool_vehicle_reader_->matched() >= 1 && cable_reader_->matched() >= 1 && telemetry_reader_->matched() >= 1 &&
+         ack_reader_->matched() >= 2 && trajectory_writer_->matched() >= 1 && disturbance_writer_->matched() >= 1;
+}
+
+}  // namespace tandem::ground_station
