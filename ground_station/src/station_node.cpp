@@ -160,8 +160,15 @@ void StationNode::submit(const std::string& line, const Reply& reply) {
   const std::uint64_t id = ++next_command_id_;
   const std::int64_t step = assembly_.next() > 0 ? assembly_.next() - 1 : 0;
   const double t_s = assembly_.latest_t_s();
-  SentCommand sent;
-  sent.reply = reply;
+  // Stamped with the station's step, noted (so that its acknowledgement is taken), published without the lock.
+  auto publish = [&](auto& writer, auto& m, const char* responder, std::string text) {
+    m.step(step);
+    m.t_s(t_s);
+    commands_[id] = SentCommand{std::move(text), responder, reply};
+    command_log_.open(id);
+    lk.unlock();
+    return writer.matched() > 0 && writer.write(m);
+  };
   bool ok = false;
   if (const auto* t = std::get_if<core::TrajectoryCommand>(&c)) {
     core::TrajectoryCommand cmd = *t;
@@ -171,30 +178,16 @@ void StationNode::submit(const std::string& line, const Reply& reply) {
       reply("error: at most " + std::to_string(td::kMaxWaypoints) + " waypoints per command");
       return;
     }
-    sent.text = describe(c);
-    sent.responder = td::participant_name(td::Role::kTool);
     msg::TrajectoryCommand m;
     td::to_msg(cmd, m);
-    m.step(step);
-    m.t_s(t_s);
-    commands_[id] = sent;
-    command_log_.open(id);
-    lk.unlock();
-    ok = trajectory_writer_->matched() > 0 && trajectory_writer_->write(m);
+    ok = publish(*trajectory_writer_, m, td::participant_name(td::Role::kTool), describe(c));
   } else if (const auto* d = std::get_if<DisturbanceRequest>(&c)) {
     DisturbanceRequest req = *d;
     req.cmd.command_id = id;
     if (!req.start_given) req.cmd.disturbance.start_s = t_s;
-    sent.text = describe(Command{req});
-    sent.responder = td::participant_name(td::Role::kBase);
     msg::DisturbanceCommand m;
     td::to_msg(req.cmd, m);
-    m.step(step);
-    m.t_s(t_s);
-    commands_[id] = sent;
-    command_log_.open(id);
-    lk.unlock();
-    ok = disturbance_writer_->matched() > 0 && disturbance_writer_->write(m);
+    ok = publish(*disturbance_writer_, m, td::participant_name(td::Role::kBase), describe(Command{req}));
   }
   lk.lock();
   auto& entry = commands_[id];
