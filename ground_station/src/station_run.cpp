@@ -4,10 +4,12 @@
 #include <chrono>
 #include <cstdio>
 #include <ctime>
+#include <filesystem>
 #include <fstream>
 
 #include "station_node.hpp"
 #include "tandem/ground_station/station_folder.hpp"
+#include "tandem/io/run_folder.hpp"
 
 namespace tandem::ground_station {
 
@@ -239,6 +241,14 @@ ReportInputs StationNode::report_inputs_locked(bool ok, const std::string& error
 }
 
 std::string StationNode::open_recorder() {
+  if (dir_.empty()) {
+    try {
+      dir_ = io::make_unique_run_folder("runs", "");
+    } catch (const std::exception& e) {
+      folder_refused_ = true;  // a folder that cannot be created: a configuration error
+      return e.what();
+    }
+  }
   const RunInfo info{run_id_, scenario_.name, hash_, td::to_string(opts_.mode), start_ns_};
   OpenedFolder f = open_station_folder(dir_, scenario_, info, rejoin_.has_value(), overwrite_, &folder_lock_);
   folder_refused_ = f.refused;
@@ -262,7 +272,30 @@ bool StationNode::submit_commands_file() {
   return true;
 }
 
+namespace {
+// A commands file is read whole before the start: bounded like a scenario file, checked before anything joins.
+constexpr std::uintmax_t kMaxCommandsFileBytes = 1024 * 1024;
+
+std::string check_commands_file(const std::string& path) {
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (ec) return "cannot read commands file '" + path + "': " + ec.message();
+  if (size > kMaxCommandsFileBytes)
+    return "commands file '" + path + "' of " + std::to_string(size) + " bytes: at most " +
+           std::to_string(kMaxCommandsFileBytes) + " (1 MiB)";
+  if (!std::ifstream(path)) return "cannot read commands file '" + path + "'";
+  return "";
+}
+}  // namespace
+
 int StationNode::run() {
+  if (!opts_.commands_file.empty()) {
+    if (const std::string why = check_commands_file(opts_.commands_file); !why.empty()) {
+      log_.error("{}", why);
+      std::fprintf(stderr, "tandem-ground-station: %s\n", why.c_str());
+      return 2;  // a configuration error, found before this station takes part in anything
+    }
+  }
   if (!opts_.out_dir.empty()) {  // the default folder is named by the run id, claimed once it is known
     const FolderResult claim =
         claim_station_folder(opts_.out_dir, opts_.mode == td::Mode::kRealtime, overwrite_, &folder_lock_);
@@ -289,7 +322,7 @@ int StationNode::run() {
   session_->lock_peers();  // the peers accepted now are the run's
   controller_ = session_->peer(td::Role::kTool).last->controller().to_string();
   run_id_ = rejoin_ ? rejoin_->run_id().to_string() : timestamp_run_id();
-  dir_ = opts_.out_dir.empty() ? std::filesystem::path("runs") / run_id_ : std::filesystem::path(opts_.out_dir);
+  dir_ = opts_.out_dir;  // without --out: a new folder, unique even for stations started in the same second
   // Real time: step 0 runs at the same instant everywhere, a little after the start reaches everyone.
   start_ns_ = rejoin_ ? rejoin_->start_time_ns()
                       : td::system_now_ns() + (opts_.mode == td::Mode::kRealtime ? 100'000'000 : 0);
