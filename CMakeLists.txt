@@ -27,6 +27,7 @@ if(TANDEM_BUILD_DDS)
   find_package(Boost REQUIRED)
   add_subdirectory(idl)
   add_subdirectory(common/dds)
+  add_subdirectory(common/app)
 endif()
 
 add_subdirectory(common/core)

@@ -16,7 +16,7 @@ namespace tandem::base_uav {
 class BaseNode : private dds::SteppingNode {
  public:
   /// Creates the participant and endpoints. Throws std::runtime_error / std::invalid_argument.
-  BaseNode(const dds::NodeOptions& opts, const core::Scenario& scenario, dds::NodeSync& sync, spdlog::logger& log);
+  BaseNode(const dds::NodeConfig& opts, const core::Scenario& scenario, dds::NodeSync& sync, spdlog::logger& log);
   ~BaseNode() override;
   /// Runs until the end of the run; returns the exit status (0 ok, 1 failed).
   int run();

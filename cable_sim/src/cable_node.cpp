@@ -19,7 +19,7 @@ const core::Scenario& fits_cable_state(const core::Scenario& scenario) {
 
 }  // namespace
 
-CableNode::CableNode(const td::NodeOptions& opts, const core::Scenario& scenario, td::NodeSync& sync, spdlog::logger& log)
+CableNode::CableNode(const td::NodeConfig& opts, const core::Scenario& scenario, td::NodeSync& sync, spdlog::logger& log)
     : SteppingNode(td::Role::kCable, opts, fits_cable_state(scenario), sync, log), logic_(scenario) {
   cable_writer_ = std::make_unique<td::Writer<msg::CableStatePubSubType>>(*participant_, td::kCableStateTopic,
                                                                           td::step_writer_qos());

@@ -14,7 +14,7 @@ namespace tandem::cable_sim {
 
 class CableNode : private dds::SteppingNode {
  public:
-  CableNode(const dds::NodeOptions& opts, const core::Scenario& scenario, dds::NodeSync& sync, spdlog::logger& log);
+  CableNode(const dds::NodeConfig& opts, const core::Scenario& scenario, dds::NodeSync& sync, spdlog::logger& log);
   ~CableNode() override;
   int run();
 

@@ -31,7 +31,7 @@ std::string timestamp_run_id() {
 
 }  // namespace
 
-GroundStation::GroundStation(const td::NodeOptions& opts, const core::Scenario& scenario, td::NodeSync& sync,
+GroundStation::GroundStation(const app::NodeOptions& opts, const core::Scenario& scenario, td::NodeSync& sync,
                              spdlog::logger& log, bool overwrite)
     : opts_(opts), scenario_(scenario), hash_(io::scenario_hash(scenario)), sync_(sync), log_(log), overwrite_(overwrite) {
   limits_ = td::sample_limits(scenario);

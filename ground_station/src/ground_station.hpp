@@ -16,6 +16,7 @@
 
 #include "command_log.hpp"
 #include "commands.hpp"
+#include "tandem/app/options.hpp"
 #include "tandem/dds/node.hpp"
 #include "tandem/dds/validate.hpp"
 #include "tandem/io/recorder.hpp"
@@ -29,7 +30,7 @@ using Reply = std::function<void(const std::string&)>;
 class GroundStation {
  public:
   /// overwrite: a run folder that already holds a run's outputs is written over (else refused).
-  GroundStation(const dds::NodeOptions& opts, const core::Scenario& scenario, dds::NodeSync& sync, spdlog::logger& log,
+  GroundStation(const app::NodeOptions& opts, const core::Scenario& scenario, dds::NodeSync& sync, spdlog::logger& log,
                 bool overwrite = false);
   ~GroundStation();
   GroundStation(const GroundStation&) = delete;
@@ -87,7 +88,7 @@ class GroundStation {
   void gather_reports(std::unique_lock<std::mutex>& lk);
   nlohmann::json extras_locked(bool ok, const std::string& error, bool operator_stop) const;
 
-  dds::NodeOptions opts_;
+  app::NodeOptions opts_;
   core::Scenario scenario_;
   std::string hash_;
   dds::NodeSync& sync_;

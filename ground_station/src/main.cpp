@@ -6,7 +6,7 @@
 
 #include "command_server.hpp"
 #include "ground_station.hpp"
-#include "tandem/io/scenario_yaml.hpp"
+#include "tandem/app/process.hpp"
 
 namespace {
 constexpr const char* kUsage =
@@ -49,6 +49,7 @@ constexpr const char* kUsage =
 }
 
 int main(int argc, char** argv) {
+  namespace ta = tandem::app;
   namespace td = tandem::dds;
   namespace gs = tandem::ground_station;
   int code = 0;
@@ -60,26 +61,25 @@ int main(int argc, char** argv) {
     else args.push_back(argv[i]);
   }
   args.push_back(nullptr);
-  const auto opts =
-      td::parse_node_options(static_cast<int>(args.size()) - 1, args.data(), td::Role::kGroundStation, kUsage, &code);
+  auto opts =
+      ta::parse_node_options(static_cast<int>(args.size()) - 1, args.data(), td::Role::kGroundStation, kUsage, &code);
   if (!opts) return code;
   std::shared_ptr<spdlog::logger> log;
   try {
-    log = td::make_logger("tandem-ground-station", opts->log_dir);
+    log = ta::make_logger("tandem-ground-station", opts->log_dir);
   } catch (const std::exception& e) {
     std::cerr << "tandem-ground-station: " << e.what() << "\n";
     return 2;
   }
   tandem::core::Scenario scenario;
   try {
-    scenario = tandem::io::load_scenario(opts->scenario_path);
+    scenario = ta::load_scenario(&*opts, *log);
   } catch (const std::exception& e) {
     log->error("{}", e.what());
     return 2;
   }
-  if (!scenario.defaults_used.empty()) log->info("defaults used for keys the scenario omits: {}", tandem::io::join_keys(scenario.defaults_used));
   td::NodeSync sync;
-  td::SignalWatcher signals([&](int) {
+  ta::SignalWatcher signals([&](int) {
     sync.interrupted.store(true);
     sync.cv.notify_all();
   });

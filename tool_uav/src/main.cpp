@@ -1,9 +1,11 @@
 // tandem-tool-uav: the tool UAV as a DDS participant (see docs/ARCHITECTURE.md).
 #include "tool_node.hpp"
+#include "tandem/app/process.hpp"
 
 int main(int argc, char** argv) {
+  namespace ta = tandem::app;
   namespace td = tandem::dds;
-  const std::string usage = td::stepping_usage(
+  const std::string usage = ta::stepping_usage(
       td::Role::kTool,
       {.about = "The tool UAV of SCENARIO (plant and controller) as a DDS participant: publishes its VehicleState and\n"
                 "ToolTelemetry every step, reads the cable's CableState (plant) and the base's VehicleState (controller),\n"
@@ -12,8 +14,8 @@ int main(int argc, char** argv) {
        .own_options = "  --controller sf|ehgo    tracking controller (default: the scenario's tool.controller)\n",
        .stale_after = "a stream older than S s has stopped; without CableState the plant\n"
                       "                          holds the catenary force the controller cancels (0.05)\n"});
-  return td::participant_main(argc, argv, td::Role::kTool, "tandem-tool-uav", usage,
-                              [](const td::NodeOptions& opts, const tandem::core::Scenario& scenario, td::NodeSync& sync,
+  return ta::participant_main(argc, argv, td::Role::kTool, "tandem-tool-uav", usage,
+                              [](const ta::NodeOptions& opts, const tandem::core::Scenario& scenario, td::NodeSync& sync,
                                  spdlog::logger& log) {
                                 tandem::core::ControllerKind kind = scenario.tool.controller;
                                 if (opts.controller == "sf") kind = tandem::core::ControllerKind::kStateFeedback;

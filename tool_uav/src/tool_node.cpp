@@ -9,7 +9,7 @@ namespace tandem::tool_uav {
 namespace td = tandem::dds;
 using Clock = std::chrono::steady_clock;
 
-ToolNode::ToolNode(const td::NodeOptions& opts, const core::Scenario& scenario, core::ControllerKind kind,
+ToolNode::ToolNode(const td::NodeConfig& opts, const core::Scenario& scenario, core::ControllerKind kind,
                    td::NodeSync& sync, spdlog::logger& log)
     : SteppingNode(td::Role::kTool, opts, scenario, sync, log, core::to_string(kind)), logic_(scenario, kind) {
   state_writer_ = std::make_unique<td::Writer<msg::VehicleStatePubSubType>>(*participant_, td::kVehicleStateToolTopic,

@@ -18,7 +18,7 @@ namespace tandem::tool_uav {
 class ToolNode : private dds::SteppingNode {
  public:
   /// Creates the participant and endpoints. Throws std::runtime_error / std::invalid_argument.
-  ToolNode(const dds::NodeOptions& opts, const core::Scenario& scenario, core::ControllerKind kind, dds::NodeSync& sync,
+  ToolNode(const dds::NodeConfig& opts, const core::Scenario& scenario, core::ControllerKind kind, dds::NodeSync& sync,
            spdlog::logger& log);
   ~ToolNode() override;
   /// Runs until the end of the run; returns the exit status (0 ok, 1 failed).

@@ -7,36 +7,9 @@
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/steady_timer.hpp>
 
-#include "tandem/io/scenario_yaml.hpp"
-
 namespace tandem::dds {
 
 using Clock = std::chrono::steady_clock;
-
-std::string stepping_usage(Role role, const SteppingUsage& u) {
-  const std::string name = participant_name(role);
-  return "usage: " + name + " --scenario FILE [options]\n" +
-         "\n" + u.about +
-         "\n"
-         "options:\n"
-         "  --scenario FILE         scenario (YAML); all four participants must load the same one\n"
-         "  --domain N              DDS domain id (default 17)\n"
-         "  --mode lockstep|realtime  lockstep (default): step k+1 waits for the cable's forces of step k;\n"
-         "                          realtime: paced at the control period, latest samples used\n" +
-         u.own_options +
-         "  --log-dir DIR           also log to DIR/" + name + ".log\n" +
-         "  --dds-profile FILE      Fast DDS XML profile for the participant (else $TANDEM_DDS_PROFILE, else\n"
-         "                          shared memory only with a 1 s lease)\n"
-         "  --peer-timeout-s S      lockstep: a peer silent for S seconds stops the run with an error (default 2)\n"
-         "  --join-timeout-s S      give up waiting for the peers / the start after S seconds (default 30)\n"
-         "  --resend-interval-s S   lockstep: re-publish " + u.resent + " after S seconds without progress (0.002)\n" +
-         "  --stale-after-s S       real time: " + u.stale_after +
-         "  --rt-priority N         SCHED_FIFO priority of every thread of this process, 0 = normal scheduling\n"
-         "                          (default 20; without the permission it runs normally and says so). Lockstep:\n"
-         "                          a hand-off is not preempted half-way; real time: periods are kept under load\n"
-         "  --help                  this text\n"
-         "exit status: 0 run completed, 1 run failed, 2 bad command line or scenario\n";
-}
 
 Clock::duration to_period(double period_s) {
   return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period_s));
@@ -93,9 +66,9 @@ std::vector<Role> peers_of(Role self) {
 
 }  // namespace
 
-SteppingNode::SteppingNode(Role role, const NodeOptions& opts, const core::Scenario& scenario, NodeSync& sync,
+SteppingNode::SteppingNode(Role role, const NodeConfig& opts, const core::Scenario& scenario, NodeSync& sync,
                            spdlog::logger& log, const std::string& controller)
-    : opts_(opts), scenario_(scenario), sync_(sync), log_(log), hash_(io::scenario_hash(scenario)),
+    : opts_(opts), scenario_(scenario), sync_(sync), log_(log), hash_(opts.scenario_hash),
       peers_(peers_of(role)), flow_controlled_(role != Role::kCable) {
   limits_ = sample_limits(scenario);
   ParticipantConfig cfg;

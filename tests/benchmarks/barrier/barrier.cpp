@@ -46,7 +46,7 @@ struct Args {
   int domain{90};
   bool recorder{true};
   int nodes{11};
-  int rt_priority{20};  // as the nodes (tandem/dds/node.hpp raise_thread_priority); the recorder stays normal
+  int rt_priority{20};  // as the nodes (tandem/app/process.hpp raise_thread_priority); the recorder stays normal
   std::string dds_profile;
   std::string security_dir;
 };

@@ -1,12 +1,14 @@
 #pragma once
 /// @file node.hpp
-/// What the four executables share: command line, logging, signals, and the run-control session
-/// (announce / ready / start / stop / done over the RunControl topic, peer discovery and loss).
+/// What the four participants share on the wire: roles, the transport configuration, and the run-control
+/// session (announce / ready / start / stop / done over the RunControl topic, peer discovery and loss).
+/// The process shell around it (command line, logging, signals, priority) is tandem/app.
 #include <algorithm>
 #include <atomic>
 #include <condition_variable>
+#include <chrono>
+#include <cstdint>
 #include <functional>
-#include <iostream>
 #include <map>
 #include <set>
 #include <memory>
@@ -20,7 +22,6 @@
 
 #include "tandem/core/scenario.hpp"
 #include "tandem/dds/participant.hpp"
-#include "tandem/io/scenario_yaml.hpp"
 #include "tandemPubSubTypes.h"
 
 namespace tandem::dds {
@@ -37,13 +38,12 @@ std::string run_control_topic(Role r);
 enum class Mode { kLockstep, kRealtime };
 const char* to_string(Mode m);
 
-/// Command line shared by the four executables (each accepts the subset its usage lists).
-struct NodeOptions {
-  std::string scenario_path;
+/// What the transport needs of a participant's configuration: the DDS settings, the run-control timing and
+/// the identity it announces. The process shell (tandem/app) fills it from the command line and the scenario;
+/// the transport never reads a file or parses a scenario itself.
+struct NodeConfig {
   int domain{17};
   Mode mode{Mode::kLockstep};
-  std::string controller;   ///< tool: "sf" / "ehgo" / "" (scenario's)
-  std::string log_dir;      ///< "" = console only
   std::string dds_profile;  ///< resolved: --dds-profile, else $TANDEM_DDS_PROFILE
   std::string security_dir; ///< resolved: --security-dir, else $TANDEM_SECURITY_DIR ("" = no DDS-Security by code)
   double peer_timeout_s{2.0};
@@ -52,53 +52,16 @@ struct NodeOptions {
   /// Real time: an input stream whose newest sample is older than this has stopped (the tool then flies on its
   /// catenary estimate; the ground station raises an alarm).
   double stale_after_s{0.05};
-  int rt_priority{20};  ///< SCHED_FIFO priority of the process's threads (0 = normal scheduling)
-  // ground station only
-  std::string out_dir;
-  int command_port{0};
-  std::string commands_file;
-  bool read_stdin{true};
+  /// The loaded scenario's hash (io::scenario_hash), announced on RunControl and compared with the ground
+  /// station's as a string.
+  std::string scenario_hash;
 };
-
-/// Parses argv. Returns std::nullopt after printing help (exit 0) or an error naming the problem
-/// (*exit_code = 2). `extra` lists the options this executable accepts beyond the common ones.
-std::optional<NodeOptions> parse_node_options(int argc, char** argv, Role role, const std::string& usage,
-                                              int* exit_code);
-
-/// Puts the calling thread — and so every thread it creates afterwards — under SCHED_FIFO `priority` (1..99);
-/// logs and goes on without it when not permitted; 0 leaves it alone. Call it first in main. Lockstep: the
-/// participants' threads run until they block, so a write to several readers is not preempted half-way by
-/// each woken reader (fewer context switches per step); real time: a period is not delayed by ordinary load.
-/// Nothing in the nodes busy-waits, and the kernel's real-time throttling still leaves time to others.
-void raise_thread_priority(int priority, spdlog::logger& log);
 
 /// Age [s] of an input sample of step `sample_step` used at step `step` (never negative: the processes'
 /// clocks start a fraction of a period apart).
 inline double sample_age_s(std::int64_t step, std::int64_t sample_step, double period_s) {
   return step > sample_step ? static_cast<double>(step - sample_step) * period_s : 0.0;
 }
-
-/// Console (stderr) + <log_dir>/<name>.log when log_dir is set. Throws std::runtime_error naming the folder and
-/// the OS error when the folder cannot be created or the log file cannot be written (a configuration error: the
-/// caller prints it and exits 2).
-std::shared_ptr<spdlog::logger> make_logger(const std::string& name, const std::string& log_dir);
-
-/// SIGINT / SIGTERM handling without globals: blocks both in every thread (construct it before any other
-/// thread, i.e. before the DDS participant) and waits for them on its own thread. It also ignores SIGPIPE: a
-/// closed standard output (`launch.sh ... | head -1`) only makes console writes fail (EPIPE), and the run
-/// goes on, logging to its file and writing every output.
-class SignalWatcher {
- public:
-  explicit SignalWatcher(std::function<void(int)> on_signal);
-  ~SignalWatcher();
-  SignalWatcher(const SignalWatcher&) = delete;
-  SignalWatcher& operator=(const SignalWatcher&) = delete;
-
- private:
-  std::atomic<bool> quit_{false};
-  std::function<void(int)> cb_;
-  std::thread thread_;
-};
 
 /// Counters a node reports with RUN_DONE / RUN_ABORT (and the ground station puts in summary.json).
 struct NodeStats {
@@ -237,47 +200,5 @@ JoinResult join_run(Session& session, NodeSync& sync, std::unique_lock<std::mute
 void finish_run(Session& session, NodeSync& sync, std::unique_lock<std::mutex>& lk, bool ok, const std::string& message,
                 const NodeStats& stats, double linger_s, double resend_interval_s, const std::function<void()>& resend,
                 spdlog::logger& log);
-
-/// The main of a stepping participant (base, tool, cable): options, logger, scenario, real-time priority
-/// and signal handling, then `run_node(opts, scenario, sync, log)` returns the exit status
-/// (0 run completed, 1 run failed, 2 bad command line or scenario).
-template <class RunNode>
-int participant_main(int argc, char** argv, Role role, const std::string& name, const std::string& usage,
-                     RunNode run_node) {
-  int code = 0;
-  const auto opts = parse_node_options(argc, argv, role, usage, &code);
-  if (!opts) return code;
-  std::shared_ptr<spdlog::logger> log;
-  try {
-    log = make_logger(name, opts->log_dir);
-  } catch (const std::exception& e) {
-    std::cerr << name << ": " << e.what() << "\n";
-    return 2;
-  }
-  core::Scenario scenario;
-  try {
-    scenario = io::load_scenario(opts->scenario_path);
-  } catch (const std::exception& e) {
-    log->error("{}", e.what());
-    return 2;
-  }
-  if (!scenario.defaults_used.empty()) log->info("defaults used for keys the scenario omits: {}", io::join_keys(scenario.defaults_used));
-  // Before any thread exists: the signal thread and Fast DDS's threads inherit the policy.
-  raise_thread_priority(opts->rt_priority, *log);
-  NodeSync sync;
-  SignalWatcher signals([&](int) {
-    sync.interrupted.store(true);
-    sync.cv.notify_all();
-  });
-  try {
-    return run_node(*opts, scenario, sync, *log);
-  } catch (const std::invalid_argument& e) {  // the logic refused the scenario: a configuration error
-    log->error("{}", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    log->error("{}", e.what());
-    return 1;
-  }
-}
 
 }  // namespace tandem::dds

@@ -3,7 +3,7 @@
 /// What the three stepping participants (tandem-base-uav, tandem-tool-uav, tandem-cable-sim) share around
 /// their physics: the participant and its run-control session, joining and ending a run, filing input samples
 /// (lockstep rings, the real-time latest), the lockstep drive through the StepGate, the real-time pace and
-/// stale-stream bookkeeping, and the --help text. Each node keeps its endpoints, its messages and its step.
+/// stale-stream bookkeeping. (Their --help text and main: tandem/app.) Each node keeps its endpoints, its messages and its step.
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
@@ -25,19 +25,6 @@
 #include "tandem/dds/validate.hpp"
 
 namespace tandem::dds {
-
-/// What differs between the three stepping participants' --help texts.
-struct SteppingUsage {
-  std::string about{};        ///< what the executable does (lines ending in '\n')
-  std::string own_options{};  ///< its own option lines ("  --name ARG  help\n"), listed after --mode
-  std::string resent{"the latest state"};  ///< what --resend-interval-s re-publishes
-  /// The help of --stale-after-s after "real time: " (continuation lines indented to the help column).
-  std::string stale_after{"an input older than S s has stopped (logged; the latest is used) (0.05)\n"};
-};
-
-/// The --help text of tandem-base-uav, tandem-tool-uav or tandem-cable-sim: the options all three accept, with
-/// what `u` says of this one.
-std::string stepping_usage(Role role, const SteppingUsage& u);
 
 /// Real time: a control period as the steady clock counts it.
 std::chrono::steady_clock::duration to_period(double period_s);
@@ -134,7 +121,7 @@ class SteppingNode {
  protected:
   /// Creates the participant and the run-control session. role: kBase, kTool or kCable; controller: in the
   /// RunControl identity (the tool's, else ""). Throws std::runtime_error.
-  SteppingNode(Role role, const NodeOptions& opts, const core::Scenario& scenario, NodeSync& sync, spdlog::logger& log,
+  SteppingNode(Role role, const NodeConfig& opts, const core::Scenario& scenario, NodeSync& sync, spdlog::logger& log,
                const std::string& controller = "");
 
   // ---- the node's part (lock held unless said otherwise) ----
@@ -246,7 +233,7 @@ class SteppingNode {
   /// Counts the ages at step k of the input samples of sample_steps that the step used.
   void count_sample_ages(std::int64_t k, std::initializer_list<std::int64_t> sample_steps);
 
-  NodeOptions opts_;
+  NodeConfig opts_;
   core::Scenario scenario_;
   NodeSync& sync_;
   spdlog::logger& log_;

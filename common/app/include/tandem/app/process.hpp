@@ -1,0 +1,96 @@
+#pragma once
+/// @file process.hpp
+/// The process shell of a participant: logger, signals, real-time priority, the scenario, and
+/// participant_main, the main of the three stepping participants.
+#include <atomic>
+#include <exception>
+#include <functional>
+#include <iostream>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <thread>
+
+#include <spdlog/logger.h>
+
+#include "tandem/app/options.hpp"
+#include "tandem/core/scenario.hpp"
+#include "tandem/dds/node.hpp"
+
+namespace tandem::app {
+
+/// Console (stderr) + <log_dir>/<name>.log when log_dir is set. Throws std::runtime_error naming the folder and
+/// the OS error when the folder cannot be created or the log file cannot be written (a configuration error: the
+/// caller prints it and exits 2).
+std::shared_ptr<spdlog::logger> make_logger(const std::string& name, const std::string& log_dir);
+
+/// Puts the calling thread — and so every thread it creates afterwards — under SCHED_FIFO `priority` (1..99);
+/// logs and goes on without it when not permitted; 0 leaves it alone. Call it first in main. Lockstep: the
+/// participants' threads run until they block, so a write to several readers is not preempted half-way by
+/// each woken reader (fewer context switches per step); real time: a period is not delayed by ordinary load.
+/// Nothing in the nodes busy-waits, and the kernel's real-time throttling still leaves time to others.
+void raise_thread_priority(int priority, spdlog::logger& log);
+
+/// SIGINT / SIGTERM handling without globals: blocks both in every thread (construct it before any other
+/// thread, i.e. before the DDS participant) and waits for them on its own thread. It also ignores SIGPIPE: a
+/// closed standard output (`launch.sh ... | head -1`) only makes console writes fail (EPIPE), and the run
+/// goes on, logging to its file and writing every output.
+class SignalWatcher {
+ public:
+  explicit SignalWatcher(std::function<void(int)> on_signal);
+  ~SignalWatcher();
+  SignalWatcher(const SignalWatcher&) = delete;
+  SignalWatcher& operator=(const SignalWatcher&) = delete;
+
+ private:
+  std::atomic<bool> quit_{false};
+  std::function<void(int)> cb_;
+  std::thread thread_;
+};
+
+/// Loads opts->scenario_path (io::load_scenario: throws, naming the key, on a bad scenario), logs the keys it
+/// left at their defaults, and sets opts->scenario_hash, the identity the transport announces.
+core::Scenario load_scenario(NodeOptions* opts, spdlog::logger& log);
+
+/// The main of a stepping participant (base, tool, cable): options, logger, scenario, real-time priority
+/// and signal handling, then `run_node(opts, scenario, sync, log)` returns the exit status
+/// (0 run completed, 1 run failed, 2 bad command line or scenario).
+template <class RunNode>
+int participant_main(int argc, char** argv, dds::Role role, const std::string& name, const std::string& usage,
+                     RunNode run_node) {
+  int code = 0;
+  auto opts = parse_node_options(argc, argv, role, usage, &code);
+  if (!opts) return code;
+  std::shared_ptr<spdlog::logger> log;
+  try {
+    log = make_logger(name, opts->log_dir);
+  } catch (const std::exception& e) {
+    std::cerr << name << ": " << e.what() << "\n";
+    return 2;
+  }
+  core::Scenario scenario;
+  try {
+    scenario = load_scenario(&*opts, *log);
+  } catch (const std::exception& e) {
+    log->error("{}", e.what());
+    return 2;
+  }
+  // Before any thread exists: the signal thread and Fast DDS's threads inherit the policy.
+  raise_thread_priority(opts->rt_priority, *log);
+  dds::NodeSync sync;
+  SignalWatcher signals([&](int) {
+    sync.interrupted.store(true);
+    sync.cv.notify_all();
+  });
+  try {
+    return run_node(static_cast<const NodeOptions&>(*opts), static_cast<const core::Scenario&>(scenario), sync, *log);
+  } catch (const std::invalid_argument& e) {  // the logic refused the scenario: a configuration error
+    log->error("{}", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    log->error("{}", e.what());
+    return 1;
+  }
+}
+
+}  // namespace tandem::app

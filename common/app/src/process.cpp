@@ -1,0 +1,88 @@
+#include "tandem/app/process.hpp"
+
+#include <cerrno>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <pthread.h>
+#include <sched.h>
+#include <time.h>
+#include <vector>
+
+#include <spdlog/sinks/basic_file_sink.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include "tandem/io/scenario_yaml.hpp"
+
+namespace tandem::app {
+
+void raise_thread_priority(int priority, spdlog::logger& log) {
+  if (priority <= 0) return;
+  sched_param sp{};
+  sp.sched_priority = priority;
+  if (const int e = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp); e != 0) {
+    log.warn("cannot use SCHED_FIFO priority {} ({}); running with normal scheduling", priority, std::strerror(e));
+  } else {
+    log.info("threads at SCHED_FIFO priority {}", priority);
+  }
+}
+
+std::shared_ptr<spdlog::logger> make_logger(const std::string& name, const std::string& log_dir) {
+  std::vector<spdlog::sink_ptr> sinks;
+  sinks.push_back(std::make_shared<spdlog::sinks::stderr_color_sink_mt>());
+  if (!log_dir.empty()) {
+    // A folder that cannot be written is a configuration error to report, not an uncaught exception (abort).
+    const std::filesystem::path file = std::filesystem::path(log_dir) / (name + ".log");
+    std::error_code ec;
+    std::filesystem::create_directories(log_dir, ec);
+    if (ec) throw std::runtime_error("--log-dir '" + log_dir + "': cannot create the folder: " + ec.message());
+    if (std::FILE* f = std::fopen(file.c_str(), "a")) {
+      std::fclose(f);
+    } else {
+      throw std::runtime_error("--log-dir '" + log_dir + "': cannot write " + file.string() + ": " + std::strerror(errno));
+    }
+    try {
+      sinks.push_back(std::make_shared<spdlog::sinks::basic_file_sink_mt>(file.string(), true));
+    } catch (const std::exception& e) {
+      throw std::runtime_error("--log-dir '" + log_dir + "': " + e.what());
+    }
+  }
+  auto log = std::make_shared<spdlog::logger>(name, sinks.begin(), sinks.end());
+  log->set_pattern("[%H:%M:%S.%e] [%n] [%l] %v");
+  log->set_level(spdlog::level::info);
+  log->flush_on(spdlog::level::info);
+  return log;
+}
+
+SignalWatcher::SignalWatcher(std::function<void(int)> on_signal) : cb_(std::move(on_signal)) {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  // A closed standard output must not end the run: writes to it then fail with EPIPE and are dropped.
+  std::signal(SIGPIPE, SIG_IGN);
+  thread_ = std::thread([this, set] {
+    const timespec tick{0, 50'000'000};
+    while (!quit_.load()) {
+      const int sig = sigtimedwait(&set, nullptr, &tick);
+      if (sig > 0 && cb_) cb_(sig);
+    }
+  });
+}
+
+SignalWatcher::~SignalWatcher() {
+  quit_.store(true);
+  thread_.join();
+}
+
+core::Scenario load_scenario(NodeOptions* opts, spdlog::logger& log) {
+  core::Scenario scenario = io::load_scenario(opts->scenario_path);
+  if (!scenario.defaults_used.empty()) log.info("defaults used for keys the scenario omits: {}", io::join_keys(scenario.defaults_used));
+  opts->scenario_hash = io::scenario_hash(scenario);
+  return scenario;
+}
+
+}  // namespace tandem::app
