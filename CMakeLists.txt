@@ -36,9 +36,10 @@ add_subdirectory(common/io)
 add_subdirectory(base_uav)
 add_subdirectory(tool_uav)
 add_subdirectory(cable_sim)
-add_subdirectory(common/sim)
 add_subdirectory(ground_station)
-add_subdirectory(common/tools)
+# Above the process folders: the in-process runner (tandem_sim, tandem-sim) and the end-user tools.
+add_subdirectory(sim)
+add_subdirectory(tools)
 
 # The core must stay free of middleware: fail the configure step if anything but Eigen reaches its link closure.
 include(cmake/TandemGuards.cmake)
