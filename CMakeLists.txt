@@ -44,6 +44,18 @@ add_subdirectory(tools)
 # The core must stay free of middleware: fail the configure step if anything but Eigen reaches its link closure.
 include(cmake/TandemGuards.cmake)
 tandem_require_links_only(tandem_core "Eigen3::Eigen")
+# The transport owns no configuration: tandem_dds reaches neither the scenario files (tandem_io) nor yaml-cpp.
+if(TARGET tandem_dds)
+  tandem_forbid_links(tandem_dds tandem_io "yaml-cpp(::yaml-cpp)?")
+endif()
+# common/ depends on nothing above it: no common library reaches a process folder's library (base_uav/,
+# tool_uav/, cable_sim/, ground_station/, sim/), whatever that library is called.
+set(TANDEM_COMMON_LIBRARIES tandem_core tandem_io tandem_dds tandem_app tandem_idl)
+foreach(lib IN LISTS TANDEM_COMMON_LIBRARIES)
+  if(TARGET ${lib})
+    tandem_forbid_links_except(${lib} "tandem_.*" ${TANDEM_COMMON_LIBRARIES})
+  endif()
+endforeach()
 
 if(TANDEM_BUILD_TESTS)
   enable_testing()

@@ -63,3 +63,16 @@ function(tandem_forbid_links target)
     endforeach()
   endforeach()
 endfunction()
+
+# tandem_forbid_links_except(TARGET PATTERN ALLOWED...): fail if TARGET's link closure holds a library whose whole
+# name matches PATTERN and is not one of ALLOWED. With PATTERN "tandem_.*" and the common libraries as ALLOWED, a
+# common library can reach no project library outside common/, whatever a new process library is called.
+function(tandem_forbid_links_except target pattern)
+  _tandem_link_closure("${target}" closure)
+  foreach(l IN LISTS closure)
+    if(l MATCHES "^(${pattern})$" AND NOT l IN_LIST ARGN)
+      message(FATAL_ERROR "${target} must not link '${l}' (directly or through another library): a common/ library "
+                          "may reach only ${ARGN} of the project's libraries")
+    endif()
+  endforeach()
+endfunction()

@@ -10,6 +10,11 @@ if(TANDEM_UNIT_TESTS)
   gtest_discover_tests(tandem_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 endif()
 
+# Layering: no file under common/ includes a header of a process folder (the link side is checked at configure
+# time, CMakeLists.txt). Sources only, no build needed.
+add_test(NAME layering.includes COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_includes.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(layering.includes PROPERTIES LABELS "unit;layering" TIMEOUT 60)
+
 add_subdirectory(integration)
 if(TANDEM_BUILD_DDS)
   add_subdirectory(dds)
