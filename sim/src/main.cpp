@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "tandem/core/controller_kind.hpp"
 #include "tandem/io/recorder.hpp"
 #include "tandem/io/run_folder.hpp"
 #include "tandem/io/scenario_yaml.hpp"
@@ -75,8 +76,7 @@ int main(int argc, char** argv) {
 
   std::vector<core::ControllerKind> kinds;
   if (controller.empty()) kinds = {scenario.tool.controller};
-  else if (controller == "sf") kinds = {core::ControllerKind::kStateFeedback};
-  else if (controller == "ehgo") kinds = {core::ControllerKind::kEhgo};
+  else if (const auto kind = core::parse_controller_kind(controller)) kinds = {*kind};
   else if (controller == "both") kinds = {core::ControllerKind::kStateFeedback, core::ControllerKind::kEhgo};
   else return usage_error("--controller = '" + controller + "': must be sf, ehgo or both");
 

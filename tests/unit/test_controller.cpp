@@ -5,6 +5,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "tandem/core/controller.hpp"
+#include "tandem/core/controller_kind.hpp"
 #include "tandem/core/uav.hpp"
 
 using namespace tandem::core;
@@ -140,4 +141,15 @@ TEST(Controller, ValidationNamesTheField) {
   TrackingGains g;
   g.k2 = -1;
   EXPECT_THROW(validate(g, "tool.gains"), std::invalid_argument);
+}
+
+TEST(Controller, ParseControllerKindIsTheInverseOfToString) {
+  for (const ControllerKind k : {ControllerKind::kStateFeedback, ControllerKind::kEhgo}) {
+    ASSERT_TRUE(parse_controller_kind(to_string(k)).has_value());
+    EXPECT_EQ(*parse_controller_kind(to_string(k)), k);
+  }
+  EXPECT_FALSE(parse_controller_kind("").has_value());
+  EXPECT_FALSE(parse_controller_kind("both").has_value());
+  EXPECT_FALSE(parse_controller_kind("EHGO").has_value());
+  EXPECT_FALSE(parse_controller_kind("sf ").has_value());
 }

@@ -1,6 +1,7 @@
 // tandem-tool-uav: the tool UAV as a DDS participant (see docs/ARCHITECTURE.md).
 #include "tool_node.hpp"
 #include "tandem/app/process.hpp"
+#include "tandem/core/controller_kind.hpp"
 
 int main(int argc, char** argv) {
   namespace ta = tandem::app;
@@ -17,9 +18,9 @@ int main(int argc, char** argv) {
   return ta::participant_main(argc, argv, td::Role::kTool, "tandem-tool-uav", usage,
                               [](const ta::NodeOptions& opts, const tandem::core::Scenario& scenario, td::NodeSync& sync,
                                  spdlog::logger& log) {
-                                tandem::core::ControllerKind kind = scenario.tool.controller;
-                                if (opts.controller == "sf") kind = tandem::core::ControllerKind::kStateFeedback;
-                                if (opts.controller == "ehgo") kind = tandem::core::ControllerKind::kEhgo;
+                                // --controller is checked by the parser; "" keeps the scenario's.
+                                const auto kind =
+                                    tandem::core::parse_controller_kind(opts.controller).value_or(scenario.tool.controller);
                                 tandem::tool_uav::ToolNode node(opts, scenario, kind, sync, log);
                                 return node.run();
                               });

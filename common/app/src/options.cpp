@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <iostream>
 
+#include "tandem/core/controller_kind.hpp"
 #include "tandem/dds/participant.hpp"
 
 namespace tandem::app {
@@ -67,7 +68,7 @@ std::optional<NodeOptions> parse_node_options(int argc, char** argv, dds::Role r
       else if (v == "realtime") o.mode = dds::Mode::kRealtime;
       else return fail("--mode = '" + v + "': must be lockstep or realtime");
     } else if (a == "--controller") {
-      if (v != "sf" && v != "ehgo") return fail("--controller = '" + v + "': must be sf or ehgo");
+      if (!core::parse_controller_kind(v)) return fail("--controller = '" + v + "': must be " + core::kControllerNames);
       o.controller = v;
     } else if (a == "--log-dir") o.log_dir = v;
     else if (a == "--dds-profile") profile = v;

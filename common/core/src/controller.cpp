@@ -1,4 +1,5 @@
 #include "tandem/core/controller.hpp"
+#include "tandem/core/controller_kind.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -10,6 +11,12 @@
 namespace tandem::core {
 
 const char* to_string(ControllerKind k) { return k == ControllerKind::kStateFeedback ? "sf" : "ehgo"; }
+
+std::optional<ControllerKind> parse_controller_kind(std::string_view name) {
+  for (const ControllerKind k : {ControllerKind::kStateFeedback, ControllerKind::kEhgo})
+    if (name == to_string(k)) return k;
+  return std::nullopt;
+}
 
 void validate(const TrackingGains& g, const char* prefix) {
   // Named as the scenario file writes them (the unit is part of the key).

@@ -13,6 +13,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "tandem/core/controller_kind.hpp"
 #include "tandem/core/limits.hpp"
 
 namespace tandem::io {
@@ -215,9 +216,10 @@ core::Scenario parse_root(const YAML::Node& root) {
       t.point("initial_position_m", sc.tool.initial_position_m);
       std::string ctl = "ehgo";
       t.text("controller", ctl);
-      if (ctl == "ehgo") sc.tool.controller = core::ControllerKind::kEhgo;
-      else if (ctl == "sf") sc.tool.controller = core::ControllerKind::kStateFeedback;
-      else throw std::invalid_argument("scenario.tool.controller = " + quote_value(ctl) + ": must be sf or ehgo");
+      const auto kind = core::parse_controller_kind(ctl);
+      if (!kind)
+        throw std::invalid_argument("scenario.tool.controller = " + quote_value(ctl) + ": must be " + core::kControllerNames);
+      sc.tool.controller = *kind;
       parse_gains(t, "gains", sc.tool.gains);
       {
         // The observer's parameters matter to the EHGO controller only (tandem-tool-uav --controller can
