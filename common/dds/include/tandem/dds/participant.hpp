@@ -2,8 +2,8 @@
 /// @file participant.hpp
 /// Thin RAII wrappers over a Fast DDS participant and its typed writers and readers.
 ///
-/// Threading: reader callbacks run on Fast DDS's threads. They must stay short (convert, validate, queue,
-/// notify); the physics runs on the node's own thread. Peer discovery events come the same way.
+/// Threading: reader callbacks run on Fast DDS's threads: convert, validate, file, never throw. In lockstep the one
+/// completing a step's inputs runs that step (physics, publishing) through the StepGate. Discovery events likewise.
 #include <atomic>
 #include <functional>
 #include <map>
