@@ -244,23 +244,21 @@ ordered_json solve_line(const json& in) {
   if (in.contains("axial_stiffness_n")) throw LineError("axial_stiffness_n is only used together with segments");
 
   ordered_json out;
+  // The fields the planar and the 3-D solution share, in this order (the planar one adds its vertex).
+  auto solved = [&out](const auto& r) {
+    if (r.status != tandem::core::CatenaryStatus::kOk) throw LineError(r.error, to_string(r.status));
+    out["status"] = "ok";
+    out["a_m"] = r.a_m;
+    out["horizontal_tension_n"] = r.horizontal_tension_n;
+    out["force_on_tool_n"] = vec_json(r.force_on_tool_n);
+    out["force_on_base_n"] = vec_json(r.force_on_base_n);
+  };
   if (pb.size() == 2) {
     const auto r = tandem::core::solve_catenary(Vec2(pb[0], pb[1]), Vec2(pt[0], pt[1]), prm);
-    if (r.status != tandem::core::CatenaryStatus::kOk) throw LineError(r.error, to_string(r.status));
-    out["status"] = "ok";
-    out["a_m"] = r.a_m;
-    out["horizontal_tension_n"] = r.horizontal_tension_n;
-    out["force_on_tool_n"] = vec_json(r.force_on_tool_n);
-    out["force_on_base_n"] = vec_json(r.force_on_base_n);
+    solved(r);
     out["vertex_m"] = vec_json(r.vertex_m);
   } else {
-    const auto r = tandem::core::solve_catenary(Vec3(pb[0], pb[1], pb[2]), Vec3(pt[0], pt[1], pt[2]), prm);
-    if (r.status != tandem::core::CatenaryStatus::kOk) throw LineError(r.error, to_string(r.status));
-    out["status"] = "ok";
-    out["a_m"] = r.a_m;
-    out["horizontal_tension_n"] = r.horizontal_tension_n;
-    out["force_on_tool_n"] = vec_json(r.force_on_tool_n);
-    out["force_on_base_n"] = vec_json(r.force_on_base_n);
+    solved(tandem::core::solve_catenary(Vec3(pb[0], pb[1], pb[2]), Vec3(pt[0], pt[1], pt[2]), prm));
   }
   return out;
 }
