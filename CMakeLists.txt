@@ -27,6 +27,7 @@ if(TANDEM_BUILD_DDS)
   find_package(Boost REQUIRED)
   add_subdirectory(idl)
   add_subdirectory(common/dds)
+  add_subdirectory(common/app)
 endif()
 
 add_subdirectory(common/core)
@@ -35,13 +36,26 @@ add_subdirectory(common/io)
 add_subdirectory(base_uav)
 add_subdirectory(tool_uav)
 add_subdirectory(cable_sim)
-add_subdirectory(common/sim)
 add_subdirectory(ground_station)
-add_subdirectory(common/tools)
+# Above the process folders: the in-process runner (tandem_sim, tandem-sim) and the end-user tools.
+add_subdirectory(sim)
+add_subdirectory(tools)
 
 # The core must stay free of middleware: fail the configure step if anything but Eigen reaches its link closure.
 include(cmake/TandemGuards.cmake)
 tandem_require_links_only(tandem_core "Eigen3::Eigen")
+# The transport owns no configuration: tandem_dds reaches neither the scenario files (tandem_io) nor yaml-cpp.
+if(TARGET tandem_dds)
+  tandem_forbid_links(tandem_dds tandem_io "yaml-cpp(::yaml-cpp)?")
+endif()
+# common/ depends on nothing above it: no common library reaches a process folder's library (base_uav/,
+# tool_uav/, cable_sim/, ground_station/, sim/), whatever that library is called.
+set(TANDEM_COMMON_LIBRARIES tandem_core tandem_io tandem_dds tandem_app tandem_idl)
+foreach(lib IN LISTS TANDEM_COMMON_LIBRARIES)
+  if(TARGET ${lib})
+    tandem_forbid_links_except(${lib} "tandem_.*" ${TANDEM_COMMON_LIBRARIES})
+  endif()
+endforeach()
 
 if(TANDEM_BUILD_TESTS)
   enable_testing()

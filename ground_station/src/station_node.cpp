@@ -7,7 +7,7 @@ namespace tandem::ground_station {
 
 namespace td = tandem::dds;
 
-StationNode::StationNode(const td::NodeOptions& opts, const core::Scenario& scenario, td::NodeSync& sync,
+StationNode::StationNode(const app::NodeOptions& opts, const core::Scenario& scenario, td::NodeSync& sync,
                          spdlog::logger& log, bool overwrite)
     : opts_(opts),
       scenario_(scenario),

@@ -18,6 +18,7 @@
 
 #include "command_log.hpp"
 #include "commands.hpp"
+#include "tandem/app/options.hpp"
 #include "tandem/dds/node.hpp"
 #include "tandem/dds/validate.hpp"
 #include "tandem/ground_station/run_report.hpp"
@@ -34,7 +35,7 @@ using Reply = std::function<void(const std::string&)>;
 class StationNode {
  public:
   /// overwrite: a run folder that already holds a run's outputs is written over (else refused).
-  StationNode(const dds::NodeOptions& opts, const core::Scenario& scenario, dds::NodeSync& sync, spdlog::logger& log,
+  StationNode(const app::NodeOptions& opts, const core::Scenario& scenario, dds::NodeSync& sync, spdlog::logger& log,
               bool overwrite = false);
   ~StationNode();
   StationNode(const StationNode&) = delete;
@@ -80,7 +81,7 @@ class StationNode {
   /// Summary, figure and console report after the run; returns the exit status.
   int finish(bool ok, const std::string& error, const nlohmann::json& extra);
 
-  dds::NodeOptions opts_;
+  app::NodeOptions opts_;
   core::Scenario scenario_;
   std::string hash_;
   dds::NodeSync& sync_;

@@ -1,21 +1,15 @@
 #include "tandem/dds/node.hpp"
 #include "tandem/dds/lockstep.hpp"
 
-#include <cerrno>
-#include <csignal>
-#include <cstdio>
-#include <cstring>
 #include <sched.h>
-#include <cstdlib>
-#include <filesystem>
-#include <iostream>
 #include <pthread.h>
-#include <stdexcept>
-#include <time.h>
 
-#include <spdlog/sinks/basic_file_sink.h>
-#include <spdlog/sinks/stdout_color_sinks.h>
-#include <spdlog/spdlog.h>
+#include <cerrno>
+#include <chrono>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <string>
 
 namespace tandem::dds {
 
@@ -49,94 +43,6 @@ std::string run_control_topic(Role r) { return std::string(kRunControlTopicBase)
 
 const char* to_string(Mode m) { return m == Mode::kLockstep ? "lockstep" : "realtime"; }
 
-namespace {
-
-bool parse_double(const std::string& s, double* out) {
-  char* end = nullptr;
-  *out = std::strtod(s.c_str(), &end);
-  return !s.empty() && end && *end == '\0' && std::isfinite(*out);
-}
-bool parse_int(const std::string& s, int* out) {
-  char* end = nullptr;
-  const long v = std::strtol(s.c_str(), &end, 10);
-  if (s.empty() || !end || *end != '\0' || v < -1000000 || v > 1000000) return false;
-  *out = static_cast<int>(v);
-  return true;
-}
-
-}  // namespace
-
-std::optional<NodeOptions> parse_node_options(int argc, char** argv, Role role, const std::string& usage,
-                                              int* exit_code) {
-  NodeOptions o;
-  const std::string prog = participant_name(role);
-  auto fail = [&](const std::string& msg) -> std::optional<NodeOptions> {
-    std::cerr << prog << ": " << msg << "\n\n" << usage;
-    *exit_code = 2;
-    return std::nullopt;
-  };
-  const bool gs = role == Role::kGroundStation;
-  std::string profile;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&](std::string* v) {
-      if (i + 1 >= argc) return false;
-      *v = argv[++i];
-      return true;
-    };
-    std::string v;
-    if (a == "--help" || a == "-h") {
-      std::cout << usage;
-      *exit_code = 0;
-      return std::nullopt;
-    }
-    if (a == "--no-stdin" && gs) {
-      o.read_stdin = false;
-      continue;
-    }
-    const bool known = a == "--scenario" || a == "--domain" || a == "--mode" || a == "--log-dir" ||
-                       a == "--dds-profile" || a == "--security-dir" || a == "--peer-timeout-s" || a == "--join-timeout-s" ||
-                       a == "--resend-interval-s" || a == "--stale-after-s" || (a == "--rt-priority" && !gs) || (a == "--controller" && role == Role::kTool) ||
-                       (gs && (a == "--out" || a == "--command-port" || a == "--commands"));
-    if (!known) return fail("unknown option '" + a + "'");
-    if (!value(&v)) return fail(a + " needs a value");
-    if (a == "--scenario") o.scenario_path = v;
-    else if (a == "--domain") {
-      if (!parse_int(v, &o.domain) || o.domain < 0 || o.domain > 232) return fail("--domain = '" + v + "': must be 0..232");
-    } else if (a == "--mode") {
-      if (v == "lockstep") o.mode = Mode::kLockstep;
-      else if (v == "realtime") o.mode = Mode::kRealtime;
-      else return fail("--mode = '" + v + "': must be lockstep or realtime");
-    } else if (a == "--controller") {
-      if (v != "sf" && v != "ehgo") return fail("--controller = '" + v + "': must be sf or ehgo");
-      o.controller = v;
-    } else if (a == "--log-dir") o.log_dir = v;
-    else if (a == "--dds-profile") profile = v;
-    else if (a == "--security-dir") o.security_dir = v;
-    else if (a == "--peer-timeout-s" || a == "--join-timeout-s" || a == "--resend-interval-s" || a == "--stale-after-s") {
-      double d = 0;
-      if (!parse_double(v, &d) || d <= 0) return fail(a + " = '" + v + "': must be a number > 0");
-      (a == "--peer-timeout-s"      ? o.peer_timeout_s
-       : a == "--join-timeout-s"    ? o.join_timeout_s
-       : a == "--stale-after-s"     ? o.stale_after_s
-                                    : o.resend_interval_s) = d;
-    } else if (a == "--rt-priority") {
-      if (!parse_int(v, &o.rt_priority) || o.rt_priority < 0 || o.rt_priority > 99)
-        return fail("--rt-priority = '" + v + "': must be 0..99");
-    } else if (a == "--out") o.out_dir = v;
-    else if (a == "--command-port") {
-      if (!parse_int(v, &o.command_port) || o.command_port < 0 || o.command_port > 65535)
-        return fail("--command-port = '" + v + "': must be 0..65535");
-    } else if (a == "--commands") o.commands_file = v;
-  }
-  if (o.scenario_path.empty()) return fail("--scenario FILE is required");
-  o.dds_profile = resolve_profile_file(profile);
-  if (o.security_dir.empty()) {
-    if (const char* env = std::getenv("TANDEM_SECURITY_DIR")) o.security_dir = env;
-  }
-  return o;
-}
-
 void raise_process_priority(int priority, spdlog::logger& log) {
   if (priority <= 0) return;
   sched_param sp{};
@@ -164,55 +70,6 @@ void raise_process_priority(int priority, spdlog::logger& log) {
   } else {
     log.info("threads at SCHED_FIFO priority {} ({} threads)", priority, done);
   }
-}
-
-std::shared_ptr<spdlog::logger> make_logger(const std::string& name, const std::string& log_dir) {
-  std::vector<spdlog::sink_ptr> sinks;
-  sinks.push_back(std::make_shared<spdlog::sinks::stderr_color_sink_mt>());
-  if (!log_dir.empty()) {
-    // A folder that cannot be written is a configuration error to report, not an uncaught exception (abort).
-    const std::filesystem::path file = std::filesystem::path(log_dir) / (name + ".log");
-    std::error_code ec;
-    std::filesystem::create_directories(log_dir, ec);
-    if (ec) throw std::runtime_error("--log-dir '" + log_dir + "': cannot create the folder: " + ec.message());
-    if (std::FILE* f = std::fopen(file.c_str(), "a")) {
-      std::fclose(f);
-    } else {
-      throw std::runtime_error("--log-dir '" + log_dir + "': cannot write " + file.string() + ": " + std::strerror(errno));
-    }
-    try {
-      sinks.push_back(std::make_shared<spdlog::sinks::basic_file_sink_mt>(file.string(), true));
-    } catch (const std::exception& e) {
-      throw std::runtime_error("--log-dir '" + log_dir + "': " + e.what());
-    }
-  }
-  auto log = std::make_shared<spdlog::logger>(name, sinks.begin(), sinks.end());
-  log->set_pattern("[%H:%M:%S.%e] [%n] [%l] %v");
-  log->set_level(spdlog::level::info);
-  log->flush_on(spdlog::level::info);
-  return log;
-}
-
-SignalWatcher::SignalWatcher(std::function<void(int)> on_signal) : cb_(std::move(on_signal)) {
-  sigset_t set;
-  sigemptyset(&set);
-  sigaddset(&set, SIGINT);
-  sigaddset(&set, SIGTERM);
-  pthread_sigmask(SIG_BLOCK, &set, nullptr);
-  // A closed standard output must not end the run: writes to it then fail with EPIPE and are dropped.
-  std::signal(SIGPIPE, SIG_IGN);
-  thread_ = std::thread([this, set] {
-    const timespec tick{0, 50'000'000};
-    while (!quit_.load()) {
-      const int sig = sigtimedwait(&set, nullptr, &tick);
-      if (sig > 0 && cb_) cb_(sig);
-    }
-  });
-}
-
-SignalWatcher::~SignalWatcher() {
-  quit_.store(true);
-  thread_.join();
 }
 
 // ---------------------------------------------------------------------------------------------------------
