@@ -1,48 +1,23 @@
 #pragma once
 /// @file recorder.hpp
-/// Writes a run folder: tool.csv, base.csv, cable.csv (one row per control step), and computes the
-/// tracking metrics. The same recorder serves tandem-sim and tandem-ground-station, so that their files
-/// are byte-identical for identical samples. Numbers are written in shortest round-trip form.
+/// Writes a run folder: tool.csv, base.csv, cable.csv (one row per control step, layout in csv_rows.hpp),
+/// and computes the tracking metrics (metrics.hpp). The same recorder serves tandem-sim and
+/// tandem-ground-station, so that their files are byte-identical for identical samples. summary.json and
+/// the figure of a run folder are in summary.hpp and plot.hpp, included here for the recorder's users.
 #include <cstdint>
 #include <filesystem>
-#include <map>
 #include <memory>
 #include <optional>
 #include <string>
 
-#include <nlohmann/json.hpp>
-
 #include "tandem/core/samples.hpp"
 #include "tandem/core/scenario.hpp"
+#include "tandem/io/metrics.hpp"
 #include "tandem/io/out_file.hpp"
+#include "tandem/io/plot.hpp"
+#include "tandem/io/summary.hpp"
 
 namespace tandem::io {
-
-struct TrackingMetrics {
-  double rms_error_m{0.0};
-  double max_error_m{0.0};
-  double rms_error_5_10_m{0.0};
-  double final_error_m{0.0};
-  std::int64_t steps{0};
-  std::int64_t non_finite_values{0};
-};
-nlohmann::json to_json(const TrackingMetrics& m);
-
-/// Accumulates ||q1^d - q1|| over the whole run and over 5 s <= t <= 10 s. A step whose error, sigma_hat,
-/// thrust, cable force on the tool or base position is not finite counts in non_finite_values instead.
-class MetricsAccumulator {
- public:
-  void add(const core::StepRecord& r);
-  /// The same for a step whose cable sample or base sample is missing: the finiteness of the cable force on
-  /// the tool (N) and of the base position (m) is checked only for the parts given.
-  void add(const core::VehicleSample& tool, const core::ToolTelemetry& telemetry,
-           const std::optional<core::Vec2>& cable_force_on_tool_n, const std::optional<core::Vec2>& p_base_m);
-  TrackingMetrics result() const;
-
- private:
-  double sum_sq_{0.0}, sum_sq_5_10_{0.0}, max_{0.0}, last_{0.0};
-  std::int64_t n_{0}, n_5_10_{0}, non_finite_{0};
-};
 
 /// One step as far as it arrived (a participant may have stopped publishing). All parts belong to the same step.
 struct PartialRecord {
@@ -106,18 +81,5 @@ class RunRecorder {
   RowGaps gaps_;
   std::int64_t since_flush_{0};
 };
-
-/// summary.json: {"scenario", "scenario_hash", "controllers": {name: metrics}, "parameters", ...extra}.
-/// Written whole or not at all (write_file_atomically); throws std::runtime_error naming the file and the OS error.
-void write_summary(const std::filesystem::path& dir, const core::Scenario& scenario,
-                   const std::map<std::string, TrackingMetrics>& per_controller, const nlohmann::json& extra);
-
-/// tracking.png like the paper's Fig. 2 (x and y tracking; error of each controller), drawn by gnuplot
-/// from the runs' tool.csv files (controller name -> folder holding tool.csv). Returns false with a
-/// reason in *why when gnuplot is unavailable or fails, or when a path cannot be written into a gnuplot script
-/// (a newline in it); the CSV and JSON files are unaffected. gnuplot runs without a shell, its script
-/// (tracking.gp, beside png) quotes every path. Throws std::runtime_error when tracking.gp cannot be written.
-bool write_tracking_plot(const std::filesystem::path& png, const std::map<std::string, std::filesystem::path>& runs,
-                         std::string* why);
 
 }  // namespace tandem::io

@@ -1,0 +1,33 @@
+#pragma once
+/// @file csv_rows.hpp
+/// The three run files' columns and rows (tool.csv, base.csv, cable.csv), written in shortest round-trip
+/// form so that the recorded doubles read back exactly. The recorder and its resume share them, so that a
+/// resumed folder holds the same bytes as an uninterrupted one.
+#include <cstddef>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "tandem/core/samples.hpp"
+
+namespace tandem::io::csv {
+
+/// Header lines, without the '\n'.
+std::string tool_header();
+std::string base_header();
+std::string cable_header(int segments);
+
+/// Rows, each ending in '\n', replacing the contents of b. The cable force is a pointer: null writes empty
+/// fields (its sample is missing), so a complete partial record gives the same bytes as a whole one.
+void tool_row(std::string& b, const core::VehicleSample& t, const core::ToolTelemetry& tl,
+              const core::Vec2* force_on_tool_n);
+void base_row(std::string& b, const core::VehicleSample& base, const core::Vec2* force_on_base_n);
+/// Nodes beyond c.nodes_m are written as NaN; segments + 1 nodes in all.
+void cable_row(std::string& b, const core::CableSample& c, int segments);
+
+/// The fields of one line between its commas (no quoting: no field holds a comma).
+std::vector<std::string_view> split(std::string_view line);
+/// Index of the column `name` in a header line; throws std::logic_error when it has none.
+std::size_t column_of(const std::string& header, std::string_view name);
+
+}  // namespace tandem::io::csv

@@ -1,0 +1,18 @@
+#pragma once
+/// @file plot.hpp
+/// The tracking figure of a run folder (gnuplot).
+#include <filesystem>
+#include <map>
+#include <string>
+
+namespace tandem::io {
+
+/// tracking.png like the paper's Fig. 2 (x and y tracking; error of each controller), drawn by gnuplot
+/// from the runs' tool.csv files (controller name -> folder holding tool.csv). Returns false with a
+/// reason in *why when gnuplot is unavailable or fails, or when a path cannot be written into a gnuplot script
+/// (a newline in it); the CSV and JSON files are unaffected. gnuplot runs without a shell, its script
+/// (tracking.gp, beside png) quotes every path. Throws std::runtime_error when tracking.gp cannot be written.
+bool write_tracking_plot(const std::filesystem::path& png, const std::map<std::string, std::filesystem::path>& runs,
+                         std::string* why);
+
+}  // namespace tandem::io

@@ -1,0 +1,48 @@
+#include "tandem/io/metrics.hpp"
+
+#include <cmath>
+
+namespace tandem::io {
+
+void MetricsAccumulator::add(const core::StepRecord& r) {
+  add(r.tool, r.telemetry, r.cable.force_on_tool_n, r.base.p_m);
+}
+
+void MetricsAccumulator::add(const core::VehicleSample& tool, const core::ToolTelemetry& telemetry,
+                             const std::optional<core::Vec2>& cable_force_on_tool_n,
+                             const std::optional<core::Vec2>& p_base_m) {
+  const double e = (telemetry.p_desired_m - tool.p_m).norm();
+  if (!std::isfinite(e) || !telemetry.sigma_hat_mps2.allFinite() || !std::isfinite(telemetry.thrust_n) ||
+      (cable_force_on_tool_n && !cable_force_on_tool_n->allFinite()) || (p_base_m && !p_base_m->allFinite())) {
+    ++non_finite_;
+    return;
+  }
+  sum_sq_ += e * e;
+  ++n_;
+  if (e > max_) max_ = e;
+  last_ = e;
+  // Window [5 s, 10 s], robust to rounding of k * T.
+  if (tool.t_s >= 5.0 - 1e-9 && tool.t_s <= 10.0 + 1e-9) {
+    sum_sq_5_10_ += e * e;
+    ++n_5_10_;
+  }
+}
+
+TrackingMetrics MetricsAccumulator::result() const {
+  TrackingMetrics m;
+  m.steps = n_ + non_finite_;
+  m.non_finite_values = non_finite_;
+  m.rms_error_m = n_ ? std::sqrt(sum_sq_ / static_cast<double>(n_)) : 0.0;
+  m.rms_error_5_10_m = n_5_10_ ? std::sqrt(sum_sq_5_10_ / static_cast<double>(n_5_10_)) : 0.0;
+  m.max_error_m = max_;
+  m.final_error_m = last_;
+  return m;
+}
+
+nlohmann::json to_json(const TrackingMetrics& m) {
+  return {{"rms_error_m", m.rms_error_m},         {"max_error_m", m.max_error_m},
+          {"rms_error_5_10_m", m.rms_error_5_10_m}, {"final_error_m", m.final_error_m},
+          {"steps", m.steps},                      {"non_finite_values", m.non_finite_values}};
+}
+
+}  // namespace tandem::io

@@ -1,0 +1,135 @@
+#include "tandem/io/plot.hpp"
+
+#include <cerrno>
+#include <cstring>
+#include <fcntl.h>
+#include <spawn.h>
+#include <sstream>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <vector>
+
+#include "tandem/io/out_file.hpp"
+
+extern char** environ;  // posix_spawnp passes the environment on
+
+namespace tandem::io {
+
+namespace {
+
+/// p as a gnuplot single-quoted string: nothing is special inside one but the quote itself, written twice
+/// (no backquote substitution, no macros). A line break would end the command, so it is refused.
+bool gnuplot_quoted(const std::filesystem::path& p, std::string* out, std::string* why) {
+  const std::string s = p.string();
+  if (s.find_first_of("\n\r") != std::string::npos) {
+    if (why) *why = "the path '" + s + "' holds a line break, which a gnuplot script cannot quote";
+    return false;
+  }
+  out->assign(1, '\'');
+  for (const char c : s) {
+    out->push_back(c);
+    if (c == '\'') out->push_back('\'');
+  }
+  out->push_back('\'');
+  return true;
+}
+
+/// Runs argv (no shell: the arguments reach the program as they are), its stdout and stderr into *output.
+/// Returns the exit status, or -1 with *output saying why it could not run or was killed.
+int run_program(const std::vector<std::string>& args, std::string* output) {
+  int fds[2];
+  if (::pipe2(fds, O_CLOEXEC) != 0) {
+    *output = std::string("pipe: ") + std::strerror(errno);
+    return -1;
+  }
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, fds[1], STDOUT_FILENO);
+  posix_spawn_file_actions_adddup2(&actions, fds[1], STDERR_FILENO);
+  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  pid_t pid = -1;
+  const int rc = posix_spawnp(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  ::close(fds[1]);
+  if (rc != 0) {
+    ::close(fds[0]);
+    *output = "cannot start " + args[0] + ": " + std::strerror(rc);
+    return -1;
+  }
+  char buf[512];
+  for (;;) {
+    const ssize_t n = ::read(fds[0], buf, sizeof buf);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
+    output->append(buf, static_cast<std::size_t>(n));
+  }
+  ::close(fds[0]);
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) {
+      *output += std::string("waitpid: ") + std::strerror(errno);
+      return -1;
+    }
+  }
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  *output += args[0] + " was killed by signal " + std::to_string(WTERMSIG(status));
+  return -1;
+}
+
+}  // namespace
+
+bool write_tracking_plot(const std::filesystem::path& png, const std::map<std::string, std::filesystem::path>& runs,
+                         std::string* why) {
+  if (runs.empty()) {
+    if (why) *why = "no runs to plot";
+    return false;
+  }
+  const std::filesystem::path script = png.parent_path() / "tracking.gp";
+  std::map<std::string, std::string> csv;  // controller -> its quoted tool.csv
+  std::string q_png;
+  if (!gnuplot_quoted(png, &q_png, why)) return false;
+  for (const auto& [name, dir] : runs)
+    if (!gnuplot_quoted(dir / "tool.csv", &csv[name], why)) return false;
+  std::ostringstream g;
+  const std::string& first = csv.begin()->second;
+  g << "set terminal pngcairo size 1400,900 font 'sans,10'\n"
+    << "set output " << q_png << "\n"
+    << "set datafile separator ','\nset key autotitle columnhead\nset grid\n"
+    << "set multiplot layout 2,2 title 'Tool UAV tracking'\n"
+    << "set xlabel 't [s]'\nset ylabel 'x [m]'\nset title '(a) x tracking'\n"
+    << "plot " << first << " using 2:3 with lines lw 2 dt 2 lc 'black' title 'desired'";
+  for (const auto& [name, dir] : runs)
+    g << ", " << csv[name] << " using 2:5 with lines lw 1.5 title '" << name << "'";
+  g << "\nset ylabel 'y [m]'\nset title '(a) y tracking'\n"
+    << "plot " << first << " using 2:4 with lines lw 2 dt 2 lc 'black' title 'desired'";
+  for (const auto& [name, dir] : runs)
+    g << ", " << csv[name] << " using 2:6 with lines lw 1.5 title '" << name << "'";
+  int panel = 0;
+  for (const auto& [name, dir] : runs) {
+    if (panel++ == 2) break;
+    g << "\nset ylabel 'error [m]'\nset title '(" << (panel == 1 ? 'b' : 'c') << ") " << name
+      << " tracking error'\n"
+      << "plot " << csv[name] << " using 2:7 with lines title 'e_x', '' using 2:8 with lines title 'e_y'";
+  }
+  g << "\nunset multiplot\n";
+  write_file_atomically(script, g.str());
+
+  std::error_code ec;
+  std::filesystem::remove(png, ec);  // so that a figure gnuplot could not write is not mistaken for this one
+  std::string out;
+  const int rc = run_program({"gnuplot", script.string()}, &out);
+  if (rc != 0) {
+    if (why) *why = rc < 0 ? out + " (is gnuplot installed?)" : "gnuplot failed (exit status " + std::to_string(rc) + "): " + out;
+    return false;
+  }
+  if (std::filesystem::file_size(png, ec) == 0 || ec) {
+    if (why) *why = "gnuplot wrote no '" + png.string() + "'" + (out.empty() ? std::string() : ": " + out);
+    return false;
+  }
+  return true;
+}
+
+}  // namespace tandem::io
