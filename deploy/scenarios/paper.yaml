@@ -43,3 +43,6 @@ base:
   disturbance:
     x: {kind: sinusoid, amplitude_m: 0.1, angular_frequency_radps: 1.0, phase_rad: 0.0, start_s: 0.0}
     y: {kind: sinusoid, amplitude_m: 0.1, angular_frequency_radps: 1.0, phase_rad: 0.0, start_s: 0.0}
+
+metrics:
+  window_s: [5.0, 10.0]       # rms_error_5_10_m: the tracking RMS over 5 s <= t <= 10 s (the paper's window)

@@ -298,3 +298,31 @@ TEST(ScenarioLoader, DefaultsUsedAreListed) {
   same.defaults_used = {"scenario.x"};
   EXPECT_EQ(io::scenario_hash(same), io::scenario_hash(io::parse_scenario(paper_text())));
 }
+
+TEST(ScenarioLoader, MetricsWindowIsAKeyWithThePapersValue) {
+  const core::Scenario p = io::parse_scenario(paper_text());
+  EXPECT_EQ(p.metrics.window_start_s, 5.0);
+  EXPECT_EQ(p.metrics.window_end_s, 10.0);
+  EXPECT_EQ(io::scenario_to_json(p).at("metrics").at("window_s"), nlohmann::json::array({5.0, 10.0}));
+  // Omitted: today's 5-10 s, listed among the defaults; the same hash as the paper's explicit value.
+  const core::Scenario d = io::parse_scenario(mutate("metrics:\n.*\n", ""));
+  EXPECT_EQ(d.metrics.window_start_s, 5.0);
+  EXPECT_EQ(d.metrics.window_end_s, 10.0);
+  EXPECT_NE(std::find(d.defaults_used.begin(), d.defaults_used.end(), "scenario.metrics.window_s"), d.defaults_used.end());
+  EXPECT_EQ(io::scenario_hash(d), io::scenario_hash(p));
+  const core::Scenario o = io::parse_scenario(mutate("window_s: \\[5.0, 10.0\\]", "window_s: [2.5, 4]"));
+  EXPECT_EQ(o.metrics.window_start_s, 2.5);
+  EXPECT_EQ(o.metrics.window_end_s, 4.0);
+  EXPECT_NE(io::scenario_hash(o), io::scenario_hash(p));
+  // Refused: not finite, start >= end, negative start, not a pair.
+  EXPECT_EQ(error_of(mutate("window_s: \\[5.0, 10.0\\]", "window_s: [6, 6]")),
+            "scenario.metrics.window_s[1] = 6: must be finite and > window_s[0] = 6 s");
+  EXPECT_EQ(error_of(mutate("window_s: \\[5.0, 10.0\\]", "window_s: [5, .inf]")),
+            "scenario.metrics.window_s[1] = inf: must be finite and > window_s[0] = 5 s");
+  EXPECT_EQ(error_of(mutate("window_s: \\[5.0, 10.0\\]", "window_s: [-1, 10]")),
+            "scenario.metrics.window_s[0] = -1: must be >= 0 and finite");
+  EXPECT_EQ(error_of(mutate("window_s: \\[5.0, 10.0\\]", "window_s: 5")),
+            "scenario.metrics.window_s = '5': must be a list of 2 numbers [x, y]");
+  EXPECT_EQ(error_of(mutate("window_s: \\[5.0, 10.0\\]", "window_s: [5, 10]\n  other_s: 1")),
+            "scenario.metrics.other_s: unknown key");
+}

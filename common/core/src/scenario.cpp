@@ -88,6 +88,13 @@ void validate(const Scenario& s) {
   require(check_disturbance(s.base.disturbance.axis[0], "scenario.base.disturbance.x", lim));
   require(check_disturbance(s.base.disturbance.axis[1], "scenario.base.disturbance.y", lim));
 
+  // A window reaching past the end of the run measures the steps the run has (none: 0); shortened copies of
+  // a scenario keep its window.
+  const double w0 = s.metrics.window_start_s, w1 = s.metrics.window_end_s;
+  if (!std::isfinite(w0) || w0 < 0.0) fail("scenario.metrics.window_s[0]", w0, "must be >= 0 and finite");
+  if (!std::isfinite(w1) || !(w1 > w0))
+    fail("scenario.metrics.window_s[1]", w1, "must be finite and > window_s[0] = " + detail::fmt_value(w0) + " s");
+
   const double d0 = (s.tool.initial_position_m - initial_base_position(s)).norm();
   if (!(d0 < s.guard.max_distance_m))
     fail("scenario.tool.initial_position_m", d0, "distance to the base must be < guard.max_distance_m");

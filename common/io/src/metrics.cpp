@@ -21,8 +21,8 @@ void MetricsAccumulator::add(const core::VehicleSample& tool, const core::ToolTe
   ++n_;
   if (e > max_) max_ = e;
   last_ = e;
-  // Window [5 s, 10 s], robust to rounding of k * T.
-  if (tool.t_s >= 5.0 - 1e-9 && tool.t_s <= 10.0 + 1e-9) {
+  // The window, robust to rounding of k * T.
+  if (tool.t_s >= window_start_s_ - 1e-9 && tool.t_s <= window_end_s_ + 1e-9) {
     sum_sq_5_10_ += e * e;
     ++n_5_10_;
   }
@@ -34,15 +34,22 @@ TrackingMetrics MetricsAccumulator::result() const {
   m.non_finite_values = non_finite_;
   m.rms_error_m = n_ ? std::sqrt(sum_sq_ / static_cast<double>(n_)) : 0.0;
   m.rms_error_5_10_m = n_5_10_ ? std::sqrt(sum_sq_5_10_ / static_cast<double>(n_5_10_)) : 0.0;
+  m.window_start_s = window_start_s_;
+  m.window_end_s = window_end_s_;
   m.max_error_m = max_;
   m.final_error_m = last_;
   return m;
 }
 
 nlohmann::json to_json(const TrackingMetrics& m) {
-  return {{"rms_error_m", m.rms_error_m},         {"max_error_m", m.max_error_m},
-          {"rms_error_5_10_m", m.rms_error_5_10_m}, {"final_error_m", m.final_error_m},
-          {"steps", m.steps},                      {"non_finite_values", m.non_finite_values}};
+  const bool paper_window = m.window_start_s == 5.0 && m.window_end_s == 10.0;
+  return {{"rms_error_m", m.rms_error_m},
+          {"max_error_m", m.max_error_m},
+          {paper_window ? "rms_error_5_10_m" : "rms_error_window_m", m.rms_error_5_10_m},
+          {"rms_window_s", {m.window_start_s, m.window_end_s}},
+          {"final_error_m", m.final_error_m},
+          {"steps", m.steps},
+          {"non_finite_values", m.non_finite_values}};
 }
 
 }  // namespace tandem::io

@@ -22,7 +22,9 @@ OutFile open_csv(const std::filesystem::path& p, const std::string& header) {
 }  // namespace
 
 RunRecorder::RunRecorder(const std::filesystem::path& dir, const core::Scenario& scenario)
-    : dir_(dir), segments_(scenario.cable.segments) {
+    : dir_(dir),
+      segments_(scenario.cable.segments),
+      metrics_(scenario.metrics.window_start_s, scenario.metrics.window_end_s) {
   std::error_code ec;
   std::filesystem::create_directories(dir_, ec);
   if (ec) throw std::runtime_error("cannot create run folder '" + dir_.string() + "': " + ec.message());

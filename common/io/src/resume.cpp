@@ -154,7 +154,7 @@ std::unique_ptr<RunRecorder> RunRecorder::resume(const std::filesystem::path& di
     }
   }
 
-  MetricsAccumulator metrics;
+  MetricsAccumulator metrics(scenario.metrics.window_start_s, scenario.metrics.window_end_s);
   std::int64_t last = -1;
   {
     const std::string& h = tool.header;

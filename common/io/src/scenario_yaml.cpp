@@ -268,6 +268,13 @@ core::Scenario parse_root(const YAML::Node& root) {
       parse_disturbance(d, "x", sc.base.mode, sc.base.disturbance.axis[0]);
       parse_disturbance(d, "y", sc.base.mode, sc.base.disturbance.axis[1]);
     }
+    {
+      Section m = top.child("metrics");
+      Vec2 window(sc.metrics.window_start_s, sc.metrics.window_end_s);
+      m.point("window_s", window);
+      sc.metrics.window_start_s = window.x();
+      sc.metrics.window_end_s = window.y();
+    }
   }
   sc.cable.g_mps2 = sc.g_mps2;
   sc.tool.body.g_mps2 = sc.g_mps2;
@@ -383,6 +390,7 @@ nlohmann::json scenario_to_json(const core::Scenario& s) {
         {"disturbance",
          {{"x", disturbance(s.base.disturbance.axis[0], s.base.mode)},
           {"y", disturbance(s.base.disturbance.axis[1], s.base.mode)}}}}},
+      {"metrics", {{"window_s", {s.metrics.window_start_s, s.metrics.window_end_s}}}},
   };
 }
 

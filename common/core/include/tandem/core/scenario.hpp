@@ -43,6 +43,12 @@ struct BaseScenario {
   PlanarDisturbance disturbance{};
 };
 
+/// What a run's record measures, beside the whole run (recording only: no model reads it).
+struct MetricsScenario {
+  double window_start_s{5.0};  ///< the paper's window for the tracking RMS: 5 s <= t <= 10 s
+  double window_end_s{10.0};
+};
+
 struct Scenario {
   std::string name{"unnamed"};
   double duration_s{10.0};
@@ -52,6 +58,7 @@ struct Scenario {
   GuardParams guard{};
   ToolScenario tool{};
   BaseScenario base{};
+  MetricsScenario metrics{};
   /// Key paths the scenario file omitted, whose defaults were used ("scenario.cable.damping_ratio").
   /// A record of where the values came from, not a parameter: not part of the scenario's hash.
   std::vector<std::string> defaults_used{};
