@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -12,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "tandem/io/csv_rows.hpp"
 #include "tandem/io/recorder.hpp"
 
 using namespace tandem;
@@ -113,14 +115,8 @@ std::vector<std::string> lines(const std::string& text) {
 }
 
 std::vector<std::string> fields(const std::string& line) {
-  std::vector<std::string> out;
-  std::size_t from = 0;
-  for (;;) {
-    const std::size_t comma = line.find(',', from);
-    out.push_back(line.substr(from, comma == std::string::npos ? std::string::npos : comma - from));
-    if (comma == std::string::npos) return out;
-    from = comma + 1;
-  }
+  const auto views = io::csv::split(line);
+  return {views.begin(), views.end()};
 }
 
 std::size_t column(const std::string& header, const std::string& name) {
@@ -408,4 +404,81 @@ TEST(RecorderResume, UnparsableRowThrowsNamingFileAndLine) {
   EXPECT_NE(msg.find("tool.csv"), std::string::npos) << msg;
   EXPECT_NE(msg.find("line 3"), std::string::npos) << msg;
   EXPECT_NE(msg.find("yd_m"), std::string::npos) << msg;
+}
+
+namespace {
+void expect_same_metrics(const io::TrackingMetrics& a, const io::TrackingMetrics& b) {
+  EXPECT_EQ(a.steps, b.steps);
+  EXPECT_EQ(a.non_finite_values, b.non_finite_values);
+  EXPECT_EQ(a.rms_error_m, b.rms_error_m);  // the same doubles in the same order: bit-equal
+  EXPECT_EQ(a.rms_error_5_10_m, b.rms_error_5_10_m);
+  EXPECT_EQ(a.max_error_m, b.max_error_m);
+  EXPECT_EQ(a.final_error_m, b.final_error_m);
+  EXPECT_EQ(a.window_start_s, b.window_start_s);
+  EXPECT_EQ(a.window_end_s, b.window_end_s);
+}
+}  // namespace
+
+TEST(RecorderResume, RebuiltMetricsEqualThoseOfTheUninterruptedRecording) {
+  TempDir tmp;
+  core::Scenario s = scenario();
+  s.metrics.window_start_s = 7.0;  // a window of its own: the resume must take the scenario's too
+  s.metrics.window_end_s = 11.0;
+  const fs::path run = tmp.path() / "run";
+  io::TrackingMetrics uninterrupted;
+  {
+    io::RunRecorder rec(run, s);
+    for (int k = 0; k < 7; ++k) rec.record(scripted(k));
+    uninterrupted = rec.metrics();
+  }
+  // A half-written row of a step 7 that never completed.
+  append_raw(run / "tool.csv", "7,13,7,2,1,2,6,0,6,0.25,0.3");
+  std::int64_t last = -7;
+  const auto rec = io::RunRecorder::resume(run, s, &last);
+  EXPECT_EQ(last, 6);
+  const std::string tool = slurp(run / "tool.csv");
+  EXPECT_EQ(tool.back(), '\n');
+  EXPECT_EQ(tool.find("\n7,13,"), std::string::npos);  // the half line is cut
+  expect_same_metrics(rec->metrics(), uninterrupted);
+  // By hand, window 7..11 s: errors 2, 3, 4 (steps 2, 3, 4) -> 29 / 3.
+  EXPECT_DOUBLE_EQ(rec->metrics().rms_error_5_10_m, std::sqrt(29.0 / 3.0));
+}
+
+TEST(TrackingPlot, ScriptNamesItsColumnsNeverTheirNumbers) {
+  const std::string g = io::tracking_plot_script("'f.png'", {{"ehgo", "'a/tool.csv'"}, {"sf", "'b/tool.csv'"}});
+  for (const char* name : {"t_s", "xd_m", "yd_m", "x_m", "y_m", "ex_m", "ey_m"})
+    EXPECT_NE(g.find(std::string("column('") + name + "')"), std::string::npos) << name << "\n" << g;
+  EXPECT_EQ(g.find("using 2"), std::string::npos) << g;
+  EXPECT_NE(g.find("set datafile separator ','"), std::string::npos);
+  EXPECT_NE(g.find("set datafile columnheaders"), std::string::npos);
+  EXPECT_NE(g.find("'a/tool.csv'"), std::string::npos);
+  EXPECT_NE(g.find("'b/tool.csv'"), std::string::npos);
+}
+
+TEST(TrackingPlot, FigureSurvivesAColumnInsertedAndColumnsReordered) {
+  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) GTEST_SKIP() << "gnuplot is not installed";
+  TempDir tmp;
+  const fs::path run = tmp.path() / "run";
+  {
+    io::RunRecorder rec(run, scenario());
+    for (int k = 0; k < 7; ++k) rec.record(scripted(k));
+  }
+  // A copy of tool.csv with a new first column and its columns in reverse order.
+  const fs::path copy = tmp.path() / "copy";
+  fs::create_directories(copy);
+  {
+    std::ofstream out(copy / "tool.csv", std::ios::binary);
+    const auto ls = lines(slurp(run / "tool.csv"));
+    for (std::size_t i = 0; i < ls.size(); ++i) {
+      auto f = fields(ls[i]);
+      std::string row = i == 0 ? "new_column_s" : std::to_string(i);
+      for (auto it = f.rbegin(); it != f.rend(); ++it) row += "," + *it;
+      out << row << "\n";
+    }
+  }
+  std::string why;
+  EXPECT_TRUE(io::write_tracking_plot(copy / "tracking.png", {{"sf", copy}}, &why)) << why;
+  EXPECT_GT(fs::file_size(copy / "tracking.png"), 0u);
+  // The same figure data from the original: gnuplot found x_m in either order (both succeed, neither warns).
+  EXPECT_TRUE(io::write_tracking_plot(run / "tracking.png", {{"sf", run}}, &why)) << why;
 }

@@ -81,6 +81,37 @@ int run_program(const std::vector<std::string>& args, std::string* output) {
 
 }  // namespace
 
+std::string tracking_plot_script(const std::string& quoted_png, const std::map<std::string, std::string>& quoted_csv) {
+  // Columns by their header name, never by number: a column added to tool.csv (anywhere) leaves the figure as it is.
+  const auto col = [](const char* x, const char* y) {
+    return std::string("using (column('") + x + "')):(column('" + y + "'))";
+  };
+  std::ostringstream g;
+  const std::string& first = quoted_csv.begin()->second;
+  g << "set terminal pngcairo size 1400,900 font 'sans,10'\n"
+    << "set output " << quoted_png << "\n"
+    << "set datafile separator ','\nset datafile columnheaders\nset key autotitle columnhead\nset grid\n"
+    << "set multiplot layout 2,2 title 'Tool UAV tracking'\n"
+    << "set xlabel 't [s]'\nset ylabel 'x [m]'\nset title '(a) x tracking'\n"
+    << "plot " << first << " " << col("t_s", "xd_m") << " with lines lw 2 dt 2 lc 'black' title 'desired'";
+  for (const auto& [name, q] : quoted_csv)
+    g << ", " << q << " " << col("t_s", "x_m") << " with lines lw 1.5 title '" << name << "'";
+  g << "\nset ylabel 'y [m]'\nset title '(a) y tracking'\n"
+    << "plot " << first << " " << col("t_s", "yd_m") << " with lines lw 2 dt 2 lc 'black' title 'desired'";
+  for (const auto& [name, q] : quoted_csv)
+    g << ", " << q << " " << col("t_s", "y_m") << " with lines lw 1.5 title '" << name << "'";
+  int panel = 0;
+  for (const auto& [name, q] : quoted_csv) {
+    if (panel++ == 2) break;
+    g << "\nset ylabel 'error [m]'\nset title '(" << (panel == 1 ? 'b' : 'c') << ") " << name
+      << " tracking error'\n"
+      << "plot " << q << " " << col("t_s", "ex_m") << " with lines title 'e_x', '' " << col("t_s", "ey_m")
+      << " with lines title 'e_y'";
+  }
+  g << "\nunset multiplot\n";
+  return g.str();
+}
+
 bool write_tracking_plot(const std::filesystem::path& png, const std::map<std::string, std::filesystem::path>& runs,
                          std::string* why) {
   if (runs.empty()) {
@@ -93,29 +124,7 @@ bool write_tracking_plot(const std::filesystem::path& png, const std::map<std::s
   if (!gnuplot_quoted(png, &q_png, why)) return false;
   for (const auto& [name, dir] : runs)
     if (!gnuplot_quoted(dir / "tool.csv", &csv[name], why)) return false;
-  std::ostringstream g;
-  const std::string& first = csv.begin()->second;
-  g << "set terminal pngcairo size 1400,900 font 'sans,10'\n"
-    << "set output " << q_png << "\n"
-    << "set datafile separator ','\nset key autotitle columnhead\nset grid\n"
-    << "set multiplot layout 2,2 title 'Tool UAV tracking'\n"
-    << "set xlabel 't [s]'\nset ylabel 'x [m]'\nset title '(a) x tracking'\n"
-    << "plot " << first << " using 2:3 with lines lw 2 dt 2 lc 'black' title 'desired'";
-  for (const auto& [name, dir] : runs)
-    g << ", " << csv[name] << " using 2:5 with lines lw 1.5 title '" << name << "'";
-  g << "\nset ylabel 'y [m]'\nset title '(a) y tracking'\n"
-    << "plot " << first << " using 2:4 with lines lw 2 dt 2 lc 'black' title 'desired'";
-  for (const auto& [name, dir] : runs)
-    g << ", " << csv[name] << " using 2:6 with lines lw 1.5 title '" << name << "'";
-  int panel = 0;
-  for (const auto& [name, dir] : runs) {
-    if (panel++ == 2) break;
-    g << "\nset ylabel 'error [m]'\nset title '(" << (panel == 1 ? 'b' : 'c') << ") " << name
-      << " tracking error'\n"
-      << "plot " << csv[name] << " using 2:7 with lines title 'e_x', '' using 2:8 with lines title 'e_y'";
-  }
-  g << "\nunset multiplot\n";
-  write_file_atomically(script, g.str());
+  write_file_atomically(script, tracking_plot_script(q_png, csv));
 
   std::error_code ec;
   std::filesystem::remove(png, ec);  // so that a figure gnuplot could not write is not mistaken for this one

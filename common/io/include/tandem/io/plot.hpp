@@ -15,4 +15,8 @@ namespace tandem::io {
 bool write_tracking_plot(const std::filesystem::path& png, const std::map<std::string, std::filesystem::path>& runs,
                          std::string* why);
 
+/// The script write_tracking_plot writes, from the figure's path and each controller's tool.csv, all already
+/// quoted for gnuplot (quoted_csv not empty). It names the columns it plots by their header ("t_s", "x_m", ...).
+std::string tracking_plot_script(const std::string& quoted_png, const std::map<std::string, std::string>& quoted_csv);
+
 }  // namespace tandem::io
