@@ -4,7 +4,8 @@
 # and cable.csv must equal tandem-sim's byte for byte (the second launch's participants left it alone).
 source "$(dirname "$0")/lib.sh"
 SCENARIO="$WORK/paper.yaml"
-scenario_with_duration 30.0 "$SCENARIO"
+# Long enough that the first run is still going when the second launch has been refused, however fast the host.
+scenario_with_duration 60.0 "$SCENARIO"
 "$BIN/tandem-sim" "$SCENARIO" --out "$WORK/ref" >"$WORK/sim.out" 2>&1 || fail "tandem-sim failed: $(tail -3 "$WORK/sim.out")"
 export TANDEM_BIN_DIR="$BIN"
 spawn launch1 "$SRC/deploy/launch.sh" "$SCENARIO" --domain "$DOMAIN" --out "$WORK/run1" --join-timeout-s 20

@@ -2,10 +2,10 @@
 # A second ground station on a domain where a lockstep run is going (args: BIN SRC DOMAIN WORK). It must say that a
 # run that is not its own is in progress and exit 2 without publishing anything into it (no RUN_STOP, no command);
 # the first run must complete with every row, its tool.csv, base.csv and cable.csv equal to tandem-sim's.
-# The scenario is the paper's lengthened to 30 s, so that the run is still going when the second station is done.
+# The scenario is the paper's lengthened to 60 s, so that the run is still going when the second station is done.
 source "$(dirname "$0")/lib.sh"
 SCENARIO="$WORK/paper.yaml"
-scenario_with_duration 30.0 "$SCENARIO"
+scenario_with_duration 60.0 "$SCENARIO"
 "$BIN/tandem-sim" "$SCENARIO" --out "$WORK/ref" >"$WORK/sim.out" 2>&1 || fail "tandem-sim failed: $(tail -3 "$WORK/sim.out")"
 
 spawn cable $(node_cmd tandem-cable-sim --scenario "$SCENARIO")
@@ -34,5 +34,5 @@ wait_pid "$gs" 90; s=$?
 for f in tool.csv base.csv cable.csv; do
   cmp "$WORK/ref/$f" "$WORK/run/$f" || fail "$f of the first run differs from tandem-sim's ($(wc -l <"$WORK/run/$f") lines, want $(wc -l <"$WORK/ref/$f"))"
 done
-grep -q '"steps_recorded": 30000' "$WORK/run/summary.json" || fail "summary.json: not every step recorded: $(grep steps_recorded "$WORK/run/summary.json")"
+grep -q '"steps_recorded": 60000' "$WORK/run/summary.json" || fail "summary.json: not every step recorded: $(grep steps_recorded "$WORK/run/summary.json")"
 pass "second ground station exited 2 naming run $run_id; the first run has every row, equal to tandem-sim's"
