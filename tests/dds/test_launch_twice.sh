@@ -5,7 +5,7 @@
 source "$(dirname "$0")/lib.sh"
 SCENARIO="$WORK/paper.yaml"
 # Long enough that the first run is still going when the second launch has been refused, however fast the host.
-scenario_with_duration 60.0 "$SCENARIO"
+scenario_with_duration 120.0 "$SCENARIO"
 "$BIN/tandem-sim" "$SCENARIO" --out "$WORK/ref" >"$WORK/sim.out" 2>&1 || fail "tandem-sim failed: $(tail -3 "$WORK/sim.out")"
 export TANDEM_BIN_DIR="$BIN"
 spawn launch1 "$SRC/deploy/launch.sh" "$SCENARIO" --domain "$DOMAIN" --out "$WORK/run1" --join-timeout-s 20
@@ -22,7 +22,7 @@ kill -0 "$l1" 2>/dev/null || fail "the first launch ended while the second was t
 grep -q "run $run_id" "$WORK/launch2.out" || fail "second launch.sh did not name run $run_id in progress: $(tail -5 "$WORK/launch2.out")"
 ! grep -q "timed out" "$WORK/launch2.out" || fail "second launch timed out instead of seeing the run: $(tail -5 "$WORK/launch2.out")"
 
-wait_pid "$l1" 90; s1=$?
+wait_pid "$l1" 150; s1=$?
 [ "$s1" = 0 ] || fail "first launch.sh exited $s1: $(tail -5 "$WORK/launch1.out")"
 for f in tool.csv base.csv cable.csv; do
   cmp "$WORK/ref/$f" "$WORK/run1/$f" || fail "$f of the first launch differs from tandem-sim's ($(wc -l <"$WORK/run1/$f") lines, want $(wc -l <"$WORK/ref/$f"))"
