@@ -36,8 +36,8 @@ if [ "$what" = test ]; then
   exec ctest --output-on-failure -j"$jobs" --timeout 600 "$@"
 fi
 
-out="runs/paper-$(date +%Y%m%d-%H%M%S)"
+# Without --out, each run gets a new folder under runs/ (unique even for two runs started in the same second).
 if [ -x deploy/launch.sh ] && [ -x build/bin/tandem-ground-station ]; then
-  exec deploy/launch.sh deploy/scenarios/paper.yaml --out "$out" "$@"
+  exec deploy/launch.sh deploy/scenarios/paper.yaml "$@"
 fi
-exec build/bin/tandem-sim deploy/scenarios/paper.yaml --controller both --out "$out" "$@"
+exec build/bin/tandem-sim deploy/scenarios/paper.yaml --controller both "$@"
