@@ -1,23 +1,33 @@
 # Multiprocess DDS tests: each on its own DDS domain id (fixed here, 61-65; kill tests 67-70, real-time faults 71-72, dynamic base 73; 60-79 reserved; run folders 80-82) so that parallel ctest runs
 # never cross-talk; they share one CPU lock because four participants already fill two cores.
 set(TANDEM_DDS_TEST_BIN ${CMAKE_BINARY_DIR}/bin)
-set(_dds_tests
+# tandem_dds_script_tests(TIMEOUT_S [SKIP_RETURN_CODE N] NAME DOMAIN ...): dds.NAME runs test_NAME.sh on its own
+# DDS domain, in work/NAME, under the CPU lock.
+function(tandem_dds_script_tests timeout)
+  set(extra "")
+  if(ARGV1 STREQUAL "SKIP_RETURN_CODE")
+    set(extra SKIP_RETURN_CODE ${ARGV2})
+    list(REMOVE_AT ARGN 0 1)
+  endif()
+  list(LENGTH ARGN n)
+  math(EXPR last "${n} - 1")
+  foreach(i RANGE 0 ${last} 2)
+    math(EXPR j "${i} + 1")
+    list(GET ARGN ${i} name)
+    list(GET ARGN ${j} domain)
+    add_test(NAME dds.${name}
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_${name}.sh ${TANDEM_DDS_TEST_BIN} ${PROJECT_SOURCE_DIR} ${domain}
+              ${CMAKE_CURRENT_BINARY_DIR}/work/${name})
+    set_tests_properties(dds.${name} PROPERTIES LABELS dds TIMEOUT ${timeout} RESOURCE_LOCK tandem_dds_cpu ${extra})
+  endforeach()
+endfunction()
+
+tandem_dds_script_tests(150
   lockstep_identical 61
   disturbance 62
   waypoint_refused 63
   realtime 64
   missing_peer 65)
-list(LENGTH _dds_tests _n)
-math(EXPR _last "${_n} - 1")
-foreach(i RANGE 0 ${_last} 2)
-  math(EXPR j "${i} + 1")
-  list(GET _dds_tests ${i} name)
-  list(GET _dds_tests ${j} domain)
-  add_test(NAME dds.${name}
-    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_${name}.sh ${TANDEM_DDS_TEST_BIN} ${PROJECT_SOURCE_DIR} ${domain}
-            ${CMAKE_CURRENT_BINARY_DIR}/work/${name})
-  set_tests_properties(dds.${name} PROPERTIES LABELS dds TIMEOUT 150 RESOURCE_LOCK tandem_dds_cpu)
-endforeach()
 
 # Kill tests: each participant SIGKILLed mid-run in lockstep (test_kill.sh VICTIM), domains 67-70.
 set(_kill_tests cable 67 base 68 tool 69 gs 70)
@@ -94,21 +104,10 @@ set_tests_properties(dds.command_limits PROPERTIES LABELS dds TIMEOUT 150 RESOUR
 #   launch_shm_kill     a participant SIGKILLed: launch.sh removes its run's /dev/shm files, nobody else's
 #   launch_pipe         launch.sh | head -1: the run completes, status 0, /dev/shm clean
 #   launch_startup_fail a participant exiting at start-up: reported at once with its status and last line
-set(_run_control_tests
+tandem_dds_script_tests(180 SKIP_RETURN_CODE 77
   second_gs 90
   launch_twice 91
   log_dir_readonly 92
   launch_shm_kill 93
   launch_pipe 95
   launch_startup_fail 96)
-list(LENGTH _run_control_tests _n)
-math(EXPR _last "${_n} - 1")
-foreach(i RANGE 0 ${_last} 2)
-  math(EXPR j "${i} + 1")
-  list(GET _run_control_tests ${i} name)
-  list(GET _run_control_tests ${j} domain)
-  add_test(NAME dds.${name}
-    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_${name}.sh ${TANDEM_DDS_TEST_BIN} ${PROJECT_SOURCE_DIR} ${domain}
-            ${CMAKE_CURRENT_BINARY_DIR}/work/${name})
-  set_tests_properties(dds.${name} PROPERTIES LABELS dds TIMEOUT 180 RESOURCE_LOCK tandem_dds_cpu SKIP_RETURN_CODE 77)
-endforeach()
