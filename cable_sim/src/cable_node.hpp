@@ -1,43 +1,49 @@
 #pragma once
 /// @file cable_node.hpp
-/// tandem-cable-sim's DDS adapter around CableSimLogic: the replier of the lockstep barrier. Reads both
-/// vehicles' VehicleState; once it holds both for step k it computes and writes CableState k.
+/// tandem-cable-sim: CableSimLogic with its DDS ports in a SteppingShell (tandem/dds/stepping_shell.hpp), the
+/// replier of the lockstep barrier. Reads both vehicles' VehicleState; once it holds both for step k it computes
+/// and writes CableState k.
+#include <cstdint>
 #include <memory>
-#include <optional>
 
 #include <spdlog/logger.h>
 
 #include "tandem/cable_sim/cable_logic.hpp"
-#include "tandem/dds/stepping_node.hpp"
+#include "tandem/dds/dds_link.hpp"
+#include "tandem/dds/stepping_shell.hpp"
 
 namespace tandem::cable_sim {
 
-class CableNode : private dds::SteppingNode {
+class CableNode final : private dds::StepProcess {
  public:
+  /// Creates the participant and endpoints. Throws std::runtime_error / std::invalid_argument (a scenario
+  /// CableState cannot carry, before the participant exists).
   CableNode(const dds::NodeConfig& opts, const core::Scenario& scenario, dds::NodeSync& sync, spdlog::logger& log);
   ~CableNode() override;
-  int run();
+  /// Runs until the end of the run; returns the exit status (0 ok, 1 failed, 2 refused).
+  int run() { return shell_.run(*link_, *this); }
 
  private:
-  void on_vehicle(const msg::VehicleState& m, core::VehicleId topic_vehicle);
+  // StepProcess
   bool endpoints_matched() const override;
-  bool ready_locked() const override { return base_in_.has(k_) && tool_in_.has(k_); }
-  std::string missing_inputs_locked() const override;
-  void step_locked(std::unique_lock<std::mutex>& lk) override;
+  std::string step(std::int64_t k) override;
+  void close_step(std::int64_t k) override;
   void resend_latest() override;
+
   void publish(const core::CableSample& s, msg::CableState& m);
-  int run_lockstep();
-  int run_realtime();
 
+  dds::SampleLimits limits_;
+  dds::SteppingShell shell_;
   CableSimLogic logic_;
+  dds::Input<core::VehicleSample>& base_in_;
+  dds::Input<core::VehicleSample>& tool_in_;
+  dds::Output<core::CableSample, 4> out_;
+  spdlog::logger& log_;
+  core::CableSample result_;   // the stepping thread's: the last step's
+  msg::CableState out_msg_;     // the stepping thread's (one at a time)
+  msg::CableState resend_msg_;  // the shell's own thread's (resends)
 
-  // Guarded by sync_.mu:
-  dds::StepRing<core::VehicleSample> base_in_, tool_in_;
-  dds::StepRing<core::CableSample, 4> out_;
-  std::optional<core::VehicleSample> latest_base_, latest_tool_;  // real time
-
-  msg::CableState out_msg_;     // the stepping thread's (one at a time: gate_)
-  msg::CableState resend_msg_;  // the node's own thread's (resends)
+  std::unique_ptr<dds::DdsLink> link_;
   std::unique_ptr<dds::Writer<msg::CableStatePubSubType>> cable_writer_;
   std::unique_ptr<dds::Reader<msg::VehicleStatePubSubType>> vehicle_reader_;       // tandem/vehicle_state/base_uav
   std::unique_ptr<dds::Reader<msg::VehicleStatePubSubType>> tool_vehicle_reader_;  // tandem/vehicle_state/tool_uav

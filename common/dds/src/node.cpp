@@ -114,6 +114,7 @@ void Session::publish(msg::RunState state, const std::string& message, bool ok, 
   if (stats) {
     out_.dropped_samples(stats->dropped);
     out_.duplicate_samples(stats->duplicates);
+    out_.stale_samples(stats->stale);
     out_.resends(stats->resends);
     out_.deadline_misses(stats->deadline_misses);
     out_.ticks(stats->ticks);

@@ -48,12 +48,13 @@ std::string check(const core::DisturbanceCommand& c, const SampleLimits& lim);
 /// What the validators and the step bookkeeping dropped, per node.
 struct DropCounts {
   std::uint64_t non_finite{0}, out_of_range{0}, bad_time{0}, bad_id{0};
-  std::uint64_t stale{0};      ///< older than the step being waited for (not a resend request)
+  std::uint64_t stale{0};      ///< lockstep: of a step already used (a late resend): ignored, not an error
   std::uint64_t ahead{0};      ///< too far ahead of the step being waited for
   std::uint64_t out_of_order{0};  ///< real time: older than the latest sample held
   std::uint64_t duplicate{0};  ///< same step seen before (resends): ignored, not an error
   void count(Verdict v);
-  std::uint64_t dropped() const { return non_finite + out_of_range + bad_time + bad_id + stale + ahead + out_of_order; }
+  /// Samples refused (duplicates and stale ones are ignored, not refused).
+  std::uint64_t dropped() const { return non_finite + out_of_range + bad_time + bad_id + ahead + out_of_order; }
 };
 
 }  // namespace tandem::dds
