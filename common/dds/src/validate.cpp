@@ -6,9 +6,18 @@
 
 namespace tandem::dds {
 
-static_assert(kMaxCableNodes == static_cast<std::size_t>(core::limits::kMaxCableSegments) + 1,
+// The core's bounds are generated from the IDL's constants by CMake; fastddsgen read the same file. Both
+// readings must agree.
+static_assert(core::wire::kMaxCableNodes == msg::MAX_CABLE_NODES, "MAX_CABLE_NODES read differently");
+static_assert(core::wire::kMaxWaypoints == msg::MAX_WAYPOINTS, "MAX_WAYPOINTS read differently");
+static_assert(core::wire::kMaxReasonChars == msg::MAX_REASON_CHARS, "MAX_REASON_CHARS read differently");
+static_assert(core::wire::kMaxRunIdChars == msg::MAX_RUN_ID_CHARS, "MAX_RUN_ID_CHARS read differently");
+static_assert(core::wire::kMaxHashChars == msg::MAX_HASH_CHARS, "MAX_HASH_CHARS read differently");
+static_assert(core::wire::kMaxModeChars == msg::MAX_MODE_CHARS, "MAX_MODE_CHARS read differently");
+static_assert(core::wire::kMaxControllerChars == msg::MAX_CONTROLLER_CHARS, "MAX_CONTROLLER_CHARS read differently");
+static_assert(core::wire::kMaxMessageChars == msg::MAX_MESSAGE_CHARS, "MAX_MESSAGE_CHARS read differently");
+static_assert(static_cast<std::size_t>(core::limits::kMaxCableSegments) + 1 == core::wire::kMaxCableNodes,
               "the core's segment limit must be what CableState carries");
-static_assert(kMaxWaypoints == core::limits::kMaxWaypoints, "the core's waypoint limit must be TrajectoryCommand's");
 
 SampleLimits sample_limits(const core::Scenario& s) {
   SampleLimits l;

@@ -16,6 +16,9 @@
 #include "tandem/core/catenary.hpp"
 #include "tandem/core/disturbance.hpp"
 #include "tandem/core/trajectory.hpp"
+// The IDL's bounds (idl/tandem.idl, "const unsigned long MAX_..."), generated into the build tree by
+// common/core/CMakeLists.txt: tandem::core::wire::kMaxCableNodes, kMaxWaypoints, kMaxReasonChars, ...
+#include "tandem/core/wire_bounds.hpp"
 
 namespace tandem::core {
 
@@ -24,8 +27,8 @@ enum class BaseMode;
 
 namespace limits {
 
-/// Segments of the lumped-mass cable: the IDL's CableState carries at most 257 nodes (idl/tandem.idl).
-inline constexpr int kMaxCableSegments = 256;
+/// Segments of the lumped-mass cable: CableState carries N + 1 <= wire::kMaxCableNodes nodes.
+inline constexpr int kMaxCableSegments = static_cast<int>(wire::kMaxCableNodes) - 1;
 /// RK4 sub-steps of the cable per control step (LumpedMassCable::substeps); the paper's plant needs 1.
 inline constexpr int kMaxCableSubsteps = 10000;
 /// Control steps of a run.
@@ -38,8 +41,8 @@ inline constexpr double kMaxAbsPositionM = 1e4;
 inline constexpr double kMaxPhaseRad = 6.283185307179586;
 /// Dynamic base: |disturbance force| < this many times the base's weight M g.
 inline constexpr double kMaxDisturbanceForceWeights = 1.0;
-/// Waypoints in one command or scenario: the IDL's TrajectoryCommand sequence bound.
-inline constexpr std::size_t kMaxWaypoints = 64;
+/// Waypoints in one command or scenario: the IDL's TrajectoryCommand sequence bound (the same constant).
+using wire::kMaxWaypoints;
 
 }  // namespace limits
 

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "tandem/core/samples.hpp"
+#include "tandem/core/wire_bounds.hpp"
 #include "tandemPubSubTypes.h"
 
 namespace tandem::dds {
@@ -12,7 +13,7 @@ namespace tandem::dds {
 void to_msg(const core::VehicleSample& in, msg::VehicleState& out);
 core::VehicleSample from_msg(const msg::VehicleState& in);
 
-/// Node positions beyond the IDL bound (257) are not sent (the bound is checked at start-up).
+/// Node positions beyond the IDL bound (kMaxCableNodes) are not sent (the bound is checked at start-up).
 void to_msg(const core::CableSample& in, msg::CableState& out);
 void from_msg(const msg::CableState& in, core::CableSample& out);
 
@@ -26,8 +27,8 @@ void to_msg(const core::DisturbanceCommand& in, msg::DisturbanceCommand& out);
 /// False (with the reason) when the message names an unknown kind, axis or target.
 bool from_msg(const msg::DisturbanceCommand& in, core::DisturbanceCommand& out, std::string* why);
 
-/// Maximum node count a CableState can carry (IDL bound).
-inline constexpr std::size_t kMaxCableNodes = 257;
-inline constexpr std::size_t kMaxWaypoints = 64;
+/// The IDL's bounds (CableState nodes, TrajectoryCommand waypoints): the core's constants, taken from the IDL.
+using core::wire::kMaxCableNodes;
+using core::wire::kMaxWaypoints;
 
 }  // namespace tandem::dds
