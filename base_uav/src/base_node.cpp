@@ -9,7 +9,7 @@ namespace td = tandem::dds;
 using Clock = std::chrono::steady_clock;
 
 BaseNode::BaseNode(const td::NodeConfig& opts, const core::Scenario& scenario, td::NodeSync& sync, spdlog::logger& log)
-    : SteppingNode(td::Role::kBase, opts, scenario, sync, log), logic_(scenario),
+    : SteppingNode(td::Role::kBase, opts, scenario, sync, log), logic_(core::base_uav_params(scenario)),
       needs_tool_(scenario.base.mode == core::BaseMode::kDynamic) {
   state_writer_ = std::make_unique<td::Writer<msg::VehicleStatePubSubType>>(*participant_, td::kVehicleStateBaseTopic,
                                                                             td::step_writer_qos());

@@ -20,7 +20,7 @@ const core::Scenario& fits_cable_state(const core::Scenario& scenario) {
 }  // namespace
 
 CableNode::CableNode(const td::NodeConfig& opts, const core::Scenario& scenario, td::NodeSync& sync, spdlog::logger& log)
-    : SteppingNode(td::Role::kCable, opts, fits_cable_state(scenario), sync, log), logic_(scenario) {
+    : SteppingNode(td::Role::kCable, opts, fits_cable_state(scenario), sync, log), logic_(core::cable_sim_params(scenario)) {
   cable_writer_ = std::make_unique<td::Writer<msg::CableStatePubSubType>>(*participant_, td::kCableStateTopic,
                                                                           td::step_writer_qos());
   // One topic per vehicle (security grants are per topic); a sample whose id disagrees with its topic is dropped.

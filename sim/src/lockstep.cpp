@@ -3,9 +3,10 @@
 namespace tandem::sim {
 
 RunResult run_in_process(const core::Scenario& scenario, core::ControllerKind kind, const StepSink& sink) {
-  base_uav::BaseUavLogic base(scenario);
-  tool_uav::ToolUavLogic tool(scenario, kind);
-  cable_sim::CableSimLogic cable(scenario);
+  // Each logic gets its own params, built from the scenario as the participants build them.
+  base_uav::BaseUavLogic base(core::base_uav_params(scenario));
+  tool_uav::ToolUavLogic tool(core::tool_uav_params(scenario), kind);
+  cable_sim::CableSimLogic cable(core::cable_sim_params(scenario));
   RunResult result;
   const long long n = scenario.steps();
   core::StepRecord rec;

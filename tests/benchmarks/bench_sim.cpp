@@ -16,7 +16,7 @@ const core::Scenario& paper() {
 }
 
 void controller_step(benchmark::State& state, core::ControllerKind kind) {
-  const core::ControllerParams p = paper().tool_controller_params();
+  const core::ControllerParams p = core::tool_uav_params(paper()).controller();
   auto ctl = core::make_controller(kind, p);
   core::ControlInput in;
   in.p_m = core::Vec2(5.0, 0.0);
@@ -40,9 +40,9 @@ BENCHMARK(BM_ControllerStepEhgo);
 
 // One tool step: catenary + EHGO update + plant RK4 (what tandem-tool-uav does per step).
 static void BM_ToolLogicStep(benchmark::State& state) {
-  tool_uav::ToolUavLogic tool(paper(), core::ControllerKind::kEhgo);
-  base_uav::BaseUavLogic base(paper());
-  cable_sim::CableSimLogic cable(paper());
+  tool_uav::ToolUavLogic tool(core::tool_uav_params(paper()), core::ControllerKind::kEhgo);
+  base_uav::BaseUavLogic base(core::base_uav_params(paper()));
+  cable_sim::CableSimLogic cable(core::cable_sim_params(paper()));
   const core::CableSample c = cable.step(base.sample(), tool.sample());
   const core::VehicleSample b = base.sample();
   for (auto _ : state) benchmark::DoNotOptimize(tool.advance(b, c));

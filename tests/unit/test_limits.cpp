@@ -79,7 +79,7 @@ TEST(Limits, DynamicAmplitudeBelowTheBaseWeight) {
   core::Scenario s = paper();
   s.base.mode = core::BaseMode::kDynamic;
   const core::CommandLimits lim = core::command_limits(s);
-  const double weight = s.base.body.mass_kg * s.g_mps2;  // 39.24 N
+  const double weight = s.base.body.mass_kg * s.gravity_mps2;  // 39.24 N
   EXPECT_EQ(core::check_disturbance(step(std::nextafter(weight, 0.0)), "d", lim), "");
   EXPECT_EQ(core::check_disturbance(step(-std::nextafter(weight, 0.0)), "d", lim), "");
   EXPECT_EQ(core::check_disturbance(step(weight), "d", lim),
@@ -233,7 +233,7 @@ TEST(Limits, ScenarioUsesTheSameRulesAsCommands) {
   EXPECT_EQ(validate_error(s), core::check_waypoint(s.tool.waypoints[0], "scenario.tool.waypoints[0]", 0.001));
   s = paper();
   s.cable.axial_stiffness_n = 1e20;
-  EXPECT_EQ(validate_error(s), core::check_cable_substeps(s.cable, 0.001, "scenario.cable"));
+  EXPECT_EQ(validate_error(s), core::check_cable_substeps(core::cable_sim_params(s).model(), 0.001, "scenario.cable"));
   s = paper();
   s.tool.waypoints[0].p_m = core::Vec2(9.0, 3.0);  // 9.49 m from the base: inside L* = 9.5
   EXPECT_EQ(validate_error(s), "");

@@ -14,9 +14,10 @@ core::Scenario paper() { return io::load_scenario(std::string(TANDEM_SOURCE_DIR)
 }  // namespace
 
 TEST(ToolGuard, RefusesAGoalBeyondLStarAndKeepsThePlan) {
-  tool_uav::ToolUavLogic tool(paper(), core::ControllerKind::kEhgo);
+  tool_uav::ToolUavLogic tool(core::tool_uav_params(paper()), core::ControllerKind::kEhgo);
   const double end_before = tool.trajectory().end_time_s();
   core::TrajectoryCommand cmd;
+  cmd.command_id = 1;
   cmd.waypoints = {{core::Vec2(9.6, 0.0), 3.0}};  // 9.6 m from the base, L* = 9.5 m
   const core::CommandResult r = tool.apply(cmd, core::Vec2(0, 0));
   EXPECT_FALSE(r.accepted);
@@ -26,8 +27,9 @@ TEST(ToolGuard, RefusesAGoalBeyondLStarAndKeepsThePlan) {
 }
 
 TEST(ToolGuard, RefusesAGoalThatNeedsTooMuchTilt) {
-  tool_uav::ToolUavLogic tool(paper(), core::ControllerKind::kEhgo);
+  tool_uav::ToolUavLogic tool(core::tool_uav_params(paper()), core::ControllerKind::kEhgo);
   core::TrajectoryCommand cmd;
+  cmd.command_id = 1;
   cmd.waypoints = {{core::Vec2(3.0, 0.0), 0.2}};  // 4 m in 0.2 s: peak acceleration ~ 230 m/s^2
   const core::CommandResult r = tool.apply(cmd, core::Vec2(0, 0));
   EXPECT_FALSE(r.accepted);
@@ -36,13 +38,15 @@ TEST(ToolGuard, RefusesAGoalThatNeedsTooMuchTilt) {
 }
 
 TEST(ToolGuard, AcceptsAReachableGoalAfterThePlan) {
-  tool_uav::ToolUavLogic tool(paper(), core::ControllerKind::kEhgo);
+  tool_uav::ToolUavLogic tool(core::tool_uav_params(paper()), core::ControllerKind::kEhgo);
   core::TrajectoryCommand cmd;
+  cmd.command_id = 1;
   cmd.waypoints = {{core::Vec2(6.0, 3.0), 2.0}, {core::Vec2(4.0, -2.0), 3.0}};
   const core::CommandResult r = tool.apply(cmd, core::Vec2(0, 0));
   EXPECT_TRUE(r.accepted) << r.reason;
   EXPECT_DOUBLE_EQ(tool.trajectory().end_time_s(), 10.0);
   core::TrajectoryCommand bad;
+  bad.command_id = 2;
   bad.waypoints = {{core::Vec2(NAN, 0.0), 1.0}};
   EXPECT_FALSE(tool.apply(bad, core::Vec2(0, 0)).accepted);
   bad.waypoints = {{core::Vec2(1.0, 0.0), -1.0}};
@@ -51,19 +55,20 @@ TEST(ToolGuard, AcceptsAReachableGoalAfterThePlan) {
 
 TEST(ToolTrim, StartsAtRestWithBetaEqualToBetaC) {
   const core::Scenario s = paper();
-  tool_uav::ToolUavLogic tool(s, core::ControllerKind::kEhgo);
+  tool_uav::ToolUavLogic tool(core::tool_uav_params(s), core::ControllerKind::kEhgo);
   const core::VehicleSample t0 = tool.sample();
   // Independent: beta^c = atan2(-T_x, T_y + M g) with the catenary tension at (5, 0) from the origin.
   const auto cat = core::solve_catenary(core::Vec2(0, 0), core::Vec2(5, 0), s.catenary());
   const core::Vec2 T = -cat.force_on_tool_n;
-  EXPECT_NEAR(t0.beta_rad, std::atan2(-T.x(), T.y() + s.tool.body.mass_kg * s.g_mps2), 1e-14);
+  EXPECT_NEAR(t0.beta_rad, std::atan2(-T.x(), T.y() + s.tool.body.mass_kg * s.gravity_mps2), 1e-14);
   EXPECT_EQ(t0.v_mps, core::Vec2::Zero());
 }
 
 TEST(BaseDisturbance, KinematicBaseFollowsTheCommandedSinusoidAndStep) {
   core::Scenario s = paper();
-  base_uav::BaseUavLogic base(s);
+  base_uav::BaseUavLogic base(core::base_uav_params(s));
   core::DisturbanceCommand step_y;
+  step_y.command_id = 1;
   step_y.axis = 1;
   step_y.disturbance = {core::DisturbanceKind::kStep, 0.3, 0.0, 0.0, 2.0};
   ASSERT_TRUE(base.apply(step_y).accepted);
@@ -79,8 +84,9 @@ TEST(BaseDisturbance, KinematicBaseFollowsTheCommandedSinusoidAndStep) {
 }
 
 TEST(BaseDisturbance, RefusesBadCommandsWithTheirName) {
-  base_uav::BaseUavLogic base(paper());
+  base_uav::BaseUavLogic base(core::base_uav_params(paper()));
   core::DisturbanceCommand d;
+  d.command_id = 1;
   d.axis = 2;
   EXPECT_NE(base.apply(d).reason.find("axis = 2"), std::string::npos);
   d.axis = 0;
@@ -99,9 +105,10 @@ TEST(BaseDynamic, HoversAgainstTheCableAndRejectsAForceStep) {
   core::Scenario s = paper();
   s.base.mode = core::BaseMode::kDynamic;
   s.base.disturbance = {};
-  base_uav::BaseUavLogic base(s);
-  tool_uav::ToolUavLogic tool(s, core::ControllerKind::kEhgo);
+  base_uav::BaseUavLogic base(core::base_uav_params(s));
+  tool_uav::ToolUavLogic tool(core::tool_uav_params(s), core::ControllerKind::kEhgo);
   core::DisturbanceCommand push;
+  push.command_id = 1;
   push.axis = 0;
   push.disturbance = {core::DisturbanceKind::kStep, 2.0, 0.0, 0.0, 1.0};  // 2 N from t = 1 s
   ASSERT_TRUE(base.apply(push).accepted);
@@ -125,10 +132,10 @@ TEST(BaseDynamic, HoversAgainstTheCableAndRejectsAForceStep) {
 // Real-time fallback: with the cable simulator gone, the tool's plant holds the quasi-static catenary force.
 TEST(ToolCatenaryFallback, EndForcesBalanceTheCableWeight) {
   const core::Scenario s = paper();
-  tool_uav::ToolUavLogic tool(s, core::ControllerKind::kEhgo);
+  tool_uav::ToolUavLogic tool(core::tool_uav_params(s), core::ControllerKind::kEhgo);
   const core::CableSample c = tool.catenary_cable(core::Vec2(0.3, -0.2));
   // Static equilibrium of the whole cable: the two end forces on the vehicles add up to its weight.
-  const double weight = s.cable.lambda_kgpm * s.cable.length_m * s.g_mps2;
+  const double weight = s.cable.lambda_kgpm * s.cable.length_m * s.gravity_mps2;
   EXPECT_NEAR((c.force_on_tool_n + c.force_on_base_n).x(), 0.0, 1e-9 * weight);
   EXPECT_NEAR((c.force_on_tool_n + c.force_on_base_n).y(), -weight, 1e-9 * weight);
   EXPECT_EQ(c.status, core::CableStatus::kOk);
@@ -143,7 +150,7 @@ TEST(ToolCatenaryFallback, FlyingOnTheCatenaryAloneLeavesNothingToEstimate) {
   // every step, and the paper's trajectory is tracked at least as well as with the lumped-mass cable
   // (paper.yaml in process: EHGO max error 0.021 m, final 0.0061 m).
   const core::Scenario s = paper();
-  tool_uav::ToolUavLogic tool(s, core::ControllerKind::kEhgo);
+  tool_uav::ToolUavLogic tool(core::tool_uav_params(s), core::ControllerKind::kEhgo);
   core::VehicleSample base;
   base.vehicle = core::VehicleId::kBase;
   double max_err = 0.0, last_err = 0.0;

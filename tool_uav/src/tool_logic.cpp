@@ -12,19 +12,25 @@ namespace tandem::tool_uav {
 
 using core::Vec2;
 
+namespace {
+const core::ToolUavParams& validated(const core::ToolUavParams& p) {
+  p.validate();
+  return p;
+}
+}  // namespace
 
-ToolUavLogic::ToolUavLogic(const core::Scenario& scenario, core::ControllerKind kind)
-    : scenario_(scenario),
-      cparams_(scenario.tool_controller_params()),
-      catenary_(scenario.catenary()),
-      trajectory_(scenario.tool.initial_position_m),
+ToolUavLogic::ToolUavLogic(const core::ToolUavParams& params, core::ControllerKind kind)
+    : params_(validated(params)),
+      body_(params_.uav()),
+      cparams_(params_.controller()),
+      catenary_(params_.catenary()),
+      trajectory_(params_.initial_position_m),
       controller_(core::make_controller(kind, cparams_)) {
-  state_.p_m = scenario_.tool.initial_position_m;
-  const Vec2 base0 = core::initial_base_position(scenario_);
-  if (!scenario_.tool.waypoints.empty()) {
-    core::TrajectoryCommand cmd;
-    cmd.waypoints = scenario_.tool.waypoints;
-    const core::CommandResult r = apply(cmd, base0);
+  state_.p_m = params_.initial_position_m;
+  const Vec2 base0 = params_.initial_base_position_m;
+  if (!params_.waypoints.empty()) {
+    // Through the same guard as live commands (validate() has checked each waypoint as check_command would).
+    const core::CommandResult r = append(params_.waypoints, base0);
     if (!r.accepted) throw std::invalid_argument("scenario.tool.waypoints: " + r.reason);
   }
   // Trim: at rest with beta = beta^c for the catenary at the initial configuration.
@@ -41,7 +47,7 @@ ToolUavLogic::ToolUavLogic(const core::Scenario& scenario, core::ControllerKind 
 core::VehicleSample ToolUavLogic::sample() const {
   core::VehicleSample s;
   s.step = step_;
-  s.t_s = static_cast<double>(step_) * scenario_.control_period_s;
+  s.t_s = params_.clock.t_of(step_);
   s.vehicle = core::VehicleId::kTool;
   s.p_m = state_.p_m;
   s.v_mps = state_.v_mps;
@@ -52,7 +58,7 @@ core::VehicleSample ToolUavLogic::sample() const {
 
 core::ControlInput ToolUavLogic::control_input(const Vec2& base_position_m, core::CatenaryStatus* status) {
   core::ControlInput in;
-  in.t_s = static_cast<double>(step_) * scenario_.control_period_s;
+  in.t_s = params_.clock.t_of(step_);
   in.p_m = state_.p_m;
   in.beta_rad = state_.beta_rad;
   in.v_mps = state_.v_mps;
@@ -67,30 +73,23 @@ core::ControlInput ToolUavLogic::control_input(const Vec2& base_position_m, core
 }
 
 core::CommandResult ToolUavLogic::apply(const core::TrajectoryCommand& cmd, const Vec2& base_position_m) {
-  const double t_now = static_cast<double>(step_) * scenario_.control_period_s;
+  // The one check of a trajectory command, the same the node applies to what it receives (tandem/core/limits.hpp).
+  if (std::string why = core::check_command(cmd, params_.clock.dt_s); !why.empty()) return {false, why};
   if (cmd.hold) {
-    trajectory_.drop_pending(t_now);
+    trajectory_.drop_pending(params_.clock.t_of(step_));
     return {true, ""};
   }
-  if (cmd.waypoints.empty()) return {false, "waypoints: empty (send hold to stop)"};
+  return append(cmd.waypoints, base_position_m);
+}
+
+core::CommandResult ToolUavLogic::append(const std::vector<core::Waypoint>& waypoints, const Vec2& base_position_m) {
   if (!base_position_m.allFinite()) return {false, "base position unknown"};
-  for (std::size_t i = 0; i < cmd.waypoints.size(); ++i) {
-    // The same rule as for the scenario file and the operator's lines (tandem/core/limits.hpp).
-    const std::string why =
-        core::check_waypoint(cmd.waypoints[i], "waypoints[" + std::to_string(i) + "]", scenario_.control_period_s);
-    if (!why.empty()) return {false, why};
-  }
-  // The domain guard, the same function the scenario's validation applies to the scenario's waypoints.
-  core::GuardContext g;
-  g.base_m = base_position_m;
-  g.catenary = catenary_;
-  g.mass_kg = cparams_.mass_kg;
-  g.g_mps2 = cparams_.g_mps2;
-  g.max_distance_m = scenario_.guard.max_distance_m;
-  g.max_tilt_rad = cparams_.max_tilt_rad;
+  // The domain guard, the same function the params' validation applies to the scenario's waypoints.
   core::Trajectory candidate = trajectory_;
-  if (std::string why = core::check_guard(trajectory_, cmd.waypoints, t_now, g, &candidate); !why.empty())
-    return {false, why};
+  const double t_now = params_.clock.t_of(step_);
+  const std::string why =
+      core::check_guard(trajectory_, waypoints, t_now, params_.guard_context(base_position_m), &candidate);
+  if (!why.empty()) return {false, why};
   trajectory_ = std::move(candidate);
   return {true, ""};
 }
@@ -98,7 +97,7 @@ core::CommandResult ToolUavLogic::apply(const core::TrajectoryCommand& cmd, cons
 core::CableSample ToolUavLogic::catenary_cable(const Vec2& base_position_m) const {
   core::CableSample c;
   c.step = step_;
-  c.t_s = static_cast<double>(step_) * scenario_.control_period_s;
+  c.t_s = params_.clock.t_of(step_);
   const core::CatenaryResult2 cat = core::solve_catenary(base_position_m, state_.p_m, catenary_);
   if (cat.status == core::CatenaryStatus::kOk) {
     c.force_on_tool_n = cat.force_on_tool_n;
@@ -138,7 +137,7 @@ core::ToolTelemetry ToolUavLogic::advance(const core::VehicleSample& base_k, con
   pin.thrust_n = u.thrust_n;
   pin.torque_nm = u.torque_nm;
   pin.external_force_n = cable_k.force_on_tool_n;
-  state_ = core::step_planar_uav(scenario_.tool.body, state_, pin, scenario_.control_period_s);
+  state_ = core::step_planar_uav(body_, state_, pin, params_.clock.dt_s);
   ++step_;
   return tel;
 }

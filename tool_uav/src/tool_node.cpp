@@ -11,7 +11,7 @@ using Clock = std::chrono::steady_clock;
 
 ToolNode::ToolNode(const td::NodeConfig& opts, const core::Scenario& scenario, core::ControllerKind kind,
                    td::NodeSync& sync, spdlog::logger& log)
-    : SteppingNode(td::Role::kTool, opts, scenario, sync, log, core::to_string(kind)), logic_(scenario, kind) {
+    : SteppingNode(td::Role::kTool, opts, scenario, sync, log, core::to_string(kind)), logic_(core::tool_uav_params(scenario), kind) {
   state_writer_ = std::make_unique<td::Writer<msg::VehicleStatePubSubType>>(*participant_, td::kVehicleStateToolTopic,
                                                                             td::step_writer_qos());
   acks_ = std::make_unique<td::CommandAcks>(*participant_, td::Role::kTool);

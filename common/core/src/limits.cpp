@@ -5,21 +5,14 @@
 #include <sstream>
 #include <string>
 
+#include "tandem/core/component_params.hpp"
 #include "tandem/core/controller.hpp"
-
 #include "tandem/core/scenario.hpp"
 #include "validate_util.hpp"
 
 namespace tandem::core {
 
-CommandLimits command_limits(const Scenario& s) {
-  CommandLimits l;
-  l.dynamic_base = s.base.mode == BaseMode::kDynamic;
-  l.cable_length_m = s.cable.length_m;
-  l.base_weight_n = s.base.body.mass_kg * s.g_mps2;
-  l.control_period_s = s.control_period_s;
-  return l;
-}
+CommandLimits command_limits(const Scenario& s) { return base_uav_params(s).command_limits(); }
 
 std::string fmt_limited(double v) { return detail::fmt_value(v); }
 
@@ -77,6 +70,25 @@ std::string check_waypoint(const Waypoint& w, const std::string& prefix, double 
   if (!(w.duration_s <= limits::kMaxTimeS))
     return said(path, w.duration_s, "must be <= " + fmt_limited(limits::kMaxTimeS) + " s");
   return "";
+}
+
+std::string check_command(const TrajectoryCommand& c, double control_period_s) {
+  if (c.command_id == 0) return "command_id = 0: must be > 0";
+  if (!c.hold && c.waypoints.empty()) return "no waypoint given";
+  if (c.waypoints.size() > limits::kMaxWaypoints)
+    return "waypoints: " + std::to_string(c.waypoints.size()) + " given, at most " +
+           std::to_string(limits::kMaxWaypoints);
+  for (std::size_t i = 0; i < c.waypoints.size(); ++i) {
+    const std::string why = check_waypoint(c.waypoints[i], "waypoints[" + std::to_string(i) + "]", control_period_s);
+    if (!why.empty()) return why;
+  }
+  return "";
+}
+
+std::string check_command(const DisturbanceCommand& c, const CommandLimits& lim) {
+  if (c.command_id == 0) return "command_id = 0: must be > 0";
+  if (c.axis != 0 && c.axis != 1) return "axis = " + std::to_string(c.axis) + ": must be 0 (x) or 1 (y)";
+  return check_disturbance(c.disturbance, c.axis == 0 ? "disturbance.x" : "disturbance.y", lim);
 }
 
 double cable_substeps_needed(const CableParams& p, double control_period_s) {

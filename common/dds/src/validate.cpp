@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "tandem/core/sim_clock.hpp"
 #include "tandem/dds/convert.hpp"
 
 namespace tandem::dds {
@@ -34,7 +35,7 @@ bool within(const core::Vec2& v, double lim) { return std::abs(v.x()) <= lim && 
 Verdict check_time(std::int64_t step, double t_s, const SampleLimits& lim) {
   if (step < 0) return Verdict::kBadTime;
   if (!std::isfinite(t_s)) return Verdict::kNonFinite;
-  const double expected = static_cast<double>(step) * lim.period_s;
+  const double expected = core::SimClock{lim.period_s}.t_of(step);
   if (std::abs(t_s - expected) > 1e-9 * (1.0 + std::abs(expected))) return Verdict::kBadTime;
   return Verdict::kOk;
 }
@@ -92,23 +93,13 @@ Verdict check(const core::ToolTelemetry& s, const SampleLimits& lim) {
   return check_time(s.step, s.t_s, lim);
 }
 
+// The rules are core's, one function per command kind, which the logic's apply() calls too.
 std::string check(const core::TrajectoryCommand& c, const SampleLimits& lim) {
-  if (c.command_id == 0) return "command_id = 0: must be > 0";
-  if (!c.hold && c.waypoints.empty()) return "no waypoint given";
-  if (c.waypoints.size() > core::limits::kMaxWaypoints)
-    return "waypoints: " + std::to_string(c.waypoints.size()) + " given, at most " +
-           std::to_string(core::limits::kMaxWaypoints);
-  for (std::size_t i = 0; i < c.waypoints.size(); ++i) {
-    const std::string why = core::check_waypoint(c.waypoints[i], "waypoints[" + std::to_string(i) + "]", lim.period_s);
-    if (!why.empty()) return why;
-  }
-  return "";
+  return core::check_command(c, lim.period_s);
 }
 
 std::string check(const core::DisturbanceCommand& c, const SampleLimits& lim) {
-  if (c.command_id == 0) return "command_id = 0: must be > 0";
-  if (c.axis != 0 && c.axis != 1) return "axis = " + std::to_string(c.axis) + ": must be 0 (x) or 1 (y)";
-  return core::check_disturbance(c.disturbance, c.axis == 0 ? "disturbance.x" : "disturbance.y", lim.commands);
+  return core::check_command(c, lim.commands);
 }
 
 }  // namespace tandem::dds

@@ -195,7 +195,7 @@ core::Scenario parse_root(const YAML::Node& root) {
     top.text("name", sc.name);
     top.number("duration_s", sc.duration_s);
     top.number("control_period_s", sc.control_period_s);
-    top.number("g_mps2", sc.g_mps2);
+    top.number("g_mps2", sc.gravity_mps2);
     {
       Section c = top.child("cable");
       c.number("length_m", sc.cable.length_m);
@@ -278,9 +278,6 @@ core::Scenario parse_root(const YAML::Node& root) {
       sc.metrics.window_end_s = window.y();
     }
   }
-  sc.cable.g_mps2 = sc.g_mps2;
-  sc.tool.body.g_mps2 = sc.g_mps2;
-  sc.base.body.g_mps2 = sc.g_mps2;
   core::validate(sc);
   sc.defaults_used = std::move(defaults);
   return sc;
@@ -359,7 +356,7 @@ nlohmann::json scenario_to_json(const core::Scenario& s) {
       {"name", s.name},
       {"duration_s", s.duration_s},
       {"control_period_s", s.control_period_s},
-      {"g_mps2", s.g_mps2},
+      {"g_mps2", s.gravity_mps2},
       {"cable",
        {{"length_m", s.cable.length_m},
         {"lambda_kgpm", s.cable.lambda_kgpm},

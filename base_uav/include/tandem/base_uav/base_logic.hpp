@@ -1,26 +1,28 @@
 #pragma once
 /// @file base_logic.hpp
-/// The base UAV as a pure component (no DDS, no clock). Two modes (scenario.base.mode):
+/// The base UAV as a pure component (no DDS, no wall clock). Two modes (BaseUavParams::mode, scenario.base.mode):
 /// - kinematic (the paper's): p(t) = hover + d(t), d the commanded position disturbance;
 /// - dynamic: a planar UAV (eq. 2 with the base's own M, I) whose hover controller cancels the catenary
 ///   force computed from the tool position, with the disturbance acting as an external force [N].
 #include <memory>
 
+#include "tandem/core/component_params.hpp"
 #include "tandem/core/controller.hpp"
 #include "tandem/core/samples.hpp"
-#include "tandem/core/scenario.hpp"
 
 namespace tandem::base_uav {
 
 class BaseUavLogic {
  public:
-  /// The scenario must have been validated. Starts at step 0 with the scenario's disturbances active.
-  explicit BaseUavLogic(const core::Scenario& scenario);
+  /// Validates `params` (std::invalid_argument naming the scenario key). Starts at step 0 with the params'
+  /// disturbances active.
+  explicit BaseUavLogic(const core::BaseUavParams& params);
 
   /// State at the current step k.
   core::VehicleSample sample() const;
 
-  /// Replaces the disturbance of one axis from its start time on (in simulation time).
+  /// Checks the command (core::check_command, the rule the DDS node applies too), then replaces the
+  /// disturbance of one axis from its start time on (in simulation time).
   core::CommandResult apply(const core::DisturbanceCommand& cmd);
 
   /// Advances k -> k+1 with the cable force of step k held. The tool sample of step k is used by the
@@ -29,9 +31,14 @@ class BaseUavLogic {
 
   std::int64_t step() const { return step_; }
   const core::PlanarDisturbance& disturbance() const { return disturbance_; }
+  const core::BaseUavParams& params() const { return params_; }
 
  private:
-  core::Scenario scenario_;
+  core::BaseUavParams params_;
+  // Derived from params_ once: the plant's parameters, the catenary, the command limits.
+  core::PlanarUavParams body_;
+  core::CatenaryParams catenary_;
+  core::CommandLimits limits_;
   core::PlanarDisturbance disturbance_;
   std::int64_t step_{0};
   core::PlanarUavState state_{};

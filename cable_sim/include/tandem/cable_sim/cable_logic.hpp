@@ -2,16 +2,17 @@
 /// @file cable_logic.hpp
 /// The cable simulator as a pure component: the lumped-mass cable driven by the two vehicles' states.
 #include "tandem/core/cable.hpp"
+#include "tandem/core/component_params.hpp"
 #include "tandem/core/samples.hpp"
-#include "tandem/core/scenario.hpp"
 
 namespace tandem::cable_sim {
 
 class CableSimLogic {
  public:
-  /// Places the cable at rest in its discrete static equilibrium between the vehicles' initial
-  /// positions. Throws std::invalid_argument if no equilibrium exists there.
-  explicit CableSimLogic(const core::Scenario& scenario);
+  /// Validates `params` (std::invalid_argument naming the scenario key), then places the cable at rest in its
+  /// discrete static equilibrium between the vehicles' initial positions. Throws std::invalid_argument if no
+  /// equilibrium exists there.
+  explicit CableSimLogic(const core::CableSimParams& params);
 
   /// Step k: the forces for the states of step k (held by the vehicles over the period), then the
   /// cable advances to k+1 with the ends moving at the given velocities. Preconditions: base_k.step ==
@@ -20,9 +21,10 @@ class CableSimLogic {
 
   std::int64_t step() const { return step_; }
   const core::LumpedMassCable& cable() const { return cable_; }
+  const core::CableSimParams& params() const { return params_; }
 
  private:
-  double period_s_;
+  core::CableSimParams params_;
   core::LumpedMassCable cable_;
   std::int64_t step_{0};
 };

@@ -5,25 +5,27 @@
 /// attitude, the base position it was sent, and (SF only) the true rates; the plant alone sees the true
 /// cable force.
 #include <memory>
+#include <vector>
 
+#include "tandem/core/component_params.hpp"
 #include "tandem/core/controller.hpp"
 #include "tandem/core/samples.hpp"
-#include "tandem/core/scenario.hpp"
 
 namespace tandem::tool_uav {
 
 class ToolUavLogic {
  public:
-  /// The scenario must have been validated. Starts at rest at the scenario's initial position in trim
-  /// (beta = beta^c for the catenary at the initial base position). The scenario's waypoints are
-  /// loaded through the same guard as live commands; refusal throws std::invalid_argument with the reason.
-  ToolUavLogic(const core::Scenario& scenario, core::ControllerKind kind);
+  /// Validates `params` (std::invalid_argument naming the scenario key). Starts at rest at
+  /// params.initial_position_m in trim (beta = beta^c for the catenary at the initial base position). The
+  /// params' waypoints are loaded through the same guard as live commands; refusal throws
+  /// std::invalid_argument with the reason.
+  ToolUavLogic(const core::ToolUavParams& params, core::ControllerKind kind);
 
   core::VehicleSample sample() const;
 
-  /// Guards (distance < L* to base_position_m along the new segments, predicted |beta^c| < pi/2 - delta)
-  /// then appends the waypoints (or, with hold, drops pending segments). A refused command leaves the
-  /// current plan untouched.
+  /// Checks the command (core::check_command, the rule the DDS node applies too), then guards (distance < L*
+  /// to base_position_m along the new segments, predicted |beta^c| < pi/2 - delta) and appends the waypoints
+  /// (or, with hold, drops pending segments). A refused command leaves the current plan untouched.
   core::CommandResult apply(const core::TrajectoryCommand& cmd, const core::Vec2& base_position_m);
 
   /// Step k: control from the measurements of step k and base_k; then the plant advances to k+1 with
@@ -39,11 +41,15 @@ class ToolUavLogic {
   std::int64_t step() const { return step_; }
   const core::Trajectory& trajectory() const { return trajectory_; }
   core::ControllerKind kind() const { return controller_->kind(); }
+  const core::ToolUavParams& params() const { return params_; }
 
  private:
   core::ControlInput control_input(const core::Vec2& base_position_m, core::CatenaryStatus* status);
+  core::CommandResult append(const std::vector<core::Waypoint>& waypoints, const core::Vec2& base_position_m);
 
-  core::Scenario scenario_;
+  core::ToolUavParams params_;
+  // The models' parameters, derived from params_ once.
+  core::PlanarUavParams body_;
   core::ControllerParams cparams_;
   core::CatenaryParams catenary_;
   core::Trajectory trajectory_;

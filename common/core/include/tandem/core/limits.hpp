@@ -15,6 +15,7 @@
 #include "tandem/core/cable.hpp"
 #include "tandem/core/catenary.hpp"
 #include "tandem/core/disturbance.hpp"
+#include "tandem/core/samples.hpp"
 #include "tandem/core/trajectory.hpp"
 // The IDL's bounds (idl/tandem.idl, "const unsigned long MAX_..."), generated into the build tree by
 // common/core/CMakeLists.txt: tandem::core::wire::kMaxCableNodes, kMaxWaypoints, kMaxReasonChars, ...
@@ -23,7 +24,6 @@
 namespace tandem::core {
 
 struct Scenario;
-enum class BaseMode;
 
 namespace limits {
 
@@ -53,6 +53,7 @@ struct CommandLimits {
   double base_weight_n{4.0 * 9.81};  ///< dynamic base: force bound = kMaxDisturbanceForceWeights * M g
   double control_period_s{0.001};    ///< sinusoid frequency must not exceed pi / control_period_s
 };
+/// The limits of a run of scenario `s`: base_uav_params(s).command_limits().
 CommandLimits command_limits(const Scenario& s);
 
 /// Value with at most 6 significant digits ("1e+300", not 300 digits).
@@ -74,6 +75,16 @@ double cable_substeps_needed(const CableParams& p, double control_period_s);
 /// Checks the cable's parameters against the sub-step bound. Returns "" when fine, else names
 /// axial_stiffness_n (or damping_ratio when the over-damped mode is what needs the sub-steps).
 std::string check_cable_substeps(const CableParams& p, double control_period_s, const std::string& prefix);
+
+/// The one check of a TrajectoryCommand, wherever it comes from: the tool's DDS node (dds::check) and the tool's
+/// logic (ToolUavLogic::apply) both call it. command_id > 0; waypoints given unless hold; at most kMaxWaypoints;
+/// each waypoint as check_waypoint ("waypoints[i]"). Returns "" when fine, else the reason. The domain guard,
+/// which needs the base's position, is the tool's (check_guard).
+std::string check_command(const TrajectoryCommand& c, double control_period_s);
+
+/// The one check of a DisturbanceCommand (the base's DDS node and BaseUavLogic::apply): command_id > 0, axis 0
+/// or 1, and the axis's disturbance as check_disturbance ("disturbance.x" / "disturbance.y").
+std::string check_command(const DisturbanceCommand& c, const CommandLimits& lim);
 
 /// What the tool's domain guard (Section IV-A) checks new waypoints against.
 struct GuardContext {

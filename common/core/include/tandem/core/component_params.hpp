@@ -1,0 +1,141 @@
+#pragma once
+/// @file component_params.hpp
+/// What each process component needs of a run, and nothing more: BaseUavParams (BaseUavLogic), ToolUavParams
+/// (ToolUavLogic), CableSimParams (CableSimLogic). A logic keeps its params, never the whole Scenario.
+///
+/// - Built from a Scenario here, in one place (base_uav_params, tool_uav_params, cable_sim_params): each
+///   scenario key is mapped to a component's field once, in component_params.cpp.
+/// - Time: each carries the run's SimClock (dt_s = scenario.control_period_s); every t_k is clock.t_of(k).
+/// - Gravity: each carries the scenario's single g_mps2 as gravity_mps2, once; the models' parameter structs
+///   (PlanarUavParams, CatenaryParams, CableParams, ControllerParams) are derived from it by the accessors
+///   below, so no component holds two gravities that could disagree.
+/// - validate() checks one component's params on their own (each logic's constructor calls it) and throws
+///   std::invalid_argument naming the scenario key the bad value came from, as the scenario file writes it:
+///   "scenario.tool.mass_kg = -1: must be > 0 and finite". The rules are the scenario's: validate(Scenario)
+///   checks the run-wide keys and then calls these three.
+#include <vector>
+
+#include "tandem/core/cable.hpp"
+#include "tandem/core/catenary.hpp"
+#include "tandem/core/controller.hpp"
+#include "tandem/core/disturbance.hpp"
+#include "tandem/core/limits.hpp"
+#include "tandem/core/sim_clock.hpp"
+#include "tandem/core/trajectory.hpp"
+#include "tandem/core/types.hpp"
+#include "tandem/core/uav.hpp"
+
+namespace tandem::core {
+
+struct Scenario;
+
+enum class BaseMode {
+  kKinematic,  ///< the paper's: hovers at a point, the disturbance displaces its position
+  kDynamic,    ///< planar UAV with a catenary-cancelling hover controller; disturbance is a force
+};
+const char* to_string(BaseMode m);  ///< "kinematic" / "dynamic"
+
+/// Mass properties of one vehicle (scenario.tool.*, scenario.base.*); its gravity is the run's.
+struct BodyParams {
+  double mass_kg{1.5};
+  double inertia_kgm2{0.03};
+};
+
+/// The cable (scenario.cable.*); its gravity is the run's.
+struct CableProperties {
+  double length_m{10.0};
+  double lambda_kgpm{0.5};
+  int segments{10};
+  double axial_stiffness_n{1.0e5};  ///< EA
+  double damping_ratio{0.05};       ///< zeta of one link's axial mode, >= 0
+};
+
+/// The tool's domain guard (Section IV-A), scenario.guard.*.
+struct GuardParams {
+  double max_distance_m{9.0};   ///< L*: a goal whose distance to the base reaches this is refused (< L)
+  double tilt_margin_rad{0.2};  ///< delta: a goal whose commanded |beta^c| reaches pi/2 - delta is refused
+};
+
+/// The |beta^c| bound of every controller, pi/2 - delta.
+double max_tilt_rad(double tilt_margin_rad);
+
+/// Throws "scenario.control_period_s = <v>: ..." unless 0 < dt_s <= 0.1 s.
+void validate(const SimClock& clock);
+/// Throws "scenario.g_mps2 = <v>: must be > 0 and finite".
+void validate_gravity(double g_mps2);
+
+/// The base UAV (BaseUavLogic): kinematic or dynamic, with its scheduled disturbances.
+struct BaseUavParams {
+  SimClock clock{};
+  double gravity_mps2{9.81};
+  BaseMode mode{BaseMode::kKinematic};
+  Vec2 hover_position_m{0.0, 0.0};
+  BodyParams body{4.0, 0.15};                  ///< dynamic mode only
+  TrackingGains gains{4.0, 4.0, 400.0, 40.0};  ///< dynamic mode only: the hover controller's
+  double tilt_margin_rad{0.2};                 ///< dynamic mode: the hover controller's |beta^c| < pi/2 - delta
+  PlanarDisturbance disturbance{};             ///< from t = 0 on, in simulation time
+  double cable_length_m{10.0};                 ///< catenary (dynamic mode) and the disturbance limits
+  double cable_lambda_kgpm{0.5};
+  Vec2 initial_tool_position_m{5.0, 0.0};      ///< dynamic mode: trim against the catenary at t = 0
+
+  /// Names scenario keys: scenario.base.*, scenario.guard.tilt_margin_rad, scenario.cable.length_m, ...
+  void validate() const;
+  /// Where the base is at t = 0: the hover point, displaced by the kinematic disturbance at t = 0.
+  Vec2 initial_position_m() const;
+  PlanarUavParams uav() const;
+  CatenaryParams catenary() const;
+  ControllerParams hover_controller() const;
+  /// What a disturbance (scenario or command) is checked against.
+  CommandLimits command_limits() const;
+};
+
+/// The tool UAV (ToolUavLogic): plant, controller, trajectory and its guard.
+struct ToolUavParams {
+  SimClock clock{};
+  double gravity_mps2{9.81};
+  BodyParams body{};
+  Vec2 initial_position_m{5.0, 0.0};
+  /// Where the base is at t = 0 (BaseUavParams::initial_position_m): the trim's catenary, and what the
+  /// scenario's waypoints are guarded against.
+  Vec2 initial_base_position_m{0.0, 0.0};
+  double cable_length_m{10.0};  ///< the catenary the controller cancels
+  double cable_lambda_kgpm{0.5};
+  GuardParams guard{};
+  TrackingGains gains{};
+  EhgoParams ehgo{};
+  std::vector<Waypoint> waypoints{};  ///< absolute world positions, appended at t = 0
+
+  /// Names scenario keys: scenario.tool.*, scenario.guard.*, scenario.cable.*; the scenario's waypoints go
+  /// through the domain guard (check_guard) with the base at initial_base_position_m.
+  void validate() const;
+  PlanarUavParams uav() const;
+  CatenaryParams catenary() const;
+  ControllerParams controller() const;
+  /// The domain guard's context with the base at base_m.
+  GuardContext guard_context(const Vec2& base_m) const;
+};
+
+/// The lumped-mass cable (CableSimLogic), at rest in its static equilibrium between the initial ends.
+struct CableSimParams {
+  SimClock clock{};
+  double gravity_mps2{9.81};
+  CableProperties cable{};
+  Vec2 initial_base_position_m{0.0, 0.0};  ///< BaseUavParams::initial_position_m
+  Vec2 initial_tool_position_m{5.0, 0.0};
+
+  /// Names scenario keys: scenario.cable.* (including the RK4 sub-step bound at this clock).
+  void validate() const;
+  CableParams model() const;
+};
+
+/// The one mapping of a vehicle's parameters to its controller's (the base's hover controller and the tool's).
+ControllerParams controller_params(const BodyParams& body, double gravity_mps2, const SimClock& clock,
+                                   double tilt_margin_rad, const TrackingGains& gains, const EhgoParams& ehgo = {});
+
+/// The components' params of scenario `s`, every value copied from it unchanged. `s` should have been
+/// validated (validate(Scenario) calls the three validate()s on exactly these).
+BaseUavParams base_uav_params(const Scenario& s);
+ToolUavParams tool_uav_params(const Scenario& s);
+CableSimParams cable_sim_params(const Scenario& s);
+
+}  // namespace tandem::core
