@@ -10,7 +10,7 @@ namespace td = tandem::dds;
 BaseNode::BaseNode(const td::NodeConfig& opts, const core::Scenario& scenario, td::NodeSync& sync, spdlog::logger& log)
     : log_(log), limits_(td::sample_limits(scenario)), catenary_(scenario.catenary()),
       shell_(td::shell_config(td::Role::kBase, opts, scenario.steps(), scenario.control_period_s), sync, log),
-      logic_(scenario),
+      logic_(core::base_uav_params(scenario)),
       // Without CableState the dynamic base holds the quasi-static catenary force (the kinematic base ignores the
       // cable).
       cable_in_(shell_.add_input<core::CableSample>(

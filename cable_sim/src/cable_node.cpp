@@ -23,7 +23,7 @@ const core::Scenario& fits_cable_state(const core::Scenario& scenario) {
 CableNode::CableNode(const td::NodeConfig& opts, const core::Scenario& scenario, td::NodeSync& sync, spdlog::logger& log)
     : limits_(td::sample_limits(fits_cable_state(scenario))),
       shell_(td::shell_config(td::Role::kCable, opts, scenario.steps(), scenario.control_period_s), sync, log),
-      logic_(scenario),
+      logic_(core::cable_sim_params(scenario)),
       // A stopped vehicle stream does not end a real-time run: the cable keeps its end where it was last seen.
       base_in_(shell_.add_input<core::VehicleSample>(
           {"VehicleState from tandem-base-uav", td::Role::kBase, td::OnStale::kKeepLast, ": its end stays where it was"})),

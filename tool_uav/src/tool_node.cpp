@@ -11,7 +11,7 @@ ToolNode::ToolNode(const td::NodeConfig& opts, const core::Scenario& scenario, c
                    td::NodeSync& sync, spdlog::logger& log)
     : log_(log), limits_(td::sample_limits(scenario)), dynamic_base_(scenario.base.mode == core::BaseMode::kDynamic),
       shell_(td::shell_config(td::Role::kTool, opts, scenario.steps(), scenario.control_period_s), sync, log),
-      logic_(scenario, kind),
+      logic_(core::tool_uav_params(scenario), kind),
       // Without CableState the plant holds the quasi-static catenary force (the model the controller cancels);
       // without the base's state the controller keeps the last base position it received.
       cable_in_(shell_.add_input<core::CableSample>({"CableState from tandem-cable-sim", td::Role::kCable,

@@ -15,17 +15,20 @@
 #include "tandem/core/cable.hpp"
 #include "tandem/core/catenary.hpp"
 #include "tandem/core/disturbance.hpp"
+#include "tandem/core/samples.hpp"
 #include "tandem/core/trajectory.hpp"
+// The IDL's bounds (idl/tandem.idl, "const unsigned long MAX_..."), generated into the build tree by
+// common/core/CMakeLists.txt: tandem::core::wire::kMaxCableNodes, kMaxWaypoints, kMaxReasonChars, ...
+#include "tandem/core/wire_bounds.hpp"
 
 namespace tandem::core {
 
 struct Scenario;
-enum class BaseMode;
 
 namespace limits {
 
-/// Segments of the lumped-mass cable: the IDL's CableState carries at most 257 nodes (idl/tandem.idl).
-inline constexpr int kMaxCableSegments = 256;
+/// Segments of the lumped-mass cable: CableState carries N + 1 <= wire::kMaxCableNodes nodes.
+inline constexpr int kMaxCableSegments = static_cast<int>(wire::kMaxCableNodes) - 1;
 /// RK4 sub-steps of the cable per control step (LumpedMassCable::substeps); the paper's plant needs 1.
 inline constexpr int kMaxCableSubsteps = 10000;
 /// Control steps of a run.
@@ -38,8 +41,8 @@ inline constexpr double kMaxAbsPositionM = 1e4;
 inline constexpr double kMaxPhaseRad = 6.283185307179586;
 /// Dynamic base: |disturbance force| < this many times the base's weight M g.
 inline constexpr double kMaxDisturbanceForceWeights = 1.0;
-/// Waypoints in one command or scenario: the IDL's TrajectoryCommand sequence bound.
-inline constexpr std::size_t kMaxWaypoints = 64;
+/// Waypoints in one command or scenario: the IDL's TrajectoryCommand sequence bound (the same constant).
+using wire::kMaxWaypoints;
 
 }  // namespace limits
 
@@ -50,6 +53,7 @@ struct CommandLimits {
   double base_weight_n{4.0 * 9.81};  ///< dynamic base: force bound = kMaxDisturbanceForceWeights * M g
   double control_period_s{0.001};    ///< sinusoid frequency must not exceed pi / control_period_s
 };
+/// The limits of a run of scenario `s`: base_uav_params(s).command_limits().
 CommandLimits command_limits(const Scenario& s);
 
 /// Value with at most 6 significant digits ("1e+300", not 300 digits).
@@ -71,6 +75,16 @@ double cable_substeps_needed(const CableParams& p, double control_period_s);
 /// Checks the cable's parameters against the sub-step bound. Returns "" when fine, else names
 /// axial_stiffness_n (or damping_ratio when the over-damped mode is what needs the sub-steps).
 std::string check_cable_substeps(const CableParams& p, double control_period_s, const std::string& prefix);
+
+/// The one check of a TrajectoryCommand, wherever it comes from: the tool's DDS node (dds::check) and the tool's
+/// logic (ToolUavLogic::apply) both call it. command_id > 0; waypoints given unless hold; at most kMaxWaypoints;
+/// each waypoint as check_waypoint ("waypoints[i]"). Returns "" when fine, else the reason. The domain guard,
+/// which needs the base's position, is the tool's (check_guard).
+std::string check_command(const TrajectoryCommand& c, double control_period_s);
+
+/// The one check of a DisturbanceCommand (the base's DDS node and BaseUavLogic::apply): command_id > 0, axis 0
+/// or 1, and the axis's disturbance as check_disturbance ("disturbance.x" / "disturbance.y").
+std::string check_command(const DisturbanceCommand& c, const CommandLimits& lim);
 
 /// What the tool's domain guard (Section IV-A) checks new waypoints against.
 struct GuardContext {

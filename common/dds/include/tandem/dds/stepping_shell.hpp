@@ -28,6 +28,7 @@
 #include <spdlog/logger.h>
 
 #include "tandem/core/samples.hpp"
+#include "tandem/core/sim_clock.hpp"
 #include "tandem/dds/lockstep.hpp"
 #include "tandem/dds/run_types.hpp"
 #include "tandem/dds/validate.hpp"
@@ -355,8 +356,8 @@ class SteppingShell {
   /// exit status (0 done or stopped by the operator, 1 failed, 2 refused: the run is another's).
   int run(RunLink& link, StepProcess& process);
 
-  /// Simulation time of step k [s].
-  double t_of(std::int64_t k) const { return static_cast<double>(k) * cfg_.period_s; }
+  /// Simulation time of step k [s] (core::SimClock, as every component computes it).
+  double t_of(std::int64_t k) const { return core::SimClock{cfg_.period_s}.t_of(k); }
   const ShellConfig& config() const { return cfg_; }
   std::mutex& mutex() { return sync_.mu; }
   /// After run(): what the run measured.
