@@ -1,10 +1,11 @@
-# Station logic (pure: step assembly, stream alarms, run report, run folder; links tandem_core and tandem_io, no
-# DDS): used by the DDS node and unit-tested without a participant.
+# Station logic (pure: step assembly, stream alarms, peer decisions, run report, run folder; links tandem_core and
+# tandem_io, no DDS): used by the DDS node and unit-tested without a participant.
 add_library(tandem_station_logic STATIC
   src/step_assembly.cpp
   src/stream_alarms.cpp
   src/run_report.cpp
-  src/station_folder.cpp)
+  src/station_folder.cpp
+  src/peer_watch.cpp)
 target_include_directories(tandem_station_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(tandem_station_logic PUBLIC tandem_core tandem_io nlohmann_json::nlohmann_json)
 

@@ -5,7 +5,8 @@
 /// and records what it releases into a run folder with io::RunRecorder (the same files as tandem-sim), raises
 /// the stream alarms, takes operator commands and reports their acknowledgements, stops the run and writes
 /// summary.json and tracking.png. What it decides lives in tandem_station_logic (step_assembly.hpp,
-/// stream_alarms.hpp, run_report.hpp, station_folder.hpp); this class holds the endpoints and the threads.
+/// stream_alarms.hpp, peer_watch.hpp, run_report.hpp, station_folder.hpp); this class holds the endpoints and
+/// the threads.
 #include <chrono>
 #include <functional>
 #include <map>
@@ -21,6 +22,7 @@
 #include "tandem/app/options.hpp"
 #include "tandem/dds/node.hpp"
 #include "tandem/dds/validate.hpp"
+#include "tandem/ground_station/peer_watch.hpp"
 #include "tandem/ground_station/run_report.hpp"
 #include "tandem/ground_station/step_assembly.hpp"
 #include "tandem/ground_station/stream_alarms.hpp"
@@ -67,7 +69,9 @@ class StationNode {
   void take(dds::Verdict v, const std::function<Filed()>& file);
   bool endpoints_matched() const;
 
-  // station_run.cpp: the run's phases, on the run thread.
+  // station_run.cpp: the run's phases, on the run thread; what they decide is peer_watch.hpp's.
+  /// The three peers as the station logic reads them (under sync_.mu).
+  Peers peers_locked() const;
   std::string wait_for_peers(std::unique_lock<std::mutex>& lk);
   /// Opens the run folder (new, or rejoining the one the previous ground station left); sets folder_refused_.
   std::string open_recorder();
@@ -96,7 +100,7 @@ class StationNode {
   std::unique_ptr<io::RunRecorder> recorder_;
   double wall_time_s_{0.0};
   /// Rejoining a real-time run already in progress (a restarted ground station): a vehicle's RUN_RUNNING.
-  std::optional<msg::RunControl> rejoin_;
+  std::optional<RunInProgress> rejoin_;
   bool foreign_run_{false};  // wait_for_peers found a run in progress that is not this station's (exit 2)
   std::int64_t resumed_rows_{0};  // steps already on disk in the continued run folder
   std::int64_t joined_at_step_{0};  // first step this ground station could see (rejoining: the clock's step then)

@@ -1,6 +1,5 @@
 // StationNode's run, on the run thread: wait for the peers, open the run folder, start (or rejoin), record what
 // the step assembly releases, stop, gather the reports and write the summary.
-#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <ctime>
@@ -30,6 +29,19 @@ std::string timestamp_run_id() {
   return buf;
 }
 
+PeerRunState state_of(msg::RunState s) {
+  switch (s) {
+    case msg::RUN_ANNOUNCE: return PeerRunState::kAnnounce;
+    case msg::RUN_READY: return PeerRunState::kReady;
+    case msg::RUN_START: return PeerRunState::kStart;
+    case msg::RUN_STOP: return PeerRunState::kStop;
+    case msg::RUN_DONE: return PeerRunState::kDone;
+    case msg::RUN_ABORT: return PeerRunState::kAbort;
+    case msg::RUN_RUNNING: return PeerRunState::kRunning;
+  }
+  return PeerRunState::kAnnounce;
+}
+
 PeerCounters counters_of(const msg::RunControl& m) {
   return {m.ok(), m.message().to_string(), m.step(), m.dropped_samples(), m.duplicate_samples(), m.resends(),
           m.deadline_misses(), m.ticks(), m.max_overrun_s(), m.max_sample_age_s(), m.mean_sample_age_s(),
@@ -38,84 +50,51 @@ PeerCounters counters_of(const msg::RunControl& m) {
 
 }  // namespace
 
+Peers StationNode::peers_locked() const {
+  Peers out;
+  for (int i = 0; i < kPeerCount; ++i) {
+    const td::PeerState& p = session_->peer(kPeers[i]);
+    PeerView& v = out[static_cast<std::size_t>(i)];
+    v.name = td::participant_name(kPeers[i]);
+    v.discovered = p.discovered;
+    v.lost = p.lost;
+    v.lost_detail = p.lost_detail;
+    if (const auto& m = p.last) {
+      v.last = PeerAnnouncement{state_of(m->state()), m->scenario_hash().to_string(), m->mode().to_string(),
+                                m->run_id().to_string(), m->message().to_string(), m->start_time_ns()};
+    }
+  }
+  return out;
+}
+
 std::string StationNode::wait_for_peers(std::unique_lock<std::mutex>& lk) {
-  const auto give_up = Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                          std::chrono::duration<double>(opts_.join_timeout_s));
+  const auto began = Clock::now();
   log_.info("waiting for tandem-base-uav, tandem-tool-uav, tandem-cable-sim on domain {} (scenario {} {})",
             opts_.domain, scenario_.name, hash_);
-  std::string last_missing;
-  std::optional<Clock::time_point> running_seen;
+  PeerWait wait({hash_, opts_.scenario_path, td::to_string(opts_.mode), opts_.join_timeout_s});
   for (;;) {
-    std::optional<msg::RunControl> running;  // a peer's RUN_RUNNING: a real-time run is in progress
-    if (sync_.interrupted.load()) return "interrupted while waiting for the participants";
-    if (std::string holder = session_->role_holder(); !holder.empty()) {
-      foreign_run_ = true;  // another live ground station runs this domain's run: leave it alone
-      return holder + "; this ground station leaves it alone";
-    }
-    // Missing: not announced (the cause); not ready: announced, waiting for their own peers (a consequence).
-    std::vector<std::string> missing, not_ready;
-    for (td::Role r : kPeers) {
-      const auto& p = session_->peer(r);
-      const std::string name = td::participant_name(r);
-      if (!p.announced()) {
-        missing.push_back(name + (p.discovered ? " (discovered, no announcement)" : " (not seen)"));
-        continue;
-      }
-      if (p.last->scenario_hash().to_string() != hash_) {
-        return name + " runs scenario " + p.last->scenario_hash().to_string() + ", the ground station " + hash_ +
-               " (" + opts_.scenario_path + "): every participant must load the same scenario";
-      }
-      if (p.last->mode().to_string() != td::to_string(opts_.mode)) {
-        return name + " runs in " + p.last->mode().to_string() + " mode, the ground station in " +
-               td::to_string(opts_.mode);
-      }
-      if (p.last->state() == msg::RUN_ABORT) return name + " gave up: " + p.last->message().to_string();
-      if (p.last->state() == msg::RUN_RUNNING) {
-        if (opts_.mode == td::Mode::kLockstep) {
-          foreign_run_ = true;
-          return name + " is already stepping lockstep run " + p.last->run_id().to_string() +
-                 " (a lockstep run stops once it loses its ground station; start the participants again); "
-                 "this ground station leaves it alone";
-        }
-        if (!running) running = p.last;
-        else if (running->run_id() != p.last->run_id())
-          return "participants run different runs (" + running->run_id().to_string() + ", " + p.last->run_id().to_string() + ")";
-        continue;
-      }
-      if (p.last->state() != msg::RUN_READY) not_ready.push_back(name);
-    }
-    // A real-time run in progress (this ground station was restarted): rejoin it once both vehicles are seen
-    // running and the recorder's readers of their states have matched; the cable simulator is waited for
-    // briefly (it may be the one that is gone: then its stream raises the alarm).
-    if (running) {
-      const auto& base = session_->peer(td::Role::kBase);
-      const auto& tool = session_->peer(td::Role::kTool);
-      const bool vehicles = base.in_state(msg::RUN_RUNNING) && tool.in_state(msg::RUN_RUNNING) &&
-                            vehicle_reader_->matched() >= 1 && tool_vehicle_reader_->matched() >= 1 &&
-                            telemetry_reader_->matched() >= 1;
-      if (!running_seen) running_seen = Clock::now();
-      const bool cable = session_->peer(td::Role::kCable).in_state(msg::RUN_RUNNING) && cable_reader_->matched() >= 1;
-      if (vehicles && (cable || Clock::now() - *running_seen > std::chrono::seconds(2))) {
-        rejoin_ = running;
+    WaitObservation obs;
+    obs.interrupted = sync_.interrupted.load();
+    obs.role_holder = session_->role_holder();
+    obs.peers = peers_locked();
+    obs.vehicle_streams_matched =
+        vehicle_reader_->matched() >= 1 && tool_vehicle_reader_->matched() >= 1 && telemetry_reader_->matched() >= 1;
+    obs.cable_stream_matched = cable_reader_->matched() >= 1;
+    obs.endpoints_matched = endpoints_matched();
+    obs.elapsed_s = std::chrono::duration<double>(Clock::now() - began).count();
+    const WaitDecision d = wait.look(obs);
+    if (!d.waiting_for.empty()) log_.info("waiting for: {}", d.waiting_for);
+    switch (d.action) {
+      case WaitDecision::Action::kWait:
+        break;
+      case WaitDecision::Action::kStart:
         return "";
-      }
-    }
-    if (running) not_ready.push_back("rejoining run " + running->run_id().to_string() + ": the vehicles' streams");
-    if (missing.empty() && not_ready.empty() && !endpoints_matched()) not_ready.push_back("the ground station's endpoints");
-    if (missing.empty() && not_ready.empty()) return "";
-    auto join = [](const std::vector<std::string>& v) {
-      std::string out;
-      for (const auto& x : v) out += (out.empty() ? "" : ", ") + x;
-      return out;
-    };
-    std::string list = missing.empty() ? "nobody missing" : join(missing);
-    if (!not_ready.empty()) list += "; not ready yet: " + join(not_ready) + (missing.empty() ? "" : " (waiting for their peers)");
-    if (list != last_missing) {
-      log_.info("waiting for: {}", list);
-      last_missing = list;
-    }
-    if (Clock::now() >= give_up) {
-      return "timed out after " + std::to_string(static_cast<int>(opts_.join_timeout_s)) + " s waiting for: " + list;
+      case WaitDecision::Action::kRejoin:
+        rejoin_ = d.rejoin;
+        return "";
+      case WaitDecision::Action::kGiveUp:
+        foreign_run_ = d.foreign;
+        return d.error;
     }
     sync_.cv.wait_for(lk, std::chrono::milliseconds(50));
   }
@@ -141,20 +120,15 @@ void StationNode::update_alarms_locked(std::int64_t now_step) {
 std::string StationNode::record(std::unique_lock<std::mutex>& lk, bool* operator_stop) {
   const std::int64_t n = scenario_.steps();
   const bool realtime = opts_.mode == td::Mode::kRealtime;
-  // A healthy peer reports a stall itself within its peer timeout; this is the backstop.
-  const auto stall = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(opts_.peer_timeout_s + 1.0));
-  // The peers that may still send: once none is left (each lost or done), what is held is all there will be.
-  auto all_finished = [this] {
-    for (td::Role r : kPeers) {
-      const auto& p = session_->peer(r);
-      if (!(p.lost || p.in_state(msg::RUN_DONE) || p.in_state(msg::RUN_ABORT))) return false;
-    }
-    return true;
-  };
   auto last_progress = Clock::now();
   while (assembly_.next() < n) {
     const std::int64_t newest = assembly_.newest();
-    const bool finished = realtime && all_finished();
+    RecordingObservation obs;
+    obs.realtime = realtime;
+    obs.peer_timeout_s = opts_.peer_timeout_s;
+    if (realtime) obs.peers = peers_locked();
+    // The peers that may still send: once none is left (each lost or done), what is held is all there will be.
+    const bool finished = realtime && peers_finished(obs.peers);
     const std::vector<io::PartialRecord> ready = assembly_.release(finished);
     if (realtime && newest >= 0) update_alarms_locked(newest);
     if (!ready.empty()) {
@@ -173,25 +147,13 @@ std::string StationNode::record(std::unique_lock<std::mutex>& lk, bool* operator
       if (!error.empty()) return error;
       continue;
     }
-    if (stop_requested_) {
-      *operator_stop = true;
-      return "";
-    }
-    if (sync_.interrupted.load()) return "interrupted at step " + std::to_string(assembly_.next());
-    for (td::Role r : kPeers) {
-      const auto& p = session_->peer(r);
-      if (p.in_state(msg::RUN_ABORT)) return std::string(td::participant_name(r)) + " stopped: " + p.last->message().to_string();
-    }
-    if (!realtime) {
-      if (std::string lost = session_->lost_peer({td::Role::kBase, td::Role::kTool, td::Role::kCable}); !lost.empty())
-        return "lost " + lost;
-    } else if (finished && assembly_.next() < n && !assembly_.holding()) {
-      // Real time: a lost peer raises its streams' alarms and the run goes on, unless nobody is left to step it.
-      return "every participant is gone or done at step " + std::to_string(assembly_.next()) + " of " + std::to_string(n);
-    }
-    if (Clock::now() - last_progress > stall) {
-      return "no progress for " + std::to_string(opts_.peer_timeout_s + 1.0) + " s at step " +
-             std::to_string(assembly_.next()) + ": missing " + assembly_.missing_for(assembly_.next());
+    if (!realtime) obs.peers = peers_locked();  // real time: read above, the lock held since
+    obs.stop_requested = stop_requested_;
+    obs.interrupted = sync_.interrupted.load();
+    obs.since_progress_s = std::chrono::duration<double>(Clock::now() - last_progress).count();
+    if (const RecordingVerdict v = check_recording(assembly_, n, obs); v.over) {
+      *operator_stop = v.operator_stop;
+      return v.error;
     }
     sync_.cv.wait_for(lk, std::chrono::milliseconds(realtime ? 10 : 50));
   }
@@ -201,14 +163,7 @@ std::string StationNode::record(std::unique_lock<std::mutex>& lk, bool* operator
 void StationNode::gather_reports(std::unique_lock<std::mutex>& lk) {
   const auto give_up = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                           std::chrono::duration<double>(opts_.peer_timeout_s + 1.0));
-  auto all_in = [this] {
-    for (td::Role r : kPeers) {
-      const auto& p = session_->peer(r);
-      if (!(p.in_state(msg::RUN_DONE) || p.in_state(msg::RUN_ABORT) || p.lost || !p.announced())) return false;
-    }
-    return true;
-  };
-  while (!all_in() && Clock::now() < give_up) sync_.cv.wait_for(lk, std::chrono::milliseconds(20));
+  while (!reports_in(peers_locked()) && Clock::now() < give_up) sync_.cv.wait_for(lk, std::chrono::milliseconds(20));
 }
 
 ReportInputs StationNode::report_inputs_locked(bool ok, const std::string& error, bool operator_stop) const {
@@ -321,15 +276,14 @@ int StationNode::run() {
   }
   session_->lock_peers();  // the peers accepted now are the run's
   controller_ = session_->peer(td::Role::kTool).last->controller().to_string();
-  run_id_ = rejoin_ ? rejoin_->run_id().to_string() : timestamp_run_id();
+  run_id_ = rejoin_ ? rejoin_->run_id : timestamp_run_id();
   dir_ = opts_.out_dir;  // without --out: a new folder, unique even for stations started in the same second
   // Real time: step 0 runs at the same instant everywhere, a little after the start reaches everyone.
-  start_ns_ = rejoin_ ? rejoin_->start_time_ns()
+  start_ns_ = rejoin_ ? rejoin_->start_time_ns
                       : td::system_now_ns() + (opts_.mode == td::Mode::kRealtime ? 100'000'000 : 0);
   const auto t0 = td::steady_from_system_ns(start_ns_);
   if (rejoin_) {
-    joined_at_step_ = std::max<std::int64_t>(
-        0, static_cast<std::int64_t>(std::chrono::duration<double>(Clock::now() - t0).count() / scenario_.control_period_s));
+    joined_at_step_ = joined_at_step(std::chrono::duration<double>(Clock::now() - t0).count(), scenario_.control_period_s);
     alarms_.joined_at(joined_at_step_);
   }
   lk.unlock();

@@ -1,6 +1,13 @@
 #pragma once
-// Samples of one step for the station logic's tests: every value exactly representable; segments 2 (3 nodes).
+// For the station logic's tests: samples of one step (every value exactly representable; segments 2, 3 nodes)
+// and a fixture that gives each test a fresh directory.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
 #include <cstdint>
+#include <filesystem>
+#include <string>
 
 #include "tandem/core/samples.hpp"
 #include "tandem/io/recorder.hpp"
@@ -25,5 +32,26 @@ inline core::StepRecord step_samples(std::int64_t k, double err_x_m = 0.0, doubl
   r.telemetry.base_sample_step = k;
   return r;
 }
+
+/// Every part of the step, as the step assembly releases a complete one.
+inline io::PartialRecord whole(const core::StepRecord& r) { return {r.tool, r.base, r.cable, r.telemetry}; }
+
+/// Each test gets a fresh directory of its own, removed after it.
+class TempDirTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::string name = (std::filesystem::temp_directory_path() / "tandem_station_XXXXXX").string();
+    ASSERT_NE(::mkdtemp(name.data()), nullptr);
+    dir_ = name;
+  }
+  void TearDown() override {
+    std::error_code ec;
+    std::filesystem::remove_all(dir_, ec);
+  }
+  const std::filesystem::path& dir() const { return dir_; }
+
+ private:
+  std::filesystem::path dir_;
+};
 
 }  // namespace tandem::ground_station::test

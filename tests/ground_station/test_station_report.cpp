@@ -3,8 +3,6 @@
 // station left on disk (a half-written last line cut, the metrics rebuilt). Without DDS.
 #include <gtest/gtest.h>
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -23,24 +21,9 @@ namespace {
 
 namespace fs = std::filesystem;
 using test::step_samples;
+using test::whole;
 
-/// Each test of a folder gets a fresh directory of its own, removed after it.
-class StationFolder : public ::testing::Test {
- protected:
-  void SetUp() override {
-    std::string name = (fs::temp_directory_path() / "tandem_station_XXXXXX").string();
-    ASSERT_NE(::mkdtemp(name.data()), nullptr);
-    dir_ = name;
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  const fs::path& dir() const { return dir_; }
-
- private:
-  fs::path dir_;
-};
+using StationFolder = test::TempDirTest;
 
 core::Scenario scenario() {
   core::Scenario s;
@@ -71,8 +54,6 @@ int empty_fields(const std::string& csv_line) {
     from = comma + 1;
   }
 }
-
-io::PartialRecord whole(const core::StepRecord& r) { return {r.tool, r.base, r.cable, r.telemetry}; }
 
 const RunInfo kInfo{"20260101-120000", "paper", "0123456789abcdef", "realtime", 1'700'000'000'000'000'000};
 
