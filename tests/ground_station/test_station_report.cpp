@@ -174,6 +174,20 @@ TEST(RunReport, ConsoleSummaryLines) {
   EXPECT_NE(stopped.find("\nstopped by the operator; results in /abs/runs/x\n"), std::string::npos);
 }
 
+TEST(RunReport, ConsoleSummaryNamesTheScenariosRmsWindow) {
+  const nlohmann::json extras = report_extras(inputs(), StreamAlarms(50), CommandLog());
+  ConsoleInputs c{"paper", "0123456789abcdef", 10000, "sf", {}, "", "/abs/runs/x"};
+  c.metrics.rms_error_5_10_m = 0.25;
+  c.metrics.window_start_s = 2.0;
+  c.metrics.window_end_s = 8.0;
+  EXPECT_NE(console_summary(c, extras).find("  rms(2-8 s) 0.25000 m  "), std::string::npos) << console_summary(c, extras);
+  c.metrics.window_start_s = 2.5;
+  c.metrics.window_end_s = 4.0;
+  const std::string s = console_summary(c, extras);
+  EXPECT_NE(s.find("  rms(2.5-4 s) 0.25000 m  "), std::string::npos) << s;
+  EXPECT_EQ(s.find("5-10"), std::string::npos) << s;
+}
+
 // ---- run folder ----
 
 TEST_F(StationFolder, GapsWrittenAsEmptyColumnsAndCounted) {

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # tandem-sim's run folder: a folder holding a run is refused (exit 2, files unchanged) unless --overwrite; a
 # folder another process is writing into is refused even with --overwrite; the default folder is new each time.
+# Its console report labels the window RMS with the scenario's metrics.window_s.
 # Usage: test_sim_folder.sh BIN_DIR SOURCE_DIR WORK_DIR
 set -u
 BIN=${1:?bin dir}; SRC=${2:?source dir}; WORK=${3:?work dir}
@@ -14,6 +15,13 @@ sim() { "$BIN/tandem-sim" "$scenario" "$@"; }
 out="$WORK/run"
 sim --out "$out" >"$WORK/1.out" 2>&1 || fail "first run failed: $(cat "$WORK/1.out")"
 before=$(cat "$out/tool.csv" "$out/summary.json" | md5sum)
+# The console names the RMS window the scenario measures: the paper's 5-10 s, or the one metrics.window_s gives.
+grep -Eq "^  [a-z]+ +rms .*  rms\(5-10 s\) [0-9.]+ m  final " "$WORK/1.out" || fail "paper window label: $(cat "$WORK/1.out")"
+sed 's/^  window_s: .*/  window_s: [0.25, 0.75]/' "$scenario" >"$WORK/window.yaml"
+grep -q "^  window_s: \[0.25, 0.75\]" "$WORK/window.yaml" || fail "paper.yaml has no metrics.window_s line"
+"$BIN/tandem-sim" "$WORK/window.yaml" --out "$WORK/window" >"$WORK/w.out" 2>&1 || fail "window run failed: $(cat "$WORK/w.out")"
+grep -Eq "^  [a-z]+ +rms .*  rms\(0.25-0.75 s\) [0-9.]+ m  final " "$WORK/w.out" && ! grep -q "5-10" "$WORK/w.out" ||
+  fail "window label: $(cat "$WORK/w.out")"
 sim --out "$out" >"$WORK/2.out" 2>&1; status=$?
 [ $status -eq 2 ] || fail "second run into '$out' exited $status, want 2: $(cat "$WORK/2.out")"
 grep -qx "tandem-sim: run folder '$out' already holds a run (tool.csv); use --overwrite or another --out" "$WORK/2.out" ||
@@ -40,4 +48,4 @@ grep -q "tandem-sim: run folder '$WORK/busy' is in use by another run" "$WORK/6.
 (cd "$WORK/cwd" && "$BIN/tandem-sim" "$scenario" >"$WORK/8.out" 2>&1) || fail "default folder run 2: $(cat "$WORK/8.out")"
 [ "$(find "$WORK/cwd/runs" -mindepth 1 -maxdepth 1 -type d -name 'sim-paper-*' | wc -l)" = 2 ] ||
   fail "two default runs did not get two folders: $(ls "$WORK/cwd/runs")"
-echo "PASS: used folder refused, --overwrite honoured, folder in use refused, default folders unique"
+echo "PASS: window labelled, used folder refused, --overwrite honoured, folder in use refused, default folders unique"
