@@ -5,23 +5,21 @@
 
 int main(int argc, char** argv) {
   namespace ta = tandem::app;
-  namespace td = tandem::dds;
-  const std::string usage = ta::stepping_usage(
-      td::Role::kTool,
-      {.about = "The tool UAV of SCENARIO (plant and controller) as a DDS participant: publishes its VehicleState and\n"
-                "ToolTelemetry every step, reads the cable's CableState (plant) and the base's VehicleState (controller),\n"
-                "applies TrajectoryCommands from the ground station through the domain guard (acked on CommandAck).\n"
-                "The scenario's waypoints are loaded from the scenario itself.\n",
-       .own_options = "  --controller sf|ehgo    tracking controller (default: the scenario's tool.controller)\n",
-       .stale_after = "a stream older than S s has stopped; without CableState the plant\n"
-                      "                          holds the catenary force the controller cancels (0.05)\n"});
-  return ta::participant_main(argc, argv, td::Role::kTool, "tandem-tool-uav", usage,
-                              [](const ta::NodeOptions& opts, const tandem::core::Scenario& scenario, td::NodeSync& sync,
-                                 spdlog::logger& log) {
-                                // --controller is checked by the parser; "" keeps the scenario's.
-                                const auto kind =
-                                    tandem::core::parse_controller_kind(opts.controller).value_or(scenario.tool.controller);
-                                tandem::tool_uav::ToolNode node(opts, scenario, kind, sync, log);
-                                return node.run();
-                              });
+  const ta::SteppingUsage usage{
+      .about = "The tool UAV of SCENARIO (plant and controller) as a DDS participant: publishes its VehicleState and\n"
+               "ToolTelemetry every step, reads the cable's CableState (plant) and the base's VehicleState (controller),\n"
+               "applies TrajectoryCommands from the ground station through the domain guard (acked on CommandAck).\n"
+               "The scenario's waypoints are loaded from the scenario itself.\n",
+      .own_options = "  --controller sf|ehgo    tracking controller (default: the scenario's tool.controller)\n",
+      .stale_after = "a stream older than S s has stopped; without CableState the plant\n"
+                     "                          holds the catenary force the controller cancels (0.05)\n"};
+  return ta::stepping_main(argc, argv, tandem::dds::Role::kTool, usage,
+                           [](const ta::NodeOptions& opts, const tandem::core::Scenario& scenario,
+                              tandem::dds::NodeSync& sync, spdlog::logger& log) {
+                             // --controller is checked by the parser; "" keeps the scenario's.
+                             const auto kind =
+                                 tandem::core::parse_controller_kind(opts.controller).value_or(scenario.tool.controller);
+                             tandem::tool_uav::ToolNode node(opts, scenario, kind, sync, log);
+                             return node.run();
+                           });
 }

@@ -1,7 +1,7 @@
 #pragma once
 /// @file process.hpp
 /// The process shell of a participant: logger, signals, real-time priority, the scenario, and
-/// participant_main, the main of the three stepping participants.
+/// participant_main / stepping_main, the main of the three stepping participants.
 #include <atomic>
 #include <exception>
 #include <functional>
@@ -83,6 +83,25 @@ int participant_main(int argc, char** argv, dds::Role role, const std::string& n
     log->error("{}", e.what());
     return 1;
   }
+}
+
+/// The main of tandem-base-uav, tandem-tool-uav or tandem-cable-sim: participant_main under the role's
+/// participant name, its --help text stepping_usage(role, usage), the node built and run by
+/// `run_node(opts, scenario, sync, log)`.
+template <class RunNode>
+int stepping_main(int argc, char** argv, dds::Role role, const SteppingUsage& usage, RunNode run_node) {
+  return participant_main(argc, argv, role, dds::participant_name(role), stepping_usage(role, usage), run_node);
+}
+
+/// The same for a node built as `Node node(opts, scenario, sync, log)` whose `node.run()` returns the exit status.
+template <class Node>
+int stepping_main(int argc, char** argv, dds::Role role, const SteppingUsage& usage) {
+  return stepping_main(argc, argv, role, usage,
+                       [](const NodeOptions& opts, const core::Scenario& scenario, dds::NodeSync& sync,
+                          spdlog::logger& log) {
+                         Node node(opts, scenario, sync, log);
+                         return node.run();
+                       });
 }
 
 }  // namespace tandem::app
