@@ -1,9 +1,3 @@
-# Pure logic (links tandem_core only): used by the in-process runner and by the DDS node.
-add_library(tandem_base_logic STATIC src/base_logic.cpp)
-target_include_directories(tandem_base_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(tandem_base_logic PUBLIC tandem_core)
-
-# ---- DDS node (owned by the distributed layer) ----
-if(TANDEM_BUILD_DDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/node.cmake)
-  include(${CMAKE_CURRENT_SOURCE_DIR}/node.cmake)
-endif()
+# Pure logic (links tandem_core only): used by the in-process runner and by the DDS node (node.cmake).
+include(${PROJECT_SOURCE_DIR}/cmake/TandemProcess.cmake)
+tandem_process_folder(tandem_base_logic SOURCES src/base_logic.cpp)

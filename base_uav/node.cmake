@@ -1,3 +1,2 @@
-# tandem-base-uav: the DDS node around tandem_base_logic (included by base_uav/CMakeLists.txt).
-add_executable(tandem-base-uav ${CMAKE_CURRENT_SOURCE_DIR}/src/main.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/base_node.cpp)
-target_link_libraries(tandem-base-uav PRIVATE tandem_base_logic tandem_app Boost::headers)
+# tandem-base-uav: the DDS node around tandem_base_logic (included by tandem_process_folder in base_uav/CMakeLists.txt).
+tandem_process_node(tandem-base-uav LOGIC tandem_base_logic SOURCES src/main.cpp src/base_node.cpp)

@@ -1,3 +1,2 @@
-# tandem-cable-sim: the DDS node around tandem_cable_logic (included by cable_sim/CMakeLists.txt).
-add_executable(tandem-cable-sim ${CMAKE_CURRENT_SOURCE_DIR}/src/main.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/cable_node.cpp)
-target_link_libraries(tandem-cable-sim PRIVATE tandem_cable_logic tandem_app Boost::headers)
+# tandem-cable-sim: the DDS node around tandem_cable_logic (included by tandem_process_folder in cable_sim/CMakeLists.txt).
+tandem_process_node(tandem-cable-sim LOGIC tandem_cable_logic SOURCES src/main.cpp src/cable_node.cpp)

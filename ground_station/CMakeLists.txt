@@ -1,18 +1,10 @@
 # Station logic (pure: step assembly, stream alarms, peer decisions, run report, run folder; links tandem_core and
-# tandem_io, no DDS): used by the DDS node and unit-tested without a participant.
-add_library(tandem_station_logic STATIC
-  src/step_assembly.cpp
-  src/stream_alarms.cpp
-  src/run_report.cpp
-  src/station_folder.cpp
-  src/peer_watch.cpp)
-target_include_directories(tandem_station_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(tandem_station_logic PUBLIC tandem_core tandem_io nlohmann_json::nlohmann_json)
-
-# ---- DDS node (owned by the distributed layer) ----
-if(TANDEM_BUILD_DDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/node.cmake)
-  include(${CMAKE_CURRENT_SOURCE_DIR}/node.cmake)
-endif()
+# tandem_io, no DDS): used by the DDS node (node.cmake) and unit-tested without a participant.
+include(${PROJECT_SOURCE_DIR}/cmake/TandemProcess.cmake)
+tandem_process_folder(tandem_station_logic
+  SOURCES src/step_assembly.cpp src/stream_alarms.cpp src/peer_watch.cpp src/run_report.cpp src/station_folder.cpp
+  INCLUDES src
+  LINKS tandem_io nlohmann_json::nlohmann_json)
 
 # The station logic stays free of the middleware, threads' frameworks and logging (checked over its link closure).
 include(${PROJECT_SOURCE_DIR}/cmake/TandemGuards.cmake)

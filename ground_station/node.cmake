@@ -1,8 +1,4 @@
-# tandem-ground-station: the DDS node around tandem_station_logic (included by ground_station/CMakeLists.txt).
-add_executable(tandem-ground-station
-  ${CMAKE_CURRENT_SOURCE_DIR}/src/main.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/src/station_node.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/src/station_run.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/src/commands.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/src/command_server.cpp)
-target_link_libraries(tandem-ground-station PRIVATE tandem_station_logic tandem_app Boost::headers)
+# tandem-ground-station: the DDS node around tandem_station_logic (included by tandem_process_folder in
+# ground_station/CMakeLists.txt).
+tandem_process_node(tandem-ground-station LOGIC tandem_station_logic
+  SOURCES src/main.cpp src/station_node.cpp src/station_run.cpp src/commands.cpp src/command_server.cpp)

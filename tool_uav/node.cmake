@@ -1,3 +1,2 @@
-# tandem-tool-uav: the DDS node around tandem_tool_logic (included by tool_uav/CMakeLists.txt).
-add_executable(tandem-tool-uav ${CMAKE_CURRENT_SOURCE_DIR}/src/main.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/tool_node.cpp)
-target_link_libraries(tandem-tool-uav PRIVATE tandem_tool_logic tandem_app Boost::headers)
+# tandem-tool-uav: the DDS node around tandem_tool_logic (included by tandem_process_folder in tool_uav/CMakeLists.txt).
+tandem_process_node(tandem-tool-uav LOGIC tandem_tool_logic SOURCES src/main.cpp src/tool_node.cpp)
