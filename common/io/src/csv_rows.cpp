@@ -30,7 +30,17 @@ void put(std::string& b, const core::Vec2* v) {
   if (v) put(b, *v);
   else put_empty(b, 2);
 }
+void put(std::string& b, const char* s) {
+  b += s;
+  b.push_back(',');
+}
 void end_row(std::string& b) { b.back() = '\n'; }
+/// Starts row b with these fields, in order, each followed by a comma.
+template <class... Fields>
+void begin_row(std::string& b, const Fields&... fields) {
+  b.clear();
+  (put(b, fields), ...);
+}
 
 }  // namespace
 
@@ -54,49 +64,20 @@ std::string cable_header(int segments) {
 
 void tool_row(std::string& b, const core::VehicleSample& t, const core::ToolTelemetry& tl,
               const core::Vec2* force_on_tool_n) {
-  b.clear();
-  put(b, t.step);
-  put(b, t.t_s);
-  put(b, tl.p_desired_m);
-  put(b, t.p_m);
   const core::Vec2 e = tl.p_desired_m - t.p_m;
-  put(b, e);
-  put(b, e.norm());
-  put(b, t.beta_rad);
-  put(b, tl.beta_c_rad);
-  put(b, tl.thrust_n);
-  put(b, tl.torque_nm);
-  put(b, tl.sigma_true_mps2);
-  put(b, tl.sigma_hat_mps2);
-  put(b, tl.sigma_beta_hat_radps2);
-  put(b, tl.catenary_tension_n);
-  put(b, force_on_tool_n);
-  put(b, tl.base_position_used_m);
-  b += core::to_string(tl.catenary_status);
-  b.push_back(',');
+  begin_row(b, t.step, t.t_s, tl.p_desired_m, t.p_m, e, e.norm(), t.beta_rad, tl.beta_c_rad, tl.thrust_n, tl.torque_nm,
+            tl.sigma_true_mps2, tl.sigma_hat_mps2, tl.sigma_beta_hat_radps2, tl.catenary_tension_n, force_on_tool_n,
+            tl.base_position_used_m, core::to_string(tl.catenary_status));
   end_row(b);
 }
 
 void base_row(std::string& b, const core::VehicleSample& base, const core::Vec2* force_on_base_n) {
-  b.clear();
-  put(b, base.step);
-  put(b, base.t_s);
-  put(b, base.p_m);
-  put(b, base.v_mps);
-  put(b, base.beta_rad);
-  put(b, base.omega_radps);
-  put(b, force_on_base_n);
+  begin_row(b, base.step, base.t_s, base.p_m, base.v_mps, base.beta_rad, base.omega_radps, force_on_base_n);
   end_row(b);
 }
 
 void cable_row(std::string& b, const core::CableSample& c, int segments) {
-  b.clear();
-  put(b, c.step);
-  put(b, c.t_s);
-  put(b, c.force_on_base_n);
-  put(b, c.force_on_tool_n);
-  b += core::to_string(c.status);
-  b.push_back(',');
+  begin_row(b, c.step, c.t_s, c.force_on_base_n, c.force_on_tool_n, core::to_string(c.status));
   for (int i = 0; i <= segments; ++i) {
     const auto idx = static_cast<std::size_t>(i);
     put(b, idx < c.nodes_m.size() ? c.nodes_m[idx] : core::Vec2(NAN, NAN));
