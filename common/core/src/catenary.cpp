@@ -292,9 +292,13 @@ struct Common {
   double wl{0.0};
 };
 
-inline Common check_params(const CatenaryParams& prm) {
+/// The checks both solvers start with: the end positions (finite or not), then the parameters.
+inline Common check_inputs(bool positions_finite, const CatenaryParams& prm) {
   Common c;
-  if (!(std::isfinite(prm.length_m) && prm.length_m > 0.0)) {
+  if (!positions_finite) {
+    c.status = CatenaryStatus::kInvalidInput;
+    c.error = kErrPosition;
+  } else if (!(std::isfinite(prm.length_m) && prm.length_m > 0.0)) {
     c.status = CatenaryStatus::kInvalidInput;
     c.error = kErrLength;
   } else if (!(std::isfinite(prm.lambda_kgpm) && prm.lambda_kgpm > 0.0)) {
@@ -309,16 +313,23 @@ inline Common check_params(const CatenaryParams& prm) {
   return c;
 }
 
+/// A result whose forces or catenary parameter overflowed double: reset to an invalid-input result.
+template <class Result>
+void reject_overflow(const Planar& p, Result* out) {
+  if (!(std::isfinite(p.a_m) && std::isfinite(p.H) && std::isfinite(p.V0) && std::isfinite(p.V1))) {
+    *out = Result{};
+    out->status = CatenaryStatus::kInvalidInput;
+    out->error = kErrOverflow;
+  }
+}
+
 }  // namespace
 
 CatenaryResult2 solve_catenary(const Vec2& p_base_m, const Vec2& p_tool_m, const CatenaryParams& params) {
   CatenaryResult2 out;
-  if (!(std::isfinite(p_base_m.x()) && std::isfinite(p_base_m.y()) && std::isfinite(p_tool_m.x()) &&
-        std::isfinite(p_tool_m.y()))) {
-    out.error = kErrPosition;
-    return out;
-  }
-  const Common cm = check_params(params);
+  const Common cm = check_inputs(std::isfinite(p_base_m.x()) && std::isfinite(p_base_m.y()) &&
+                                     std::isfinite(p_tool_m.x()) && std::isfinite(p_tool_m.y()),
+                                 params);
   if (cm.status != CatenaryStatus::kOk) {
     out.error = cm.error;
     return out;
@@ -354,21 +365,13 @@ CatenaryResult2 solve_catenary(const Vec2& p_base_m, const Vec2& p_tool_m, const
   out.horizontal_tension_n = p.H;
   out.force_on_tool_n = Vec2(-s * p.H, -p.V1);
   out.force_on_base_n = Vec2(s * p.H, -p.V0);
-  if (!(std::isfinite(p.a_m) && std::isfinite(p.H) && std::isfinite(p.V0) && std::isfinite(p.V1))) {
-    out = CatenaryResult2{};
-    out.status = CatenaryStatus::kInvalidInput;
-    out.error = kErrOverflow;
-  }
+  reject_overflow(p, &out);
   return out;
 }
 
 CatenaryResult3 solve_catenary(const Vec3& p_base_m, const Vec3& p_tool_m, const CatenaryParams& params) {
   CatenaryResult3 out;
-  if (!(p_base_m.allFinite() && p_tool_m.allFinite())) {
-    out.error = kErrPosition;
-    return out;
-  }
-  const Common cm = check_params(params);
+  const Common cm = check_inputs(p_base_m.allFinite() && p_tool_m.allFinite(), params);
   if (cm.status != CatenaryStatus::kOk) {
     out.error = cm.error;
     return out;
@@ -394,11 +397,7 @@ CatenaryResult3 solve_catenary(const Vec3& p_base_m, const Vec3& p_tool_m, const
   out.horizontal_tension_n = p.H;
   out.force_on_tool_n = Vec3(-hx, -hy, -p.V1);
   out.force_on_base_n = Vec3(hx, hy, -p.V0);
-  if (!(std::isfinite(p.a_m) && std::isfinite(p.H) && std::isfinite(p.V0) && std::isfinite(p.V1))) {
-    out = CatenaryResult3{};
-    out.status = CatenaryStatus::kInvalidInput;
-    out.error = kErrOverflow;
-  }
+  reject_overflow(p, &out);
   return out;
 }
 
