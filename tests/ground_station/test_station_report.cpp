@@ -3,8 +3,6 @@
 // station left on disk (a half-written last line cut, the metrics rebuilt). Without DDS.
 #include <gtest/gtest.h>
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -23,24 +21,9 @@ namespace {
 
 namespace fs = std::filesystem;
 using test::step_samples;
+using test::whole;
 
-/// Each test of a folder gets a fresh directory of its own, removed after it.
-class StationFolder : public ::testing::Test {
- protected:
-  void SetUp() override {
-    std::string name = (fs::temp_directory_path() / "tandem_station_XXXXXX").string();
-    ASSERT_NE(::mkdtemp(name.data()), nullptr);
-    dir_ = name;
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  const fs::path& dir() const { return dir_; }
-
- private:
-  fs::path dir_;
-};
+using StationFolder = test::TempDirTest;
 
 core::Scenario scenario() {
   core::Scenario s;
@@ -71,8 +54,6 @@ int empty_fields(const std::string& csv_line) {
     from = comma + 1;
   }
 }
-
-io::PartialRecord whole(const core::StepRecord& r) { return {r.tool, r.base, r.cable, r.telemetry}; }
 
 const RunInfo kInfo{"20260101-120000", "paper", "0123456789abcdef", "realtime", 1'700'000'000'000'000'000};
 
@@ -191,6 +172,20 @@ TEST(RunReport, ConsoleSummaryLines) {
   c.failure = "";
   const std::string stopped = console_summary(c, report_extras(in, alarms, log));
   EXPECT_NE(stopped.find("\nstopped by the operator; results in /abs/runs/x\n"), std::string::npos);
+}
+
+TEST(RunReport, ConsoleSummaryNamesTheScenariosRmsWindow) {
+  const nlohmann::json extras = report_extras(inputs(), StreamAlarms(50), CommandLog());
+  ConsoleInputs c{"paper", "0123456789abcdef", 10000, "sf", {}, "", "/abs/runs/x"};
+  c.metrics.rms_error_5_10_m = 0.25;
+  c.metrics.window_start_s = 2.0;
+  c.metrics.window_end_s = 8.0;
+  EXPECT_NE(console_summary(c, extras).find("  rms(2-8 s) 0.25000 m  "), std::string::npos) << console_summary(c, extras);
+  c.metrics.window_start_s = 2.5;
+  c.metrics.window_end_s = 4.0;
+  const std::string s = console_summary(c, extras);
+  EXPECT_NE(s.find("  rms(2.5-4 s) 0.25000 m  "), std::string::npos) << s;
+  EXPECT_EQ(s.find("5-10"), std::string::npos) << s;
 }
 
 // ---- run folder ----
