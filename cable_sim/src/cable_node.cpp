@@ -7,21 +7,8 @@ namespace tandem::cable_sim {
 
 namespace td = tandem::dds;
 
-namespace {
-
-// Checked before the participant exists: a scenario that CableState cannot carry fails without joining the domain.
-const core::Scenario& fits_cable_state(const core::Scenario& scenario) {
-  if (static_cast<std::size_t>(scenario.cable.segments) + 1 > td::kMaxCableNodes) {
-    throw std::invalid_argument("scenario.cable.segments = " + std::to_string(scenario.cable.segments) +
-                                ": CableState carries at most " + std::to_string(td::kMaxCableNodes - 1) + " segments");
-  }
-  return scenario;
-}
-
-}  // namespace
-
 CableNode::CableNode(const td::NodeConfig& opts, const core::Scenario& scenario, td::NodeSync& sync, spdlog::logger& log)
-    : limits_(td::sample_limits(fits_cable_state(scenario))),
+    : limits_(td::sample_limits(scenario)),
       shell_(td::shell_config(td::Role::kCable, opts, scenario.steps(), scenario.control_period_s), sync, log),
       logic_(core::cable_sim_params(scenario)),
       // A stopped vehicle stream does not end a real-time run: the cable keeps its end where it was last seen.

@@ -16,8 +16,8 @@ namespace tandem::cable_sim {
 
 class CableNode final : private dds::StepProcess {
  public:
-  /// Creates the participant and endpoints. Throws std::runtime_error / std::invalid_argument (a scenario
-  /// CableState cannot carry, before the participant exists).
+  /// Creates the participant and endpoints (the scenario's segments fit CableState: validate(Scenario) checks
+  /// them against the IDL's bound). Throws std::runtime_error.
   CableNode(const dds::NodeConfig& opts, const core::Scenario& scenario, dds::NodeSync& sync, spdlog::logger& log);
   ~CableNode() override;
   /// Runs until the end of the run; returns the exit status (0 ok, 1 failed, 2 refused).

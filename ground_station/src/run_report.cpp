@@ -32,6 +32,7 @@ nlohmann::json peer_json(const PeerReport& p) {
               {"steps", c.steps},
               {"dropped_samples", c.dropped_samples},
               {"duplicate_samples", c.duplicate_samples},
+              {"stale_samples", c.stale_samples},
               {"resends", c.resends},
               {"deadline_misses", c.deadline_misses},
               {"ticks", c.ticks},
@@ -97,9 +98,10 @@ std::string console_summary(const ConsoleInputs& in, const nlohmann::json& extra
          m.rms_error_m, m.max_error_m, m.window_start_s, m.window_end_s, m.rms_error_5_10_m, m.final_error_m);
   for (const auto& [name, p] : extras["participants"].items()) {
     append(out,
-           "  %-22s dropped %llu  duplicates %llu  resends %llu  deadline misses %llu/%llu (worst %.4f s late)  "
-           "max age %.4f s\n",
-           name.c_str(), p.value("dropped_samples", 0ULL), p.value("duplicate_samples", 0ULL), p.value("resends", 0ULL),
+           "  %-22s dropped %llu  duplicates %llu  stale %llu  resends %llu  deadline misses %llu/%llu (worst %.4f s "
+           "late)  max age %.4f s\n",
+           name.c_str(), p.value("dropped_samples", 0ULL), p.value("duplicate_samples", 0ULL),
+           p.value("stale_samples", 0ULL), p.value("resends", 0ULL),
            p.value("deadline_misses", 0ULL), p.value("ticks", 0ULL), p.value("max_overrun_s", 0.0),
            p.value("max_sample_age_s", 0.0));
   }

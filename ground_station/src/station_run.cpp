@@ -43,9 +43,9 @@ PeerRunState state_of(msg::RunState s) {
 }
 
 PeerCounters counters_of(const msg::RunControl& m) {
-  return {m.ok(), m.message().to_string(), m.step(), m.dropped_samples(), m.duplicate_samples(), m.resends(),
-          m.deadline_misses(), m.ticks(), m.max_overrun_s(), m.max_sample_age_s(), m.mean_sample_age_s(),
-          m.wall_time_s()};
+  return {m.ok(),           m.message().to_string(), m.step(),          m.dropped_samples(),   m.duplicate_samples(),
+          m.resends(),      m.deadline_misses(),     m.ticks(),         m.max_overrun_s(),     m.max_sample_age_s(),
+          m.mean_sample_age_s(), m.wall_time_s(),    m.stale_samples()};
 }
 
 }  // namespace

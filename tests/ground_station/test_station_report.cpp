@@ -72,7 +72,7 @@ ReportInputs inputs() {
   in.wall_time_s = 4.0;
   in.control_period_s = 0.001;
   in.drops = {3, 7, 1, 2, 0, 0};
-  const PeerCounters c{true, "done", 10000, 4, 5, 6, 2, 8, 0.5, 0.25, 0.125, 4.0};
+  const PeerCounters c{true, "done", 10000, 4, 5, 6, 2, 8, 0.5, 0.25, 0.125, 4.0, 9};
   in.peers = {{"tandem-base-uav", true, c, std::nullopt},
               {"tandem-tool-uav", true, c, std::nullopt},
               {"tandem-cable-sim", false, std::nullopt, std::string("lease expired")}};
@@ -114,6 +114,9 @@ TEST(RunReport, SummaryExtrasCarryEveryField) {
   EXPECT_EQ(base["message"], "done");
   EXPECT_EQ(base["steps"], 10000);
   EXPECT_EQ(base["resends"], 6);
+  EXPECT_EQ(base["dropped_samples"], 4);
+  EXPECT_EQ(base["duplicate_samples"], 5);
+  EXPECT_EQ(base["stale_samples"], 9);
   EXPECT_DOUBLE_EQ(base["deadline_miss_ratio"].get<double>(), 0.25);
   EXPECT_DOUBLE_EQ(base["mean_sample_age_s"].get<double>(), 0.125);
   EXPECT_FALSE(base.contains("lost"));
@@ -154,12 +157,12 @@ TEST(RunReport, ConsoleSummaryLines) {
             "scenario paper (0123456789abcdef), realtime, 10000 of 10000 steps in 4.000 s (2500 steps/s, 2.5x real "
             "time)\n"
             "  ehgo rms 0.50000 m  max 1.00000 m  rms(5-10 s) 0.25000 m  final 0.12500 m\n"
-            "  tandem-base-uav        dropped 4  duplicates 5  resends 6  deadline misses 2/8 (worst 0.5000 s late)  "
-            "max age 0.2500 s\n"
-            "  tandem-cable-sim       dropped 0  duplicates 0  resends 0  deadline misses 0/0 (worst 0.0000 s late)  "
-            "max age 0.0000 s\n"
-            "  tandem-tool-uav        dropped 4  duplicates 5  resends 6  deadline misses 2/8 (worst 0.5000 s late)  "
-            "max age 0.2500 s\n"
+            "  tandem-base-uav        dropped 4  duplicates 5  stale 9  resends 6  deadline misses 2/8 (worst 0.5000 s "
+            "late)  max age 0.2500 s\n"
+            "  tandem-cable-sim       dropped 0  duplicates 0  stale 0  resends 0  deadline misses 0/0 (worst 0.0000 s "
+            "late)  max age 0.0000 s\n"
+            "  tandem-tool-uav        dropped 4  duplicates 5  stale 9  resends 6  deadline misses 2/8 (worst 0.5000 s "
+            "late)  max age 0.2500 s\n"
             "  ground station: dropped 3, duplicates 7\n"
             "run complete; results in /abs/runs/x\n");
   c.failure = "cannot write 'x/tool.csv': No space left on device";

@@ -1,5 +1,6 @@
 #include "tandem/dds/dds_link.hpp"
 
+#include "tandem/core/wire_bounds.hpp"
 #include "tandem/dds/qos.hpp"
 
 namespace tandem::dds {
@@ -52,7 +53,7 @@ void CommandAcks::send(std::uint64_t id, std::int64_t step, double t_s, const co
   msg_.step(step);
   msg_.t_s(t_s);
   msg_.accepted(r.accepted);
-  msg_.reason(r.reason.substr(0, 250));
+  msg_.reason(r.reason.substr(0, core::wire::kMaxReasonChars));  // the IDL bound
   if (!writer_.write(msg_)) log.warn("command {}: ack not sent", id);
 }
 

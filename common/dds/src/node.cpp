@@ -1,5 +1,6 @@
 #include "tandem/dds/node.hpp"
 #include "tandem/dds/lockstep.hpp"
+#include "tandem/core/wire_bounds.hpp"
 
 #include <chrono>
 #include <string>
@@ -109,7 +110,7 @@ void Session::publish(msg::RunState state, const std::string& message, bool ok, 
   std::lock_guard<std::mutex> lk(out_mu_);
   if (state == msg::RUN_DONE || state == msg::RUN_ABORT || state == msg::RUN_STOP) ending_.store(true);
   out_.state(state);
-  out_.message(message.substr(0, 500));
+  out_.message(message.substr(0, core::wire::kMaxMessageChars));  // the IDL bound
   out_.ok(ok);
   if (stats) {
     out_.dropped_samples(stats->dropped);

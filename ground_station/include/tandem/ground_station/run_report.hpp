@@ -24,6 +24,7 @@ struct PeerCounters {
   std::int64_t steps{0};
   std::uint64_t dropped_samples{0}, duplicate_samples{0}, resends{0}, deadline_misses{0}, ticks{0};
   double max_overrun_s{0.0}, max_sample_age_s{0.0}, mean_sample_age_s{0.0}, wall_time_s{0.0};
+  std::uint64_t stale_samples{0};  ///< lockstep: late resends of steps already used (ignored, no drop)
 };
 
 /// What the ground station knows of one peer at the end of the run.
