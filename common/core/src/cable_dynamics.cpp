@@ -1,5 +1,8 @@
 /// @file cable_dynamics.cpp
-/// Dynamics of the lumped-mass cable: LumpedMassCable, its RK4 sub-stepping and their stability bound.
+/// Dynamics of the lumped-mass cable: LumpedMassCableT, its RK4 sub-stepping and their stability bound.
+/// One template for the planar (Vec2) and the 3-D (Vec3) chain. Every vector operation is written
+/// component-wise alike for both, so that a 3-D chain with zero y components performs, component by
+/// component, exactly the planar operations: x*x + 0*0 + z*z is x*x + z*z to the last bit.
 #include "tandem/core/cable.hpp"
 
 #include "cable_internal.hpp"
@@ -20,6 +23,14 @@ using cable_detail::finite;
 // imaginary axis, 2.79 on the negative real axis); 0.8 * 2.8 keeps a margin over the worst direction.
 constexpr double kRk4StableHOmega = 0.8 * 2.8;
 
+// Gravity (or one half-node's weight) as a vector along the up component.
+template <class V>
+V up_vector(double value) {
+  V g = V::Zero();
+  g[V::RowsAtCompileTime - 1] = value;
+  return g;
+}
+
 }  // namespace
 
 double cable_rk4_max_substep_s(const CableParams& p) {
@@ -36,7 +47,8 @@ double cable_rk4_max_substep_s(const CableParams& p) {
   return kRk4StableHOmega / lam;
 }
 
-LumpedMassCable::LumpedMassCable(const CableParams& params) : p_(params) {
+template <class V>
+LumpedMassCableT<V>::LumpedMassCableT(const CableParams& params) : p_(params) {
   validate(p_);
   if (!std::isfinite(p_.axial_stiffness_n)) {
     detail::fail("cable.axial_stiffness_n", p_.axial_stiffness_n,
@@ -49,21 +61,22 @@ LumpedMassCable::LumpedMassCable(const CableParams& params) : p_(params) {
   c_nspm_ = 2.0 * p_.damping_ratio * std::sqrt(k_npm_ * node_mass_kg_);
   h_max_s_ = cable_rk4_max_substep_s(p_);
 
-  pos_.assign(n + 1, Vec2::Zero());
-  vel_.assign(n + 1, Vec2::Zero());
+  pos_.assign(n + 1, V::Zero());
+  vel_.assign(n + 1, V::Zero());
   // Until init_static: hanging straight down from the origin, at rest length.
-  for (int i = 0; i <= n; ++i) pos_[i] = Vec2(0.0, -rest_len_m_ * i);
-  x_work_.assign(n + 1, Vec2::Zero());
-  v_work_.assign(n + 1, Vec2::Zero());
-  x_stage_.assign(n + 1, Vec2::Zero());
-  v_stage_.assign(n + 1, Vec2::Zero());
-  acc_.assign(n + 1, Vec2::Zero());
-  sum_x_.assign(n + 1, Vec2::Zero());
-  sum_v_.assign(n + 1, Vec2::Zero());
+  for (int i = 0; i <= n; ++i) pos_[i] = up_vector<V>(-rest_len_m_ * i);
+  x_work_.assign(n + 1, V::Zero());
+  v_work_.assign(n + 1, V::Zero());
+  x_stage_.assign(n + 1, V::Zero());
+  v_stage_.assign(n + 1, V::Zero());
+  acc_.assign(n + 1, V::Zero());
+  sum_x_.assign(n + 1, V::Zero());
+  sum_v_.assign(n + 1, V::Zero());
 }
 
-CableStatus LumpedMassCable::init_static(const Vec2& p_base_m, const Vec2& p_tool_m) {
-  const CableStatics st = solve_cable_statics(p_, p_base_m, p_tool_m);
+template <class V>
+CableStatus LumpedMassCableT<V>::init_static(const V& p_base_m, const V& p_tool_m) {
+  const CableStaticsT<V> st = solve_cable_statics(p_, p_base_m, p_tool_m);
   if (st.status == CableStatus::kInvalidInput) return st.status;
   for (std::size_t i = 0; i < pos_.size(); ++i) {
     pos_[i] = st.nodes_m[i];
@@ -73,29 +86,30 @@ CableStatus LumpedMassCable::init_static(const Vec2& p_base_m, const Vec2& p_too
 }
 
 // Force of link (a -> b) on node a (node b gets the opposite): tension-only spring-damper.
-inline Vec2 LumpedMassCable::link_force(const Vec2& xa, const Vec2& xb, const Vec2& va,
-                                        const Vec2& vb) const {
-  const Vec2 d = xb - xa;
+template <class V>
+inline V LumpedMassCableT<V>::link_force(const V& xa, const V& xb, const V& va, const V& vb) const {
+  const V d = xb - xa;
   const double l2 = d.squaredNorm();
-  if (!(l2 > rest_len_m_ * rest_len_m_)) return Vec2::Zero();
+  if (!(l2 > rest_len_m_ * rest_len_m_)) return V::Zero();
   const double inv_l = 1.0 / std::sqrt(l2);
   // T / l = k (1 - l0/l) + c (d . dv) / l^2
   const double t_over_l = k_npm_ * (1.0 - rest_len_m_ * inv_l) + c_nspm_ * d.dot(vb - va) * inv_l * inv_l;
-  if (!(t_over_l > 0.0)) return Vec2::Zero();
+  if (!(t_over_l > 0.0)) return V::Zero();
   return t_over_l * d;
 }
 
-CableOutput LumpedMassCable::forces(const CableEnds& ends) const {
-  CableOutput out;
+template <class V>
+CableOutputT<V> LumpedMassCableT<V>::forces(const Ends& ends) const {
+  Output out;
   if (!finite(ends.p_base_m) || !finite(ends.v_base_mps) || !finite(ends.p_tool_m) ||
       !finite(ends.v_tool_mps)) {
     out.status = CableStatus::kInvalidInput;
     return out;
   }
   const int n = p_.segments;
-  const Vec2 half_weight(0.0, -0.5 * node_mass_kg_ * p_.g_mps2);
+  const V half_weight = up_vector<V>(-0.5 * node_mass_kg_ * p_.g_mps2);
   if (n == 1) {
-    const Vec2 f = link_force(ends.p_base_m, ends.p_tool_m, ends.v_base_mps, ends.v_tool_mps);
+    const V f = link_force(ends.p_base_m, ends.p_tool_m, ends.v_base_mps, ends.v_tool_mps);
     out.force_on_base_n = f + half_weight;
     out.force_on_tool_n = -f + half_weight;
     return out;
@@ -105,27 +119,30 @@ CableOutput LumpedMassCable::forces(const CableEnds& ends) const {
   return out;
 }
 
-void LumpedMassCable::accelerations(const Vec2* x, const Vec2* v, Vec2* a) const {
+template <class V>
+void LumpedMassCableT<V>::accelerations(const V* x, const V* v, V* a) const {
   const int n = p_.segments;
   const double inv_m = 1.0 / node_mass_kg_;
-  const Vec2 gvec(0.0, -p_.g_mps2);
-  Vec2 f_prev = link_force(x[0], x[1], v[0], v[1]);
+  const V gvec = up_vector<V>(-p_.g_mps2);
+  V f_prev = link_force(x[0], x[1], v[0], v[1]);
   for (int j = 1; j < n; ++j) {
-    const Vec2 f = link_force(x[j], x[j + 1], v[j], v[j + 1]);
+    const V f = link_force(x[j], x[j + 1], v[j], v[j + 1]);
     a[j] = (f - f_prev) * inv_m + gvec;
     f_prev = f;
   }
 }
 
-int LumpedMassCable::substeps(double dt_s) const {
+template <class V>
+int LumpedMassCableT<V>::substeps(double dt_s) const {
   if (!(dt_s > 0.0) || !std::isfinite(dt_s)) return 1;
   const double m = std::ceil(dt_s / h_max_s_);
   if (!(m < static_cast<double>(std::numeric_limits<int>::max()))) return std::numeric_limits<int>::max();
   return std::max(1, static_cast<int>(m));
 }
 
-CableOutput LumpedMassCable::step(const CableEnds& ends, double dt_s) {
-  CableOutput out = forces(ends);
+template <class V>
+CableOutputT<V> LumpedMassCableT<V>::step(const Ends& ends, double dt_s) {
+  Output out = forces(ends);
   if (out.status != CableStatus::kOk) return out;
   if (!(dt_s >= 0.0) || !std::isfinite(dt_s)) {
     out.status = CableStatus::kInvalidInput;
@@ -140,13 +157,13 @@ CableOutput LumpedMassCable::step(const CableEnds& ends, double dt_s) {
   const double h = dt_s / m;
   const double h2 = 0.5 * h;
   const double h6 = h / 6.0;
-  Vec2* x = x_work_.data();
-  Vec2* v = v_work_.data();
-  Vec2* xs = x_stage_.data();
-  Vec2* vs = v_stage_.data();
-  Vec2* a = acc_.data();
-  Vec2* sx = sum_x_.data();
-  Vec2* sv = sum_v_.data();
+  V* x = x_work_.data();
+  V* v = v_work_.data();
+  V* xs = x_stage_.data();
+  V* vs = v_stage_.data();
+  V* a = acc_.data();
+  V* sx = sum_x_.data();
+  V* sv = sum_v_.data();
   for (int j = 0; j <= n; ++j) {
     x[j] = pos_[j];
     v[j] = vel_[j];
@@ -157,12 +174,12 @@ CableOutput LumpedMassCable::step(const CableEnds& ends, double dt_s) {
 
   for (int s = 0; s < m; ++s) {
     const double t = s * h;
-    const Vec2 pb0 = ends.p_base_m + ends.v_base_mps * t;
-    const Vec2 pt0 = ends.p_tool_m + ends.v_tool_mps * t;
-    const Vec2 pbm = ends.p_base_m + ends.v_base_mps * (t + h2);
-    const Vec2 ptm = ends.p_tool_m + ends.v_tool_mps * (t + h2);
-    const Vec2 pb1 = ends.p_base_m + ends.v_base_mps * (t + h);
-    const Vec2 pt1 = ends.p_tool_m + ends.v_tool_mps * (t + h);
+    const V pb0 = ends.p_base_m + ends.v_base_mps * t;
+    const V pt0 = ends.p_tool_m + ends.v_tool_mps * t;
+    const V pbm = ends.p_base_m + ends.v_base_mps * (t + h2);
+    const V ptm = ends.p_tool_m + ends.v_tool_mps * (t + h2);
+    const V pb1 = ends.p_base_m + ends.v_base_mps * (t + h);
+    const V pt1 = ends.p_tool_m + ends.v_tool_mps * (t + h);
 
     // Stage 1
     x[0] = pb0;
@@ -181,7 +198,7 @@ CableOutput LumpedMassCable::step(const CableEnds& ends, double dt_s) {
     for (int j = 1; j < n; ++j) {
       sx[j] += 2.0 * vs[j];
       sv[j] += 2.0 * a[j];
-      const Vec2 vk = vs[j];
+      const V vk = vs[j];
       xs[j] = x[j] + h2 * vk;
       vs[j] = v[j] + h2 * a[j];
     }
@@ -190,7 +207,7 @@ CableOutput LumpedMassCable::step(const CableEnds& ends, double dt_s) {
     for (int j = 1; j < n; ++j) {
       sx[j] += 2.0 * vs[j];
       sv[j] += 2.0 * a[j];
-      const Vec2 vk = vs[j];
+      const V vk = vs[j];
       xs[j] = x[j] + h * vk;
       vs[j] = v[j] + h * a[j];
     }
@@ -217,11 +234,12 @@ CableOutput LumpedMassCable::step(const CableEnds& ends, double dt_s) {
   return out;
 }
 
-double LumpedMassCable::energy_j() const {
+template <class V>
+double LumpedMassCableT<V>::energy_j() const {
   const int n = p_.segments;
   double e = 0.0;
   for (int j = 1; j < n; ++j) {
-    e += 0.5 * node_mass_kg_ * vel_[j].squaredNorm() + node_mass_kg_ * p_.g_mps2 * pos_[j].y();
+    e += 0.5 * node_mass_kg_ * vel_[j].squaredNorm() + node_mass_kg_ * p_.g_mps2 * pos_[j][kUp];
   }
   for (int i = 0; i < n; ++i) {
     const double ext = (pos_[i + 1] - pos_[i]).norm() - rest_len_m_;
@@ -229,5 +247,8 @@ double LumpedMassCable::energy_j() const {
   }
   return e;
 }
+
+template class LumpedMassCableT<Vec2>;
+template class LumpedMassCableT<Vec3>;
 
 }  // namespace tandem::core
