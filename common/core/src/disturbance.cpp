@@ -29,7 +29,4 @@ DisturbanceValue evaluate(const AxisDisturbance& d, double t_s) {
   return {d.amplitude * std::sin(arg), d.amplitude * d.angular_frequency_radps * std::cos(arg)};
 }
 
-Vec2 PlanarDisturbance::value(double t_s) const { return {evaluate(axis[0], t_s).value, evaluate(axis[1], t_s).value}; }
-Vec2 PlanarDisturbance::rate(double t_s) const { return {evaluate(axis[0], t_s).rate, evaluate(axis[1], t_s).rate}; }
-
 }  // namespace tandem::core

@@ -23,29 +23,35 @@ void rest_to_rest_profile(double u, double out[5]) {
   out[4] = u * (15120.0 + u * (-151200.0 + u * (453600.0 + u * (-529200.0 + u * 211680.0))));
 }
 
-Trajectory::Trajectory(const Vec2& start_m) : start_m_(start_m) {}
+template <class V>
+TrajectoryT<V>::TrajectoryT(const V& start_m) : start_m_(start_m) {}
 
-double Trajectory::end_time_s() const { return segments_.empty() ? 0.0 : segments_.back().t0_s + segments_.back().duration_s; }
+template <class V>
+double TrajectoryT<V>::end_time_s() const { return segments_.empty() ? 0.0 : segments_.back().t0_s + segments_.back().duration_s; }
 
-const Vec2& Trajectory::final_point_m() const { return segments_.empty() ? start_m_ : segments_.back().to_m; }
+template <class V>
+const V& TrajectoryT<V>::final_point_m() const { return segments_.empty() ? start_m_ : segments_.back().to_m; }
 
-void Trajectory::append(const std::vector<Waypoint>& waypoints, double t_now_s) {
+template <class V>
+void TrajectoryT<V>::append(const std::vector<Wp>& waypoints, double t_now_s) {
   double t0 = std::max(t_now_s, end_time_s());
-  Vec2 from = final_point_m();
-  for (const Waypoint& w : waypoints) {
+  V from = final_point_m();
+  for (const Wp& w : waypoints) {
     segments_.push_back(Segment{t0, w.duration_s, from, w.p_m});
     t0 += w.duration_s;
     from = w.p_m;
   }
 }
 
-void Trajectory::drop_pending(double t_now_s) {
+template <class V>
+void TrajectoryT<V>::drop_pending(double t_now_s) {
   segments_.erase(std::remove_if(segments_.begin(), segments_.end(), [&](const Segment& s) { return s.t0_s > t_now_s; }),
                   segments_.end());
 }
 
-FlatOutput Trajectory::evaluate(double t_s) const {
-  FlatOutput out;
+template <class V>
+FlatOutputT<V> TrajectoryT<V>::evaluate(double t_s) const {
+  Flat out;
   // The active segment is the last one that has started; before the first, hold the start.
   const Segment* active = nullptr;
   for (const Segment& s : segments_) {
@@ -59,7 +65,7 @@ FlatOutput Trajectory::evaluate(double t_s) const {
   const double T = active->duration_s;
   double prof[5];
   rest_to_rest_profile((t_s - active->t0_s) / T, prof);
-  const Vec2 delta = active->to_m - active->from_m;
+  const V delta = active->to_m - active->from_m;
   out.p_m = active->from_m + prof[0] * delta;
   out.v_mps = (prof[1] / T) * delta;
   out.a_mps2 = (prof[2] / (T * T)) * delta;
@@ -67,5 +73,8 @@ FlatOutput Trajectory::evaluate(double t_s) const {
   out.s_mps4 = (prof[4] / (T * T * T * T)) * delta;
   return out;
 }
+
+template class TrajectoryT<Vec2>;
+template class TrajectoryT<Vec3>;
 
 }  // namespace tandem::core

@@ -15,6 +15,7 @@
 
 #include <Eigen/Core>
 
+#include "tandem/core/ehgo.hpp"
 #include "tandem/core/trajectory.hpp"
 #include "tandem/core/types.hpp"
 
@@ -30,18 +31,6 @@ struct TrackingGains {
   double k4{40.0};   ///< attitude damping [1/s]
 };
 
-struct EhgoParams {
-  double epsilon_s{0.01};
-  double rho1{3.0};
-  double rho2{3.0};
-  double rho3{1.0};
-  // Saturation of the estimates used by the control law (against peaking).
-  double max_velocity_error_mps{10.0};
-  double max_sigma_mps2{30.0};
-  double max_beta_rate_error_radps{20.0};
-  double max_sigma_beta_radps2{2000.0};
-};
-
 struct ControllerParams {
   double mass_kg{1.5};
   double inertia_kgm2{0.03};
@@ -53,7 +42,6 @@ struct ControllerParams {
 };
 
 void validate(const TrackingGains& g, const char* prefix);
-void validate(const EhgoParams& e, const char* prefix);
 
 /// What one control sample sees. Fields marked (SF) are the true states, used only by state feedback.
 struct ControlInput {
@@ -106,25 +94,6 @@ class StateFeedbackController final : public Controller {
   double beta_c_prev2_{0.0};
 };
 
-/// Extended high-gain observer (9) for one chain z1' = z2, z2' = z3 + u, z3' = phi, measured z1, with
-/// gains rho_i / eps^i, discretised exactly at the period with u and the measurement held.
-class EhgoChannel {
- public:
-  EhgoChannel() = default;
-  EhgoChannel(const EhgoParams& e, double period_s);
-  void reset(double z1, double z2 = 0.0, double z3 = 0.0);
-  /// Propagates one period with measurement y and known input u (both held over the period).
-  void propagate(double y, double u);
-  const Eigen::Vector3d& estimate() const { return z_; }
-  const Eigen::Matrix3d& phi() const { return phi_; }
-
- private:
-  Eigen::Matrix3d phi_{Eigen::Matrix3d::Identity()};
-  Eigen::Vector3d gamma_y_{Eigen::Vector3d::Zero()};
-  Eigen::Vector3d gamma_u_{Eigen::Vector3d::Zero()};
-  Eigen::Vector3d z_{Eigen::Vector3d::Zero()};
-};
-
 class EhgoController final : public Controller {
  public:
   explicit EhgoController(const ControllerParams& p);
@@ -134,7 +103,8 @@ class EhgoController final : public Controller {
 
  private:
   ControllerParams p_;
-  EhgoChannel x_, y_, beta_;
+  EhgoBank<2> q_;  // x, y
+  EhgoChannel beta_;
 };
 
 std::unique_ptr<Controller> make_controller(ControllerKind kind, const ControllerParams& p);

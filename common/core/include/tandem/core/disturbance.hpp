@@ -1,6 +1,6 @@
 #pragma once
 /// @file disturbance.hpp
-/// Per-axis disturbance on the base UAV: off, a sinusoid A sin(w (t - t0) + phi) for t >= t0, or a step
+/// Per-axis disturbance on the base UAV (planar: x, y; 3-D: x, y, z): off, a sinusoid A sin(w (t - t0) + phi) for t >= t0, or a step
 /// A for t >= t0. The amplitude is a position [m] for the kinematic (paper) base and a force [N] for the
 /// dynamic base.
 #include <array>
@@ -32,11 +32,22 @@ struct DisturbanceValue {
 };
 DisturbanceValue evaluate(const AxisDisturbance& d, double t_s);
 
-/// Disturbances for x (index 0) and y (index 1).
-struct PlanarDisturbance {
-  std::array<AxisDisturbance, 2> axis{};
-  Vec2 value(double t_s) const;
-  Vec2 rate(double t_s) const;
+/// Independent disturbances of N axes: x (index 0), y (1) and, in 3-D, z (2).
+template <int N>
+struct AxisDisturbances {
+  std::array<AxisDisturbance, N> axis{};
+  Eigen::Matrix<double, N, 1> value(double t_s) const {
+    Eigen::Matrix<double, N, 1> v;
+    for (int i = 0; i < N; ++i) v[i] = evaluate(axis[i], t_s).value;
+    return v;
+  }
+  Eigen::Matrix<double, N, 1> rate(double t_s) const {
+    Eigen::Matrix<double, N, 1> v;
+    for (int i = 0; i < N; ++i) v[i] = evaluate(axis[i], t_s).rate;
+    return v;
+  }
 };
+using PlanarDisturbance = AxisDisturbances<2>;   ///< x, y (y up)
+using SpatialDisturbance = AxisDisturbances<3>;  ///< x, y, z (z up)
 
 }  // namespace tandem::core
