@@ -32,5 +32,11 @@ inline void require_non_negative(const char* prefix, const char* field, double v
 inline void require_finite(const char* prefix, const char* field, double v) {
   if (!std::isfinite(v)) fail(join(prefix, field), v, "must be finite");
 }
+// Each of the n components of a vector field, named "<prefix>.<field>[i]" (n <= 3).
+inline void require_positive_components(const char* prefix, const char* field, const double* v, int n) {
+  static const char* const kIndex[] = {"[0]", "[1]", "[2]"};
+  for (int i = 0; i < n && i < 3; ++i)
+    if (!std::isfinite(v[i]) || !(v[i] > 0.0)) fail(join(prefix, field) + kIndex[i], v[i], "must be > 0 and finite");
+}
 
 }  // namespace tandem::core::detail
