@@ -62,7 +62,7 @@ Mat3 project_to_so3(const Mat3& r) {
     const Mat3 next = orthonormalize_step(q);
     const double change = (next - q).norm();
     q = next;
-    if (change <= 1e-16) break;
+    if (change <= 1e-15) break;  // quadratic convergence: rounding level after a few steps
   }
   return q;
 }

@@ -36,13 +36,21 @@ void validate(const DynamicBase3dParams& p, const char* prefix) {
   detail::require_finite(prefix, "yaw_rad", p.yaw_rad);
 }
 
+namespace {
+const DynamicBase3dParams& validated(const DynamicBase3dParams& p) {
+  validate(p, "base");
+  return p;
+}
+}  // namespace
+
 DynamicBase3d::DynamicBase3d(const DynamicBase3dParams& p, const Vec3& tool_position_m)
-    : p_(p), hover_((validate(p, "base"), hover_controller_params(p))) {
+    : p_(validated(p)), hover_(hover_controller_params(p_)) {
   state_.p_m = p_.hover_position_m;
-  const ControlInput3 in = control_input(0.0, tool_position_m);
+  ControlInput3 in = control_input(0.0, tool_position_m);
   state_.r_wb = commanded_attitude(commanded_force(hover_controller_params(p_), in, Vec3::Zero(), Vec3::Zero()),
                                    p_.yaw_rad, p_.max_tilt_rad);
-  hover_.reset(control_input(0.0, tool_position_m));
+  in.r_wb = state_.r_wb;
+  hover_.reset(in);
 }
 
 ControlInput3 DynamicBase3d::control_input(double t_s, const Vec3& tool_position_m) {

@@ -70,7 +70,6 @@ class EhgoBank {
     for (int i = 0; i < N; ++i) v[i] = std::clamp(ch_[i].estimate()(index), -limit, limit);
     return v;
   }
-  const EhgoChannel& channel(int i) const { return ch_[i]; }
 
  private:
   std::array<EhgoChannel, N> ch_{};
