@@ -17,23 +17,6 @@ namespace tandem::io {
 
 namespace {
 
-/// p as a gnuplot single-quoted string: nothing is special inside one but the quote itself, written twice
-/// (no backquote substitution, no macros). A line break would end the command, so it is refused.
-bool gnuplot_quoted(const std::filesystem::path& p, std::string* out, std::string* why) {
-  const std::string s = p.string();
-  if (s.find_first_of("\n\r") != std::string::npos) {
-    if (why) *why = "the path '" + s + "' holds a line break, which a gnuplot script cannot quote";
-    return false;
-  }
-  out->assign(1, '\'');
-  for (const char c : s) {
-    out->push_back(c);
-    if (c == '\'') out->push_back('\'');
-  }
-  out->push_back('\'');
-  return true;
-}
-
 /// Runs argv (no shell: the arguments reach the program as they are), its stdout and stderr into *output.
 /// Returns the exit status, or -1 with *output saying why it could not run or was killed.
 int run_program(const std::vector<std::string>& args, std::string* output) {
@@ -81,6 +64,37 @@ int run_program(const std::vector<std::string>& args, std::string* output) {
 
 }  // namespace
 
+bool gnuplot_quoted(const std::filesystem::path& p, std::string* out, std::string* why) {
+  const std::string s = p.string();
+  if (s.find_first_of("\n\r") != std::string::npos) {
+    if (why) *why = "the path '" + s + "' holds a line break, which a gnuplot script cannot quote";
+    return false;
+  }
+  out->assign(1, '\'');
+  for (const char c : s) {
+    out->push_back(c);
+    if (c == '\'') out->push_back('\'');
+  }
+  out->push_back('\'');
+  return true;
+}
+
+bool run_gnuplot(const std::filesystem::path& script, const std::filesystem::path& png, std::string* why) {
+  std::error_code ec;
+  std::filesystem::remove(png, ec);  // so that a figure gnuplot could not write is not mistaken for this one
+  std::string out;
+  const int rc = run_program({"gnuplot", script.string()}, &out);
+  if (rc != 0) {
+    if (why) *why = rc < 0 ? out + " (is gnuplot installed?)" : "gnuplot failed (exit status " + std::to_string(rc) + "): " + out;
+    return false;
+  }
+  if (std::filesystem::file_size(png, ec) == 0 || ec) {
+    if (why) *why = "gnuplot wrote no '" + png.string() + "'" + (out.empty() ? std::string() : ": " + out);
+    return false;
+  }
+  return true;
+}
+
 std::string tracking_plot_script(const std::string& quoted_png, const std::map<std::string, std::string>& quoted_csv) {
   // Columns by their header name, never by number: a column added to tool.csv (anywhere) leaves the figure as it is.
   const auto col = [](const char* x, const char* y) {
@@ -125,20 +139,7 @@ bool write_tracking_plot(const std::filesystem::path& png, const std::map<std::s
   for (const auto& [name, dir] : runs)
     if (!gnuplot_quoted(dir / "tool.csv", &csv[name], why)) return false;
   write_file_atomically(script, tracking_plot_script(q_png, csv));
-
-  std::error_code ec;
-  std::filesystem::remove(png, ec);  // so that a figure gnuplot could not write is not mistaken for this one
-  std::string out;
-  const int rc = run_program({"gnuplot", script.string()}, &out);
-  if (rc != 0) {
-    if (why) *why = rc < 0 ? out + " (is gnuplot installed?)" : "gnuplot failed (exit status " + std::to_string(rc) + "): " + out;
-    return false;
-  }
-  if (std::filesystem::file_size(png, ec) == 0 || ec) {
-    if (why) *why = "gnuplot wrote no '" + png.string() + "'" + (out.empty() ? std::string() : ": " + out);
-    return false;
-  }
-  return true;
+  return run_gnuplot(script, png, why);
 }
 
 }  // namespace tandem::io

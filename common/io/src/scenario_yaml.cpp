@@ -1,4 +1,5 @@
 #include "tandem/io/scenario_yaml.hpp"
+#include "tandem/io/scenario_node.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -287,6 +288,11 @@ core::Scenario parse_root(const YAML::Node& root) {
 }
 
 }  // namespace
+
+core::Scenario parse_scenario_node(const YAML::Node& root) {
+  if (!root || root.IsNull()) throw std::invalid_argument("scenario: empty document");
+  return parse_root(root);
+}
 
 core::Scenario parse_scenario(const std::string& yaml_text) {
   if (yaml_text.size() > kMaxScenarioBytes)

@@ -1,6 +1,7 @@
 #pragma once
 /// @file plot.hpp
-/// The tracking figure of a run folder (gnuplot).
+/// The tracking figure of a run folder (gnuplot), and the two steps every figure of the project shares:
+/// quoting a path into a gnuplot script and running a script that writes one PNG.
 #include <filesystem>
 #include <map>
 #include <string>
@@ -18,5 +19,13 @@ bool write_tracking_plot(const std::filesystem::path& png, const std::map<std::s
 /// The script write_tracking_plot writes, from the figure's path and each controller's tool.csv, all already
 /// quoted for gnuplot (quoted_csv not empty). It names the columns it plots by their header ("t_s", "x_m", ...).
 std::string tracking_plot_script(const std::string& quoted_png, const std::map<std::string, std::string>& quoted_csv);
+
+/// p as a gnuplot single-quoted string into *out: nothing is special inside one but the quote itself, written
+/// twice (no backquote substitution, no macros). A line break would end the command: false, with *why.
+bool gnuplot_quoted(const std::filesystem::path& p, std::string* out, std::string* why);
+
+/// Runs gnuplot on script (no shell; stdin /dev/null) after removing png, then checks that png was written.
+/// Returns false with a reason in *why when gnuplot cannot start, fails, or writes no png.
+bool run_gnuplot(const std::filesystem::path& script, const std::filesystem::path& png, std::string* why);
 
 }  // namespace tandem::io
