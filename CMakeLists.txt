@@ -39,6 +39,7 @@ add_subdirectory(cable_sim)
 add_subdirectory(ground_station)
 # Above the process folders: the in-process runner (tandem_sim, tandem-sim) and the end-user tools.
 add_subdirectory(sim)
+add_subdirectory(sweep)
 add_subdirectory(tools)
 
 # The core must stay free of middleware: fail the configure step if anything but Eigen reaches its link closure.
