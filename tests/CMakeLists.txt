@@ -17,6 +17,7 @@ set_tests_properties(layering.includes PROPERTIES LABELS "unit;layering" TIMEOUT
 
 add_subdirectory(integration)
 add_subdirectory(ground_station)
+add_subdirectory(sweep)
 if(TANDEM_BUILD_DDS)
   add_subdirectory(dds)
   add_subdirectory(netns)
