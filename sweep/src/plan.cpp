@@ -63,22 +63,22 @@ SweepPlan::SweepPlan(SweepSpec spec) : spec_(std::move(spec)) {
   };
   for (const auto& f : spec_.set) apply(base_tree_, f.entry, f.path, f.value);
   base_ = check(base_tree_, spec_.set.empty() ? "scenario" : "set", "");
-  const auto check_alone = [&](const std::string& entry, const std::vector<PathStep>& path, const Value& v,
-                               const std::string& what) {
+  const auto check_alone = [&](const std::string& entry, const std::vector<std::vector<PathStep>>& paths,
+                               const Value& v, const std::string& what) {
     YAML::Node tree = YAML::Clone(base_tree_);
-    apply(tree, entry, path, v);
+    for (const auto& path : paths) apply(tree, entry, path, v);
     check(tree, entry, what + " " + shown(v.text) + ": ");
   };
   for (const auto& a : spec_.grid)
-    for (const auto& v : a.values) check_alone(a.entry, a.path, v, "value");
+    for (const auto& v : a.values) check_alone(a.entry, a.paths, v, "value");
   if (spec_.monte_carlo) {
     for (const auto& m : spec_.monte_carlo->vary) {
       const Distribution& d = m.dist;
       if (d.kind == Distribution::Kind::kChoice) {
-        for (const auto& v : d.choices) check_alone(m.entry, m.path, v, "choice");
+        for (const auto& v : d.choices) check_alone(m.entry, {m.path}, v, "choice");
       } else {
-        check_alone(m.entry, m.path, number_value(d.lo), d.kind == Distribution::Kind::kUniform ? "lower bound" : "min");
-        check_alone(m.entry, m.path, number_value(d.hi), d.kind == Distribution::Kind::kUniform ? "upper bound" : "max");
+        check_alone(m.entry, {m.path}, number_value(d.lo), d.kind == Distribution::Kind::kUniform ? "lower bound" : "min");
+        check_alone(m.entry, {m.path}, number_value(d.hi), d.kind == Distribution::Kind::kUniform ? "upper bound" : "max");
       }
     }
   }
@@ -87,8 +87,12 @@ SweepPlan::SweepPlan(SweepSpec spec) : spec_(std::move(spec)) {
   if (spec_.monte_carlo)
     for (const auto& m : spec_.monte_carlo->vary) columns_.push_back(m.key);
   controller_column_ = true;
-  for (const auto& c : columns_)
-    if (c == "tool.controller") controller_column_ = false;
+  for (const auto& a : spec_.grid)
+    for (const auto& k : a.keys)
+      if (k == "tool.controller") controller_column_ = false;
+  if (spec_.monte_carlo)
+    for (const auto& m : spec_.monte_carlo->vary)
+      if (m.key == "tool.controller") controller_column_ = false;
   if (controller_column_) columns_.push_back("tool.controller");
 }
 
@@ -118,7 +122,10 @@ std::optional<core::Scenario> SweepPlan::scenario(std::int64_t run, std::string*
   const std::vector<Value> vals = values(run);
   YAML::Node tree = YAML::Clone(base_tree_);
   std::size_t i = 0;
-  for (const auto& a : spec_.grid) set_key(tree, a.path, vals[i++].node);
+  for (const auto& a : spec_.grid) {
+    for (const auto& path : a.paths) set_key(tree, path, vals[i].node);
+    ++i;
+  }
   if (spec_.monte_carlo)
     for (const auto& m : spec_.monte_carlo->vary) set_key(tree, m.path, vals[i++].node);
   try {
@@ -130,8 +137,12 @@ std::optional<core::Scenario> SweepPlan::scenario(std::int64_t run, std::string*
 }
 
 std::string SweepPlan::window_column() const {
-  for (const auto& c : columns_)
-    if (c.rfind("metrics", 0) == 0) return "rms_error_window_m";
+  for (const auto& a : spec_.grid)
+    for (const auto& k : a.keys)
+      if (k.rfind("metrics", 0) == 0) return "rms_error_window_m";
+  if (spec_.monte_carlo)
+    for (const auto& m : spec_.monte_carlo->vary)
+      if (m.key.rfind("metrics", 0) == 0) return "rms_error_window_m";
   return base_.metrics.window_start_s == 5.0 && base_.metrics.window_end_s == 10.0 ? "rms_error_5_10_m"
                                                                                   : "rms_error_window_m";
 }

@@ -4,6 +4,8 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <set>
 #include <stdexcept>
@@ -121,7 +123,17 @@ class Parser {
     Axis a;
     a.entry = entry;
     a.key = key;
-    a.path = key_path(key, entry);
+    if (n.IsMap() && n["keys"]) {
+      const YAML::Node keys = n["keys"];
+      if (!keys.IsSequence() || keys.size() == 0) fail(entry, "keys must be a list of key paths (at least one)");
+      for (const auto& k : keys) {
+        if (!k.IsScalar()) fail(entry, "keys must be a list of key paths");
+        a.keys.push_back(k.Scalar());
+      }
+    } else {
+      a.keys = {key};
+    }
+    for (const auto& k : a.keys) a.paths.push_back(key_path(k, entry));
     if (n.IsSequence()) {
       a.values = value_list(n, entry, true);
       return a;
@@ -133,14 +145,14 @@ class Parser {
       else if (s != "linear") fail(entry, "scale = " + shown(s) + ": must be linear or log");
     }
     if (n["values"]) {
-      only_keys(n, entry, {"values", "scale"});
+      only_keys(n, entry, {"keys", "values", "scale"});
       a.values = value_list(n["values"], entry, true);
       if (a.scale == Scale::kLog)
         for (const auto& v : a.values)
           if (!v.number || !(*v.number > 0.0)) fail(entry, "value " + shown(v.text) + ": a log axis needs numbers > 0");
       return a;
     }
-    only_keys(n, entry, {"from", "to", "steps", "scale"});
+    only_keys(n, entry, {"keys", "from", "to", "steps", "scale"});
     for (const char* k : {"from", "to", "steps"})
       if (!n[k]) fail(entry, std::string("a range needs from, to and steps (") + k + " is missing)");
     const double from = number(n["from"], entry, "from");
@@ -153,6 +165,11 @@ class Parser {
       // Log steps in decades: 10^(log10 from + f (log10 to - log10 from)) lands exactly on the powers of ten.
       double v = a.scale == Scale::kLog ? std::pow(10.0, std::log10(from) + (std::log10(to) - std::log10(from)) * f)
                                         : from + (to - from) * f;
+      // Rounded to 12 significant digits, so that 0 to 0.3 in 7 steps gives 0.05, 0.1, ... and not
+      // 0.09999999999999999: the value written in results.csv is the value the run used, and reads well.
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%.12g", v);
+      v = std::strtod(buf, nullptr);
       if (i == 0) v = from;
       if (i == steps - 1) v = to;
       if (!a.values.empty() && v == *a.values.back().number)
@@ -287,7 +304,8 @@ SweepSpec parse_sweep(const std::string& text, const std::filesystem::path& file
     Axis a;
     a.entry = "controllers";
     a.key = "tool.controller";
-    a.path = parse_key_path(a.key);
+    a.keys = {a.key};
+    a.paths = {parse_key_path(a.key)};
     a.values = p.value_list(root["controllers"], "controllers", true);
     s.grid.push_back(std::move(a));
   }
@@ -326,13 +344,24 @@ SweepSpec parse_sweep(const std::string& text, const std::filesystem::path& file
   // No two entries may set one key (nor one key and a key inside it).
   std::vector<std::pair<std::string, const std::vector<PathStep>*>> entries;
   for (const auto& f : s.set) entries.emplace_back(f.entry, &f.path);
-  for (const auto& a : s.grid) entries.emplace_back(a.entry, &a.path);
+  for (const auto& a : s.grid)
+    for (const auto& path : a.paths) entries.emplace_back(a.entry, &path);
   if (s.monte_carlo)
     for (const auto& v : s.monte_carlo->vary) entries.emplace_back(v.entry, &v.path);
   for (std::size_t i = 0; i < entries.size(); ++i)
     for (std::size_t j = 0; j < i; ++j)
       if (paths_overlap(*entries[i].second, *entries[j].second))
-        p.fail(entries[i].first, "sets the same key as " + entries[j].first);
+        p.fail(entries[i].first, "sets the same key as " + (entries[i].first == entries[j].first ? "itself" : entries[j].first));
+  // Column names: one each, none a results column of its own.
+  std::set<std::string> names;
+  const std::set<std::string> reserved = {"run", "status", "event_step", "steps", "rms_error_m", "max_error_m",
+                                          "rms_error_5_10_m", "rms_error_window_m", "final_error_m", "peak_tension_n",
+                                          "peak_thrust_n", "peak_tilt_rad", "reason"};
+  for (const auto& a : s.grid)
+    if (reserved.count(a.key) || !names.insert(a.key).second) p.fail(a.entry, "the name is taken by another column");
+  if (s.monte_carlo)
+    for (const auto& v : s.monte_carlo->vary)
+      if (!names.insert(v.key).second) p.fail(v.entry, "the name is taken by another column");
 
   // Counted without overflow: each factor is at most kMaxRuns.
   double total = static_cast<double>(s.draws_per_point());
@@ -365,7 +394,8 @@ nlohmann::json to_json(const SweepSpec& s) {
   for (const auto& f : s.set) j["set"][f.key] = f.value.text;
   j["grid"] = nlohmann::json::array();
   for (const auto& a : s.grid)
-    j["grid"].push_back({{"key", a.key}, {"scale", a.scale == Scale::kLog ? "log" : "linear"}, {"values", texts(a.values)}});
+    j["grid"].push_back({{"key", a.key}, {"keys", a.keys}, {"scale", a.scale == Scale::kLog ? "log" : "linear"},
+                         {"values", texts(a.values)}});
   if (s.monte_carlo) {
     nlohmann::json vary = nlohmann::json::array();
     for (const auto& v : s.monte_carlo->vary) {

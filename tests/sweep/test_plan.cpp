@@ -84,6 +84,24 @@ TEST(SweepPlan, RunScenariosCarryTheirValues) {
   EXPECT_EQ(io::scenario_to_json(*s), io::scenario_to_json(base));
 }
 
+TEST(SweepPlan, AnAxisWithKeysSetsEachOfThem) {
+  SweepDir d;
+  const SweepPlan p(load_sweep(d.sweep(
+      "grid:\n  disturbance_m:\n    keys: [base.disturbance.x.amplitude_m, base.disturbance.y.amplitude_m]\n"
+      "    from: 0\n    to: 0.3\n    steps: 4\n")));
+  EXPECT_EQ(p.value_columns(), (std::vector<std::string>{"disturbance_m", "tool.controller"}));
+  std::string why;
+  const auto s = p.scenario(3, &why);
+  ASSERT_TRUE(s) << why;
+  EXPECT_EQ(s->base.disturbance.axis[0].amplitude, 0.3);
+  EXPECT_EQ(s->base.disturbance.axis[1].amplitude, 0.3);
+  EXPECT_EQ(p.values(1)[0].text, "0.1");
+  // One of its keys unknown: the loader names it, and the refusal names the axis.
+  EXPECT_EQ(plan_refusal(d, "grid:\n  d:\n    keys: [base.disturbance.x.amplitude_m, base.disturbance.z.amplitude_m]\n"
+                            "    values: [0.1]\n"),
+            (d.path() / "s.yaml").string() + ": grid axis 'd': value '0.1': scenario.base.disturbance.z: unknown key");
+}
+
 TEST(SweepPlan, TheControllerColumnIsTheBaseScenarioOneWhenNotSwept) {
   SweepDir d;
   const SweepPlan p(load_sweep(d.sweep("grid:\n  cable.length_m: [10, 11]\n")));

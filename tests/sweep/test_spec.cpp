@@ -43,7 +43,8 @@ TEST(SweepSpec, TheIssueExampleParses) {
   EXPECT_EQ(*s.grid[0].values[0].number, 0.1);
   EXPECT_EQ(*s.grid[0].values[4].number, 0.01);
   EXPECT_EQ(*s.grid[0].values[8].number, 0.001);
-  EXPECT_NEAR(*s.grid[0].values[1].number, 0.1 * std::pow(10.0, -0.25), 1e-16);
+  EXPECT_NEAR(*s.grid[0].values[1].number, 0.1 * std::pow(10.0, -0.25), 1e-13);  // 12 significant digits
+  EXPECT_EQ(s.grid[0].values[1].text, "0.056234132519");
   EXPECT_FALSE(s.grid[1].numeric());
   EXPECT_EQ(s.grid[1].values[1].text, "ehgo");
   ASSERT_TRUE(s.monte_carlo);
@@ -59,6 +60,10 @@ TEST(SweepSpec, LinearRangesListsAndControllers) {
       "  control_period_s: {values: [0.002, 0.001, 0.0005], scale: log}\n"
       "controllers: [sf, ehgo]\n");
   ASSERT_EQ(s.grid.size(), 3u);
+  const SweepSpec t = parse("grid:\n  a: {from: 0, to: 0.3, steps: 7}\n");
+  std::vector<std::string> texts;
+  for (const auto& v : t.grid[0].values) texts.push_back(v.text);
+  EXPECT_EQ(texts, (std::vector<std::string>{"0", "0.05", "0.1", "0.15", "0.2", "0.25", "0.3"}));
   std::vector<double> want = {6, 8, 10, 12, 14};
   for (std::size_t i = 0; i < want.size(); ++i) EXPECT_EQ(*s.grid[0].values[i].number, want[i]);
   EXPECT_EQ(s.grid[0].values[1].text, "8");
@@ -93,7 +98,7 @@ TEST(SweepSpec, RefusalsNameTheEntry) {
       {"grid:\n  cable.length_m: {from: 1, to: 14, steps: 3, scale: logarithmic}\n",
        "dir/s.yaml: grid axis 'cable.length_m': scale = 'logarithmic': must be linear or log"},
       {"grid:\n  cable.length_m: {from: 1, to: 14, step: 3}\n",
-       "dir/s.yaml: grid axis 'cable.length_m': 'step': unknown key (expected from, scale, steps, to)"},
+       "dir/s.yaml: grid axis 'cable.length_m': 'step': unknown key (expected from, keys, scale, steps, to)"},
       {"grid:\n  cable.length_m: [6, 8, 6]\n", "dir/s.yaml: grid axis 'cable.length_m': value '6' appears twice"},
       {"grid:\n  cable.length_m: 6\n",
        "dir/s.yaml: grid axis 'cable.length_m': must be a list of values, {values: [...], scale: ...} or {from, to, steps, scale}"},
@@ -139,6 +144,11 @@ TEST(SweepSpec, RefusalsNameTheEntry) {
        "dir/s.yaml: sweep: 1001000 runs: at most 1000000"},
       {"limits: {max_error_m: 0}\ngrid:\n  cable.length_m: [6]\n", "dir/s.yaml: limits: max_error_m must be > 0"},
       {"grid: [\n", "dir/s.yaml: sweep: YAML syntax error"},
+      {"grid:\n  d: {keys: [], values: [1]}\n", "dir/s.yaml: grid axis 'd': keys must be a list of key paths (at least one)"},
+      {"grid:\n  d: {keys: [tool.mass_kg, tool.mass_kg], values: [1]}\n", "dir/s.yaml: grid axis 'd': sets the same key as itself"},
+      {"grid:\n  d: {keys: [tool.mass_kg], values: [1]}\n  tool.mass_kg: [2]\n",
+       "dir/s.yaml: grid axis 'tool.mass_kg': sets the same key as grid axis 'd'"},
+      {"grid:\n  status: {keys: [tool.mass_kg], values: [1]}\n", "dir/s.yaml: grid axis 'status': the name is taken by another column"},
   };
   for (const auto& c : cases) {
     const std::string m = refusal(c.body);

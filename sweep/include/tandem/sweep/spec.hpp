@@ -9,6 +9,9 @@
 ///   tool.ehgo.epsilon_s: {from: 0.1, to: 0.001, steps: 9, scale: log}    # or linear (the default)
 ///   control_period_s: {values: [0.002, 0.001], scale: log}               # or a plain list
 ///   tool.controller: [sf, ehgo]
+///   disturbance_m:                         # several keys set to the same values: a name for the column and
+///     keys: [base.disturbance.x.amplitude_m, base.disturbance.y.amplitude_m]      # the keys
+///     values: [0, 0.1, 0.2]                # (or from, to, steps)
 /// controllers: [sf, ehgo]                  # optional: the same as a last grid axis tool.controller
 /// monte_carlo:                             # optional; with a grid, every grid point gets these runs
 ///   runs: 500
@@ -55,8 +58,9 @@ enum class Scale { kLinear, kLog };
 
 struct Axis {
   std::string entry;  ///< how messages name it: "grid axis 'cable.length_m'", "controllers"
-  std::string key;
-  std::vector<PathStep> path;
+  std::string key;    ///< its name in the sweep file: the key path it sets, or its column's name with `keys`
+  std::vector<std::string> keys;  ///< the key paths it sets (each to the same value): [key] unless `keys` lists them
+  std::vector<std::vector<PathStep>> paths;
   std::vector<Value> values;
   Scale scale{Scale::kLinear};
   bool numeric() const;  ///< every value is a number
