@@ -132,34 +132,51 @@ std::string line_figure(const Table& t, const GridAxis& x, const std::vector<std
 }
 
 // heatmap.png: two numeric axes (indices of their values), RMS error as colour, a panel per series.
-std::string heat_figure(const Table& t, const GridAxis& x, const GridAxis& y, const std::vector<std::string>& series_of_row,
+std::string heat_figure(const Table& t, GridAxis x, GridAxis y, const std::vector<std::string>& series_of_row,
                         const std::vector<std::string>& series, const std::string& title, const std::string& quoted_png) {
+  // Cells in ascending order of each axis, whatever order the sweep lists its values in.
+  for (GridAxis* a : {&x, &y})
+    std::stable_sort(a->values.begin(), a->values.end(), [](const std::string& l, const std::string& r) { return *number(l) < *number(r); });
   const auto index = [](const GridAxis& a, const std::string& v) {
     return static_cast<double>(std::find(a.values.begin(), a.values.end(), v) - a.values.begin());
   };
+  const std::size_t nx = x.values.size(), ny = y.values.size();
+  const bool letters = nx <= 24 && ny <= 24;  // a letter per failed cell while the cells are wide enough for one
   std::ostringstream g;
   const int panels = static_cast<int>(series.size());
   g << preamble(quoted_png, 800 * std::min(panels, 2), 600 * ((panels + 1) / 2));
-  bool positive = true;
+  // Each panel its own colour range (the controllers' errors differ by 20x), log when it spans a decade.
+  std::vector<double> lo(series.size(), std::numeric_limits<double>::infinity()), hi(series.size(), 0.0);
+  std::vector<bool> positive(series.size(), true);
   for (std::size_t s = 0; s < series.size(); ++s) {
-    std::vector<std::vector<double>> cells(x.values.size() * y.values.size(), std::vector<double>{0, 0, kNaN});
-    for (std::size_t i = 0; i < x.values.size(); ++i)
-      for (std::size_t j = 0; j < y.values.size(); ++j) cells[j * x.values.size() + i] = {double(i), double(j), kNaN};
+    // cells: the RMS error of the ok and saturated runs; status: an opaque colour over each failed cell.
+    std::vector<std::vector<double>> cells(nx * ny), status_cells(nx * ny);
+    for (std::size_t j = 0; j < ny; ++j)
+      for (std::size_t i = 0; i < nx; ++i) {
+        cells[j * nx + i] = {double(i), double(j), kNaN};
+        status_cells[j * nx + i] = {double(i), double(j), 0, 0, 0, 0};
+      }
     std::string marks;
     for (std::size_t i = 0; i < t.rows.size(); ++i) {
       if (series_of_row[i] != series[s]) continue;
       const Row& r = t.rows[i];
       const double xi = index(x, t.at(r, x.key)), yj = index(y, t.at(r, y.key));
       const std::string status = t.at(r, "status");
-      const std::size_t c = static_cast<std::size_t>(yj) * x.values.size() + static_cast<std::size_t>(xi);
+      const std::size_t c = static_cast<std::size_t>(yj) * nx + static_cast<std::size_t>(xi);
       if (status == "ok" || status == "saturated") {
         cells[c][2] = t.num(r, "rms_error_m");
-        positive = positive && cells[c][2] > 0.0;
+        positive[s] = positive[s] && cells[c][2] > 0.0;
+        lo[s] = std::min(lo[s], cells[c][2]);
+        hi[s] = std::max(hi[s], cells[c][2]);
+      } else {
+        const double grey = status == "diverged" ? 110 : status == "refused" ? 200 : 0;
+        status_cells[c] = {xi, yj, status == "error" ? 220.0 : grey, status == "error" ? 40.0 : grey, status == "error" ? 40.0 : grey, 255};
       }
       const char* mark = status == "diverged" ? "D" : status == "refused" ? "R" : status == "error" ? "E" : status == "saturated" ? "s" : nullptr;
-      if (mark) marks += format_number(xi) + " " + format_number(yj) + " " + mark + "\n";
+      if (mark && letters) marks += format_number(xi) + " " + format_number(yj) + " " + mark + "\n";
     }
-    g << datablock("cells" + std::to_string(s), cells) << "$marks" << s << " << EOD\n" << marks << "EOD\n";
+    g << datablock("cells" + std::to_string(s), cells) << datablock("status" + std::to_string(s), status_cells) << "$marks"
+      << s << " << EOD\n" << marks << "EOD\n";
   }
   const auto tics = [](const GridAxis& a) {
     const std::size_t every = std::max<std::size_t>(1, (a.values.size() + 9) / 10);
@@ -171,16 +188,30 @@ std::string heat_figure(const Table& t, const GridAxis& x, const GridAxis& y, co
     return out + ")";
   };
   g << "set palette defined (0 '#440154', 1 '#3b528b', 2 '#21918c', 3 '#5ec962', 4 '#fde725')\n"
-    << (positive ? "set logscale cb\n" : "") << "set cblabel 'RMS error [m]'\nunset key\n"
+    << "set format cb '%.3g'\nset cblabel 'RMS error [m]'\nunset key\nunset grid\n"
     << "set xtics " << tics(x) << "\nset ytics " << tics(y) << "\n"
-    << "set xrange [-0.5:" << x.values.size() - 0.5 << "]\nset yrange [-0.5:" << y.values.size() - 0.5 << "]\n"
+    << "set xrange [-0.5:" << nx - 0.5 << "]\nset yrange [-0.5:" << ny - 0.5 << "]\n"
     << "set xlabel " << q(x.key) << "\nset ylabel " << q(y.key) << "\n"
-    << "set object 1 rectangle from graph 0,0 to graph 1,1 fillcolor rgb 'gray85' behind\n"
     << "set multiplot layout " << (panels + 1) / 2 << "," << std::min(panels, 2) << " title "
-    << q(title + "  (D diverged, R refused, E error, s saturated; grey: no value)") << "\n";
-  for (std::size_t s = 0; s < series.size(); ++s)
-    g << "set title " << q(series[s]) << "\nplot $cells" << s << " using 1:2:3 with image, $marks" << s
-      << " using 1:2:3 with labels font ',8' tc rgb 'white'\n";
+    << q(title + "  (dark grey: diverged, light grey: refused, red: error" + (letters ? "; s: saturated)" : ")")) << "\n";
+  for (std::size_t s = 0; s < series.size(); ++s) {
+    if (hi[s] > lo[s]) {
+      const bool log = positive[s] && hi[s] > 10 * lo[s];
+      g << "set cbrange [" << format_number(lo[s]) << ":" << format_number(hi[s]) << "]\n"
+        << (log ? "set logscale cb\n" : "unset logscale cb\nset cbtics auto\n");
+      if (log) {  // 1, 2, 5 per decade: gnuplot's own log tics label decades only
+        std::string tics;
+        for (double d = std::pow(10.0, std::floor(std::log10(lo[s]))); d <= hi[s]; d *= 10)
+          for (const double m : {1.0, 2.0, 5.0})
+            if (m * d >= lo[s] && m * d <= hi[s]) tics += (tics.empty() ? "" : ", ") + short_number(m * d);
+        g << "set cbtics (" << tics << ")\n";
+      }
+    } else {
+      g << "set autoscale cb\nunset logscale cb\nset cbtics auto\n";
+    }
+    g << "set title " << q(series[s]) << "\nplot $cells" << s << " using 1:2:3 with image, $status" << s
+      << " using 1:2:3:4:5:6 with rgbalpha, $marks" << s << " using 1:2:3 with labels font ',9' tc rgb 'white'\n";
+  }
   g << "unset multiplot\n";
   return g.str();
 }

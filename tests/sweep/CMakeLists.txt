@@ -1,6 +1,6 @@
 # tandem-sweep: its pure parts (tandem_sweep_logic) by unit tests, the executable by script tests.
 add_executable(tandem_sweep_tests test_key_path.cpp test_spec.cpp test_draws.cpp test_plan.cpp test_shard_results.cpp
-                                  test_evaluate.cpp test_plots.cpp)
+                                  test_evaluate.cpp test_plots.cpp test_sampled_limit.cpp)
 target_link_libraries(tandem_sweep_tests PRIVATE tandem_sweep_logic GTest::gtest_main)
 target_compile_definitions(tandem_sweep_tests PRIVATE TANDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(tandem_sweep_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)

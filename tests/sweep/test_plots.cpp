@@ -81,9 +81,11 @@ TEST(Plots, TwoAxesGiveAHeatMapWithFailedCellsMarked) {
   ASSERT_EQ(f.size(), 1u);
   EXPECT_EQ(f[0].png, "heatmap.png");
   const std::string& g = f[0].script;
-  EXPECT_NE(g.find("$cells0 << EOD\n0 0 0.01\n1 0 NaN\n0 1 0.0094\n1 1 NaN\nEOD"), std::string::npos) << g;
-  EXPECT_NE(g.find("$marks0 << EOD\n1 0 D\n1 1 D\nEOD"), std::string::npos) << g;
-  EXPECT_NE(g.find("set xtics ('0.01' 0, '0.001' 1)"), std::string::npos) << g;
+  // Cells in ascending order of each axis: x index 0 is epsilon = 0.001, y index 0 the period 0.001.
+  EXPECT_NE(g.find("$cells0 << EOD\n0 0 NaN\n1 0 0.0094\n0 1 NaN\n1 1 0.01\nEOD"), std::string::npos) << g;
+  EXPECT_NE(g.find("$status0 << EOD\n0 0 110 110 110 255\n1 0 0 0 0 0\n0 1 110 110 110 255\n1 1 0 0 0 0\nEOD"), std::string::npos) << g;
+  EXPECT_NE(g.find("$marks0 << EOD\n0 1 D\n0 0 D\nEOD"), std::string::npos) << g;
+  EXPECT_NE(g.find("set xtics ('0.001' 0, '0.01' 1)"), std::string::npos) << g;
 }
 
 TEST(Plots, MonteCarloGivesHistogramAndCdfPerController) {
