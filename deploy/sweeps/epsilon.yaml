@@ -6,7 +6,7 @@
 scenario: ../scenarios/paper.yaml
 set:
   duration_s: 30
-name: epsilon (paper.yaml, T = 1 ms)
+name: epsilon (paper.yaml over 30 s, T = 1 ms)
 grid:
   tool.ehgo.epsilon_s: {from: 0.1, to: 0.001, steps: 81, scale: log}
 controllers: [sf, ehgo]

@@ -6,7 +6,7 @@
 scenario: ../scenarios/paper.yaml
 set:
   duration_s: 30
-name: epsilon x control period (paper.yaml, EHGO)
+name: epsilon x control period (paper.yaml over 30 s, EHGO)
 grid:
   tool.ehgo.epsilon_s: {from: 0.1, to: 0.001, steps: 81, scale: log}
   control_period_s: {values: [0.002, 0.001, 0.0005], scale: log}

@@ -132,6 +132,13 @@ int main(int argc, char** argv) {
     std::cerr << "tandem-sweep: " << e.what() << "\n";
     return 2;
   }
+  // From here on a signal stops the sweep cleanly (during the preparation too: nothing runs then).
+  std::signal(SIGPIPE, SIG_IGN);
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
   const fs::path dir(o.out);
   io::RunFolderLock lock;  // held to the end: no other sweep writes into DIR meanwhile
   ResultsTable table;
@@ -183,13 +190,6 @@ int main(int argc, char** argv) {
     sj["timings"] = timings;
     io::write_file_atomically(dir / kSweepJsonFile, sj.dump(2) + "\n");
   };
-  std::signal(SIGPIPE, SIG_IGN);
-  struct sigaction sa {};
-  sa.sa_handler = on_signal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
-
   ExecStats stats;
   try {
     write_sweep_json(false, {{"started_utc", started}});
