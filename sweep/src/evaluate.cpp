@@ -45,7 +45,7 @@ RunOutcome execute_run(const core::Scenario& scenario, const Limits& limits, con
   RunOutcome out;
   const core::ControllerKind kind = scenario.tool.controller;
   const bool ehgo = kind == core::ControllerKind::kEhgo;
-  const double max_tilt = scenario.tool_controller_params().max_tilt_rad;
+  const double max_tilt = core::max_tilt_rad(scenario.guard.tilt_margin_rad);
   const double period = scenario.control_period_s;
   io::MetricsAccumulator acc(scenario.metrics.window_start_s, scenario.metrics.window_end_s);
   std::int64_t first_saturated = -1, saturated_steps = 0;
