@@ -181,6 +181,34 @@ TEST(Controller3d, BothTrackAStepInEveryAxisAndYaw) {
   }
 }
 
+TEST(Controller3d, EhgoReadsOnlyPositionAndAttitude) {
+  // The output-feedback law must not touch the true velocity or body rates: with them NaN it computes the
+  // same bits.
+  const Controller3dParams p = params();
+  EhgoController3d a(p), b(p);
+  ControlInput3 in;
+  in.p_m = Vec3(5.0, 0.1, -0.2);
+  in.r_wb = so3_exp(Vec3(0.05, -0.1, 0.2));
+  in.desired.p_m = Vec3(5.2, 0.0, 0.0);
+  in.desired.a_mps2 = Vec3(0.3, -0.1, 0.2);
+  in.catenary_tension_n = Vec3(6.0, 0.5, 20.0);
+  in.v_mps = Vec3(0.4, -0.3, 0.2);
+  in.omega_radps = Vec3(0.1, 0.2, -0.3);
+  ControlInput3 blind = in;
+  blind.v_mps = Vec3::Constant(std::nan(""));
+  blind.omega_radps = Vec3::Constant(std::nan(""));
+  a.reset(in);
+  b.reset(blind);
+  for (int k = 0; k < 50; ++k) {
+    in.t_s = blind.t_s = k * p.period_s;
+    in.p_m.x() = blind.p_m.x() = 5.0 + 0.001 * k;
+    const ControlOutput3 oa = a.update(in), ob = b.update(blind);
+    ASSERT_EQ(oa.thrust_n, ob.thrust_n);
+    ASSERT_EQ(oa.torque_nm, ob.torque_nm);
+    ASSERT_TRUE(oa.torque_nm.allFinite());
+  }
+}
+
 TEST(Controller3d, ValidationNamesTheField) {
   const auto msg = [](const Controller3dParams& p) {
     try {
