@@ -132,9 +132,9 @@ ExecStats execute(const std::vector<PreparedRun>& runs, const ExecOptions& o, co
   };
 
   const int n = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(std::max(1, o.jobs)), std::max<std::size_t>(1, runs.size())));
+  Progress progress(o);  // its clock starts with the first run
   std::vector<std::thread> threads;
   for (int t = 0; t < n; ++t) threads.emplace_back(worker);
-  Progress progress(o);
   {
     std::unique_lock<std::mutex> lock(m);
     while (finished < n) {

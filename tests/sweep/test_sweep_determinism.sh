@@ -17,6 +17,17 @@ div=$(awk -F, 'NR > 1 && $2 == "0.0012" && $3 == "ehgo"' "$WORK/j1/results.csv")
 python3 -c "import json,sys; j=json.load(open(sys.argv[1])); assert j['complete'] and j['runs_recorded']==18 and j['seed']==11, j" \
   "$WORK/j1/sweep.json" || fail "sweep.json"
 
+# Progress: plain lines when stderr is not a terminal, ending with every run and the failures counted ...
+grep -q "^tandem-sweep: 18/18 runs, [0-9.]* runs/s, ETA -, 3 failed$" "$WORK/j2.out" || fail "progress lines: $(cat "$WORK/j2.out")"
+grep -v "^tandem-sweep: [0-9]*/18 runs, [0-9.]* runs/s, ETA .*, [0-9]* failed$" "$WORK/j2.out" | grep -v "^sweep \|^results in " &&
+  fail "unexpected lines on the console"
+# ... and a bar redrawn in place on a terminal (script(1) gives the sweep a pseudo-terminal).
+if command -v script >/dev/null; then
+  script -qec "'$SWEEP' '$sweep' --out '$WORK/tty' --jobs 2" /dev/null >"$WORK/tty.out" 2>&1 || fail "on a terminal: $(cat "$WORK/tty.out")"
+  grep -aq $'\r.*\[##############################\] 18/18 runs, .* 3 failed' "$WORK/tty.out" || fail "no progress bar: $(cat -v "$WORK/tty.out")"
+  cmp "$WORK/j1/results.csv" "$WORK/tty/results.csv" || fail "on a terminal: results.csv differs"
+fi
+
 for i in 1 2; do
   "$SWEEP" "$sweep" --out "$WORK/shard$i" --shard $i/2 >"$WORK/s$i.out" 2>&1 || fail "--shard $i/2: $(cat "$WORK/s$i.out")"
 done
