@@ -233,7 +233,7 @@ std::string mc_figure(const Table& t, const std::vector<std::string>& series_of_
     if (!v.empty()) lo = std::min(lo, v.front()), hi = std::max(hi, v.back());
   }
   const bool log_bins = lo > 0.0 && hi / lo > 20.0;
-  constexpr int kBins = 30;
+  constexpr int kBins = 60;
   std::ostringstream g;
   g << preamble(quoted_png, 1400, 600);
   for (std::size_t s = 0; s < series.size(); ++s) {
@@ -256,7 +256,11 @@ std::string mc_figure(const Table& t, const std::vector<std::string>& series_of_
   std::string failures;
   for (const auto& [status, n] : failed) failures += (failures.empty() ? "" : ", ") + std::to_string(n) + " " + status;
   g << "set multiplot layout 1,2 title " << q(title + (failures.empty() ? "" : "  (not shown: " + failures + ")")) << "\n"
-    << "set xlabel 'RMS error [m]'\n" << (log_bins ? "set logscale x\n" : "") << "set title 'histogram'\nset ylabel 'runs'\nplot ";
+    << "set xlabel 'RMS error [m]'\n" << (log_bins ? "set logscale x\n" : "");
+  if (hi > lo)
+    g << "set xrange [" << format_number(log_bins ? lo / 1.25 : lo - 0.05 * (hi - lo)) << ":"
+      << format_number(log_bins ? hi * 1.25 : hi + 0.05 * (hi - lo)) << "]\n";
+  g << "set title 'histogram'\nset ylabel 'runs'\nplot ";
   for (std::size_t s = 0; s < series.size(); ++s)
     g << (s ? ", " : "") << "$hist" << s << " using 1:2 with histeps lw 2 lc " << (s + 1) << " title " << q(series[s]);
   g << "\nset title 'empirical CDF'\nset ylabel 'fraction of runs'\nset yrange [0:1]\nplot ";
