@@ -14,7 +14,7 @@ esac
 
 packages=(build-essential cmake pkg-config libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libspdlog-dev
           libboost-dev libgtest-dev libgmock-dev libbenchmark-dev libfastrtps-dev fastddsgen fastdds-tools
-          gnuplot-nox iproute2 nftables openssl procps time parallel)
+          gnuplot-nox iproute2 nftables openssl procps time parallel nodejs npm chromium)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -24,6 +24,12 @@ if [ ${#missing[@]} -gt 0 ]; then
   sudo_cmd=""; [ "$(id -u)" -ne 0 ] && sudo_cmd="sudo"
   $sudo_cmd env DEBIAN_FRONTEND=noninteractive apt-get update -qq
   $sudo_cmd env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+# The live page's libraries and the third-party test clients (Foxglove protocol, MCAP reader, headless
+# Chromium driver), from the committed lock file; nothing is fetched once this has run.
+if [ ! -f web/node_modules/.package-lock.json ] || [ web/package-lock.json -nt web/node_modules/.package-lock.json ]; then
+  (cd web && npm ci --ignore-scripts --no-audit --no-fund --loglevel=error)
 fi
 
 jobs=$(nproc)
