@@ -5,7 +5,8 @@
 #    resend protocol and CPU placement as the lockstep run, no physics, 10 000 steps;
 # 2. the paper scenario (10 000 steps at 1 kHz) across the four participants in lockstep (deploy/launch.sh);
 # 3. with --realtime, one real-time run: deadline misses and sample ages per participant.
-# Prints steps/s of each repetition, the medians, the ratio and the real-time factor at 1 kHz.
+# Prints steps/s of each repetition (barrier and run alternating), the medians, the median of the per-pair
+# ratios and the real-time factor at 1 kHz.
 # Across network namespaces (0 % / 5 % loss / DDS-Security, as tests/netns): tests/benchmarks/run_netns.sh.
 set -u
 here=$(cd "$(dirname "$0")" && pwd)
@@ -47,20 +48,24 @@ import json,sys; s=json.load(open('$out/summary.json')); c=s['participants']['ta
 print(s['steps_per_s'], c['steps']/c['wall_time_s'] if c['wall_time_s'] else 0)"
 }
 
-echo "bare barrier (10000 steps, SHM, recorder attached):"
-: >"$work/barrier"
-for i in $(seq "$repeat"); do v=$(barrier_once); echo "  $v steps/s"; echo "$v" >>"$work/barrier"; done
-echo "distributed lockstep paper run (10000 steps):"
-: >"$work/gs"; : >"$work/cable"
+# Barrier and lockstep run alternate (barrier, run, barrier, run, ...), and each run is set against the barrier
+# measured just before it: on a shared VM the load drifts over minutes, and a ratio of two medians taken minutes
+# apart carries that drift. The median of these pair ratios is the figure to quote.
+echo "bare barrier (10000 steps, SHM, recorder attached) and distributed lockstep paper run (10000 steps), alternating:"
+: >"$work/barrier"; : >"$work/gs"; : >"$work/cable"; : >"$work/ratio"
 for i in $(seq "$repeat"); do
+  b=$(barrier_once)
   read -r g c < <(run_once "$i") || continue
-  printf '  %.0f steps/s recorded by the ground station, %.0f steps/s at the cable sim\n' "$g" "$c"
-  echo "$g" >>"$work/gs"; echo "$c" >>"$work/cable"
+  [ -n "$b" ] || continue
+  printf '  barrier %.0f steps/s, lockstep run %.0f steps/s recorded by the ground station (%.0f steps/s at the cable sim): %.0f%%\n' \
+    "$b" "$g" "$c" "$(awk -v g="$g" -v b="$b" 'BEGIN {print 100 * g / b}')"
+  echo "$b" >>"$work/barrier"; echo "$g" >>"$work/gs"; echo "$c" >>"$work/cable"
+  awk -v g="$g" -v b="$b" 'BEGIN {print g / b}' >>"$work/ratio"
 done
-mb=$(median <"$work/barrier"); mg=$(median <"$work/gs"); mc=$(median <"$work/cable")
-awk -v b="$mb" -v g="$mg" -v c="$mc" 'BEGIN {
-  printf "median: barrier %.0f steps/s; lockstep run %.0f steps/s (%.0f%% of the barrier, %.1fx real time at 1 kHz); cable sim %.0f steps/s\n",
-         b, g, 100 * g / b, g / 1000, c }'
+mb=$(median <"$work/barrier"); mg=$(median <"$work/gs"); mc=$(median <"$work/cable"); mr=$(median <"$work/ratio")
+awk -v b="$mb" -v g="$mg" -v c="$mc" -v r="$mr" 'BEGIN {
+  printf "median: barrier %.0f steps/s; lockstep run %.0f steps/s (%.1fx real time at 1 kHz); cable sim %.0f steps/s; lockstep / barrier, median of the pairs: %.0f%%\n",
+         b, g, g / 1000, c, 100 * r }'
 if [ "$realtime" = 1 ]; then
   echo "real-time paper run (10 s):"
   out="$work/rt"
