@@ -1,0 +1,197 @@
+// The live channels: their list and schemas, and the JSON of a step's tandem.* messages and of an event. The
+// foxglove.* scene and frames are in live_scene.cpp.
+#include "tandem/io/live_channels.hpp"
+
+#include <array>
+#include <cmath>
+#include <stdexcept>
+
+#include "live_json.hpp"
+#include "live_scene.hpp"
+
+namespace tandem::io::live {
+
+namespace {
+
+Channel make_channel(ChannelId id, const char* topic, const char* schema_name) {
+  const std::string_view text = detail::schema_text(schema_name);
+  if (text.empty()) throw std::logic_error(std::string("no JSON schema compiled in for ") + schema_name);
+  return Channel{id, topic, schema_name, std::string(text)};
+}
+
+std::string tool_state_json(const core::VehicleSample& t, const core::ToolTelemetry& tl) {
+  std::string out;
+  detail::Json j(out);
+  j.begin().field("step", t.step).field("t_s", t.t_s).field("p_m", t.p_m).field("v_mps", t.v_mps);
+  j.field("beta_rad", t.beta_rad).field("omega_radps", t.omega_radps).field("p_desired_m", tl.p_desired_m).end();
+  return out;
+}
+
+std::string tool_telemetry_json(const core::VehicleSample& t, const core::ToolTelemetry& tl) {
+  const core::Vec2 e = tl.p_desired_m - t.p_m;  // as tool.csv computes it: the same doubles
+  std::string out;
+  detail::Json j(out);
+  j.begin().field("step", t.step).field("t_s", t.t_s).field("error_m", e).field("error_norm_m", e.norm());
+  j.field("beta_c_rad", tl.beta_c_rad).field("thrust_n", tl.thrust_n).field("torque_nm", tl.torque_nm);
+  j.field("sigma_true_mps2", tl.sigma_true_mps2).field("sigma_hat_mps2", tl.sigma_hat_mps2);
+  j.field("sigma_beta_hat_radps2", tl.sigma_beta_hat_radps2).field("velocity_error_hat_mps", tl.velocity_error_hat_mps);
+  j.field("catenary_tension_n", tl.catenary_tension_n).field("catenary_status", core::to_string(tl.catenary_status));
+  j.field("base_position_used_m", tl.base_position_used_m).field("cable_estimated", tl.cable_estimated);
+  j.field("base_sample_step", tl.base_sample_step).end();
+  return out;
+}
+
+std::string base_state_json(const core::VehicleSample& b) {
+  std::string out;
+  detail::Json j(out);
+  j.begin().field("step", b.step).field("t_s", b.t_s).field("p_m", b.p_m).field("v_mps", b.v_mps);
+  j.field("beta_rad", b.beta_rad).field("omega_radps", b.omega_radps).end();
+  return out;
+}
+
+std::string cable_json(const core::CableSample& c) {
+  std::string out;
+  out.reserve(64 + 48 * c.nodes_m.size());
+  detail::Json j(out);
+  j.begin().field("step", c.step).field("t_s", c.t_s).field("force_on_base_n", c.force_on_base_n);
+  j.field("force_on_tool_n", c.force_on_tool_n).field("tension_base_n", c.force_on_base_n.norm());
+  j.field("tension_tool_n", c.force_on_tool_n.norm()).field("status", core::to_string(c.status));
+  j.key("nodes_m").begin_array();
+  for (const core::Vec2& p : c.nodes_m) j.xy(p);
+  j.end_array().end();
+  return out;
+}
+
+/// The time of the step: every part present belongs to it.
+double step_time(const PartialRecord& r) {
+  if (r.tool) return r.tool->t_s;
+  if (r.base) return r.base->t_s;
+  if (r.cable) return r.cable->t_s;
+  return r.telemetry ? r.telemetry->t_s : 0.0;
+}
+
+constexpr std::array<const char*, 5> kEventKinds = {"alarm", "alarm_cleared", "command", "ack", "refused"};
+
+/// Length of the valid UTF-8 sequence at s[i], 0 if it is not one (overlong forms, surrogates, > U+10FFFF refused).
+std::size_t utf8_length(std::string_view s, std::size_t i) {
+  const auto b = [&](std::size_t k) { return static_cast<unsigned char>(s[k]); };
+  const unsigned c = b(i);
+  std::size_t n;
+  unsigned lo = 0x80, hi = 0xBF;  // bounds of the second byte
+  if (c < 0x80) return 1;
+  if (c >= 0xC2 && c <= 0xDF) n = 2;
+  else if (c >= 0xE0 && c <= 0xEF) {
+    n = 3;
+    if (c == 0xE0) lo = 0xA0;
+    if (c == 0xED) hi = 0x9F;
+  } else if (c >= 0xF0 && c <= 0xF4) {
+    n = 4;
+    if (c == 0xF0) lo = 0x90;
+    if (c == 0xF4) hi = 0x8F;
+  } else {
+    return 0;
+  }
+  if (i + n > s.size()) return 0;
+  if (b(i + 1) < lo || b(i + 1) > hi) return 0;
+  for (std::size_t k = 2; k < n; ++k)
+    if (b(i + k) < 0x80 || b(i + k) > 0xBF) return 0;
+  return n;
+}
+
+}  // namespace
+
+namespace detail {
+
+void Json::string_raw(std::string_view v) {
+  static constexpr char kHex[] = "0123456789abcdef";
+  s_.push_back('"');
+  for (std::size_t i = 0; i < v.size();) {
+    const unsigned char c = static_cast<unsigned char>(v[i]);
+    if (c == '"' || c == '\\') {
+      s_.push_back('\\');
+      s_.push_back(static_cast<char>(c));
+    } else if (c == '\n') {
+      s_ += "\\n";
+    } else if (c == '\t') {
+      s_ += "\\t";
+    } else if (c < 0x20 || c == 0x7F) {
+      s_ += "\\u00";
+      s_.push_back(kHex[c >> 4]);
+      s_.push_back(kHex[c & 0xF]);
+    } else if (c >= 0x80) {
+      const std::size_t n = utf8_length(v, i);
+      if (n == 0) {
+        s_ += "\xEF\xBF\xBD";  // U+FFFD for a byte that is not UTF-8
+        ++i;
+      } else {
+        s_.append(v.substr(i, n));
+        i += n;
+      }
+      continue;
+    } else {
+      s_.push_back(static_cast<char>(c));
+    }
+    ++i;
+  }
+  s_.push_back('"');
+}
+
+}  // namespace detail
+
+const std::vector<Channel>& channels() {
+  static const std::vector<Channel> kChannels = {
+      make_channel(kToolState, "/tool/state", "tandem.ToolState"),
+      make_channel(kToolTelemetry, "/tool/telemetry", "tandem.ToolTelemetry"),
+      make_channel(kBaseState, "/base/state", "tandem.BaseState"),
+      make_channel(kCable, "/cable", "tandem.CableState"),
+      make_channel(kScene, "/scene", "foxglove.SceneUpdate"),
+      make_channel(kBaseFrame, "/tf/base", "foxglove.FrameTransform"),
+      make_channel(kToolFrame, "/tf/tool", "foxglove.FrameTransform"),
+      make_channel(kEvents, "/events", "tandem.Event"),
+  };
+  return kChannels;
+}
+
+const Channel* find_channel(std::string_view topic) {
+  for (const Channel& c : channels())
+    if (c.topic == topic) return &c;
+  return nullptr;
+}
+
+Path planned_path(const core::Scenario& scenario) {
+  Path p{scenario.tool.initial_position_m};
+  for (const core::Waypoint& w : scenario.tool.waypoints) p.push_back(w.p_m);
+  return p;
+}
+
+std::uint64_t t_ns_of(double t_s) {
+  if (!(t_s > 0.0)) return 0;
+  return static_cast<std::uint64_t>(std::llround(t_s * 1e9));
+}
+
+void encode_step(const PartialRecord& r, std::vector<Message>& out, const Path* desired_path) {
+  const std::uint64_t t_ns = t_ns_of(step_time(r));
+  if (r.tool && r.telemetry) {
+    out.push_back({kToolState, t_ns, tool_state_json(*r.tool, *r.telemetry)});
+    out.push_back({kToolTelemetry, t_ns, tool_telemetry_json(*r.tool, *r.telemetry)});
+  }
+  if (r.base) out.push_back({kBaseState, t_ns, base_state_json(*r.base)});
+  if (r.cable) out.push_back({kCable, t_ns, cable_json(*r.cable)});
+  if (r.tool || r.base || r.cable) out.push_back({kScene, t_ns, detail::scene_json(r, desired_path, t_ns)});
+  if (r.base) out.push_back({kBaseFrame, t_ns, detail::frame_json(*r.base, "base", t_ns)});
+  if (r.tool) out.push_back({kToolFrame, t_ns, detail::frame_json(*r.tool, "tool", t_ns)});
+}
+
+Message encode_event(const Event& e) {
+  bool known = false;
+  for (const char* k : kEventKinds) known = known || e.kind == k;
+  if (!known)
+    throw std::invalid_argument("live event kind '" + e.kind + "': must be alarm, alarm_cleared, command, ack or refused");
+  Message m{kEvents, t_ns_of(e.t_s), {}};
+  detail::Json j(m.json);
+  j.begin().field("step", e.step).field("t_s", e.t_s).field("kind", std::string_view(e.kind));
+  j.field("text", std::string_view(e.text)).field("command_id", e.command_id).end();
+  return m;
+}
+
+}  // namespace tandem::io::live

@@ -1,0 +1,146 @@
+// The 3-D scene of a step in Foxglove's schemas: the vehicles as boxes posed in the x–z plane, the cable as a line
+// strip through its nodes, the desired point and path; and the vehicles' frames.
+#include <cmath>
+
+#include "live_json.hpp"
+#include "live_scene.hpp"
+
+namespace tandem::io::live {
+
+Vec3d scene_point(const core::Vec2& p) { return {p.x(), 0.0, p.y()}; }
+
+Quat scene_rotation(double beta_rad) {
+  // R_y(θ) turns scene z to (sin θ, 0, cos θ); the body's up axis must go to (−sin β, 0, cos β): θ = −β.
+  const double half = -0.5 * beta_rad;
+  return {0.0, std::sin(half), 0.0, std::cos(half)};
+}
+
+namespace detail {
+
+namespace {
+
+// Drawing sizes, m: the paper gives masses and inertias, not shapes; a box this size reads well beside a 10 m cable.
+constexpr double kBodyWidthM = 0.6;
+constexpr double kBodyHeightM = 0.12;
+constexpr double kDesiredPointM = 0.15;
+constexpr double kCableThicknessM = 0.03;
+constexpr double kPathThicknessM = 0.02;
+
+struct Rgba {
+  double r, g, b, a;
+};
+constexpr Rgba kBaseColor{0.20, 0.45, 1.00, 1.0};
+constexpr Rgba kToolColor{1.00, 0.55, 0.10, 1.0};
+constexpr Rgba kCableColor{0.85, 0.85, 0.85, 1.0};
+constexpr Rgba kDesiredColor{0.15, 0.80, 0.30, 1.0};
+
+void vec3(Json& j, std::string_view k, const Vec3d& v) { j.key(k).begin().field("x", v.x).field("y", v.y).field("z", v.z).end(); }
+void quat(Json& j, std::string_view k, const Quat& q) {
+  j.key(k).begin().field("x", q.x).field("y", q.y).field("z", q.z).field("w", q.w).end();
+}
+void color(Json& j, std::string_view k, const Rgba& c) {
+  j.key(k).begin().field("r", c.r).field("g", c.g).field("b", c.b).field("a", c.a).end();
+}
+void pose(Json& j, const Vec3d& p, const Quat& q) {
+  j.key("pose").begin();
+  vec3(j, "position", p);
+  quat(j, "orientation", q);
+  j.end();
+}
+constexpr Quat kIdentity{0.0, 0.0, 0.0, 1.0};
+constexpr Vec3d kOrigin{0.0, 0.0, 0.0};
+
+/// One entity with every field Foxglove's SceneEntity has; `fill(j, primitive)` writes the array of the primitive
+/// kind it draws ("cubes", "spheres", "lines") and leaves the others empty.
+template <class Fill>
+void entity(Json& j, const char* id, std::uint64_t t_ns, Fill fill) {
+  j.begin().time("timestamp", t_ns).field("frame_id", "world").field("id", id);
+  j.key("lifetime").begin().field("sec", 0).field("nsec", 0).end();
+  j.field("frame_locked", false);
+  j.key("metadata").begin_array().end_array();
+  for (const char* kind : {"arrows", "cubes", "spheres", "cylinders", "lines", "triangles", "texts", "models"}) {
+    j.key(kind).begin_array();
+    fill(j, std::string_view(kind));
+    j.end_array();
+  }
+  j.end();
+}
+
+void body(Json& j, const char* id, const core::VehicleSample& v, const Rgba& c, std::uint64_t t_ns) {
+  entity(j, id, t_ns, [&](Json& jj, std::string_view kind) {
+    if (kind != "cubes") return;
+    jj.begin();
+    pose(jj, scene_point(v.p_m), scene_rotation(v.beta_rad));
+    vec3(jj, "size", {kBodyWidthM, kBodyWidthM, kBodyHeightM});
+    color(jj, "color", c);
+    jj.end();
+  });
+}
+
+template <class Points>
+void line_strip(Json& j, const Points& points, double thickness_m, const Rgba& c) {
+  j.begin().field("type", 0);  // LINE_STRIP
+  pose(j, kOrigin, kIdentity);
+  j.field("thickness", thickness_m).field("scale_invariant", false);
+  j.key("points").begin_array();
+  for (const core::Vec2& p : points) {
+    const Vec3d s = scene_point(p);
+    j.begin().field("x", s.x).field("y", s.y).field("z", s.z).end();
+  }
+  j.end_array();
+  color(j, "color", c);
+  j.key("colors").begin_array().end_array();
+  j.key("indices").begin_array().end_array();
+  j.end();
+}
+
+}  // namespace
+
+std::string scene_json(const PartialRecord& r, const Path* desired_path, std::uint64_t t_ns) {
+  std::string out;
+  out.reserve(4096);
+  Json j(out);
+  j.begin();
+  j.key("deletions").begin_array().end_array();
+  j.key("entities").begin_array();
+  if (r.base) body(j, "base", *r.base, kBaseColor, t_ns);
+  if (r.tool) body(j, "tool", *r.tool, kToolColor, t_ns);
+  if (r.cable) {
+    entity(j, "cable", t_ns, [&](Json& jj, std::string_view kind) {
+      if (kind == "lines") line_strip(jj, r.cable->nodes_m, kCableThicknessM, kCableColor);
+    });
+  }
+  if (r.telemetry) {
+    entity(j, "desired", t_ns, [&](Json& jj, std::string_view kind) {
+      if (kind != "spheres") return;
+      jj.begin();
+      pose(jj, scene_point(r.telemetry->p_desired_m), kIdentity);
+      vec3(jj, "size", {kDesiredPointM, kDesiredPointM, kDesiredPointM});
+      color(jj, "color", kDesiredColor);
+      jj.end();
+    });
+  }
+  if (desired_path) {
+    entity(j, "desired_path", t_ns, [&](Json& jj, std::string_view kind) {
+      if (kind == "lines") line_strip(jj, *desired_path, kPathThicknessM, kDesiredColor);
+    });
+  }
+  j.end_array();
+  j.end();
+  return out;
+}
+
+std::string frame_json(const core::VehicleSample& v, const char* child, std::uint64_t t_ns) {
+  std::string out;
+  out.reserve(256);
+  Json j(out);
+  j.begin().time("timestamp", t_ns).field("parent_frame_id", "world").field("child_frame_id", child);
+  vec3(j, "translation", scene_point(v.p_m));
+  quat(j, "rotation", scene_rotation(v.beta_rad));
+  j.end();
+  return out;
+}
+
+}  // namespace detail
+
+}  // namespace tandem::io::live

@@ -1,0 +1,18 @@
+#pragma once
+// The foxglove.* messages of a step (live_scene.cpp), for live_channels.cpp.
+#include <cstdint>
+#include <string>
+
+#include "tandem/io/live_channels.hpp"
+
+namespace tandem::io::live::detail {
+
+/// The JSON schema text of "namespace.Name" compiled in from common/io/schemas/ (empty if there is none).
+std::string_view schema_text(std::string_view name);
+
+/// foxglove.SceneUpdate of the parts present: base and tool bodies, the cable, the desired point and path.
+std::string scene_json(const PartialRecord& r, const Path* desired_path, std::uint64_t t_ns);
+/// foxglove.FrameTransform world → child ("base" or "tool") at the vehicle's pose.
+std::string frame_json(const core::VehicleSample& v, const char* child, std::uint64_t t_ns);
+
+}  // namespace tandem::io::live::detail

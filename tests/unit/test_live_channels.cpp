@@ -1,0 +1,276 @@
+// The live channels: list and schemas, the JSON of a step (values read back exactly, valid against the channel's
+// schema), the planar → scene mapping checked against the plant's own thrust direction, events.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <string>
+
+#include "tandem/core/uav.hpp"
+#include "tandem/io/live_channels.hpp"
+
+namespace {
+
+using namespace tandem;
+using nlohmann::json;
+namespace live = tandem::io::live;
+
+// The subset of JSON Schema (draft-07) the channels' schemas use: type, properties, required,
+// additionalProperties false, items, enum, const, oneOf, minimum, maximum. Returns "" or the first error.
+std::string check(const json& schema, const json& v, const std::string& at = "$") {
+  if (schema.contains("type")) {
+    const std::string t = schema["type"];
+    const bool ok = (t == "object" && v.is_object()) || (t == "array" && v.is_array()) ||
+                    (t == "string" && v.is_string()) || (t == "boolean" && v.is_boolean()) ||
+                    (t == "integer" && v.is_number_integer()) || (t == "number" && v.is_number());
+    if (!ok) return at + ": not of type " + t + ": " + v.dump();
+  }
+  if (schema.contains("enum")) {
+    bool found = false;
+    for (const auto& e : schema["enum"]) found = found || e == v;
+    if (!found) return at + ": not in enum: " + v.dump();
+  }
+  if (schema.contains("const") && schema["const"] != v) return at + ": not the const";
+  if (schema.contains("oneOf")) {
+    int matched = 0;
+    for (const auto& s : schema["oneOf"]) matched += check(s, v, at).empty() ? 1 : 0;
+    if (matched != 1) return at + ": matches " + std::to_string(matched) + " of oneOf";
+  }
+  if (schema.contains("minimum") && v.get<double>() < schema["minimum"].get<double>()) return at + ": below minimum";
+  if (schema.contains("maximum") && v.get<double>() > schema["maximum"].get<double>()) return at + ": above maximum";
+  if (v.is_object()) {
+    const json props = schema.value("properties", json::object());
+    for (const auto& r : schema.value("required", json::array()))
+      if (!v.contains(r.get<std::string>())) return at + ": missing " + r.get<std::string>();
+    for (const auto& [k, x] : v.items()) {
+      if (props.contains(k)) {
+        if (std::string e = check(props[k], x, at + "." + k); !e.empty()) return e;
+      } else if (schema.contains("additionalProperties") && schema["additionalProperties"] == false) {
+        return at + ": unexpected " + k;
+      }
+    }
+  }
+  if (v.is_array() && schema.contains("items")) {
+    for (std::size_t i = 0; i < v.size(); ++i)
+      if (std::string e = check(schema["items"], v[i], at + "[" + std::to_string(i) + "]"); !e.empty()) return e;
+  }
+  return "";
+}
+
+io::PartialRecord full_record() {
+  core::StepRecord r;
+  r.tool = {1234, 1.234, core::VehicleId::kTool, {5.1, -0.2}, {0.3, 1.0 / 3.0}, 0.05, -0.01};
+  r.base = {1234, 1.234, core::VehicleId::kBase, {0.01, 0.02}, {1e-17, -2.5e-300}, -0.003, 0.2};
+  r.cable.step = 1234;
+  r.cable.t_s = 1.234;
+  r.cable.force_on_base_n = {3.0, -4.0};
+  r.cable.force_on_tool_n = {-3.0, 1.0 / 7.0};
+  r.cable.nodes_m = {{0.0, 0.0}, {2.5, -1.0}, {5.1, -0.2}};
+  r.telemetry.step = 1234;
+  r.telemetry.t_s = 1.234;
+  r.telemetry.p_desired_m = {5.0, 0.1};
+  r.telemetry.thrust_n = 25.3;
+  r.telemetry.sigma_true_mps2 = {0.1, 0.2};
+  r.telemetry.sigma_hat_mps2 = {0.11, 0.19};
+  r.telemetry.catenary_tension_n = {1.5, 2.5};
+  r.telemetry.base_position_used_m = {0.01, 0.02};
+  r.telemetry.base_sample_step = 1234;
+  return {r.tool, r.base, r.cable, r.telemetry};
+}
+
+double num(const json& j) { return j.get<double>(); }
+
+TEST(LiveChannels, ListedInIdOrderWithUniqueTopicsAndObjectSchemas) {
+  const auto& cs = live::channels();
+  ASSERT_EQ(cs.size(), 8u);
+  std::set<std::string> topics;
+  for (std::size_t i = 0; i < cs.size(); ++i) {
+    EXPECT_EQ(cs[i].id, i + 1);
+    topics.insert(cs[i].topic);
+    const json s = json::parse(cs[i].schema);
+    EXPECT_EQ(s["type"], "object") << cs[i].topic;
+    EXPECT_EQ(s["title"], cs[i].schema_name) << cs[i].topic;
+    EXPECT_EQ(live::find_channel(cs[i].topic), &cs[i]);
+  }
+  EXPECT_EQ(topics.size(), cs.size());
+  EXPECT_EQ(live::find_channel("/nope"), nullptr);
+  EXPECT_EQ(live::find_channel("/events")->id, live::kEvents);
+}
+
+TEST(LiveChannels, AFullStepGivesOneMessagePerStreamValidAgainstItsSchema) {
+  std::vector<live::Message> out;
+  const live::Path path = {{5.0, 0.0}, {7.0, 2.0}};
+  live::encode_step(full_record(), out, &path);
+  ASSERT_EQ(out.size(), 7u);
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    const live::Channel& c = live::channels()[out[i].channel - 1];
+    EXPECT_EQ(out[i].channel, i + 1);
+    EXPECT_EQ(out[i].t_ns, 1'234'000'000u);
+    const json m = json::parse(out[i].json);
+    EXPECT_EQ(check(json::parse(c.schema), m), "") << c.topic << ": " << out[i].json;
+  }
+}
+
+TEST(LiveChannels, ValuesReadBackExactly) {
+  const io::PartialRecord r = full_record();
+  std::vector<live::Message> out;
+  live::encode_step(r, out);
+  const json tool = json::parse(out[0].json), tel = json::parse(out[1].json), base = json::parse(out[2].json),
+             cable = json::parse(out[3].json);
+  EXPECT_EQ(tool["step"].get<std::int64_t>(), 1234);
+  EXPECT_EQ(num(tool["v_mps"]["y"]), 1.0 / 3.0);
+  EXPECT_EQ(num(tool["p_desired_m"]["y"]), 0.1);
+  const core::Vec2 e = r.telemetry->p_desired_m - r.tool->p_m;
+  EXPECT_EQ(num(tel["error_m"]["x"]), e.x());
+  EXPECT_EQ(num(tel["error_norm_m"]), e.norm());
+  EXPECT_EQ(num(tel["sigma_hat_mps2"]["x"]), 0.11);
+  EXPECT_EQ(tel["catenary_status"], "ok");
+  EXPECT_EQ(num(base["v_mps"]["x"]), 1e-17);
+  EXPECT_EQ(num(base["v_mps"]["y"]), -2.5e-300);
+  EXPECT_EQ(num(cable["tension_base_n"]), 5.0);
+  EXPECT_EQ(num(cable["force_on_tool_n"]["y"]), 1.0 / 7.0);
+  ASSERT_EQ(cable["nodes_m"].size(), 3u);
+  EXPECT_EQ(num(cable["nodes_m"][1]["x"]), 2.5);
+  // The text is the CSV's: shortest round-trip form.
+  EXPECT_NE(out[0].json.find("\"y\":0.3333333333333333"), std::string::npos) << out[0].json;
+}
+
+TEST(LiveChannels, DeterministicBytes) {
+  std::vector<live::Message> a, b;
+  live::encode_step(full_record(), a);
+  live::encode_step(full_record(), b);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i].json, b[i].json);
+  EXPECT_EQ(a[0].json.rfind("{\"step\":1234,\"t_s\":1.234,\"p_m\":{\"x\":5.1,\"y\":-0.2},", 0), 0u) << a[0].json;
+}
+
+TEST(LiveChannels, PartialStepsGiveTheStreamsTheirPartsAllow) {
+  io::PartialRecord r = full_record();
+  r.telemetry.reset();
+  r.cable.reset();
+  std::vector<live::Message> out;
+  live::encode_step(r, out);
+  std::vector<int> ids;
+  for (const auto& m : out) ids.push_back(m.channel);
+  EXPECT_EQ(ids, (std::vector<int>{live::kBaseState, live::kScene, live::kBaseFrame, live::kToolFrame}));
+  const json scene = json::parse(out[1].json);
+  ASSERT_EQ(scene["entities"].size(), 2u);
+  EXPECT_EQ(scene["entities"][0]["id"], "base");
+  EXPECT_EQ(scene["entities"][1]["id"], "tool");
+  out.clear();
+  live::encode_step(io::PartialRecord{}, out);
+  EXPECT_TRUE(out.empty());
+}
+
+TEST(LiveChannels, NonFiniteIsNullNotInvalidJson) {
+  io::PartialRecord r = full_record();
+  r.base->p_m.x() = NAN;
+  r.base->v_mps.y() = INFINITY;
+  std::vector<live::Message> out;
+  live::encode_step(r, out);
+  const json base = json::parse(out[2].json);
+  EXPECT_TRUE(base["p_m"]["x"].is_null());
+  EXPECT_TRUE(base["v_mps"]["y"].is_null());
+}
+
+// Rotates v by the unit quaternion q: v' = q v q*.
+live::Vec3d rotate(const live::Quat& q, const live::Vec3d& v) {
+  const double tx = 2 * (q.y * v.z - q.z * v.y), ty = 2 * (q.z * v.x - q.x * v.z), tz = 2 * (q.x * v.y - q.y * v.x);
+  return {v.x + q.w * tx + (q.y * tz - q.z * ty), v.y + q.w * ty + (q.z * tx - q.x * tz),
+          v.z + q.w * tz + (q.x * ty - q.y * tx)};
+}
+
+TEST(LiveScene, PitchTurnsTheBodyAsThePlantTurnsItsThrust) {
+  // Independent truth: the plant's equations of motion. With unit thrust, unit mass and no gravity the
+  // acceleration is the thrust direction of pitch beta in the plane; its scene image must be the body's z axis.
+  core::PlanarUavParams p;
+  p.mass_kg = 1.0;
+  p.g_mps2 = 1e-300;  // validate() wants g > 0; this leaves the acceleration the thrust's to the last bit
+  for (double beta : {0.0, 0.3, -0.7, 1.5, 3.0, -2.9}) {
+    core::PlanarUavState s;
+    s.beta_rad = beta;
+    core::PlanarUavInput u;
+    u.thrust_n = 1.0;
+    const core::Vec2 a = core::planar_uav_derivative(p, s, u).v_mps;
+    const live::Quat q = live::scene_rotation(beta);
+    EXPECT_NEAR(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w, 1.0, 1e-15);
+    const live::Vec3d up = rotate(q, {0.0, 0.0, 1.0});
+    const live::Vec3d want = live::scene_point(a);
+    EXPECT_NEAR(up.x, want.x, 1e-15) << beta;
+    EXPECT_NEAR(up.y, 0.0, 1e-15) << beta;
+    EXPECT_NEAR(up.z, want.z, 1e-15) << beta;
+    // The body's x axis stays in the plane, perpendicular to the thrust: (cos beta, sin beta) in the plane.
+    const live::Vec3d ex = rotate(q, {1.0, 0.0, 0.0});
+    EXPECT_NEAR(ex.x, std::cos(beta), 1e-15);
+    EXPECT_NEAR(ex.y, 0.0, 1e-15);
+    EXPECT_NEAR(ex.z, std::sin(beta), 1e-15);
+  }
+}
+
+TEST(LiveScene, PlanarRunsLieInTheXZPlane) {
+  std::vector<live::Message> out;
+  const live::Path path = {{5.0, 0.0}, {7.0, 2.0}};
+  live::encode_step(full_record(), out, &path);
+  const json scene = json::parse(out[4].json);
+  std::vector<std::string> ids;
+  for (const auto& e : scene["entities"]) ids.push_back(e["id"]);
+  EXPECT_EQ(ids, (std::vector<std::string>{"base", "tool", "cable", "desired", "desired_path"}));
+  const json& cable = scene["entities"][2]["lines"][0];
+  EXPECT_EQ(cable["type"], 0);  // LINE_STRIP
+  ASSERT_EQ(cable["points"].size(), 3u);
+  EXPECT_EQ(num(cable["points"][1]["x"]), 2.5);
+  EXPECT_EQ(num(cable["points"][1]["y"]), 0.0);
+  EXPECT_EQ(num(cable["points"][1]["z"]), -1.0);
+  const json& tool = scene["entities"][1]["cubes"][0]["pose"];
+  EXPECT_EQ(num(tool["position"]["x"]), 5.1);
+  EXPECT_EQ(num(tool["position"]["z"]), -0.2);
+  const json tf = json::parse(out[6].json);
+  EXPECT_EQ(tf["parent_frame_id"], "world");
+  EXPECT_EQ(tf["child_frame_id"], "tool");
+  EXPECT_EQ(num(tf["translation"]["z"]), -0.2);
+  EXPECT_EQ(num(tf["rotation"]["y"]), std::sin(-0.025));
+  EXPECT_EQ(tf["timestamp"]["sec"], 1);
+  EXPECT_EQ(tf["timestamp"]["nsec"], 234'000'000);
+  EXPECT_EQ(json::parse(out[4].json)["entities"][4]["lines"][0]["points"].size(), 2u);
+}
+
+TEST(LiveEvents, EncodedWithEscapesAndValidated) {
+  live::Event e{42, 0.042, "refused", "bad \"waypoint\"\n\t\x01 \xC3\xA9 \xFF end", 7};
+  const live::Message m = live::encode_event(e);
+  EXPECT_EQ(m.channel, live::kEvents);
+  EXPECT_EQ(m.t_ns, 42'000'000u);
+  const json j = json::parse(m.json);
+  EXPECT_EQ(check(json::parse(live::find_channel("/events")->schema), j), "");
+  EXPECT_EQ(j["text"], "bad \"waypoint\"\n\t\x01 \xC3\xA9 \xEF\xBF\xBD end");
+  EXPECT_EQ(j["command_id"], 7);
+  EXPECT_EQ(j["kind"], "refused");
+  e.kind = "shout";
+  EXPECT_THROW(
+      {
+        try {
+          live::encode_event(e);
+        } catch (const std::invalid_argument& x) {
+          EXPECT_NE(std::string(x.what()).find("'shout'"), std::string::npos);
+          throw;
+        }
+      },
+      std::invalid_argument);
+}
+
+TEST(LiveChannels, TimeOfAStepInNanoseconds) {
+  EXPECT_EQ(live::t_ns_of(0.0), 0u);
+  EXPECT_EQ(live::t_ns_of(-1.0), 0u);
+  EXPECT_EQ(live::t_ns_of(NAN), 0u);
+  EXPECT_EQ(live::t_ns_of(0.001 * 3), 3'000'000u);
+  EXPECT_EQ(live::t_ns_of(600.0), 600'000'000'000u);
+}
+
+TEST(LiveChannels, PlannedPathIsStartThenWaypoints) {
+  core::Scenario s;
+  s.tool.initial_position_m = {5.0, 0.0};
+  s.tool.waypoints = {{{7.0, 2.0}, 5.0}, {{6.0, 3.0}, 2.0}};
+  EXPECT_EQ(live::planned_path(s), (live::Path{{5.0, 0.0}, {7.0, 2.0}, {6.0, 3.0}}));
+}
+
+}  // namespace
