@@ -3,6 +3,7 @@
 #include "tandem/io/live_channels.hpp"
 
 #include <array>
+#include <optional>
 #include <cmath>
 #include <stdexcept>
 
@@ -63,7 +64,7 @@ std::string cable_json(const core::CableSample& c) {
 }
 
 /// The time of the step: every part present belongs to it.
-double step_time(const PartialRecord& r) {
+double step_time(const detail::Parts& r) {
   if (r.tool) return r.tool->t_s;
   if (r.base) return r.base->t_s;
   if (r.cable) return r.cable->t_s;
@@ -169,7 +170,9 @@ std::uint64_t t_ns_of(double t_s) {
   return static_cast<std::uint64_t>(std::llround(t_s * 1e9));
 }
 
-void encode_step(const PartialRecord& r, std::vector<Message>& out, const Path* desired_path) {
+namespace {
+
+void encode_parts(const detail::Parts& r, std::vector<Message>& out, const Path* desired_path) {
   const std::uint64_t t_ns = t_ns_of(step_time(r));
   if (r.tool && r.telemetry) {
     out.push_back({kToolState, t_ns, tool_state_json(*r.tool, *r.telemetry)});
@@ -180,6 +183,21 @@ void encode_step(const PartialRecord& r, std::vector<Message>& out, const Path* 
   if (r.tool || r.base || r.cable) out.push_back({kScene, t_ns, detail::scene_json(r, desired_path, t_ns)});
   if (r.base) out.push_back({kBaseFrame, t_ns, detail::frame_json(*r.base, "base", t_ns)});
   if (r.tool) out.push_back({kToolFrame, t_ns, detail::frame_json(*r.tool, "tool", t_ns)});
+}
+
+template <class T>
+const T* ptr(const std::optional<T>& o) {
+  return o ? &*o : nullptr;
+}
+
+}  // namespace
+
+void encode_step(const PartialRecord& r, std::vector<Message>& out, const Path* desired_path) {
+  encode_parts({ptr(r.tool), ptr(r.base), ptr(r.cable), ptr(r.telemetry)}, out, desired_path);
+}
+
+void encode_step(const core::StepRecord& r, std::vector<Message>& out, const Path* desired_path) {
+  encode_parts({&r.tool, &r.base, &r.cable, &r.telemetry}, out, desired_path);
 }
 
 Message encode_event(const Event& e) {

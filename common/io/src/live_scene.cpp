@@ -96,7 +96,7 @@ void line_strip(Json& j, const Points& points, double thickness_m, const Rgba& c
 
 }  // namespace
 
-std::string scene_json(const PartialRecord& r, const Path* desired_path, std::uint64_t t_ns) {
+std::string scene_json(const Parts& r, const Path* desired_path, std::uint64_t t_ns) {
   std::string out;
   out.reserve(4096);
   Json j(out);

@@ -10,8 +10,16 @@ namespace tandem::io::live::detail {
 /// The JSON schema text of "namespace.Name" compiled in from common/io/schemas/ (empty if there is none).
 std::string_view schema_text(std::string_view name);
 
+/// The parts of one step that arrived (null: missing), whether they come from a PartialRecord or a StepRecord.
+struct Parts {
+  const core::VehicleSample* tool{nullptr};
+  const core::VehicleSample* base{nullptr};
+  const core::CableSample* cable{nullptr};
+  const core::ToolTelemetry* telemetry{nullptr};
+};
+
 /// foxglove.SceneUpdate of the parts present: base and tool bodies, the cable, the desired point and path.
-std::string scene_json(const PartialRecord& r, const Path* desired_path, std::uint64_t t_ns);
+std::string scene_json(const Parts& r, const Path* desired_path, std::uint64_t t_ns);
 /// foxglove.FrameTransform world → child ("base" or "tool") at the vehicle's pose.
 std::string frame_json(const core::VehicleSample& v, const char* child, std::uint64_t t_ns);
 

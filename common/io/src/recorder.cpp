@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "tandem/io/csv_rows.hpp"
+#include "tandem/io/live_recording.hpp"
 
 namespace tandem::io {
 
@@ -31,6 +32,8 @@ RunRecorder::RunRecorder(const std::filesystem::path& dir, const core::Scenario&
   tool_ = open_csv(dir_ / "tool.csv", csv::tool_header());
   base_ = open_csv(dir_ / "base.csv", csv::base_header());
   cable_ = open_csv(dir_ / "cable.csv", csv::cable_header(segments_));
+  live::remove_mcap_segments(dir_);  // a folder written over: no segment of the earlier run stays beside run.mcap
+  mcap_ = std::make_unique<live::McapRecording>(live::mcap_segment_path(dir_, false), live::planned_path(scenario));
   buf_.reserve(1024);
 }
 
@@ -43,6 +46,7 @@ void RunRecorder::record(const core::StepRecord& r) {
   base_.write(buf_);
   csv::cable_row(buf_, r.cable, segments_);
   cable_.write(buf_);
+  mcap_->record(r);
   metrics_.add(r);
   count_row();
 }
@@ -68,8 +72,15 @@ void RunRecorder::record(const PartialRecord& r) {
   } else {
     ++gaps_.cable;
   }
+  mcap_->record(r);
   count_row();
 }
+
+void RunRecorder::record_event(const live::Event& e) { mcap_->record(e); }
+
+void RunRecorder::set_desired_path(std::vector<core::Vec2> path) { mcap_->set_desired_path(std::move(path)); }
+
+const std::filesystem::path& RunRecorder::mcap_path() const { return mcap_->path(); }
 
 void RunRecorder::count_row() {
   if (++since_flush_ >= kFlushEvery) flush();
@@ -80,11 +91,12 @@ void RunRecorder::flush() {
   tool_.flush();
   base_.flush();
   cable_.flush();
+  mcap_->flush();
 }
 
 void RunRecorder::close() {
   since_flush_ = 0;
-  // All three, even when one fails: the others' rows still reach the disk. The first error is reported.
+  // All of them, even when one fails: the others' rows still reach the disk. The first error is reported.
   std::string error;
   for (OutFile* f : {&tool_, &base_, &cable_}) {
     try {
@@ -92,6 +104,11 @@ void RunRecorder::close() {
     } catch (const std::runtime_error& e) {
       if (error.empty()) error = e.what();
     }
+  }
+  try {
+    mcap_->close();
+  } catch (const std::runtime_error& e) {
+    if (error.empty()) error = e.what();
   }
   if (!error.empty()) throw std::runtime_error(error);
 }

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "tandem/io/csv_rows.hpp"
+#include "tandem/io/live_recording.hpp"
 
 namespace tandem::io {
 
@@ -127,7 +128,9 @@ RunRecorder::RunRecorder(Resumed, const std::filesystem::path& dir, const core::
       segments_(scenario.cable.segments),
       tool_(open_for_append(dir / "tool.csv")),
       base_(open_for_append(dir / "base.csv")),
-      cable_(open_for_append(dir / "cable.csv")) {
+      cable_(open_for_append(dir / "cable.csv")),
+      // A new segment: an earlier one may end without its summary (its process was killed) and stays as it is.
+      mcap_(std::make_unique<live::McapRecording>(live::mcap_segment_path(dir, true), live::planned_path(scenario))) {
   buf_.reserve(1024);
 }
 

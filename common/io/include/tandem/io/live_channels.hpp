@@ -70,6 +70,8 @@ std::uint64_t t_ns_of(double t_s);
 /// strip (entity "desired_path"); the desired point itself is always drawn when telemetry is present.
 /// Deterministic: the same record (and path) gives the same bytes. Time stamps: t_ns_of() of the step's time.
 void encode_step(const PartialRecord& r, std::vector<Message>& out, const Path* desired_path = nullptr);
+/// The same for a whole step (every part present), without copying it into a PartialRecord.
+void encode_step(const core::StepRecord& r, std::vector<Message>& out, const Path* desired_path = nullptr);
 
 /// An event of the run that is not a step: an alarm raised or cleared, a command and its acknowledgement.
 struct Event {

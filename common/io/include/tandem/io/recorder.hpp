@@ -1,7 +1,8 @@
 #pragma once
 /// @file recorder.hpp
 /// Writes a run folder: tool.csv, base.csv, cable.csv (one row per control step, layout in csv_rows.hpp),
-/// and computes the tracking metrics (metrics.hpp). The same recorder serves tandem-sim and
+/// run.mcap (every live channel at the step rate and the events, live_recording.hpp), and computes the
+/// tracking metrics (metrics.hpp). The same recorder serves tandem-sim and
 /// tandem-ground-station, so that their files are byte-identical for identical samples. summary.json and
 /// the figure of a run folder are in summary.hpp and plot.hpp, included here for the recorder's users.
 #include <cstdint>
@@ -9,6 +10,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "tandem/core/samples.hpp"
 #include "tandem/core/scenario.hpp"
@@ -18,6 +20,11 @@
 #include "tandem/io/summary.hpp"
 
 namespace tandem::io {
+
+namespace live {
+class McapRecording;
+struct Event;
+}  // namespace live
 
 /// One step as far as it arrived (a participant may have stopped publishing). All parts belong to the same step.
 struct PartialRecord {
@@ -33,8 +40,8 @@ struct RowGaps {
 
 class RunRecorder {
  public:
-  /// Creates dir (and parents) and the three CSV files with their headers (existing files are truncated).
-  /// Throws std::runtime_error. Claiming the folder (io::claim_run_folder) is the caller's business.
+  /// Creates dir (and parents), the three CSV files with their headers and run.mcap (existing files are
+  /// truncated; the run.<N>.mcap segments of an earlier resumed run are removed). Throws std::runtime_error. Claiming the folder (io::claim_run_folder) is the caller's business.
   RunRecorder(const std::filesystem::path& dir, const core::Scenario& scenario);
 
   /// Continues the run folder dir written by a recorder for the same scenario: checks the three headers,
@@ -43,7 +50,8 @@ class RunRecorder {
   /// *last_step (if not null) receives the largest step in tool.csv, -1 if it has no rows. Throws
   /// std::runtime_error naming the folder or file when it is missing, its header differs, or a row of
   /// tool.csv / base.csv cannot be parsed (with the line number); the files are unchanged then.
-  /// gaps() of the result counts only this recorder's own record() calls.
+  /// gaps() of the result counts only this recorder's own record() calls. The MCAP recording goes on in a new
+  /// segment, run.<N>.mcap (live::mcap_segment_path()): the earlier segments are left as they are.
   static std::unique_ptr<RunRecorder> resume(const std::filesystem::path& dir, const core::Scenario& scenario,
                                              std::int64_t* last_step);
   ~RunRecorder();
@@ -60,13 +68,21 @@ class RunRecorder {
   /// - cable.csv iff cable is present.
   /// The metrics take the step iff tool and telemetry are present. Each row not written counts in gaps().
   void record(const PartialRecord& r);
-  /// Writes the buffered rows; throws like record().
+  /// An event of the run (alarm, command, acknowledgement) on run.mcap's "/events". Throws like record(), or
+  /// std::invalid_argument for an event kind live::encode_event() does not know.
+  void record_event(const live::Event& e);
+  /// The scene in run.mcap draws this desired path from the next step on (the scenario's planned path until then).
+  void set_desired_path(std::vector<core::Vec2> path);
+  /// Writes the buffered rows and messages; throws like record().
   void flush();
-  /// flush() and close the three files, checked; throws like record(). The destructor closes too, unchecked.
+  /// flush() and close the files, checked (run.mcap gets its index and summary); throws like record(). The
+  /// destructor closes too, unchecked.
   void close();
   TrackingMetrics metrics() const { return metrics_.result(); }
   RowGaps gaps() const { return gaps_; }
   const std::filesystem::path& dir() const { return dir_; }
+  /// The MCAP file of this recorder: dir/run.mcap, or the segment dir/run.<N>.mcap of a resumed folder.
+  const std::filesystem::path& mcap_path() const;
 
  private:
   struct Resumed {};
@@ -77,6 +93,7 @@ class RunRecorder {
   int segments_;
   OutFile tool_, base_, cable_;
   std::string buf_;
+  std::unique_ptr<live::McapRecording> mcap_;
   MetricsAccumulator metrics_;
   RowGaps gaps_;
   std::int64_t since_flush_{0};
