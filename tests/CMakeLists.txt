@@ -15,6 +15,8 @@ endif()
 add_test(NAME layering.includes COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_includes.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(layering.includes PROPERTIES LABELS "unit;layering" TIMEOUT 60)
 
+include(${CMAKE_CURRENT_SOURCE_DIR}/live/mcap_check.cmake)
+
 add_subdirectory(integration)
 add_subdirectory(ground_station)
 add_subdirectory(sweep)
