@@ -1,0 +1,147 @@
+// run.mcap beside the CSV files: written by every RunRecorder with the live channels of each step and the events,
+// a resumed folder going on in run.<N>.mcap without touching the earlier segments, errors naming the file.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <string>
+
+#include "tandem/io/live_channels.hpp"
+#include "tandem/io/live_recording.hpp"
+#include "tandem/io/mcap_writer.hpp"
+#include "tandem/io/recorder.hpp"
+#include "temp_dir.hpp"
+
+namespace {
+
+using namespace tandem;
+using tandem::test_support::TempDir;
+namespace fs = std::filesystem;
+namespace live = tandem::io::live;
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
+}
+std::uint64_t rd(const std::string& s, std::size_t at, int n) {
+  std::uint64_t v = 0;
+  for (int i = n - 1; i >= 0; --i) v = (v << 8) | static_cast<unsigned char>(s.at(at + static_cast<std::size_t>(i)));
+  return v;
+}
+
+/// Messages per channel id, from the Statistics record the summary holds (the file must be complete).
+std::map<int, std::uint64_t> message_counts(const fs::path& p) {
+  const std::string f = slurp(p);
+  EXPECT_EQ(f.substr(f.size() - 8), std::string(io::mcap::kMagic)) << p;
+  const std::size_t footer = f.size() - 8 - 29;
+  std::size_t at = rd(f, footer + 9, 8);
+  std::map<int, std::uint64_t> out;
+  while (at < footer) {
+    const std::uint64_t len = rd(f, at + 1, 8);
+    if (f[at] == 0x0B) {
+      const std::size_t map_at = at + 9 + 42, n = rd(f, map_at, 4);
+      for (std::size_t e = 0; e < n; e += 10) out[static_cast<int>(rd(f, map_at + 4 + e, 2))] = rd(f, map_at + 6 + e, 8);
+    }
+    at += 9 + len;
+  }
+  return out;
+}
+
+core::StepRecord step(std::int64_t k) {
+  core::StepRecord r;
+  r.tool.step = r.base.step = r.cable.step = r.telemetry.step = k;
+  r.tool.t_s = r.base.t_s = r.cable.t_s = r.telemetry.t_s = 0.001 * static_cast<double>(k);
+  r.tool.p_m = {5.0, 0.0};
+  r.cable.nodes_m = {{0.0, 0.0}, {2.5, -1.0}, {5.0, 0.0}};
+  return r;
+}
+core::Scenario scenario() {
+  core::Scenario s;
+  s.cable.segments = 2;
+  return s;
+}
+
+TEST(LiveRecording, EveryRunRecorderWritesRunMcapWithEveryStepAndEvent) {
+  TempDir tmp;
+  {
+    io::RunRecorder rec(tmp.path(), scenario());
+    EXPECT_EQ(rec.mcap_path(), tmp.path() / "run.mcap");
+    for (int k = 0; k < 5; ++k) rec.record(step(k));
+    io::PartialRecord only_base;
+    only_base.base = step(5).base;
+    rec.record(only_base);
+    rec.record_event({3, 0.003, "command", "waypoint 7 2 5", 1});
+    rec.record_event({4, 0.004, "ack", "accepted", 1});
+    EXPECT_THROW(rec.record_event({4, 0.004, "whatever", "", 0}), std::invalid_argument);
+    rec.close();
+  }
+  const auto counts = message_counts(tmp.path() / "run.mcap");
+  for (int ch : {live::kToolState, live::kToolTelemetry, live::kCable, live::kToolFrame}) EXPECT_EQ(counts.at(ch), 5u) << ch;
+  for (int ch : {live::kBaseState, live::kScene, live::kBaseFrame}) EXPECT_EQ(counts.at(ch), 6u) << ch;
+  EXPECT_EQ(counts.at(live::kEvents), 2u);
+}
+
+TEST(LiveRecording, ResumedFolderGoesOnInANewSegmentAndLeavesTheEarlierOnes) {
+  TempDir tmp;
+  {
+    io::RunRecorder rec(tmp.path(), scenario());
+    for (int k = 0; k < 3; ++k) rec.record(step(k));
+  }  // the destructor completes run.mcap too
+  const std::string first = slurp(tmp.path() / "run.mcap");
+  for (int n = 1; n <= 2; ++n) {
+    std::int64_t last = -1;
+    auto rec = io::RunRecorder::resume(tmp.path(), scenario(), &last);
+    EXPECT_EQ(rec->mcap_path(), tmp.path() / ("run." + std::to_string(n) + ".mcap"));
+    rec->record(step(last + 1));
+    rec->close();
+  }
+  EXPECT_EQ(slurp(tmp.path() / "run.mcap"), first);
+  EXPECT_EQ(message_counts(tmp.path() / "run.mcap").at(live::kToolState), 3u);
+  EXPECT_EQ(message_counts(tmp.path() / "run.1.mcap").at(live::kToolState), 1u);
+  EXPECT_EQ(message_counts(tmp.path() / "run.2.mcap").at(live::kToolState), 1u);
+  // A new run over the folder: one run.mcap, no segment of the earlier run.
+  { io::RunRecorder rec(tmp.path(), scenario()); }
+  EXPECT_TRUE(fs::exists(tmp.path() / "run.mcap"));
+  EXPECT_FALSE(fs::exists(tmp.path() / "run.1.mcap"));
+  EXPECT_FALSE(fs::exists(tmp.path() / "run.2.mcap"));
+}
+
+TEST(LiveRecording, IdenticalRunsGiveIdenticalFiles) {
+  TempDir tmp;
+  for (const char* d : {"a", "b"}) {
+    io::RunRecorder rec(tmp.path() / d, scenario());
+    for (int k = 0; k < 50; ++k) rec.record(step(k));
+    rec.close();
+  }
+  EXPECT_EQ(slurp(tmp.path() / "a" / "run.mcap"), slurp(tmp.path() / "b" / "run.mcap"));
+}
+
+TEST(LiveRecording, AnMcapThatCannotBeCreatedIsAnErrorNamingIt) {
+  TempDir tmp;
+  fs::create_directories(tmp.path() / "run.mcap");  // a folder where the file must go
+  std::string e;
+  try {
+    io::RunRecorder rec(tmp.path(), scenario());
+  } catch (const std::runtime_error& x) {
+    e = x.what();
+  }
+  EXPECT_EQ(e, "cannot create '" + (tmp.path() / "run.mcap").string() + "': Is a directory");
+}
+
+TEST(LiveRecording, SceneDrawsThePathGivenLast) {
+  TempDir tmp;
+  live::McapRecording rec(tmp.path() / "s.mcap", {{5.0, 0.0}, {7.0, 2.0}});
+  rec.set_desired_path({{5.0, 0.0}, {7.0, 2.0}, {6.0, 3.0}});
+  rec.record(step(0));
+  rec.close();
+  // The scene message is in the file as written by encode_step with that path.
+  std::vector<live::Message> want;
+  const live::Path p = {{5.0, 0.0}, {7.0, 2.0}, {6.0, 3.0}};
+  live::encode_step(step(0), want, &p);
+  const std::string f = slurp(tmp.path() / "s.mcap");
+  EXPECT_NE(f.find(want[4].json), std::string::npos);
+}
+
+}  // namespace
