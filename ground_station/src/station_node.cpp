@@ -116,6 +116,7 @@ void StationNode::on_ack(const msg::CommandAck& m) {
     }
     command_log_.acked(m.command_id(), {{"accepted", m.accepted()}, {"reason", m.reason().to_string()}, {"by", who},
                                         {"step", m.step()}, {"t_s", m.t_s()}});
+    events_.push_back({m.step(), m.t_s(), m.accepted() ? "ack" : "refused", text, m.command_id()});
     reply = it->second.reply;
   }
   log_.info("{}", text);
@@ -164,6 +165,7 @@ void StationNode::submit(const std::string& line, const Reply& reply) {
   auto publish = [&](auto& writer, auto& m, const char* responder, std::string text) {
     m.step(step);
     m.t_s(t_s);
+    events_.push_back({step, t_s, "command", text, id});  // before its acknowledgement can come in
     commands_[id] = SentCommand{std::move(text), responder, reply};
     command_log_.open(id);
     lk.unlock();
@@ -193,6 +195,7 @@ void StationNode::submit(const std::string& line, const Reply& reply) {
   auto& entry = commands_[id];
   // The acknowledgement may already be in (the responder was faster than this thread): kept, not overwritten.
   command_log_.sent(id, entry.text, step, ok);
+  if (!ok) events_.push_back({step, t_s, "refused", "not delivered: " + entry.responder + " is not connected", id});
   lk.unlock();
   if (ok) {
     log_.info("command {} sent to {}: {}", id, entry.responder, entry.text);

@@ -26,6 +26,7 @@
 #include "tandem/ground_station/run_report.hpp"
 #include "tandem/ground_station/step_assembly.hpp"
 #include "tandem/ground_station/stream_alarms.hpp"
+#include "tandem/io/live_channels.hpp"
 #include "tandem/io/recorder.hpp"
 #include "tandem/io/run_folder.hpp"
 
@@ -80,6 +81,8 @@ class StationNode {
   std::string record(std::unique_lock<std::mutex>& lk, bool* operator_stop);
   /// Real time: raises or clears the stream alarms at step now_step (the newest step of any stream).
   void update_alarms_locked(std::int64_t now_step);
+  /// Writes the events taken from events_ into run.mcap (run thread, without the lock); "" or the error.
+  std::string write_events(std::vector<io::live::Event> events);
   void gather_reports(std::unique_lock<std::mutex>& lk);
   ReportInputs report_inputs_locked(bool ok, const std::string& error, bool operator_stop) const;
   /// Summary, figure and console report after the run; returns the exit status.
@@ -116,6 +119,7 @@ class StationNode {
   std::uint64_t next_command_id_{0};
   std::map<std::uint64_t, SentCommand> commands_;
   CommandLog command_log_;  // summary.json "commands"
+  std::vector<io::live::Event> events_;  // alarms, commands, acknowledgements for run.mcap, written by the run thread
 
   std::unique_ptr<dds::Participant> participant_;
   std::unique_ptr<dds::Session> session_;

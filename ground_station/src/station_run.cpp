@@ -107,6 +107,7 @@ void StationNode::update_alarms_locked(std::int64_t now_step) {
     loss[st] = {peer.lost, peer.lost_detail};
   }
   for (const AlarmChange& c : alarms_.update(now_step, assembly_.last_steps(), loss)) {
+    events_.push_back({c.step, scenario_.clock().t_of(c.step), c.raised ? "alarm" : "alarm_cleared", c.text, 0});
     if (c.raised) {
       log_.error("{}", c.text);
       std::printf("%s\n", c.text.c_str());
@@ -134,8 +135,11 @@ std::string StationNode::record(std::unique_lock<std::mutex>& lk, bool* operator
     if (!ready.empty()) {
       const std::int64_t next = assembly_.next();
       const double latest_t_s = assembly_.latest_t_s();
+      std::vector<io::live::Event> events;
+      events.swap(events_);
       lk.unlock();
-      const std::string error = write_rows(*recorder_, ready);
+      std::string error = write_rows(*recorder_, ready);
+      if (const std::string e = write_events(std::move(events)); error.empty()) error = e;
       if (next / td::kRecorderProgressEvery != reported_ / td::kRecorderProgressEvery) {
         // Progress for the vehicles' flow control.
         reported_ = next;
@@ -156,6 +160,15 @@ std::string StationNode::record(std::unique_lock<std::mutex>& lk, bool* operator
       return v.error;
     }
     sync_.cv.wait_for(lk, std::chrono::milliseconds(realtime ? 10 : 50));
+  }
+  return "";
+}
+
+std::string StationNode::write_events(std::vector<io::live::Event> events) {
+  try {
+    for (const io::live::Event& e : events) recorder_->record_event(e);
+  } catch (const std::exception& e) {
+    return e.what();
   }
   return "";
 }
@@ -327,7 +340,10 @@ int StationNode::run() {
   if (error.empty()) error = alarms_.completion_error();
   wall_time_s_ = std::chrono::duration<double>(Clock::now() - t0).count();
   phase_ = Phase::kOver;
+  std::vector<io::live::Event> events;
+  events.swap(events_);
   lk.unlock();
+  if (const std::string e = write_events(std::move(events)); error.empty()) error = e;
   try {
     recorder_->close();  // checked: rows that did not reach the disk fail the run
   } catch (const std::exception& e) {

@@ -8,7 +8,8 @@
 //   and there by the C library, which may differ in the last bit;
 // - the data-section CRC equal to Node's own zlib.crc32 of those bytes (the reader checks chunk and summary CRCs).
 //
-// usage: node tests/live/mcap_check.mjs TANDEM_SIM SOURCE_DIR
+// usage: node tests/live/mcap_check.mjs TANDEM_SIM SOURCE_DIR      (runs tandem-sim on paper.yaml, EHGO)
+//        node tests/live/mcap_check.mjs --dir RUN_DIR SOURCE_DIR   (a run folder written by any run, events allowed)
 // Needs web/node_modules (deploy/bootstrap.sh runs `npm ci` in web/).
 import { execFileSync } from "node:child_process";
 import { createRequire } from "node:module";
@@ -17,10 +18,11 @@ import os from "node:os";
 import path from "node:path";
 import zlib from "node:zlib";
 
-const [sim, sourceArg] = process.argv.slice(2);
+const given = process.argv[2] === "--dir" ? process.argv.slice(3) : null;
+const [sim, sourceArg] = given ? [null, given[1]] : process.argv.slice(2);
 const sourceDir = sourceArg && path.resolve(sourceArg);
-if (!sim || !sourceDir) {
-  console.error("usage: node mcap_check.mjs TANDEM_SIM SOURCE_DIR");
+if ((!sim && !(given && given[0])) || !sourceDir) {
+  console.error("usage: node mcap_check.mjs TANDEM_SIM|--dir RUN_DIR SOURCE_DIR");
   process.exit(2);
 }
 const web = path.join(sourceDir, "web");
@@ -111,7 +113,8 @@ async function check(dir) {
   eq("summary: chunks indexed", reader.chunkIndexes.length > 1, true);
   const stepChannels = [1, 2, 3, 4, 5, 6, 7];
   for (const id of stepChannels) eq(`statistics: messages on ${topicOf.get(id)}`, reader.statistics.channelMessageCounts.get(id), BigInt(steps));
-  eq("statistics: events", reader.statistics.channelMessageCounts.get(8) ?? 0n, 0n);
+  const events = Number(reader.statistics.channelMessageCounts.get(8) ?? 0n);
+  if (!given) eq("statistics: events (tandem-sim has no commands)", events, 0);
   eq("data section CRC (zlib.crc32)", reader.dataSectionCrc, zlib.crc32(bytes.subarray(0, Number(reader.dataEndOffset))));
 
   // Every message, through the index, in log-time order.
@@ -123,13 +126,19 @@ async function check(dir) {
     const k = count.get(id) ?? 0;
     count.set(id, k + 1);
     eq(`${topicOf.get(id)} sequence`, m.sequence, k);
-    if (lastTime.has(id) && !(m.logTime > lastTime.get(id))) fail(`${topicOf.get(id)}: log time ${m.logTime} not after ${lastTime.get(id)}`);
+    // Step streams: strictly increasing; events: in order (a command and its acknowledgement may share a step).
+    if (lastTime.has(id) && !(m.logTime > lastTime.get(id) || (id === 8 && m.logTime === lastTime.get(id)))) fail(`${topicOf.get(id)}: log time ${m.logTime} not after ${lastTime.get(id)}`);
     lastTime.set(id, m.logTime);
     eq(`${topicOf.get(id)} publish time`, m.publishTime, m.logTime);
     const msg = JSON.parse(new TextDecoder().decode(m.data));
     const v = validators.get(id);
     if (!v.validate(msg)) {
       if (++invalid <= 5) fail(`${topicOf.get(id)} message ${k} invalid against ${v.name}: ${ajv.errorsText(v.validate.errors)}`);
+    }
+    if (id === 8) {
+      eq(`event ${k} kind`, ["alarm", "alarm_cleared", "command", "ack", "refused"].includes(msg.kind), true);
+      eq(`event ${k} log time`, m.logTime, BigInt(Math.round(msg.t_s * 1e9)));
+      continue;
     }
     if (k >= steps) {
       fail(`${topicOf.get(id)}: more messages than steps`);
@@ -139,7 +148,7 @@ async function check(dir) {
     eq(`${topicOf.get(id)}[${k}] log time`, m.logTime, BigInt(Math.round(num(t.t_s) * 1e9)));
     compare(id, msg, t, b, c, k);
   }
-  eq("messages read", total, steps * stepChannels.length);
+  eq("messages read", total, steps * stepChannels.length + events);
   for (const id of stepChannels) eq(`messages on ${topicOf.get(id)}`, count.get(id), steps);
   eq("invalid messages", invalid, 0);
 
@@ -244,6 +253,10 @@ function compare(id, msg, t, b, c, k) {
 }
 
 // --- the run ------------------------------------------------------------------------------------------------
+if (given) {
+  await check(path.resolve(given[0]));
+  process.exit(0);
+}
 const dir = fs.mkdtempSync(path.join(os.tmpdir(), "tandem-mcap-check-"));
 try {
   execFileSync(sim, [path.join(sourceDir, "deploy", "scenarios", "paper.yaml"), "--controller", "ehgo", "--out", dir], {
