@@ -14,7 +14,7 @@ constexpr const char* kUsage =
     "\n"
     "Waits for tandem-base-uav, tandem-tool-uav and tandem-cable-sim (each announces its role and scenario\n"
     "hash on RunControl), checks that all run the same scenario and mode, starts the run, records every step\n"
-    "into the run folder (tool.csv, base.csv, cable.csv, summary.json, tracking.png - the files of tandem-sim),\n"
+    "into the run folder (tool.csv, base.csv, cable.csv, run.mcap, summary.json, tracking.png - the files of tandem-sim),\n"
     "prints a summary and stops the others. While running it takes commands from its terminal and from the\n"
     "command port; each is published with a command id and its acknowledgement is printed.\n"
     "\n"

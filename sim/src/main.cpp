@@ -25,6 +25,7 @@ constexpr const char* kUsage =
     "same step order as the distributed lockstep run, and writes into DIR (default a new folder\n"
     "runs/sim-<name>-<date>-<time>-XXXXXX):\n"
     "  tool.csv, base.csv, cable.csv   one row per control step\n"
+    "  run.mcap                        every live channel at each step, for Foxglove (docs/ARCHITECTURE.md)\n"
     "  summary.json                    tracking metrics per controller and every parameter used\n"
     "  tracking.png                    x, y tracking and the tracking errors (needs gnuplot)\n"
     "With --controller both, the SF and EHGO runs go into DIR/sf and DIR/ehgo.\n"

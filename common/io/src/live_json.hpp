@@ -58,6 +58,12 @@ class Json {
   Json& field(std::string_view k, const T& v) {
     return key(k).value(v);
   }
+  /// Inserts members written before by a Json of their own ("k":v,"k2":v2), as if written here.
+  Json& member(std::string_view text) {
+    comma();
+    s_.append(text);
+    return *this;
+  }
   /// {"x": v.x, "y": v.y}
   Json& field(std::string_view k, const core::Vec2& v) { return key(k).xy(v); }
   Json& xy(const core::Vec2& v) { return begin().field("x", v.x()).field("y", v.y()).end(); }

@@ -50,14 +50,39 @@ void pose(Json& j, const Vec3d& p, const Quat& q) {
 constexpr Quat kIdentity{0.0, 0.0, 0.0, 1.0};
 constexpr Vec3d kOrigin{0.0, 0.0, 0.0};
 
+/// A member written once by the same writer, so that inserting it gives the bytes writing it would.
+template <class Write>
+std::string member(Write write) {
+  std::string s;
+  Json j(s);
+  write(j);
+  return s;
+}
+/// The scene's constant members, formatted once: number formatting is most of what a step's JSON costs.
+struct Constants {
+  std::string lifetime_to_metadata = member([](Json& j) {
+    j.key("lifetime").begin().field("sec", 0).field("nsec", 0).end();
+    j.field("frame_locked", false);
+    j.key("metadata").begin_array().end_array();
+  });
+  std::string body_size = member([](Json& j) { vec3(j, "size", {kBodyWidthM, kBodyWidthM, kBodyHeightM}); });
+  std::string desired_size = member([](Json& j) { vec3(j, "size", {kDesiredPointM, kDesiredPointM, kDesiredPointM}); });
+  std::string origin_pose = member([](Json& j) { pose(j, kOrigin, kIdentity); });
+  std::string base_color = member([](Json& j) { color(j, "color", kBaseColor); });
+  std::string tool_color = member([](Json& j) { color(j, "color", kToolColor); });
+  std::string cable_color = member([](Json& j) { color(j, "color", kCableColor); });
+  std::string desired_color = member([](Json& j) { color(j, "color", kDesiredColor); });
+};
+const Constants& constants() {
+  static const Constants c;
+  return c;
+}
+
 /// One entity with every field Foxglove's SceneEntity has; `fill(j, primitive)` writes the array of the primitive
 /// kind it draws ("cubes", "spheres", "lines") and leaves the others empty.
 template <class Fill>
-void entity(Json& j, const char* id, std::uint64_t t_ns, Fill fill) {
-  j.begin().time("timestamp", t_ns).field("frame_id", "world").field("id", id);
-  j.key("lifetime").begin().field("sec", 0).field("nsec", 0).end();
-  j.field("frame_locked", false);
-  j.key("metadata").begin_array().end_array();
+void entity(Json& j, const char* id, const std::string& timestamp, Fill fill) {
+  j.begin().member(timestamp).field("frame_id", "world").field("id", id).member(constants().lifetime_to_metadata);
   for (const char* kind : {"arrows", "cubes", "spheres", "cylinders", "lines", "triangles", "texts", "models"}) {
     j.key(kind).begin_array();
     fill(j, std::string_view(kind));
@@ -66,21 +91,21 @@ void entity(Json& j, const char* id, std::uint64_t t_ns, Fill fill) {
   j.end();
 }
 
-void body(Json& j, const char* id, const core::VehicleSample& v, const Rgba& c, std::uint64_t t_ns) {
-  entity(j, id, t_ns, [&](Json& jj, std::string_view kind) {
+void body(Json& j, const char* id, const core::VehicleSample& v, const std::string& color_member,
+          const std::string& timestamp) {
+  entity(j, id, timestamp, [&](Json& jj, std::string_view kind) {
     if (kind != "cubes") return;
     jj.begin();
     pose(jj, scene_point(v.p_m), scene_rotation(v.beta_rad));
-    vec3(jj, "size", {kBodyWidthM, kBodyWidthM, kBodyHeightM});
-    color(jj, "color", c);
+    jj.member(constants().body_size).member(color_member);
     jj.end();
   });
 }
 
 template <class Points>
-void line_strip(Json& j, const Points& points, double thickness_m, const Rgba& c) {
+void line_strip(Json& j, const Points& points, double thickness_m, const std::string& color_member) {
   j.begin().field("type", 0);  // LINE_STRIP
-  pose(j, kOrigin, kIdentity);
+  j.member(constants().origin_pose);
   j.field("thickness", thickness_m).field("scale_invariant", false);
   j.key("points").begin_array();
   for (const core::Vec2& p : points) {
@@ -88,7 +113,7 @@ void line_strip(Json& j, const Points& points, double thickness_m, const Rgba& c
     j.begin().field("x", s.x).field("y", s.y).field("z", s.z).end();
   }
   j.end_array();
-  color(j, "color", c);
+  j.member(color_member);
   j.key("colors").begin_array().end_array();
   j.key("indices").begin_array().end_array();
   j.end();
@@ -103,26 +128,27 @@ std::string scene_json(const Parts& r, const Path* desired_path, std::uint64_t t
   j.begin();
   j.key("deletions").begin_array().end_array();
   j.key("entities").begin_array();
-  if (r.base) body(j, "base", *r.base, kBaseColor, t_ns);
-  if (r.tool) body(j, "tool", *r.tool, kToolColor, t_ns);
+  const Constants& k = constants();
+  const std::string timestamp = member([&](Json& jj) { jj.time("timestamp", t_ns); });
+  if (r.base) body(j, "base", *r.base, k.base_color, timestamp);
+  if (r.tool) body(j, "tool", *r.tool, k.tool_color, timestamp);
   if (r.cable) {
-    entity(j, "cable", t_ns, [&](Json& jj, std::string_view kind) {
-      if (kind == "lines") line_strip(jj, r.cable->nodes_m, kCableThicknessM, kCableColor);
+    entity(j, "cable", timestamp, [&](Json& jj, std::string_view kind) {
+      if (kind == "lines") line_strip(jj, r.cable->nodes_m, kCableThicknessM, k.cable_color);
     });
   }
   if (r.telemetry) {
-    entity(j, "desired", t_ns, [&](Json& jj, std::string_view kind) {
+    entity(j, "desired", timestamp, [&](Json& jj, std::string_view kind) {
       if (kind != "spheres") return;
       jj.begin();
       pose(jj, scene_point(r.telemetry->p_desired_m), kIdentity);
-      vec3(jj, "size", {kDesiredPointM, kDesiredPointM, kDesiredPointM});
-      color(jj, "color", kDesiredColor);
+      jj.member(k.desired_size).member(k.desired_color);
       jj.end();
     });
   }
   if (desired_path) {
-    entity(j, "desired_path", t_ns, [&](Json& jj, std::string_view kind) {
-      if (kind == "lines") line_strip(jj, *desired_path, kPathThicknessM, kDesiredColor);
+    entity(j, "desired_path", timestamp, [&](Json& jj, std::string_view kind) {
+      if (kind == "lines") line_strip(jj, *desired_path, kPathThicknessM, k.desired_color);
     });
   }
   j.end_array();
