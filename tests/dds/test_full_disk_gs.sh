@@ -16,7 +16,7 @@ TANDEM_BIN_DIR="$BIN" timeout 120 "$SRC/deploy/launch.sh" "$PAPER" --domain "$DO
   </dev/null >"$WORK/launch.out" 2>&1; status=$?
 cat "$WORK/launch.out"
 [ $status -eq 1 ] || fail "launch.sh exited $status on a full disk, want 1"
-grep -Eq "cannot write '$out/(tool|base|cable)\.csv': No space left on device" "$WORK/launch.out" ||
+grep -Eq "cannot write '$out/((tool|base|cable)\.csv|run\.mcap)': No space left on device" "$WORK/launch.out" ||
   fail "the ground station did not name the file and 'No space left on device'"
 grep -q "^RUN FAILED: cannot write" "$WORK/launch.out" || fail "no RUN FAILED line"
 grep -q "run complete" "$WORK/launch.out" && fail "'run complete' printed for a failed run"

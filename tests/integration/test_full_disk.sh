@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# A run folder on a full disk (a 3 MB tmpfs): tandem-sim stops with the file and the OS error named, exits 1,
-# does not say the run completed, and every CSV line it left is complete. Needs root (mount); else skipped (77).
+# A run folder on a full disk (a 3 MB tmpfs): tandem-sim stops with the file (a CSV file or run.mcap) and the OS
+# error named, exits 1, does not say the run completed, and every CSV line it left is complete. Needs root (mount);
+# else skipped (77).
 # Usage: test_full_disk.sh BIN_DIR SOURCE_DIR WORK_DIR
 set -u
 BIN=${1:?bin dir}; SRC=${2:?source dir}; WORK=${3:?work dir}
@@ -17,7 +18,7 @@ out="$WORK/disk/run"
 "$BIN/tandem-sim" "$SRC/deploy/scenarios/paper.yaml" --out "$out" >"$WORK/sim.out" 2>&1; status=$?
 cat "$WORK/sim.out"
 [ $status -eq 1 ] || fail "tandem-sim exited $status on a full disk, want 1"
-grep -Eq "^tandem-sim: cannot write '$out/(tool|base|cable)\.csv': No space left on device$" "$WORK/sim.out" ||
+grep -Eq "^tandem-sim: cannot write '$out/((tool|base|cable)\.csv|run\.mcap)': No space left on device$" "$WORK/sim.out" ||
   fail "the message does not name the file and 'No space left on device'"
 grep -q "results in" "$WORK/sim.out" && fail "tandem-sim reported results although the run failed"
 python3 "$SRC/tests/integration/check_csv_lines.py" "$out/tool.csv" "$out/base.csv" "$out/cable.csv" ||
