@@ -23,7 +23,8 @@ ToolUavLogic::ToolUavLogic(const core::ToolUavParams& params, core::ControllerKi
     : params_(validated(params)),
       body_(params_.uav()),
       cparams_(params_.controller()),
-      catenary_(params_.catenary()),
+      plant_catenary_(params_.catenary()),
+      model_catenary_(params_.controller_catenary()),
       trajectory_(params_.initial_position_m),
       controller_(core::make_controller(kind, cparams_)) {
   state_.p_m = params_.initial_position_m;
@@ -64,12 +65,26 @@ core::ControlInput ToolUavLogic::control_input(const Vec2& base_position_m, core
   in.v_mps = state_.v_mps;
   in.omega_radps = state_.omega_radps;
   in.desired = trajectory_.evaluate(in.t_s);
-  const core::CatenaryResult2 cat = core::solve_catenary(base_position_m, state_.p_m, catenary_);
+  const core::CatenaryResult2 cat = core::solve_catenary(base_position_m, state_.p_m, model_catenary_);
   *status = cat.status;
   // Outside the catenary's domain (taut) the last valid tension is held: the guard keeps goals inside.
   if (cat.status == core::CatenaryStatus::kOk) last_catenary_tension_n_ = -cat.force_on_tool_n;
   in.catenary_tension_n = last_catenary_tension_n_;
   return in;
+}
+
+Vec2 ToolUavLogic::lumped_residual(const core::ControlInput& in, double thrust_n, const Vec2& true_tension_n) const {
+  // sigma = (the acceleration the controller's model gives the applied thrust) - (the plant's), at t_k:
+  //   [(f b(beta) - T^c)/M^ - g e_y] - [(f b(beta) - T)/M - g e_y] = (T - T^c)/M^ + (f b(beta) - T)(1/M^ - 1/M),
+  // with b(beta) = (-sin beta, cos beta), T the true cable tension, T^c the believed catenary's. With the true
+  // mass the second term is identically zero and is not formed, so that sigma keeps its bits.
+  const double m_hat = cparams_.mass_kg;
+  Vec2 sigma = (true_tension_n - in.catenary_tension_n) / m_hat;
+  if (m_hat != body_.mass_kg) {
+    const Vec2 thrust = thrust_n * Vec2(-std::sin(in.beta_rad), std::cos(in.beta_rad));
+    sigma += (thrust - true_tension_n) * (1.0 / m_hat - 1.0 / body_.mass_kg);
+  }
+  return sigma;
 }
 
 core::CommandResult ToolUavLogic::apply(const core::TrajectoryCommand& cmd, const Vec2& base_position_m) {
@@ -98,7 +113,7 @@ core::CableSample ToolUavLogic::catenary_cable(const Vec2& base_position_m) cons
   core::CableSample c;
   c.step = step_;
   c.t_s = params_.clock.t_of(step_);
-  const core::CatenaryResult2 cat = core::solve_catenary(base_position_m, state_.p_m, catenary_);
+  const core::CatenaryResult2 cat = core::solve_catenary(base_position_m, state_.p_m, plant_catenary_);
   if (cat.status == core::CatenaryStatus::kOk) {
     c.force_on_tool_n = cat.force_on_tool_n;
     c.force_on_base_n = cat.force_on_base_n;
@@ -106,7 +121,8 @@ core::CableSample ToolUavLogic::catenary_cable(const Vec2& base_position_m) cons
     // Taut (outside the guard's domain): hold the last valid tension, as the controller does. The base end
     // then carries the cable's weight plus the tool end's pull reversed (force balance of the whole cable).
     c.force_on_tool_n = -last_catenary_tension_n_;
-    c.force_on_base_n = last_catenary_tension_n_ - Vec2(0.0, catenary_.lambda_kgpm * catenary_.length_m * catenary_.g_mps2);
+    c.force_on_base_n =
+        last_catenary_tension_n_ - Vec2(0.0, plant_catenary_.lambda_kgpm * plant_catenary_.length_m * plant_catenary_.g_mps2);
   }
   return c;
 }
@@ -123,8 +139,7 @@ core::ToolTelemetry ToolUavLogic::advance(const core::VehicleSample& base_k, con
   tel.beta_c_rad = u.beta_c_rad;
   tel.thrust_n = u.thrust_n;
   tel.torque_nm = u.torque_nm;
-  const Vec2 true_tension = -cable_k.force_on_tool_n;
-  tel.sigma_true_mps2 = (true_tension - in.catenary_tension_n) / cparams_.mass_kg;
+  tel.sigma_true_mps2 = lumped_residual(in, u.thrust_n, -cable_k.force_on_tool_n);
   tel.sigma_hat_mps2 = u.sigma_hat_mps2;
   tel.sigma_beta_hat_radps2 = u.sigma_beta_hat_radps2;
   tel.velocity_error_hat_mps = u.velocity_error_hat_mps;

@@ -53,6 +53,17 @@ void validate(const SimClock& clock) {
 
 void validate_gravity(double g_mps2) { detail::require_positive("scenario", "g_mps2", g_mps2); }
 
+CatenaryParams ControllerModel::catenary(double g_mps2) const {
+  return CatenaryParams{cable_length_m, cable_lambda_kgpm, g_mps2};
+}
+
+void validate(const ControllerModel& m, const char* prefix) {
+  detail::require_positive(prefix, "mass_kg", m.mass_kg);
+  detail::require_positive(prefix, "inertia_kgm2", m.inertia_kgm2);
+  detail::require_positive(prefix, "cable_lambda_kgpm", m.cable_lambda_kgpm);
+  detail::require_positive(prefix, "cable_length_m", m.cable_length_m);
+}
+
 ControllerParams controller_params(const BodyParams& body, double gravity_mps2, const SimClock& clock,
                                    double tilt_margin_rad, const TrackingGains& gains, const EhgoParams& ehgo) {
   ControllerParams p;
@@ -116,6 +127,11 @@ void ToolUavParams::validate() const {
     fail("scenario.guard.max_distance_m", guard.max_distance_m, "must be < cable.length_m");
   require_tilt_margin(guard.tilt_margin_rad);
   require_body("scenario.tool", body);
+  core::validate(controller_model, "scenario.tool.controller_model");
+  // The guard keeps goals where the controller's catenary is slack: inside its believed length too.
+  if (!(guard.max_distance_m < controller_model.cable_length_m))
+    fail("scenario.tool.controller_model.cable_length_m", controller_model.cable_length_m,
+         "must be > guard.max_distance_m = " + detail::fmt_value(guard.max_distance_m) + " m");
   core::validate(gains, "scenario.tool.gains");
   core::validate(ehgo, "scenario.tool.ehgo");
   require_point("scenario.tool.initial_position_m", initial_position_m);
@@ -151,14 +167,17 @@ PlanarUavParams ToolUavParams::uav() const { return PlanarUavParams{body.mass_kg
 CatenaryParams ToolUavParams::catenary() const { return CatenaryParams{cable_length_m, cable_lambda_kgpm, gravity_mps2}; }
 
 ControllerParams ToolUavParams::controller() const {
-  return controller_params(body, gravity_mps2, clock, guard.tilt_margin_rad, gains, ehgo);
+  const BodyParams believed{controller_model.mass_kg, controller_model.inertia_kgm2};
+  return controller_params(believed, gravity_mps2, clock, guard.tilt_margin_rad, gains, ehgo);
 }
+
+CatenaryParams ToolUavParams::controller_catenary() const { return controller_model.catenary(gravity_mps2); }
 
 GuardContext ToolUavParams::guard_context(const Vec2& base_m) const {
   GuardContext g;
   g.base_m = base_m;
-  g.catenary = catenary();
-  g.mass_kg = body.mass_kg;
+  g.catenary = controller_catenary();
+  g.mass_kg = controller_model.mass_kg;
   g.g_mps2 = gravity_mps2;
   g.max_distance_m = guard.max_distance_m;
   g.max_tilt_rad = max_tilt_rad(guard.tilt_margin_rad);
@@ -208,6 +227,16 @@ BaseUavParams base_uav_params(const Scenario& s) {
   return p;
 }
 
+ControllerModel tool_controller_model(const Scenario& s) {
+  const ControllerModelScenario& m = s.tool.controller_model;
+  ControllerModel c;
+  c.mass_kg = m.mass_kg.value_or(s.tool.body.mass_kg);
+  c.inertia_kgm2 = m.inertia_kgm2.value_or(s.tool.body.inertia_kgm2);
+  c.cable_lambda_kgpm = m.cable_lambda_kgpm.value_or(s.cable.lambda_kgpm);
+  c.cable_length_m = m.cable_length_m.value_or(s.cable.length_m);
+  return c;
+}
+
 ToolUavParams tool_uav_params(const Scenario& s) {
   ToolUavParams p;
   p.clock = s.clock();
@@ -217,6 +246,7 @@ ToolUavParams tool_uav_params(const Scenario& s) {
   p.initial_base_position_m = base_uav_params(s).initial_position_m();
   p.cable_length_m = s.cable.length_m;
   p.cable_lambda_kgpm = s.cable.lambda_kgpm;
+  p.controller_model = tool_controller_model(s);
   p.guard = s.guard;
   p.gains = s.tool.gains;
   p.ehgo = s.tool.ehgo;

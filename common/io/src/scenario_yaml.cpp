@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -162,6 +163,23 @@ void parse_gains(Section& sec, const std::string& key, core::TrackingGains& g, b
   s.number("k4_per_s", g.k4, matters);
 }
 
+// scenario.tool.controller_model: what the controller believes. Each key it omits is the plant's value; a file
+// without the section has no model error, which is no default of its own (not listed in defaults_used).
+void parse_controller_model(Section& tool, core::ControllerModelScenario& m) {
+  const bool present = tool.has("controller_model");
+  Section s = tool.child("controller_model");
+  const auto believed = [&](const char* key, std::optional<double>& out) {
+    if (!s.has(key)) return s.defaulted(key, present);
+    double v = 0.0;
+    s.number(key, v);
+    out = v;
+  };
+  believed("mass_kg", m.mass_kg);
+  believed("inertia_kgm2", m.inertia_kgm2);
+  believed("cable_lambda_kgpm", m.cable_lambda_kgpm);
+  believed("cable_length_m", m.cable_length_m);
+}
+
 void parse_disturbance(Section& sec, const std::string& key, core::BaseMode mode, core::AxisDisturbance& d) {
   if (!sec.has(key)) {
     sec.child(key);
@@ -214,6 +232,7 @@ core::Scenario parse_root(const YAML::Node& root) {
       Section t = top.child("tool");
       t.number("mass_kg", sc.tool.body.mass_kg);
       t.number("inertia_kgm2", sc.tool.body.inertia_kgm2);
+      parse_controller_model(t, sc.tool.controller_model);
       t.point("initial_position_m", sc.tool.initial_position_m);
       std::string ctl = "ehgo";
       t.text("controller", ctl);
@@ -345,6 +364,13 @@ nlohmann::json point(const Vec2& p) { return nlohmann::json::array({p.x(), p.y()
 nlohmann::json gains(const core::TrackingGains& g) {
   return {{"k1_per_s2", g.k1}, {"k2_per_s", g.k2}, {"k3_per_s2", g.k3}, {"k4_per_s", g.k4}};
 }
+// As used: the plant's values where the file omits a key.
+nlohmann::json controller_model(const core::ControllerModel& m) {
+  return {{"mass_kg", m.mass_kg},
+          {"inertia_kgm2", m.inertia_kgm2},
+          {"cable_lambda_kgpm", m.cable_lambda_kgpm},
+          {"cable_length_m", m.cable_length_m}};
+}
 nlohmann::json disturbance(const core::AxisDisturbance& d, core::BaseMode mode) {
   return {{"kind", core::to_string(d.kind)},
           {mode == core::BaseMode::kKinematic ? "amplitude_m" : "amplitude_n", d.amplitude},
@@ -373,6 +399,7 @@ nlohmann::json scenario_to_json(const core::Scenario& s) {
       {"tool",
        {{"mass_kg", s.tool.body.mass_kg},
         {"inertia_kgm2", s.tool.body.inertia_kgm2},
+        {"controller_model", controller_model(core::tool_controller_model(s))},
         {"initial_position_m", point(s.tool.initial_position_m)},
         {"controller", core::to_string(s.tool.controller)},
         {"gains", gains(s.tool.gains)},

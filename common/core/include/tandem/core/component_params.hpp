@@ -50,6 +50,24 @@ struct CableProperties {
   double damping_ratio{0.05};       ///< zeta of one link's axial mode, >= 0
 };
 
+/// What a vehicle's controller believes of the plant it flies, apart from the plant's true values: the mass
+/// properties its feedback linearisation uses ((3a), (3b); (10a), (10b)) and the cable whose quasi-static tension
+/// T^c its feed-forward cancels (eq. 2). The tool's is scenario.tool.controller_model.*, every key defaulting to
+/// the plant's value (tool_controller_model()), so by default the model is exact. Nothing in it is planar but
+/// the scalar inertia: a 3-D controller (Controller3dParams) takes mass_kg and the cable from it as they are.
+struct ControllerModel {
+  double mass_kg{1.5};
+  double inertia_kgm2{0.03};
+  double cable_lambda_kgpm{0.5};
+  double cable_length_m{10.0};
+
+  /// The catenary the controller cancels, in the run's gravity.
+  CatenaryParams catenary(double g_mps2) const;
+};
+
+/// Throws "<prefix>.mass_kg = -1: must be > 0 and finite" (each field: > 0 and finite).
+void validate(const ControllerModel& m, const char* prefix);
+
 /// The tool's domain guard (Section IV-A), scenario.guard.*.
 struct GuardParams {
   double max_distance_m{9.0};   ///< L*: a goal whose distance to the base reaches this is refused (< L)
@@ -89,29 +107,35 @@ struct BaseUavParams {
   CommandLimits command_limits() const;
 };
 
-/// The tool UAV (ToolUavLogic): plant, controller, trajectory and its guard.
+/// The tool UAV (ToolUavLogic): plant, controller, trajectory and its guard. The plant is body and the cable
+/// (cable_length_m, cable_lambda_kgpm); the controller and the guard use controller_model, what the tool
+/// believes of them.
 struct ToolUavParams {
   SimClock clock{};
   double gravity_mps2{9.81};
-  BodyParams body{};
+  BodyParams body{};  ///< the plant's true mass properties
   Vec2 initial_position_m{5.0, 0.0};
   /// Where the base is at t = 0 (BaseUavParams::initial_position_m): the trim's catenary, and what the
   /// scenario's waypoints are guarded against.
   Vec2 initial_base_position_m{0.0, 0.0};
-  double cable_length_m{10.0};  ///< the catenary the controller cancels
+  double cable_length_m{10.0};  ///< the true cable (catenary_cable's quasi-static stand-in for it)
   double cable_lambda_kgpm{0.5};
+  ControllerModel controller_model{};  ///< what the controller and the guard believe (the plant's by default)
   GuardParams guard{};
   TrackingGains gains{};
   EhgoParams ehgo{};
   std::vector<Waypoint> waypoints{};  ///< absolute world positions, appended at t = 0
 
-  /// Names scenario keys: scenario.tool.*, scenario.guard.*, scenario.cable.*; the scenario's waypoints go
-  /// through the domain guard (check_guard) with the base at initial_base_position_m.
+  /// Names scenario keys: scenario.tool.* (controller_model included), scenario.guard.*, scenario.cable.*;
+  /// the scenario's waypoints go through the domain guard (check_guard) with the base at initial_base_position_m.
   void validate() const;
-  PlanarUavParams uav() const;
-  CatenaryParams catenary() const;
+  PlanarUavParams uav() const;           ///< the plant (true body)
+  CatenaryParams catenary() const;       ///< the true cable's catenary
+  /// The controller's params: the believed mass and inertia (controller_model).
   ControllerParams controller() const;
-  /// The domain guard's context with the base at base_m.
+  /// The catenary the controller cancels and the guard predicts with (controller_model's cable).
+  CatenaryParams controller_catenary() const;
+  /// The domain guard's context with the base at base_m: the tool's believed mass and cable.
   GuardContext guard_context(const Vec2& base_m) const;
 };
 
@@ -131,6 +155,10 @@ struct CableSimParams {
 /// The one mapping of a vehicle's parameters to its controller's (the base's hover controller and the tool's).
 ControllerParams controller_params(const BodyParams& body, double gravity_mps2, const SimClock& clock,
                                    double tilt_margin_rad, const TrackingGains& gains, const EhgoParams& ehgo = {});
+
+/// What the tool's controller believes in scenario `s`: each scenario.tool.controller_model key the file gives,
+/// the plant's value for each it omits (tool.mass_kg, tool.inertia_kgm2, cable.lambda_kgpm, cable.length_m).
+ControllerModel tool_controller_model(const Scenario& s);
 
 /// The components' params of scenario `s`, every value copied from it unchanged. `s` should have been
 /// validated (validate(Scenario) calls the three validate()s on exactly these).

@@ -46,7 +46,9 @@ struct ToolTelemetry {
   double beta_c_rad{0.0};
   double thrust_n{0.0};
   double torque_nm{0.0};
-  Vec2 sigma_true_mps2{Vec2::Zero()};   ///< (T - T^c)/M with the true cable force
+  /// The lumped residual the EHGO estimates, against the true cable force: the believed model's acceleration for
+  /// the applied thrust minus the plant's ((T - T^c)/M when the model is exact; docs/MODEL.md, "Model error").
+  Vec2 sigma_true_mps2{Vec2::Zero()};
   Vec2 sigma_hat_mps2{Vec2::Zero()};    ///< estimate used by the law (0 for SF)
   double sigma_beta_hat_radps2{0.0};
   Vec2 velocity_error_hat_mps{Vec2::Zero()};

@@ -4,6 +4,7 @@
 /// validated here once: validate() throws std::invalid_argument with the key path and value, e.g.
 /// "scenario.cable.length_m = -1: must be > 0". The components never keep a Scenario: each gets its own
 /// params, built from it in one place (tandem/core/component_params.hpp).
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,8 +17,19 @@
 
 namespace tandem::core {
 
+/// scenario.tool.controller_model.*: what the tool's controller believes, each key the file omits being the
+/// plant's value (an empty optional here; tool_controller_model() resolves them), so a scenario without the
+/// section has no model error.
+struct ControllerModelScenario {
+  std::optional<double> mass_kg;            ///< default: tool.mass_kg
+  std::optional<double> inertia_kgm2;       ///< default: tool.inertia_kgm2
+  std::optional<double> cable_lambda_kgpm;  ///< default: cable.lambda_kgpm
+  std::optional<double> cable_length_m;     ///< default: cable.length_m
+};
+
 struct ToolScenario {
-  BodyParams body{};  ///< scenario.tool.mass_kg, scenario.tool.inertia_kgm2
+  BodyParams body{};  ///< scenario.tool.mass_kg, scenario.tool.inertia_kgm2 (the plant)
+  ControllerModelScenario controller_model{};
   Vec2 initial_position_m{5.0, 0.0};
   ControllerKind controller{ControllerKind::kEhgo};
   TrackingGains gains{};
