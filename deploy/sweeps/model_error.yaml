@@ -1,7 +1,7 @@
 # 500 runs with +-20 % error of the controllers' model of the tool's mass and inertia and of the cable's
-# density (uniform), both controllers meeting the same 500 draws. The plant keeps paper.yaml's values.
-# NEEDS the tool.controller_model keys, which the scenario loader does not know yet: until they exist,
-# tandem-sweep refuses this file ("scenario.tool.controller_model: unknown key").
+# density (uniform, independent), both controllers meeting the same 500 draws. The plant keeps paper.yaml's
+# values; the controller's feed-forward and feedback linearisation use the drawn ones (docs/MODEL.md,
+# "Model error" and "Studies").
 #   build/bin/tandem-sweep deploy/sweeps/model_error.yaml --out runs/sweep-model-error
 scenario: ../scenarios/paper.yaml
 name: controller model error +-20 % (paper.yaml)
@@ -10,6 +10,6 @@ monte_carlo:
   runs: 500
   seed: 2026
   vary:
-    tool.controller_model.mass_kg: {uniform: [1.2, 1.8]}        # 1.5 kg +-20 %
-    tool.controller_model.inertia_kgm2: {uniform: [0.024, 0.036]}  # 0.03 kg m^2 +-20 %
-    tool.controller_model.lambda_kgpm: {uniform: [0.4, 0.6]}    # 0.5 kg/m +-20 %
+    tool.controller_model.mass_kg: {uniform: [1.2, 1.8]}            # 1.5 kg +-20 %
+    tool.controller_model.inertia_kgm2: {uniform: [0.024, 0.036]}   # 0.03 kg m^2 +-20 %
+    tool.controller_model.cable_lambda_kgpm: {uniform: [0.4, 0.6]}  # 0.5 kg/m +-20 %
