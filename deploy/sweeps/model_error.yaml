@@ -3,9 +3,13 @@
 # values; the controller's feed-forward and feedback linearisation use the drawn ones (docs/MODEL.md,
 # "Model error" and "Studies").
 #   build/bin/tandem-sweep deploy/sweeps/model_error.yaml --out runs/sweep-model-error
+# The divergence bound is 5 m, not the default 1 m: under model error SF's error stays bounded but passes 1 m
+# in about a third of the draws (a steady sag of (M - M^) g / (M^ k1), 0.6 m at M^ = 1.2 kg, on top of its
+# 0.36 m peak with an exact model), and the study measures it rather than cutting it off.
 scenario: ../scenarios/paper.yaml
 name: controller model error +-20 % (paper.yaml)
 controllers: [sf, ehgo]
+limits: {max_error_m: 5.0}
 monte_carlo:
   runs: 500
   seed: 2026
