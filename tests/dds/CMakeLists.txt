@@ -1,4 +1,4 @@
-# Multiprocess DDS tests: each on its own DDS domain id (fixed here, 61-65; kill tests 67-70, real-time faults 71-72, dynamic base 73; 60-79 reserved; run folders 80-82) so that parallel ctest runs
+# Multiprocess DDS tests: each on its own DDS domain id (fixed here, 61-65; kill tests 67-70, real-time faults 71-72, dynamic base 73, model error 74; 60-79 reserved; run folders 80-82) so that parallel ctest runs
 # never cross-talk; they share one CPU lock because four participants already fill two cores.
 set(TANDEM_DDS_TEST_BIN ${CMAKE_BINARY_DIR}/bin)
 # tandem_dds_script_tests(TIMEOUT_S [SKIP_RETURN_CODE N] NAME DOMAIN ...): dds.NAME runs test_NAME.sh on its own
@@ -46,6 +46,13 @@ add_test(NAME dds.lockstep_identical_dynamic_base
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_lockstep_identical.sh ${TANDEM_DDS_TEST_BIN} ${PROJECT_SOURCE_DIR} 73
           ${CMAKE_CURRENT_BINARY_DIR}/work/lockstep_identical_dynamic_base dynamic_base.yaml)
 set_tests_properties(dds.lockstep_identical_dynamic_base PROPERTIES LABELS dds TIMEOUT 150 RESOURCE_LOCK tandem_dds_cpu)
+
+# A controller model wrong by 20 % (tool.controller_model): the tool participant builds the same params as tandem-sim
+# (domain 74).
+add_test(NAME dds.lockstep_identical_model_error
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_lockstep_identical.sh ${TANDEM_DDS_TEST_BIN} ${PROJECT_SOURCE_DIR} 74
+          ${CMAKE_CURRENT_BINARY_DIR}/work/lockstep_identical_model_error paper_model_error.yaml)
+set_tests_properties(dds.lockstep_identical_model_error PROPERTIES LABELS dds TIMEOUT 150 RESOURCE_LOCK tandem_dds_cpu)
 
 # Real-time faults: the cable simulator killed (the tool flies on its catenary estimate, alarm), the ground station
 # killed and restarted (it rejoins), domains 71-72.

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # (1) The distributed lockstep run of paper.yaml (deploy/launch.sh, four processes) writes a tool.csv
 # byte-identical to tandem-sim's in-process run; base.csv and cable.csv too. An optional fifth argument names
-# another scenario (deploy/scenarios/dynamic_base.yaml: the base is a planar UAV that reads the tool's state).
+# another scenario (deploy/scenarios/dynamic_base.yaml: the base is a planar UAV that reads the tool's state;
+# paper_model_error.yaml: the tool's controller believes a mass, inertia and cable density 20 % off the plant's).
 source "$(dirname "$0")/lib.sh"
 [ -z "${5:-}" ] || PAPER="$SRC/deploy/scenarios/$5"
 "$BIN/tandem-sim" "$PAPER" --controller ehgo --out "$WORK/sim" >"$WORK/sim.out" 2>&1 || fail "tandem-sim failed: $(cat "$WORK/sim.out")"

@@ -27,6 +27,8 @@ bad waypoint_far 's/position_m: \[7.0, 2.0\]/position_m: [1e300, 2.0]/'
 bad step_50m_on_10m_cable 's/x: {kind: sinusoid, amplitude_m: 0.1, angular_frequency_radps: 1.0, phase_rad: 0.0, start_s: 0.0}/x: {kind: step, amplitude_m: 50, start_s: 1.0}/'
 bad amplitude_1e300 's/amplitude_m: 0.1/amplitude_m: 1e300/'
 bad frequency_1e12 's/angular_frequency_radps: 1.0/angular_frequency_radps: 1e12/'
+bad model_mass_negative 's/^  inertia_kgm2: 0.03$/  inertia_kgm2: 0.03\n  controller_model: {mass_kg: -1}/'
+bad model_unknown_key 's/^  inertia_kgm2: 0.03$/  inertia_kgm2: 0.03\n  controller_model: {lambda_kgpm: 0.4}/'
 bad unknown_key 's/^name: paper$/name: paper\nspeed_mps: 3/'
 # 50 MB under an unknown key (sparse: no disk, and it must be refused from its size alone).
 cp "$PAPER" "$S/oversized.yaml" && truncate -s 50M "$S/oversized.yaml"
