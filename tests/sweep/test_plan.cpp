@@ -177,3 +177,28 @@ TEST(SweepPlan, TheHashIdentifiesTheSweep) {
                          std::regex_replace(sweep_test::read_file(d.path() / "paper.yaml"), std::regex("mass_kg: 1.5"), "mass_kg: 1.6"));
   EXPECT_NE(SweepPlan(load_sweep(d.sweep("grid:\n  cable.length_m: [10, 11]\n"))).sweep_hash(), h1);
 }
+
+// The model-error study as committed: its keys are the loader's, each run's controller believes the drawn values and
+// the plant keeps paper.yaml's.
+TEST(SweepPlan, TheModelErrorStudyVariesWhatTheControllerBelieves) {
+  const SweepPlan p(load_sweep(std::string(TANDEM_SOURCE_DIR) + "/deploy/sweeps/model_error.yaml"));
+  EXPECT_EQ(p.total_runs(), 1000);
+  EXPECT_EQ(p.value_columns(),
+            (std::vector<std::string>{"tool.controller", "tool.controller_model.mass_kg", "tool.controller_model.inertia_kgm2",
+                                      "tool.controller_model.cable_lambda_kgpm"}));
+  for (const std::int64_t run : {std::int64_t{0}, std::int64_t{321}, std::int64_t{999}}) {
+    std::string refusal;
+    const std::optional<core::Scenario> s = p.scenario(run, &refusal);
+    ASSERT_TRUE(s) << refusal;
+    const auto v = p.values(run);
+    const core::ControllerModel m = core::tool_controller_model(*s);
+    EXPECT_EQ(m.mass_kg, v[1].number.value());
+    EXPECT_EQ(m.inertia_kgm2, v[2].number.value());
+    EXPECT_EQ(m.cable_lambda_kgpm, v[3].number.value());
+    EXPECT_EQ(m.cable_length_m, 10.0);  // not varied: the plant's
+    EXPECT_GE(m.mass_kg, 1.2);
+    EXPECT_LE(m.mass_kg, 1.8);
+    EXPECT_EQ(s->tool.body.mass_kg, 1.5);
+    EXPECT_EQ(s->cable.lambda_kgpm, 0.5);
+  }
+}
