@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "state_arithmetic.hpp"
 #include "validate_util.hpp"
 
 namespace tandem::core {
@@ -60,12 +61,8 @@ RigidBodyState rigid_body_derivative(const RigidBodyParams& p, const RigidBodySt
 namespace rigid_body_detail {
 
 RigidBodyState axpy(const RigidBodyState& s, double h, const RigidBodyState& d) {
-  RigidBodyState r;
-  r.p_m = s.p_m + h * d.p_m;
-  r.v_mps = s.v_mps + h * d.v_mps;
-  r.r_wb = s.r_wb + h * d.r_wb;
-  r.omega_radps = s.omega_radps + h * d.omega_radps;
-  return r;
+  return detail::axpy_members<&RigidBodyState::p_m, &RigidBodyState::v_mps, &RigidBodyState::r_wb,
+                              &RigidBodyState::omega_radps>(s, h, d);
 }
 
 RigidBodyState rk4_combine(const RigidBodyState& s, double dt_s, const RigidBodyState& k1, const RigidBodyState& k2,

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "state_arithmetic.hpp"
 #include "validate_util.hpp"
 
 namespace tandem::core {
@@ -26,12 +27,8 @@ PlanarUavState planar_uav_derivative(const PlanarUavParams& p, const PlanarUavSt
 
 namespace {
 PlanarUavState axpy(const PlanarUavState& s, double h, const PlanarUavState& d) {
-  PlanarUavState r;
-  r.p_m = s.p_m + h * d.p_m;
-  r.v_mps = s.v_mps + h * d.v_mps;
-  r.beta_rad = s.beta_rad + h * d.beta_rad;
-  r.omega_radps = s.omega_radps + h * d.omega_radps;
-  return r;
+  return detail::axpy_members<&PlanarUavState::p_m, &PlanarUavState::v_mps, &PlanarUavState::beta_rad,
+                              &PlanarUavState::omega_radps>(s, h, d);
 }
 }  // namespace
 
@@ -41,13 +38,8 @@ PlanarUavState step_planar_uav(const PlanarUavParams& p, const PlanarUavState& s
   const PlanarUavState k2 = planar_uav_derivative(p, axpy(s, 0.5 * dt_s, k1), u);
   const PlanarUavState k3 = planar_uav_derivative(p, axpy(s, 0.5 * dt_s, k2), u);
   const PlanarUavState k4 = planar_uav_derivative(p, axpy(s, dt_s, k3), u);
-  PlanarUavState r;
-  const double w = dt_s / 6.0;
-  r.p_m = s.p_m + w * (k1.p_m + 2.0 * k2.p_m + 2.0 * k3.p_m + k4.p_m);
-  r.v_mps = s.v_mps + w * (k1.v_mps + 2.0 * k2.v_mps + 2.0 * k3.v_mps + k4.v_mps);
-  r.beta_rad = s.beta_rad + w * (k1.beta_rad + 2.0 * k2.beta_rad + 2.0 * k3.beta_rad + k4.beta_rad);
-  r.omega_radps = s.omega_radps + w * (k1.omega_radps + 2.0 * k2.omega_radps + 2.0 * k3.omega_radps + k4.omega_radps);
-  return r;
+  return detail::rk4_combine_members<&PlanarUavState::p_m, &PlanarUavState::v_mps, &PlanarUavState::beta_rad,
+                                     &PlanarUavState::omega_radps>(s, dt_s, k1, k2, k3, k4);
 }
 
 }  // namespace tandem::core

@@ -133,13 +133,10 @@ void message_index(std::string& out, std::uint16_t channel_id,
 
 void chunk_index(std::string& out, const ChunkIndex& c) {
   const std::size_t at = begin_record(out, kChunkIndex);
-  u64(out, c.start_time);
-  u64(out, c.end_time);
-  u64(out, c.chunk_start_offset);
-  u64(out, c.chunk_length);
+  for (const std::uint64_t v : {c.start_time, c.end_time, c.chunk_start_offset, c.chunk_length}) u64(out, v);
   u16_u64_map(out, c.message_index_offsets);
   u64(out, c.message_index_length);
-  str(out, "");
+  str(out, "");  // compression: none, so the compressed and the uncompressed size are the same
   u64(out, c.records_size);
   u64(out, c.records_size);
   end_record(out, at);
