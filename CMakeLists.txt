@@ -15,6 +15,8 @@ option(TANDEM_BUILD_TESTS "Build tests" ON)
 option(TANDEM_BUILD_BENCHMARKS "Build benchmarks" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# TANDEM_SANITIZE=address,undefined | thread: the sanitizer builds of tests/sanitizers/run.sh.
+include(cmake/TandemSanitize.cmake)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
