@@ -78,10 +78,11 @@ target_link_libraries(tandem_dds_unit_tests PRIVATE tandem_dds GTest::gtest_main
 gtest_discover_tests(tandem_dds_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dds)
 
 # The ground station's operator input without DDS (parser, bounded line reader, the command port on a socket).
-# The stepping shell on an in-memory transport (no participant): also run under ThreadSanitizer (label shell).
+# The stepping shell on an in-memory transport (no participant): also run under ThreadSanitizer (label shell;
+# one label only: CMake 3.25's gtest_discover_tests flattens a list, "unit;shell" gave LABELS unit and no shell).
 add_executable(tandem_stepping_shell_tests test_stepping_shell.cpp)
 target_link_libraries(tandem_stepping_shell_tests PRIVATE tandem_dds GTest::gtest_main)
-gtest_discover_tests(tandem_stepping_shell_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit;shell")
+gtest_discover_tests(tandem_stepping_shell_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS shell)
 
 add_executable(tandem_command_input_tests test_command_input.cpp ${PROJECT_SOURCE_DIR}/ground_station/src/commands.cpp
                ${PROJECT_SOURCE_DIR}/ground_station/src/command_server.cpp)
