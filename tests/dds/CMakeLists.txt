@@ -28,6 +28,9 @@ tandem_dds_script_tests(150
   waypoint_refused 63
   realtime 64
   missing_peer 65)
+# dds.realtime holds the paper's tracking bound at 1 kHz in real time: it measures timing (label timing), which the
+# sanitized run, several times slower, cannot keep; that run leaves it out (tests/sanitizers/run.sh).
+set_tests_properties(dds.realtime PROPERTIES LABELS "dds;timing")
 
 # Kill tests: each participant SIGKILLed mid-run in lockstep (test_kill.sh VICTIM), domains 67-70.
 set(_kill_tests cable 67 base 68 tool 69 gs 70)

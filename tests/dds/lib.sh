@@ -9,6 +9,10 @@ SPAWNED=()
 
 fail() { echo "FAIL: $*" >&2; exit 1; }
 pass() { echo "PASS: $*"; exit 0; }
+# The sanitized run (tests/sanitizers/run.sh) sets TANDEM_TEST_TIME_FACTOR: its participants are several times
+# slower, so the timeouts that depend on their speed are TIME_FACTOR times longer there (1 elsewhere).
+TIME_FACTOR=${TANDEM_TEST_TIME_FACTOR:-1}
+[[ $TIME_FACTOR =~ ^[1-9][0-9]?$ ]] || fail "TANDEM_TEST_TIME_FACTOR = '$TIME_FACTOR': must be an integer 1..99"
 
 cleanup() {
   for p in "${SPAWNED[@]}"; do kill -TERM "$p" 2>/dev/null; done
@@ -47,8 +51,12 @@ wait_pid() {
   wait "$pid"
 }
 
-# node NAME [args]: one of the four executables on this test's domain.
-node_cmd() { local n=$1; shift; echo "$BIN/$n" --domain "$DOMAIN" --log-dir "$WORK/logs" "$@"; }
+# node NAME [args]: one of the four executables on this test's domain (its peer timeout, 2 s, times TIME_FACTOR).
+node_cmd() {
+  local n=$1 t=(); shift
+  [ "$TIME_FACTOR" = 1 ] || t=(--peer-timeout-s $((2 * TIME_FACTOR)))
+  echo "$BIN/$n" --domain "$DOMAIN" --log-dir "$WORK/logs" "${t[@]}" "$@"
+}
 
 # scenario_with_duration DURATION_S OUT: $PAPER with its top-level duration_s (the run's length) set to
 # DURATION_S, everything else (its name too) unchanged; fails the test unless exactly that one line changed.

@@ -74,12 +74,12 @@ for r in "${survivors[@]}"; do
   summary+="$r ${noticed_ms[$r]} ms, "
   [ "${noticed_ms[$r]}" -le "$last" ] || last=${noticed_ms[$r]}
   # Every survivor within 2 s (+ the 20 ms poll period): from its own lease, or from a peer's report.
-  [ "${noticed_ms[$r]}" -le 2020 ] || late+=("$r (${noticed_ms[$r]} ms)")
+  [ "${noticed_ms[$r]}" -le $((2000 * TIME_FACTOR + 20)) ] || late+=("$r (${noticed_ms[$r]} ms)")
   wait_pid "${PID[$r]}" 5; s=$?
   [ $s -ne 0 ] && [ $s -ne 124 ] || fail "$r exited $s after $victim_name was killed (want an error, in time)"
 done
 echo "named $victim_name after: ${summary%, }"
-[ ${#late[@]} -eq 0 ] || fail "lost $victim_name noticed after more than 2 s by ${late[*]} (${summary%, })"
+[ ${#late[@]} -eq 0 ] || fail "lost $victim_name noticed after more than $((2 * TIME_FACTOR)) s by ${late[*]} (${summary%, })"
 
 if [ "$VICTIM" != gs ]; then
   grep -q "RUN FAILED: .*$victim_name" "$WORK/gs.out" || fail "ground station does not name $victim_name: $(grep -E 'FAIL|error' "$WORK/gs.out")"

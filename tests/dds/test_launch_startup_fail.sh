@@ -29,7 +29,12 @@ gs_log="$WORK/run/logs/tandem-ground-station.log"
 grep -Eq "interrupted while waiting for the participants|gave up: interrupted before the run started" "$gs_log" 2>/dev/null ||
   grep -q "ground station exited with status 143" "$WORK/launch.out" ||
   fail "the ground station was not stopped while waiting: $(tail -3 "$gs_log" 2>&1; tail -3 "$WORK/launch.out")"
+# The same for the others: stopped as they waited (logged), or by the signal itself before they had set up logging
+# and signal handling (a slow start-up: then they wrote nothing at all, and launch.sh did not have to kill them).
+! grep -q "ignored SIGTERM" "$WORK/launch.out" || fail "a participant had to be killed: $(grep "ignored SIGTERM" "$WORK/launch.out")"
 for n in tandem-base-uav tandem-cable-sim; do
-  grep -Eq "interrupted|stopped the run before it started" "$WORK/run/logs/$n.log" || fail "$n was not stopped: $(tail -2 "$WORK/run/logs/$n.log")"
+  grep -Eq "interrupted|stopped the run before it started" "$WORK/run/logs/$n.log" 2>/dev/null ||
+    { [ ! -e "$WORK/run/logs/$n.log" ] && [ ! -s "$WORK/run/logs/$n.out" ]; } ||
+    fail "$n was not stopped: $(tail -2 "$WORK/run/logs/$n.log" 2>&1)"
 done
 pass "launch.sh exited $s at once: $(grep "tandem-tool-uav exited" "$WORK/launch.out")"
