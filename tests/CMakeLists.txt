@@ -18,6 +18,8 @@ set_tests_properties(layering.includes PROPERTIES LABELS "unit;layering" TIMEOUT
 add_subdirectory(integration)
 add_subdirectory(ground_station)
 add_subdirectory(sweep)
+# The sanitizer builds' canaries and their ThreadSanitizer target (empty in other builds).
+add_subdirectory(sanitizers)
 if(TANDEM_BUILD_DDS)
   add_subdirectory(dds)
   add_subdirectory(netns)
