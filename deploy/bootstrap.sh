@@ -1,16 +1,26 @@
 #!/usr/bin/env bash
 # Tandem bootstrap: installs what is missing (Debian 12 packages), builds, then
 #   run   runs the paper's scenario and prints where its results are;
-#   test  runs the whole test suite (this is what CI runs).
-# Usage: deploy/bootstrap.sh run|test [extra args for the runner]
+#   test  runs the whole test suite (this is what CI runs);
+#   test --sanitize  the whole suite again, built with AddressSanitizer + UndefinedBehaviorSanitizer (build-asan/);
+#   test --tsan      the stepping shell's tests, built with ThreadSanitizer (build-tsan/).
+#   (tests/sanitizers/run.sh; docs/ARCHITECTURE.md, "Tests")
+# Usage: deploy/bootstrap.sh run|test [--sanitize|--tsan] [extra args for the runner]
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 cd "$here"
 what=${1:-}
+usage="usage: deploy/bootstrap.sh run|test [--sanitize|--tsan] [extra args for the runner]"
 case "$what" in
   run|test) shift ;;
-  -h|--help|*) echo "usage: deploy/bootstrap.sh run|test"; [ "$what" = "-h" ] || [ "$what" = "--help" ]; exit $? ;;
+  -h|--help|*) echo "$usage"; [ "$what" = "-h" ] || [ "$what" = "--help" ]; exit $? ;;
 esac
+sanitizer=""
+case "${1:-}" in
+  --sanitize) sanitizer=asan; shift ;;
+  --tsan) sanitizer=tsan; shift ;;
+esac
+if [ -n "$sanitizer" ] && [ "$what" != test ]; then echo "bootstrap: --sanitize and --tsan go with test; $usage" >&2; exit 2; fi
 
 packages=(build-essential cmake pkg-config libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libspdlog-dev
           libboost-dev libgtest-dev libgmock-dev libbenchmark-dev libfastrtps-dev fastddsgen fastdds-tools
@@ -30,6 +40,10 @@ fi
 # Chromium driver), from the committed lock file; nothing is fetched once this has run.
 if [ ! -f web/node_modules/.package-lock.json ] || [ web/package-lock.json -nt web/node_modules/.package-lock.json ]; then
   (cd web && npm ci --ignore-scripts --no-audit --no-fund --loglevel=error)
+fi
+
+if [ -n "$sanitizer" ]; then
+  exec tests/sanitizers/run.sh "$sanitizer" "$@"
 fi
 
 jobs=$(nproc)
