@@ -4,11 +4,13 @@
 # Usage: test_sweep_interrupt.sh BIN_DIR SOURCE_DIR WORK_DIR
 set -u
 . "$(dirname "$0")/lib.sh"
-# 300 paper runs of 10 s: seconds of work, so the signal lands mid-sweep.
+# 300 paper runs of 10 s: seconds of work, so the signal lands mid-sweep. A sanitized build
+# (TANDEM_TEST_TIME_FACTOR, tests/sanitizers/run.sh) is that many times slower and gets that many times fewer runs.
+runs=$((300 / ${TANDEM_TEST_TIME_FACTOR:-1}))
 cat >"$WORK/long.yaml" <<YAML
 scenario: $SRC/deploy/scenarios/paper.yaml
 monte_carlo:
-  runs: 300
+  runs: $runs
   seed: 5
   vary:
     tool.mass_kg: {uniform: [1.4, 1.6]}
@@ -26,9 +28,9 @@ done
 kill -INT $pid 2>/dev/null || fail "the sweep ended before it could be interrupted: $(cat "$WORK/cut.out")"
 wait $pid; st=$?
 [ $st -eq 130 ] || fail "interrupted sweep exited $st, want 130: $(cat "$WORK/cut.out")"
-grep -q "interrupted: [0-9]* of 300 runs in .*; continue with --resume" "$WORK/cut.out" || fail "message: $(cat "$WORK/cut.out")"
+grep -q "interrupted: [0-9]* of $runs runs in .*; continue with --resume" "$WORK/cut.out" || fail "message: $(cat "$WORK/cut.out")"
 rows=$(($(wc -l <"$WORK/cut/results.csv") - 1))
-[ $rows -ge 20 ] && [ $rows -lt 300 ] || fail "$rows rows after the interrupt"
+[ $rows -ge 20 ] && [ $rows -lt $runs ] || fail "$rows rows after the interrupt"
 head -1 "$WORK/cut/results.csv" | cmp - <(head -1 "$WORK/ref/results.csv") || fail "header differs"
 tail -n +2 "$WORK/cut/results.csv" | cut -d, -f1 | sort -n -c || fail "rows not in run order"
 # Every row is complete and exactly the uninterrupted sweep's row for that run.
@@ -45,4 +47,4 @@ sed 's/seed: 5/seed: 6/' "$WORK/long.yaml" >"$WORK/other.yaml"
 [ $st -eq 2 ] && grep -q "holds another sweep" "$WORK/other.out" || fail "resume of another sweep ($st): $(cat "$WORK/other.out")"
 "$SWEEP" "$WORK/long.yaml" --out "$WORK/cut" --resume --jobs 1 >"$WORK/resume.out" 2>&1 || fail "resume: $(cat "$WORK/resume.out")"
 cmp "$WORK/ref/results.csv" "$WORK/cut/results.csv" || fail "resumed results.csv differs from the uninterrupted one"
-echo "PASS: interrupted after $rows of 300 runs; a valid results.csv; --resume completes it to the same bytes"
+echo "PASS: interrupted after $rows of $runs runs; a valid results.csv; --resume completes it to the same bytes"
