@@ -20,6 +20,8 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/live/mcap_check.cmake)
 add_subdirectory(integration)
 add_subdirectory(ground_station)
 add_subdirectory(sweep)
+# The sanitizer builds' canaries and their ThreadSanitizer target (empty in other builds).
+add_subdirectory(sanitizers)
 if(TANDEM_BUILD_DDS)
   add_subdirectory(dds)
   add_subdirectory(netns)
