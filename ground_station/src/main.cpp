@@ -5,8 +5,10 @@
 #include <vector>
 
 #include "command_server.hpp"
+#include "live_options.hpp"
 #include "station_node.hpp"
 #include "tandem/app/process.hpp"
+#include "tandem/live/live_server.hpp"
 
 namespace {
 constexpr const char* kUsage =
@@ -35,6 +37,14 @@ constexpr const char* kUsage =
     "                          the error names who is missing\n"
     "  --peer-timeout-s S      peers' stall timeout; the ground station's own backstop is S + 1 s (default 2)\n"
     "  --stale-after-s S       real time: raise an alarm when a stream is S s behind the newest (0.05)\n"
+    "  --live-port N           live server (HTTP page and Foxglove WebSocket, foxglove.websocket.v1) on port N\n"
+    "                          (0 = off, the default; deploy/launch.sh: 8765). A port already taken is\n"
+    "                          reported and the run goes on without it\n"
+    "  --live-bind ADDR        its address (default 127.0.0.1); an address that is not loopback needs a token\n"
+    "  --live-rate-hz R        at most R messages a second on each channel (default 50)\n"
+    "  --live-token-file FILE  commands from a client that is not on loopback need this token\n"
+    "                          (ws://HOST:PORT/?token=TOKEN, or the page at http://HOST:PORT/?token=TOKEN)\n"
+    "  --live-web-dir DIR      the live page's files (default: share/tandem/web beside bin/)\n"
     "  --help                  this text\n"
     "\n"
     "commands (terminal / command port / commands file):\n"
@@ -48,6 +58,41 @@ constexpr const char* kUsage =
     "2 bad command line, scenario or run folder\n";
 }
 
+namespace {
+
+/// The live server, or nullptr when it cannot listen (a port already taken): reported, and the run goes on.
+std::unique_ptr<tandem::live::LiveServer> start_live_server(const tandem::ground_station::LiveOptions& o,
+                                                            const tandem::core::Scenario& scenario,
+                                                            const tandem::app::NodeOptions& node,
+                                                            const tandem::ground_station::Submit& submit,
+                                                            spdlog::logger& log) {
+  tandem::live::LiveServerOptions lo;
+  lo.bind = o.bind;
+  lo.port = o.port;
+  lo.rate_hz = o.rate_hz;
+  lo.control_period_s = scenario.control_period_s;
+  lo.token = o.token;
+  lo.web_dir = o.web_dir.empty() ? tandem::ground_station::default_web_dir() : std::filesystem::path(o.web_dir);
+  lo.metadata = {{"scenario", scenario.name},
+                 {"steps", std::to_string(scenario.steps())},
+                 {"control_period_s", std::to_string(scenario.control_period_s)},
+                 {"duration_s", std::to_string(scenario.duration_s)},
+                 {"mode", tandem::dds::to_string(node.mode)},
+                 {"domain", std::to_string(node.domain)}};
+  try {
+    auto live = std::make_unique<tandem::live::LiveServer>(lo, submit, log);
+    const std::string host = o.bind.find(':') != std::string::npos ? "[" + o.bind + "]" : o.bind;
+    log.info("live server on http://{}:{}/ (Foxglove: ws://{}:{}, subprotocol foxglove.websocket.v1)", host,
+             live->port(), host, live->port());
+    return live;
+  } catch (const std::exception& e) {
+    log.error("live server: {}; the run goes on without it", e.what());
+    return nullptr;
+  }
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   namespace ta = tandem::app;
   namespace td = tandem::dds;
@@ -59,6 +104,11 @@ int main(int argc, char** argv) {
   for (int i = 0; i < argc; ++i) {
     if (i > 0 && std::string_view(argv[i]) == "--overwrite") overwrite = true;
     else args.push_back(argv[i]);
+  }
+  gs::LiveOptions live_opts;
+  if (std::string why = gs::take_live_options(args, &live_opts); !why.empty()) {
+    std::cerr << "tandem-ground-station: " << why << "\n\n" << kUsage;
+    return 2;
   }
   args.push_back(nullptr);
   auto opts =
@@ -76,6 +126,10 @@ int main(int argc, char** argv) {
     scenario = ta::load_scenario(&*opts, *log);
   } catch (const std::exception& e) {
     log->error("{}", e.what());
+    return 2;
+  }
+  if (std::string why = gs::check_live_options(&live_opts); !why.empty()) {
+    log->error("{}", why);
     return 2;
   }
   td::NodeSync sync;
@@ -98,6 +152,14 @@ int main(int argc, char** argv) {
       }
       log->info("command port listening on 127.0.0.1:{}", port->port());
     }
+    std::unique_ptr<tandem::live::LiveServer> live;
+    if (live_opts.port > 0) live = start_live_server(live_opts, scenario, *opts, submit, *log);
+    // The station forgets the live server before it goes (its DDS callbacks may still report acknowledgements).
+    struct Detach {
+      gs::StationNode& s;
+      ~Detach() { s.set_live(nullptr); }
+    } detach{station};
+    station.set_live(live.get());
     std::unique_ptr<gs::StdinReader> terminal;
     if (opts->read_stdin) terminal = std::make_unique<gs::StdinReader>(submit);
     return station.run();

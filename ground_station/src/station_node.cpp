@@ -117,6 +117,7 @@ void StationNode::on_ack(const msg::CommandAck& m) {
     command_log_.acked(m.command_id(), {{"accepted", m.accepted()}, {"reason", m.reason().to_string()}, {"by", who},
                                         {"step", m.step()}, {"t_s", m.t_s()}});
     reply = it->second.reply;
+    live_event_locked(m.step(), m.accepted() ? "ack" : "refused", text, m.command_id());
   }
   log_.info("{}", text);
   if (reply) reply(text);
@@ -193,6 +194,7 @@ void StationNode::submit(const std::string& line, const Reply& reply) {
   auto& entry = commands_[id];
   // The acknowledgement may already be in (the responder was faster than this thread): kept, not overwritten.
   command_log_.sent(id, entry.text, step, ok);
+  if (ok) live_event_locked(step, "command", entry.text, id);
   lk.unlock();
   if (ok) {
     log_.info("command {} sent to {}: {}", id, entry.responder, entry.text);
@@ -200,6 +202,16 @@ void StationNode::submit(const std::string& line, const Reply& reply) {
   } else {
     reply("error: command " + std::to_string(id) + " not delivered: " + entry.responder + " is not connected");
   }
+}
+
+void StationNode::set_live(live::LiveServer* server) {
+  std::lock_guard<std::mutex> lk(sync_.mu);
+  live_ = server;
+}
+
+void StationNode::live_event_locked(std::int64_t step, const char* kind, const std::string& text,
+                                    std::uint64_t command_id) {
+  if (live_) live_->event({step, scenario_.clock().t_of(step), kind, text, command_id});
 }
 
 bool StationNode::endpoints_matched() const {

@@ -28,6 +28,7 @@
 #include "tandem/ground_station/stream_alarms.hpp"
 #include "tandem/io/recorder.hpp"
 #include "tandem/io/run_folder.hpp"
+#include "tandem/live/live_server.hpp"
 
 namespace tandem::ground_station {
 
@@ -50,6 +51,10 @@ class StationNode {
   /// One operator line (any thread): parsed, published with a fresh command id; `reply` gets the immediate
   /// answer and, later, the acknowledgement.
   void submit(const std::string& line, const Reply& reply);
+
+  /// The live server that streams what is recorded, its alarms, commands and acknowledgements (nullptr: none).
+  /// Set before run(); reset (nullptr) before the server goes.
+  void set_live(live::LiveServer* server);
 
  private:
   struct SentCommand {
@@ -84,6 +89,8 @@ class StationNode {
   ReportInputs report_inputs_locked(bool ok, const std::string& error, bool operator_stop) const;
   /// Summary, figure and console report after the run; returns the exit status.
   int finish(bool ok, const std::string& error, const nlohmann::json& extra);
+  /// An event for the live view (under sync_.mu).
+  void live_event_locked(std::int64_t step, const char* kind, const std::string& text, std::uint64_t command_id);
 
   app::NodeOptions opts_;
   core::Scenario scenario_;
@@ -116,6 +123,7 @@ class StationNode {
   std::uint64_t next_command_id_{0};
   std::map<std::uint64_t, SentCommand> commands_;
   CommandLog command_log_;  // summary.json "commands"
+  live::LiveServer* live_{nullptr};  // offer() on the run thread only
 
   std::unique_ptr<dds::Participant> participant_;
   std::unique_ptr<dds::Session> session_;

@@ -107,6 +107,7 @@ void StationNode::update_alarms_locked(std::int64_t now_step) {
     loss[st] = {peer.lost, peer.lost_detail};
   }
   for (const AlarmChange& c : alarms_.update(now_step, assembly_.last_steps(), loss)) {
+    live_event_locked(c.step, c.raised ? "alarm" : "alarm_cleared", c.text, 0);
     if (c.raised) {
       log_.error("{}", c.text);
       std::printf("%s\n", c.text.c_str());
@@ -136,6 +137,8 @@ std::string StationNode::record(std::unique_lock<std::mutex>& lk, bool* operator
       const double latest_t_s = assembly_.latest_t_s();
       lk.unlock();
       const std::string error = write_rows(*recorder_, ready);
+      if (live_)  // never blocks: a full hand-off drops the step (counted)
+        for (const io::PartialRecord& r : ready) live_->offer(r);
       if (next / td::kRecorderProgressEvery != reported_ / td::kRecorderProgressEvery) {
         // Progress for the vehicles' flow control.
         reported_ = next;
@@ -321,6 +324,9 @@ int StationNode::run() {
   std::fflush(stdout);
   session_->set_start_time_ns(start_ns_);
   session_->publish(msg::RUN_START, rejoin_ ? "rejoined" : "start", true);
+  if (live_)
+    live_->notice(0, std::string(rejoin_ ? "rejoined " : "running ") + scenario_.name + " (" + td::to_string(opts_.mode) +
+                         "): " + std::to_string(scenario_.steps()) + " steps, run " + run_id_);
   lk.lock();
   bool operator_stop = false;
   std::string error = record(lk, &operator_stop);
@@ -339,7 +345,11 @@ int StationNode::run() {
   if (!ok) log_.error("run failed: {}", error);
   lk.lock();
   gather_reports(lk);
-  const nlohmann::json extra = report_extras(report_inputs_locked(ok, error, operator_stop), alarms_, command_log_);
+  nlohmann::json extra = report_extras(report_inputs_locked(ok, error, operator_stop), alarms_, command_log_);
+  if (live_) {
+    extra["live"] = live_->stats();
+    live_->notice(ok ? 0 : 2, ok ? (operator_stop ? "run stopped by the operator" : "run complete") : "RUN FAILED: " + error);
+  }
   lk.unlock();
   return finish(ok, error, extra);
 }

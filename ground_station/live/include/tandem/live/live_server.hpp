@@ -1,0 +1,73 @@
+#pragma once
+/// @file live_server.hpp
+/// The ground station's live server (docs/ARCHITECTURE.md, "Live server"): HTTP and WebSocket on one port, on
+/// Boost.Beast with one thread of its own.
+/// - WebSocket, subprotocol foxglove.websocket.v1: the channels of io::live::channels() (advertised, subscribed,
+///   streamed as JSON at most at rate_hz each, time stamped with simulation time; the server's time frames carry
+///   the newest step's time), alarms and command answers as status messages, operator commands from clients that
+///   publish {"command": "LINE"} on /command. Commands go to `submit`: the ground station's own parser,
+///   validation, acknowledgement and log, as for its terminal and command port.
+/// - HTTP: the live page (index.html, app.js, style.css and uPlot) from web_dir.
+/// The recorder hands steps over with offer(), which never blocks: a full hand-off drops the step (counted);
+/// a slow or stuck client loses frames (counted) and never holds up the others or the run.
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <spdlog/logger.h>
+
+#include "tandem/core/types.hpp"
+#include "tandem/io/live_channels.hpp"
+#include "tandem/io/recorder.hpp"
+
+namespace tandem::live {
+
+struct LiveServerOptions {
+  std::string bind{"127.0.0.1"};  ///< address to listen on
+  int port{0};                     ///< 0: the system picks one (port() tells)
+  double rate_hz{50.0};            ///< at most this many messages a second on each channel
+  double control_period_s{0.001};  ///< the run's step [s]: the hand-off's stride
+  /// Commands from a client that is not on loopback need this token ("" = none: loopback clients only).
+  std::string token;
+  std::filesystem::path web_dir;   ///< the page's files; empty or missing: the page answers 404 with why
+  std::map<std::string, std::string> metadata;  ///< serverInfo metadata (scenario, steps, ...)
+  std::vector<core::Vec2> desired_path;  ///< drawn in the scene (io::live::planned_path)
+  std::size_t max_clients{16};     ///< WebSocket clients at once; more are refused (HTTP 503)
+  std::size_t max_message_bytes{64 * 1024};  ///< longest message read from a client; longer ones close it (1009)
+};
+
+/// One operator line and where its answers go (the ground station's StationNode::submit).
+using Submit = std::function<void(const std::string& line, const std::function<void(const std::string&)>& reply)>;
+
+class LiveServer {
+ public:
+  /// Listens on bind:port and starts its thread. Throws std::runtime_error "cannot listen on ADDR:PORT: why"
+  /// (a port already taken: "Address already in use"), std::invalid_argument for bad options.
+  LiveServer(LiveServerOptions opts, Submit submit, spdlog::logger& log);
+  /// Closes every connection (going away) and joins the thread.
+  ~LiveServer();
+  LiveServer(const LiveServer&) = delete;
+  LiveServer& operator=(const LiveServer&) = delete;
+
+  int port() const;
+  /// Recorder thread only (one producer). Every step may be offered; one in offer_stride() is kept. Never blocks.
+  void offer(const io::PartialRecord& r);
+  /// An alarm, command or acknowledgement (any thread): on /events, alarms also as status messages to all.
+  void event(const io::live::Event& e);
+  /// A status message to every client (any thread): the run started, completed, failed.
+  void notice(int level, const std::string& text);
+  /// Counters for summary.json "live" (any thread).
+  nlohmann::json stats() const;
+
+  struct Impl;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace tandem::live

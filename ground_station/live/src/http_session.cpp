@@ -1,0 +1,185 @@
+#include "http_session.hpp"
+
+#include <chrono>
+#include <fstream>
+#include <sstream>
+
+#include <boost/beast/websocket.hpp>
+#include <spdlog/logger.h>
+
+#include "ws_session.hpp"
+
+namespace tandem::live::detail {
+
+namespace beast = boost::beast;
+namespace http = beast::http;
+namespace websocket = beast::websocket;
+namespace asio = boost::asio;
+using tcp = asio::ip::tcp;
+
+namespace {
+
+std::string_view sv(beast::string_view s) { return {s.data(), s.size()}; }
+
+constexpr std::uintmax_t kMaxFileBytes = 4 * 1024 * 1024;
+
+struct Known {
+  const char* path;
+  const char* file;
+  const char* type;
+};
+constexpr Known kFiles[] = {
+    {"/", "index.html", "text/html; charset=utf-8"},
+    {"/index.html", "index.html", "text/html; charset=utf-8"},
+    {"/app.js", "app.js", "text/javascript; charset=utf-8"},
+    {"/style.css", "style.css", "text/css; charset=utf-8"},
+    {"/uPlot.iife.min.js", "uPlot.iife.min.js", "text/javascript; charset=utf-8"},
+    {"/uPlot.min.css", "uPlot.min.css", "text/css; charset=utf-8"},
+};
+
+bool is_loopback(const asio::ip::address& a) {
+  if (a.is_loopback()) return true;
+  return a.is_v6() && a.to_v6().is_v4_mapped() &&
+         asio::ip::make_address_v4(asio::ip::v4_mapped, a.to_v6()).is_loopback();
+}
+
+}  // namespace
+
+WebFiles::WebFiles(const std::filesystem::path& dir) {
+  std::string missing;
+  for (const Known& k : kFiles) {
+    const std::filesystem::path p = dir / k.file;
+    std::error_code ec;
+    const std::uintmax_t size = std::filesystem::file_size(p, ec);
+    std::ifstream in(p, std::ios::binary);
+    if (dir.empty() || ec || size > kMaxFileBytes || !in) {
+      if (missing.find(k.file) == std::string::npos) missing += std::string(missing.empty() ? "" : ", ") + k.file;
+      continue;
+    }
+    std::ostringstream s;
+    s << in.rdbuf();
+    files_[k.path] = File{k.type, std::make_shared<const std::string>(s.str())};
+  }
+  if (!missing.empty())
+    missing_ = "the live page is not installed in '" + dir.string() + "' (missing " + missing +
+               "): the build copies web/page and uPlot there (uPlot from web/node_modules: cd web && npm ci "
+               "--ignore-scripts, then build again), or give --live-web-dir DIR";
+}
+
+const WebFiles::File* WebFiles::find(const std::string& path) const {
+  const auto it = files_.find(path);
+  return it == files_.end() ? nullptr : &it->second;
+}
+
+HttpSession::HttpSession(tcp::socket socket, Hub& hub, const WebFiles& files)
+    : stream_(std::move(socket)), hub_(hub), files_(files) {
+  beast::error_code ec;
+  const tcp::endpoint remote = stream_.socket().remote_endpoint(ec);
+  if (!ec) {
+    loopback_ = is_loopback(remote.address());
+    peer_ = remote.address().to_string() + ":" + std::to_string(remote.port());
+  } else {
+    peer_ = "unknown peer";
+  }
+  ++hub_.http_open;
+}
+
+HttpSession::~HttpSession() { --hub_.http_open; }
+
+void HttpSession::read() {
+  parser_.emplace();
+  parser_->header_limit(8 * 1024);  // an over-long request fails the read: the connection is closed
+  parser_->body_limit(4 * 1024);
+  stream_.expires_after(std::chrono::seconds(30));
+  http::async_read(stream_, buffer_, *parser_, beast::bind_front_handler(&HttpSession::on_read, shared_from_this()));
+}
+
+void HttpSession::on_read(beast::error_code ec, std::size_t) {
+  if (ec == http::error::end_of_stream) {
+    stream_.socket().shutdown(tcp::socket::shutdown_send, ec);
+    return;
+  }
+  if (ec) {
+    if (ec == http::error::header_limit || ec == http::error::body_limit) {
+      ++hub_.counters.oversized;
+      hub_.log.warn("live server: request from {} over its size limit: closed", peer_);
+    } else if (ec != beast::error::timeout && ec != asio::error::operation_aborted) {
+      ++hub_.counters.malformed;
+    }
+    return;
+  }
+  ++hub_.counters.http_requests;
+  Request req = parser_->release();
+  if (websocket::is_upgrade(req)) {
+    upgrade(std::move(req));
+    return;
+  }
+  serve(req);
+}
+
+void HttpSession::serve(const Request& req) {
+  const bool head = req.method() == http::verb::head;
+  const bool keep = req.keep_alive();
+  auto text = [](const std::string& s) { return std::make_shared<const std::string>(s + "\n"); };
+  if (req.method() != http::verb::get && !head) {
+    respond(405, "text/plain; charset=utf-8", text("only GET and HEAD"), false, false);
+    return;
+  }
+  std::string path(req.target());
+  if (const auto q = path.find('?'); q != std::string::npos) path.resize(q);
+  if (const WebFiles::File* f = files_.find(path)) {
+    respond(200, f->content_type, f->body, keep, head);
+    return;
+  }
+  ++hub_.counters.http_not_found;
+  const bool page = path == "/" || path == "/index.html";
+  respond(404, "text/plain; charset=utf-8",
+          text(page && !files_.missing().empty() ? files_.missing() : "not found: " + path.substr(0, 80)), keep, head);
+}
+
+void HttpSession::upgrade(Request req) {
+  auto refuse = [&](unsigned status, const std::string& why) {
+    ++hub_.counters.clients_refused;
+    hub_.log.warn("live server: WebSocket from {} refused: {}", peer_, why);
+    respond(status, "text/plain; charset=utf-8", std::make_shared<const std::string>(why + "\n"), false, false);
+  };
+  if (hub_.stopping) return refuse(503, "the run is over");
+  if (!offers_subprotocol(sv(req[http::field::sec_websocket_protocol])))
+    return refuse(400, std::string("this server speaks the subprotocol ") + kSubprotocol + ": offer it");
+  if (hub_.open_sessions() >= hub_.opts.max_clients)
+    return refuse(503, "already " + std::to_string(hub_.opts.max_clients) + " live clients");
+  // A token (query ?token=... or "Authorization: Bearer ...") lets a client that is not on loopback command.
+  std::string given = query_value(sv(req.target()), "token");
+  const std::string_view auth = sv(req[http::field::authorization]);
+  if (given.empty() && auth.substr(0, 7) == "Bearer ") given = std::string(auth.substr(7));
+  const std::string& token = hub_.opts.token;
+  if (!given.empty() && (token.empty() || !same_secret(given, token))) return refuse(401, "wrong token");
+  const bool authorized = loopback_ || (!token.empty() && !given.empty());
+  auto record = hub_.new_record(peer_, authorized);
+  std::make_shared<WsSession>(std::move(stream_), hub_, std::move(record))->run(std::move(req));
+}
+
+void HttpSession::respond(unsigned status, const std::string& content_type, std::shared_ptr<const std::string> body,
+                          bool keep_alive, bool head_only) {
+  auto res = std::make_shared<http::response<http::string_body>>(static_cast<http::status>(status), 11);
+  res->set(http::field::server, "tandem-ground-station");
+  res->set(http::field::content_type, content_type);
+  res->set(http::field::cache_control, "no-cache");
+  res->keep_alive(keep_alive);
+  if (head_only) {
+    res->content_length(body->size());
+  } else {
+    res->body() = *body;
+    res->prepare_payload();
+  }
+  http::async_write(stream_, *res, [self = shared_from_this(), res](beast::error_code ec, std::size_t) {
+    if (ec) return;
+    if (!res->keep_alive()) {
+      self->stream_.socket().shutdown(tcp::socket::shutdown_send, ec);
+      return;
+    }
+    self->read();
+  });
+}
+
+}  // namespace tandem::live::detail

@@ -1,0 +1,295 @@
+// The live server: its thread, the acceptor, the tick that streams what the recorder handed over, and the
+// counters. The sessions are in http_session.cpp and ws_session.cpp.
+#include "tandem/live/live_server.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <thread>
+#include <unistd.h>
+
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/ip/tcp.hpp>
+#include <boost/asio/post.hpp>
+#include <boost/asio/steady_timer.hpp>
+
+#include "http_session.hpp"
+#include "tandem/live/rate.hpp"
+#include "tandem/live/step_handoff.hpp"
+#include "ws_session.hpp"
+
+namespace tandem::live {
+
+namespace asio = boost::asio;
+using tcp = asio::ip::tcp;
+
+namespace {
+
+/// Steps the hand-off holds: about a quarter of a second of offers in a fast lockstep run.
+constexpr std::size_t kHandoffSteps = 64;
+/// Sessions still closing this long after the end are cut.
+constexpr auto kCloseGrace = std::chrono::milliseconds(1000);
+
+std::int64_t step_of(const io::PartialRecord& r) {
+  if (r.tool) return r.tool->step;
+  if (r.base) return r.base->step;
+  if (r.cable) return r.cable->step;
+  return r.telemetry ? r.telemetry->step : -1;
+}
+double time_of(const io::PartialRecord& r) {
+  if (r.tool) return r.tool->t_s;
+  if (r.base) return r.base->t_s;
+  if (r.cable) return r.cable->t_s;
+  return r.telemetry ? r.telemetry->t_s : 0.0;
+}
+std::uint64_t ns_of(double t_s) {
+  return t_s > 0.0 && std::isfinite(t_s) ? static_cast<std::uint64_t>(std::llround(t_s * 1e9)) : 0;
+}
+
+void check(const LiveServerOptions& o) {
+  if (!(o.rate_hz > 0.0 && o.rate_hz <= 1000.0))
+    throw std::invalid_argument("--live-rate-hz = " + std::to_string(o.rate_hz) + ": must be in (0, 1000]");
+  if (!(o.control_period_s > 0.0 && std::isfinite(o.control_period_s)))
+    throw std::invalid_argument("live server: control period must be > 0");
+  if (o.port < 0 || o.port > 65535) throw std::invalid_argument("--live-port = " + std::to_string(o.port) + ": must be 0..65535");
+}
+
+}  // namespace
+
+struct LiveServer::Impl {
+  Impl(LiveServerOptions o, Submit s, spdlog::logger& l)
+      : hub(std::move(o), std::move(s), l),
+        files(hub.opts.web_dir),
+        ring(kHandoffSteps),
+        stride(offer_stride(hub.opts.rate_hz, hub.opts.control_period_s)),
+        // Two ticks per message period: a step offered at the rate finds a tick before the next one comes.
+        tick_period(std::chrono::microseconds(std::max<long long>(
+            1000, std::llround(0.5e6 / hub.opts.rate_hz)))),
+        acceptor(io),
+        tick(io) {
+    for (std::size_t i = 0; i <= io::live::channels().size(); ++i) buckets.emplace_back(hub.opts.rate_hz, 2.0);
+  }
+
+  void start_accept() {
+    acceptor.async_accept([this](boost::system::error_code ec, tcp::socket s) {
+      if (hub.stopping) return;
+      if (!ec) {
+        if (hub.http_open >= 64) {
+          ++hub.counters.clients_refused;  // too many connections at once: closed unanswered
+        } else {
+          std::make_shared<detail::HttpSession>(std::move(s), hub, files)->run();
+        }
+      }
+      start_accept();
+    });
+  }
+
+  void arm_tick() {
+    tick.expires_after(tick_period);
+    tick.async_wait([this](boost::system::error_code ec) {
+      if (ec || hub.stopping) return;
+      on_tick();
+      arm_tick();
+    });
+  }
+
+  template <class F>
+  void for_each_session(F&& f) {
+    for (const auto& w : hub.sessions)
+      if (auto s = w.lock()) f(*s);
+  }
+
+  void broadcast(const io::live::Message& m) {
+    std::shared_ptr<const std::string> payload;
+    for_each_session([&](detail::WsSession& s) {
+      std::uint32_t sub = 0;
+      if (!s.subscription(m.channel, &sub)) return;
+      if (!payload) payload = std::make_shared<const std::string>(m.json);
+      s.send_message(sub, m.t_ns, payload);
+      ++hub.counters.messages_sent;
+    });
+  }
+
+  void deliver_outbox() {
+    hub.outbox->drain(items);
+    for (auto& item : items) {
+      if (const auto* n = std::get_if<detail::Note>(&item)) {
+        for_each_session([&](detail::WsSession& s) {
+          if (n->client == 0 || s.id() == n->client) s.send_status(n->level, n->text);
+        });
+        continue;
+      }
+      const auto& e = std::get<io::live::Event>(item);
+      try {
+        broadcast(io::live::encode_event(e));
+        ++hub.counters.events_sent;
+      } catch (const std::exception& ex) {
+        hub.log.warn("live server: event not sent: {}", ex.what());
+      }
+      if (e.kind == "alarm" || e.kind == "alarm_cleared") {
+        const Level level = e.kind == "alarm" ? Level::kError : Level::kInfo;
+        for_each_session([&](detail::WsSession& s) { s.send_status(level, e.text); });
+      }
+    }
+    items.clear();
+  }
+
+  void on_tick() {
+    hub.open_sessions();  // forget the closed ones
+    deliver_outbox();
+    // The newest step handed over since the last tick is streamed; the older ones are decimated.
+    bool got = false;
+    while (ring.try_pop(scratch)) {
+      if (got) ++hub.counters.steps_decimated;
+      std::swap(newest, scratch);
+      got = true;
+    }
+    const double now = detail::now_s();
+    if (got && !hub.sessions.empty()) {
+      msgs.clear();
+      io::live::encode_step(newest, msgs);
+      ++hub.counters.steps_streamed;
+      for (const io::live::Message& m : msgs) {
+        if (m.channel < buckets.size() && buckets[m.channel].take(now)) broadcast(m);
+        else ++hub.counters.messages_decimated;
+      }
+    } else if (got) {
+      ++hub.counters.steps_decimated;
+    }
+    if (have_time.load(std::memory_order_acquire)) {
+      const std::uint64_t t = newest_t_ns.load(std::memory_order_relaxed);
+      if (t != last_time_sent) {
+        last_time_sent = t;
+        for_each_session([&](detail::WsSession& s) { s.send_time(t); });
+      }
+    }
+  }
+
+  /// On the server's thread: stop accepting, close every session, end the thread once they are closed (or
+  /// after the grace period).
+  void shut_down() {
+    deliver_outbox();  // the last notices ("run complete")
+    hub.stopping = true;
+    boost::system::error_code ec;
+    acceptor.close(ec);
+    tick.cancel();
+    for_each_session([](detail::WsSession& s) { s.close(); });
+    deadline = std::chrono::steady_clock::now() + kCloseGrace;
+    wait_closed();
+  }
+  void wait_closed() {
+    if (hub.open_sessions() == 0 || std::chrono::steady_clock::now() >= deadline) {
+      io.stop();
+      return;
+    }
+    tick.expires_after(std::chrono::milliseconds(10));
+    tick.async_wait([this](boost::system::error_code) { wait_closed(); });
+  }
+
+  detail::Hub hub;
+  detail::WebFiles files;
+  SpscRing<io::PartialRecord> ring;
+  const std::int64_t stride;
+  const std::chrono::microseconds tick_period;
+  std::atomic<std::uint64_t> newest_t_ns{0};
+  std::atomic<bool> have_time{false};
+  // The server's thread only:
+  std::vector<TokenBucket> buckets;  // by channel id
+  io::PartialRecord scratch, newest;
+  std::vector<io::live::Message> msgs;
+  std::deque<detail::Outbox::Item> items;
+  std::uint64_t last_time_sent{~std::uint64_t{0}};
+  std::chrono::steady_clock::time_point deadline;
+  // Last: destroyed first, with the sessions its handlers own, while the hub they refer to is still there.
+  asio::io_context io;
+  tcp::acceptor acceptor;
+  asio::steady_timer tick;
+  std::thread thread;
+};
+
+LiveServer::LiveServer(LiveServerOptions opts, Submit submit, spdlog::logger& log) {
+  check(opts);
+  impl_ = std::make_unique<Impl>(std::move(opts), std::move(submit), log);
+  Impl& m = *impl_;
+  const std::string where = m.hub.opts.bind + ":" + std::to_string(m.hub.opts.port);
+  boost::system::error_code ec;
+  const asio::ip::address addr = asio::ip::make_address(m.hub.opts.bind, ec);
+  if (ec) throw std::invalid_argument("--live-bind = '" + m.hub.opts.bind + "': not an IP address");
+  const tcp::endpoint ep(addr, static_cast<unsigned short>(m.hub.opts.port));
+  m.acceptor.open(ep.protocol(), ec);
+  if (!ec) m.acceptor.set_option(asio::socket_base::reuse_address(true), ec);
+  if (!ec) m.acceptor.bind(ep, ec);
+  if (!ec) m.acceptor.listen(asio::socket_base::max_listen_connections, ec);
+  if (ec) throw std::runtime_error("cannot listen on " + where + ": " + ec.message());
+  ServerInfo info{"tandem-ground-station", m.hub.opts.metadata, ""};
+  info.metadata["rate_hz"] = std::to_string(m.hub.opts.rate_hz);
+  info.session_id = std::to_string(std::chrono::system_clock::now().time_since_epoch().count()) + "-" +
+                    std::to_string(::getpid());
+  m.hub.server_info = server_info_json(info);
+  m.hub.advertise = advertise_json(io::live::channels());
+  if (!m.files.missing().empty()) log.warn("live server: {}", m.files.missing());
+  m.start_accept();
+  m.arm_tick();
+  m.thread = std::thread([&m] {
+    for (;;) {
+      try {
+        m.io.run();
+        return;
+      } catch (const std::exception& e) {
+        m.hub.log.error("live server: {}", e.what());  // one handler failed; the others go on
+      }
+    }
+  });
+}
+
+LiveServer::~LiveServer() {
+  asio::post(impl_->io, [m = impl_.get()] { m->shut_down(); });
+  impl_->thread.join();
+}
+
+int LiveServer::port() const { return impl_->acceptor.local_endpoint().port(); }
+
+void LiveServer::offer(const io::PartialRecord& r) {
+  Impl& m = *impl_;
+  const std::int64_t step = step_of(r);
+  if (step < 0) return;
+  m.newest_t_ns.store(ns_of(time_of(r)), std::memory_order_relaxed);
+  m.have_time.store(true, std::memory_order_release);
+  if (step % m.stride != 0) return;
+  ++m.hub.counters.steps_offered;
+  if (!m.ring.try_push(r)) ++m.hub.counters.steps_dropped_handoff;
+}
+
+void LiveServer::event(const io::live::Event& e) { impl_->hub.outbox->push(e); }
+
+void LiveServer::notice(int level, const std::string& text) {
+  impl_->hub.outbox->push(detail::Note{0, static_cast<Level>(std::clamp(level, 0, 2)), text});
+}
+
+nlohmann::json LiveServer::stats() const {
+  const detail::Hub& h = impl_->hub;
+  const detail::Counters& c = h.counters;
+  nlohmann::json clients = nlohmann::json::array();
+  {
+    std::lock_guard<std::mutex> lk(h.records_mu);
+    for (const auto& r : h.records)
+      clients.push_back({{"id", r->id}, {"peer", r->peer}, {"commands_allowed", r->authorized},
+                         {"frames_sent", r->frames_sent.load()}, {"frames_dropped", r->frames_dropped.load()},
+                         {"commands", r->commands.load()}});
+  }
+  return {{"bind", h.opts.bind}, {"port", port()}, {"rate_hz", h.opts.rate_hz}, {"offer_stride_steps", impl_->stride},
+          {"clients_connected", c.clients_connected.load()}, {"clients_refused", c.clients_refused.load()},
+          {"steps_offered", c.steps_offered.load()}, {"steps_dropped_handoff", c.steps_dropped_handoff.load()},
+          {"steps_streamed", c.steps_streamed.load()}, {"steps_decimated", c.steps_decimated.load()},
+          {"messages_sent", c.messages_sent.load()}, {"messages_decimated", c.messages_decimated.load()},
+          {"events_sent", c.events_sent.load()},
+          {"frames_dropped_slow_clients", c.frames_dropped_slow_client.load()}, {"bytes_queued", c.bytes_queued.load()},
+          {"malformed_messages", c.malformed.load()}, {"unknown_ops", c.unknown_ops.load()},
+          {"oversized_messages", c.oversized.load()}, {"rate_limited_messages", c.rate_limited.load()},
+          {"commands_received", c.commands_received.load()}, {"commands_unauthorized", c.commands_unauthorized.load()},
+          {"commands_rate_limited", c.commands_rate_limited.load()}, {"http_requests", c.http_requests.load()},
+          {"http_not_found", c.http_not_found.load()}, {"outbox_dropped", h.outbox->dropped()},
+          {"clients", clients}};
+}
+
+}  // namespace tandem::live

@@ -1,0 +1,265 @@
+#include "tandem/live/protocol.hpp"
+
+#include <cctype>
+#include <limits>
+
+#include <nlohmann/json.hpp>
+
+namespace tandem::live {
+
+using nlohmann::json;
+
+namespace {
+
+constexpr std::size_t kMaxQuotedOp = 40;
+
+std::string bounded(std::string_view s) {
+  std::string out(s.substr(0, kMaxQuotedOp));
+  for (char& c : out)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
+  if (s.size() > kMaxQuotedOp) out += "...";
+  return out;
+}
+
+/// An unsigned 32-bit integer field of a JSON object, or a reason.
+bool u32_field(const json& o, const char* key, const std::string& where, std::uint32_t* out, std::string* why) {
+  const auto it = o.find(key);
+  if (it == o.end()) {
+    *why = where + "." + key + ": missing";
+    return false;
+  }
+  if (!it->is_number_integer() && !it->is_number_unsigned()) {
+    *why = where + "." + key + ": must be an integer";
+    return false;
+  }
+  if (it->is_number_unsigned() ? it->get<std::uint64_t>() > std::numeric_limits<std::uint32_t>::max()
+                               : (it->get<std::int64_t>() < 0 ||
+                                  it->get<std::int64_t>() > std::numeric_limits<std::uint32_t>::max())) {
+    *why = where + "." + key + ": must be in 0..4294967295";
+    return false;
+  }
+  *out = static_cast<std::uint32_t>(it->get<std::uint64_t>());
+  return true;
+}
+
+bool string_field(const json& o, const char* key, const std::string& where, std::string* out, std::string* why) {
+  const auto it = o.find(key);
+  if (it == o.end() || !it->is_string()) {
+    *why = where + "." + key + ": must be a string";
+    return false;
+  }
+  *out = it->get<std::string>();
+  return true;
+}
+
+/// The array o[key], or a reason.
+const json* array_field(const json& o, const char* key, std::string* why) {
+  const auto it = o.find(key);
+  if (it == o.end() || !it->is_array()) {
+    *why = std::string(key) + ": must be an array";
+    return nullptr;
+  }
+  return &*it;
+}
+
+bool u32_array(const json& o, const char* key, std::vector<std::uint32_t>* out, std::string* why) {
+  const json* a = array_field(o, key, why);
+  if (!a) return false;
+  for (std::size_t i = 0; i < a->size(); ++i) {
+    const json& v = (*a)[i];
+    const bool ok = v.is_number_unsigned() ? v.get<std::uint64_t>() <= std::numeric_limits<std::uint32_t>::max()
+                    : v.is_number_integer()
+                        ? v.get<std::int64_t>() >= 0 && v.get<std::int64_t>() <= std::numeric_limits<std::uint32_t>::max()
+                        : false;
+    if (!ok) {
+      *why = std::string(key) + "[" + std::to_string(i) + "]: must be an integer in 0..4294967295";
+      return false;
+    }
+    out->push_back(static_cast<std::uint32_t>(v.get<std::uint64_t>()));
+  }
+  return true;
+}
+
+template <std::size_t N>
+void put_le(std::array<std::uint8_t, N>& a, std::size_t at, std::uint64_t v, int bytes) {
+  for (int i = 0; i < bytes; ++i) a[at + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(v >> (8 * i));
+}
+
+}  // namespace
+
+std::string server_info_json(const ServerInfo& info) {
+  json j = {{"op", "serverInfo"},
+            {"name", info.name},
+            {"capabilities", {"clientPublish", "time"}},
+            {"supportedEncodings", {"json"}},
+            {"metadata", info.metadata},
+            {"sessionId", info.session_id}};
+  return j.dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
+std::string advertise_json(const std::vector<io::live::Channel>& channels) {
+  json list = json::array();
+  for (const auto& c : channels)
+    list.push_back({{"id", c.id},
+                    {"topic", c.topic},
+                    {"encoding", "json"},
+                    {"schemaName", c.schema_name},
+                    {"schema", c.schema},
+                    {"schemaEncoding", "jsonschema"}});
+  return json{{"op", "advertise"}, {"channels", list}}.dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
+std::string status_json(Level level, const std::string& message) {
+  return json{{"op", "status"}, {"level", static_cast<int>(level)}, {"message", message}}.dump(
+      -1, ' ', false, json::error_handler_t::replace);
+}
+
+MessageHeader message_header(std::uint32_t subscription_id, std::uint64_t timestamp_ns) {
+  MessageHeader h{};
+  h[0] = 0x01;
+  put_le(h, 1, subscription_id, 4);
+  put_le(h, 5, timestamp_ns, 8);
+  return h;
+}
+
+TimeFrame time_frame(std::uint64_t timestamp_ns) {
+  TimeFrame f{};
+  f[0] = 0x02;
+  put_le(f, 1, timestamp_ns, 8);
+  return f;
+}
+
+ClientText parse_client_text(std::string_view text) {
+  const json j = json::parse(text.begin(), text.end(), nullptr, false);
+  if (j.is_discarded()) return Malformed{"not JSON"};
+  if (!j.is_object()) return Malformed{"not a JSON object"};
+  const auto op_it = j.find("op");
+  if (op_it == j.end() || !op_it->is_string()) return Malformed{"no \"op\" string"};
+  const std::string op = op_it->get<std::string>();
+  std::string why;
+  if (op == "subscribe") {
+    const json* a = array_field(j, "subscriptions", &why);
+    if (!a) return Malformed{"subscribe: " + why};
+    Subscribe s;
+    for (std::size_t i = 0; i < a->size(); ++i) {
+      const json& e = (*a)[i];
+      const std::string where = "subscribe: subscriptions[" + std::to_string(i) + "]";
+      if (!e.is_object()) return Malformed{where + ": must be an object"};
+      Subscription sub{};
+      if (!u32_field(e, "id", where, &sub.id, &why) || !u32_field(e, "channelId", where, &sub.channel_id, &why))
+        return Malformed{why};
+      s.subscriptions.push_back(sub);
+    }
+    return s;
+  }
+  if (op == "unsubscribe") {
+    Unsubscribe u;
+    if (!u32_array(j, "subscriptionIds", &u.subscription_ids, &why)) return Malformed{"unsubscribe: " + why};
+    return u;
+  }
+  if (op == "advertise") {
+    const json* a = array_field(j, "channels", &why);
+    if (!a) return Malformed{"advertise: " + why};
+    ClientAdvertise adv;
+    for (std::size_t i = 0; i < a->size(); ++i) {
+      const json& e = (*a)[i];
+      const std::string where = "advertise: channels[" + std::to_string(i) + "]";
+      if (!e.is_object()) return Malformed{where + ": must be an object"};
+      ClientChannel c{};
+      if (!u32_field(e, "id", where, &c.id, &why) || !string_field(e, "topic", where, &c.topic, &why) ||
+          !string_field(e, "encoding", where, &c.encoding, &why))
+        return Malformed{why};
+      // schemaName is optional here: a JSON /command needs no schema.
+      if (const auto sn = e.find("schemaName"); sn != e.end() && sn->is_string()) c.schema_name = sn->get<std::string>();
+      adv.channels.push_back(std::move(c));
+    }
+    return adv;
+  }
+  if (op == "unadvertise") {
+    ClientUnadvertise u;
+    if (!u32_array(j, "channelIds", &u.channel_ids, &why)) return Malformed{"unadvertise: " + why};
+    return u;
+  }
+  return UnknownOp{bounded(op)};
+}
+
+ClientBinary parse_client_binary(std::string_view bytes) {
+  if (bytes.empty()) return Malformed{"empty binary message"};
+  const auto op = static_cast<std::uint8_t>(bytes[0]);
+  if (op != 0x01) {
+    static const char* hex = "0123456789abcdef";
+    return UnknownOp{std::string("binary opcode 0x") + hex[op >> 4] + hex[op & 0xF]};
+  }
+  if (bytes.size() < 5) return Malformed{"client message data of " + std::to_string(bytes.size()) + " bytes: at least 5"};
+  std::uint32_t id = 0;
+  for (int i = 0; i < 4; ++i) id |= static_cast<std::uint32_t>(static_cast<std::uint8_t>(bytes[1 + i])) << (8 * i);
+  return ClientMessage{id, bytes.substr(5)};
+}
+
+std::variant<std::string, Malformed> command_line_of(std::string_view payload) {
+  const json j = json::parse(payload.begin(), payload.end(), nullptr, false);
+  if (j.is_discarded()) return Malformed{"/command message is not JSON; expected {\"command\": \"LINE\"}"};
+  if (!j.is_object()) return Malformed{"/command message is not a JSON object; expected {\"command\": \"LINE\"}"};
+  const auto it = j.find("command");
+  if (it == j.end() || !it->is_string())
+    return Malformed{"/command message has no \"command\" string; expected {\"command\": \"LINE\"}"};
+  return it->get<std::string>();
+}
+
+Level reply_level(const std::string& reply) {
+  if (reply.rfind("error:", 0) == 0) return Level::kError;
+  if (reply.rfind("ack ", 0) == 0 && reply.find(": refused by ") != std::string::npos) return Level::kError;
+  return Level::kInfo;
+}
+
+std::string query_value(std::string_view target, std::string_view key) {
+  const auto q = target.find('?');
+  if (q == std::string_view::npos) return "";
+  std::string_view rest = target.substr(q + 1);
+  while (!rest.empty()) {
+    const auto amp = rest.find('&');
+    const std::string_view pair = rest.substr(0, amp);
+    rest = amp == std::string_view::npos ? std::string_view{} : rest.substr(amp + 1);
+    const auto eq = pair.find('=');
+    if (pair.substr(0, eq) != key) continue;
+    if (eq == std::string_view::npos) return "";
+    std::string out;
+    const std::string_view v = pair.substr(eq + 1);
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      if (v[i] == '%' && i + 2 < v.size() && std::isxdigit(static_cast<unsigned char>(v[i + 1])) &&
+          std::isxdigit(static_cast<unsigned char>(v[i + 2]))) {
+        out += static_cast<char>(std::stoi(std::string(v.substr(i + 1, 2)), nullptr, 16));
+        i += 2;
+      } else {
+        out += v[i] == '+' ? ' ' : v[i];
+      }
+    }
+    return out;
+  }
+  return "";
+}
+
+bool offers_subprotocol(std::string_view offered) {
+  while (!offered.empty()) {
+    const auto comma = offered.find(',');
+    std::string_view item = offered.substr(0, comma);
+    offered = comma == std::string_view::npos ? std::string_view{} : offered.substr(comma + 1);
+    while (!item.empty() && (item.front() == ' ' || item.front() == '\t')) item.remove_prefix(1);
+    while (!item.empty() && (item.back() == ' ' || item.back() == '\t')) item.remove_suffix(1);
+    if (item == kSubprotocol) return true;
+  }
+  return false;
+}
+
+bool same_secret(std::string_view a, std::string_view b) {
+  unsigned diff = a.size() == b.size() ? 0u : 1u;
+  const std::size_t n = std::max(a.size(), b.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    const unsigned char x = i < a.size() ? static_cast<unsigned char>(a[i]) : 0;
+    const unsigned char y = i < b.size() ? static_cast<unsigned char>(b[i]) : 0;
+    diff |= static_cast<unsigned>(x ^ y);
+  }
+  return diff == 0;
+}
+
+}  // namespace tandem::live
