@@ -2,6 +2,7 @@
 # Runs a scenario across the four Tandem participants on this host (shared memory transport):
 #   deploy/launch.sh SCENARIO [--mode lockstep|realtime] [--domain N] [--out DIR] [--controller sf|ehgo]
 #                    [--command-port N] [--commands FILE] [--peer-timeout-s S] [--join-timeout-s S] [--no-pin] [--overwrite]
+#                    [--live-port N (default 8765, 0 = off)] [--live-bind ADDR] [--live-rate-hz R] [--live-token-file F]
 # Starts tandem-cable-sim, tandem-base-uav, tandem-tool-uav and tandem-ground-station, waits for the
 # ground station, then stops the others (SIGTERM; SIGKILL after 10 s) and exits with the ground station's status.
 # A participant that fails (exits non-zero) while the ground station runs is reported at once with its name,
@@ -11,7 +12,9 @@
 # However they ended, the shared-memory files (/dev/shm) of this launch's participants are removed once no
 # live process holds them; files of other participants are never touched.
 # Every process logs into the run folder (DIR/logs/<name>.log). Binaries: $TANDEM_BIN_DIR (default
-# build/bin next to this repository). The ground station reads commands from this terminal.
+# build/bin next to this repository). The ground station reads commands from this terminal, and serves the run
+# live on http://127.0.0.1:8765/ (its page) and ws://127.0.0.1:8765 (Foxglove); a port already taken is
+# reported and the run goes on without it.
 # Lockstep with two CPUs or more: the three stepping participants share the last CPU and the ground station
 # gets the others (--no-pin: no placement). The lockstep exchange is sequential, and a hand-off between
 # processes on one CPU costs far less than a cross-CPU wake-up (docs/ARCHITECTURE.md, "Placement and scheduling"). In real
@@ -22,13 +25,13 @@ set -u
 trap '' PIPE
 say() { { echo "$@"; } 2>/dev/null; }
 
-usage() { sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,17p' "$0" | sed 's/^# \{0,1\}//'; }
 
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 repo=$(cd "$here/.." && pwd)
 bin=${TANDEM_BIN_DIR:-$repo/build/bin}
 
-scenario="" mode=lockstep domain=17 out="" controller="" gs_extra=() common_extra=() pin=1 overwrite=0
+scenario="" mode=lockstep domain=17 out="" controller="" gs_extra=() common_extra=() pin=1 overwrite=0 live_port=8765
 while [ $# -gt 0 ]; do
   case "$1" in
     -h|--help) usage; exit 0 ;;
@@ -37,6 +40,8 @@ while [ $# -gt 0 ]; do
     --out) out=${2:?--out needs a value}; shift 2 ;;
     --controller) controller=${2:?--controller needs a value}; shift 2 ;;
     --command-port|--commands) gs_extra+=("$1" "${2:?$1 needs a value}"); shift 2 ;;
+    --live-port) live_port=${2:?--live-port needs a value}; shift 2 ;;
+    --live-bind|--live-rate-hz|--live-token-file) gs_extra+=("$1" "${2:?$1 needs a value}"); shift 2 ;;
     --peer-timeout-s|--join-timeout-s) common_extra+=("$1" "${2:?$1 needs a value}"); shift 2 ;;
     --no-pin) pin=0; shift ;;
     --overwrite) overwrite=1; gs_extra+=(--overwrite); shift ;;
@@ -45,6 +50,7 @@ while [ $# -gt 0 ]; do
   esac
 done
 [ -n "$scenario" ] || { echo "launch.sh: no scenario given" >&2; usage >&2; exit 2; }
+gs_extra+=(--live-port "$live_port")
 [ -f "$scenario" ] || { echo "launch.sh: scenario '$scenario' not found" >&2; exit 2; }
 case "$mode" in lockstep|realtime) ;; *) echo "launch.sh: --mode must be lockstep or realtime" >&2; exit 2 ;; esac
 for b in tandem-ground-station tandem-base-uav tandem-tool-uav tandem-cable-sim; do

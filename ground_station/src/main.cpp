@@ -72,6 +72,7 @@ std::unique_ptr<tandem::live::LiveServer> start_live_server(const tandem::ground
   lo.rate_hz = o.rate_hz;
   lo.control_period_s = scenario.control_period_s;
   lo.token = o.token;
+  lo.desired_path = tandem::io::live::planned_path(scenario);
   lo.web_dir = o.web_dir.empty() ? tandem::ground_station::default_web_dir() : std::filesystem::path(o.web_dir);
   lo.metadata = {{"scenario", scenario.name},
                  {"steps", std::to_string(scenario.steps())},

@@ -152,10 +152,9 @@ void HttpSession::upgrade(Request req) {
   std::string given = query_value(sv(req.target()), "token");
   const std::string_view auth = sv(req[http::field::authorization]);
   if (given.empty() && auth.substr(0, 7) == "Bearer ") given = std::string(auth.substr(7));
-  const std::string& token = hub_.opts.token;
-  if (!given.empty() && (token.empty() || !same_secret(given, token))) return refuse(401, "wrong token");
-  const bool authorized = loopback_ || (!token.empty() && !given.empty());
-  auto record = hub_.new_record(peer_, authorized);
+  const Admission a = admit(loopback_, hub_.opts.token, given);
+  if (!a.connect) return refuse(401, "wrong token");
+  auto record = hub_.new_record(peer_, a.command);
   std::make_shared<WsSession>(std::move(stream_), hub_, std::move(record))->run(std::move(req));
 }
 

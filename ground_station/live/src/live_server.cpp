@@ -42,9 +42,6 @@ double time_of(const io::PartialRecord& r) {
   if (r.cable) return r.cable->t_s;
   return r.telemetry ? r.telemetry->t_s : 0.0;
 }
-std::uint64_t ns_of(double t_s) {
-  return t_s > 0.0 && std::isfinite(t_s) ? static_cast<std::uint64_t>(std::llround(t_s * 1e9)) : 0;
-}
 
 void check(const LiveServerOptions& o) {
   if (!(o.rate_hz > 0.0 && o.rate_hz <= 1000.0))
@@ -147,7 +144,7 @@ struct LiveServer::Impl {
     const double now = detail::now_s();
     if (got && !hub.sessions.empty()) {
       msgs.clear();
-      io::live::encode_step(newest, msgs);
+      io::live::encode_step(newest, msgs, hub.opts.desired_path.empty() ? nullptr : &hub.opts.desired_path);
       ++hub.counters.steps_streamed;
       for (const io::live::Message& m : msgs) {
         if (m.channel < buckets.size() && buckets[m.channel].take(now)) broadcast(m);
@@ -168,7 +165,7 @@ struct LiveServer::Impl {
   /// On the server's thread: stop accepting, close every session, end the thread once they are closed (or
   /// after the grace period).
   void shut_down() {
-    deliver_outbox();  // the last notices ("run complete")
+    on_tick();  // the last steps, time and notices ("run complete")
     hub.stopping = true;
     boost::system::error_code ec;
     acceptor.close(ec);
@@ -191,6 +188,7 @@ struct LiveServer::Impl {
   SpscRing<io::PartialRecord> ring;
   const std::int64_t stride;
   const std::chrono::microseconds tick_period;
+  int port{0};
   std::atomic<std::uint64_t> newest_t_ns{0};
   std::atomic<bool> have_time{false};
   // The server's thread only:
@@ -221,6 +219,7 @@ LiveServer::LiveServer(LiveServerOptions opts, Submit submit, spdlog::logger& lo
   if (!ec) m.acceptor.bind(ep, ec);
   if (!ec) m.acceptor.listen(asio::socket_base::max_listen_connections, ec);
   if (ec) throw std::runtime_error("cannot listen on " + where + ": " + ec.message());
+  m.port = m.acceptor.local_endpoint().port();
   ServerInfo info{"tandem-ground-station", m.hub.opts.metadata, ""};
   info.metadata["rate_hz"] = std::to_string(m.hub.opts.rate_hz);
   info.session_id = std::to_string(std::chrono::system_clock::now().time_since_epoch().count()) + "-" +
@@ -247,13 +246,13 @@ LiveServer::~LiveServer() {
   impl_->thread.join();
 }
 
-int LiveServer::port() const { return impl_->acceptor.local_endpoint().port(); }
+int LiveServer::port() const { return impl_->port; }
 
 void LiveServer::offer(const io::PartialRecord& r) {
   Impl& m = *impl_;
   const std::int64_t step = step_of(r);
   if (step < 0) return;
-  m.newest_t_ns.store(ns_of(time_of(r)), std::memory_order_relaxed);
+  m.newest_t_ns.store(io::live::t_ns_of(time_of(r)), std::memory_order_relaxed);
   m.have_time.store(true, std::memory_order_release);
   if (step % m.stride != 0) return;
   ++m.hub.counters.steps_offered;

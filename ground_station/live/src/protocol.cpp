@@ -262,4 +262,12 @@ bool same_secret(std::string_view a, std::string_view b) {
   return diff == 0;
 }
 
+Admission admit(bool loopback, std::string_view server_token, std::string_view given_token) {
+  if (!given_token.empty()) {
+    const bool right = !server_token.empty() && same_secret(given_token, server_token);
+    return {right, right};
+  }
+  return {true, loopback};
+}
+
 }  // namespace tandem::live

@@ -21,7 +21,6 @@
 #include <nlohmann/json.hpp>
 #include <spdlog/logger.h>
 
-#include "tandem/core/types.hpp"
 #include "tandem/io/live_channels.hpp"
 #include "tandem/io/recorder.hpp"
 
@@ -36,7 +35,7 @@ struct LiveServerOptions {
   std::string token;
   std::filesystem::path web_dir;   ///< the page's files; empty or missing: the page answers 404 with why
   std::map<std::string, std::string> metadata;  ///< serverInfo metadata (scenario, steps, ...)
-  std::vector<core::Vec2> desired_path;  ///< drawn in the scene (io::live::planned_path)
+  io::live::Path desired_path;     ///< drawn in the scene (io::live::planned_path)
   std::size_t max_clients{16};     ///< WebSocket clients at once; more are refused (HTTP 503)
   std::size_t max_message_bytes{64 * 1024};  ///< longest message read from a client; longer ones close it (1009)
 };

@@ -104,4 +104,13 @@ bool offers_subprotocol(std::string_view offered);
 /// Equal strings, compared in time independent of where they differ (the token).
 bool same_secret(std::string_view a, std::string_view b);
 
+/// Who may connect and who may command: a client that gives a token must give the right one (else it is
+/// refused, so that a typo is seen at once); a client on loopback, or with the right token, may command; any
+/// other client may watch only.
+struct Admission {
+  bool connect{false};
+  bool command{false};
+};
+Admission admit(bool loopback, std::string_view server_token, std::string_view given_token);
+
 }  // namespace tandem::live

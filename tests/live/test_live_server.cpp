@@ -1,0 +1,403 @@
+// The live server in-process, on a port of its own choosing, with Boost.Beast clients: the handshake, what a
+// client is sent, subscriptions, commands and their answers, bad input, the page over HTTP, and a stuck client
+// that loses frames while another one gets all of its own. No DDS: the commands go to a recording Submit.
+#include <gtest/gtest.h>
+
+#include <sys/socket.h>
+#include <sys/time.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <thread>
+
+#include <boost/asio/connect.hpp>
+#include <boost/asio/ip/tcp.hpp>
+#include <boost/beast/core.hpp>
+#include <boost/beast/http.hpp>
+#include <boost/beast/websocket.hpp>
+#include <nlohmann/json.hpp>
+#include <spdlog/sinks/null_sink.h>
+#include <spdlog/spdlog.h>
+
+#include "tandem/live/live_server.hpp"
+
+namespace {
+
+namespace asio = boost::asio;
+namespace beast = boost::beast;
+namespace http = beast::http;
+namespace websocket = beast::websocket;
+using tcp = asio::ip::tcp;
+using nlohmann::json;
+namespace tl = tandem::live;
+namespace io = tandem::io;
+
+spdlog::logger& quiet_log() {
+  static auto log = std::make_shared<spdlog::logger>("live-test", std::make_shared<spdlog::sinks::null_sink_mt>());
+  return *log;
+}
+
+io::PartialRecord record(std::int64_t k, double dt, int nodes) {
+  io::PartialRecord r;
+  const double t = static_cast<double>(k) * dt;
+  tandem::core::VehicleSample tool{k, t, tandem::core::VehicleId::kTool, {5.0, 1.0}, {0.1, 0.0}, 0.01, 0.0};
+  tandem::core::VehicleSample base{k, t, tandem::core::VehicleId::kBase, {0.0, 5.0}, {0.0, 0.0}, 0.0, 0.0};
+  tandem::core::CableSample cable;
+  cable.step = k;
+  cable.t_s = t;
+  cable.force_on_base_n = {1.0, -2.0};
+  cable.force_on_tool_n = {-1.0, 3.0};
+  for (int i = 0; i <= nodes; ++i) cable.nodes_m.emplace_back(5.0 * i / nodes, 5.0 - 4.0 * i / nodes);
+  tandem::core::ToolTelemetry tel;
+  tel.step = k;
+  tel.t_s = t;
+  tel.p_desired_m = {5.0, 1.1};
+  r.tool = tool;
+  r.base = base;
+  r.cable = cable;
+  r.telemetry = tel;
+  return r;
+}
+
+/// A synchronous Foxglove client (reads time out after 10 s: a missing frame fails the test, never hangs it).
+struct Client {
+  asio::io_context io;
+  websocket::stream<tcp::socket> ws{io};
+  explicit Client(int port, const std::string& target = "/", int rcvbuf = 0) {
+    tcp::resolver r(io);
+    if (rcvbuf > 0) {
+      ws.next_layer().open(tcp::v4());
+      ws.next_layer().set_option(asio::socket_base::receive_buffer_size(rcvbuf));
+    }
+    asio::connect(ws.next_layer(), r.resolve("127.0.0.1", std::to_string(port)));
+    timeval tv{10, 0};
+    setsockopt(ws.next_layer().native_handle(), SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+    ws.set_option(websocket::stream_base::decorator(
+        [](websocket::request_type& req) { req.set(http::field::sec_websocket_protocol, "foxglove.websocket.v1"); }));
+    ws.read_message_max(16 * 1024 * 1024);
+    ws.handshake("127.0.0.1:" + std::to_string(port), target);
+  }
+  std::pair<bool, std::string> read() {
+    beast::flat_buffer b;
+    ws.read(b);
+    return {ws.got_text(), beast::buffers_to_string(b.data())};
+  }
+  /// The next text message whose op is `op` (binary frames and other ops skipped).
+  json next(const std::string& op) {
+    for (;;) {
+      auto [text, data] = read();
+      if (!text) continue;
+      json j = json::parse(data);
+      if (j["op"] == op) return j;
+    }
+  }
+  void send(const json& j) {
+    ws.text(true);
+    ws.write(asio::buffer(j.dump()));
+  }
+  void send_binary(const std::string& bytes) {
+    ws.binary(true);
+    ws.write(asio::buffer(bytes));
+  }
+  void subscribe_all(const json& advertise) {
+    json subs = json::array();
+    for (const auto& c : advertise["channels"]) subs.push_back({{"id", c["id"].get<int>() + 100}, {"channelId", c["id"]}});
+    send({{"op", "subscribe"}, {"subscriptions", subs}});
+  }
+  void publish_command(const std::string& payload) {
+    send({{"op", "advertise"}, {"channels", {{{"id", 1}, {"topic", "/command"}, {"encoding", "json"}, {"schemaName", "c"}}}}});
+    send_binary(std::string("\x01\x01\x00\x00\x00", 5) + payload);
+  }
+};
+
+std::uint32_t u32(const std::string& b, std::size_t at) {
+  std::uint32_t v = 0;
+  for (int i = 0; i < 4; ++i) v |= static_cast<std::uint32_t>(static_cast<unsigned char>(b[at + i])) << (8 * i);
+  return v;
+}
+std::uint64_t u64(const std::string& b, std::size_t at) {
+  std::uint64_t v = 0;
+  for (int i = 0; i < 8; ++i) v |= static_cast<std::uint64_t>(static_cast<unsigned char>(b[at + i])) << (8 * i);
+  return v;
+}
+
+struct Commands {
+  std::mutex mu;
+  std::vector<std::string> lines;
+  tl::Submit submit() {
+    return [this](const std::string& line, const std::function<void(const std::string&)>& reply) {
+      {
+        std::lock_guard<std::mutex> lk(mu);
+        lines.push_back(line);
+      }
+      // The station answers a refusal at once and an acceptance later, from another thread.
+      if (line.rfind("waypoint", 0) == 0) {
+        reply("command 1 sent to tandem-tool-uav: " + line);
+        std::thread([reply] { reply("ack 1: accepted by tandem-tool-uav at step 40"); }).detach();
+      } else {
+        reply("error: " + line + ": unknown command (try 'help')");
+      }
+    };
+  }
+};
+
+tl::LiveServerOptions options() {
+  tl::LiveServerOptions o;
+  o.port = 0;
+  o.control_period_s = 0.001;
+  o.metadata = {{"scenario", "test"}};
+  return o;
+}
+
+TEST(LiveServer, GreetsWithServerInfoAndAdvertisesEveryChannel) {
+  Commands cmds;
+  tl::LiveServer server(options(), cmds.submit(), quiet_log());
+  Client c(server.port());
+  EXPECT_EQ(c.ws.next_layer().is_open(), true);
+  auto [text, first] = c.read();
+  ASSERT_TRUE(text);
+  const json info = json::parse(first);
+  EXPECT_EQ(info["op"], "serverInfo");  // always first
+  EXPECT_EQ(info["capabilities"], json({"clientPublish", "time"}));
+  EXPECT_EQ(info["metadata"]["scenario"], "test");
+  const json adv = c.next("advertise");
+  ASSERT_EQ(adv["channels"].size(), io::live::channels().size());
+}
+
+TEST(LiveServer, StreamsSubscribedChannelsWithSimulationTimeAndTheSameJson) {
+  Commands cmds;
+  tl::LiveServer server(options(), cmds.submit(), quiet_log());
+  Client c(server.port());
+  c.next("serverInfo");
+  c.next("advertise");
+  const io::live::Channel* tool = io::live::find_channel("/tool/state");
+  ASSERT_NE(tool, nullptr);
+  c.send({{"op", "subscribe"}, {"subscriptions", {{{"id", 9}, {"channelId", tool->id}}}}});
+  // The subscription is taken before the next offer only once the server has read it: a status about a bad
+  // subscription on the same connection comes back after it, in order.
+  c.send({{"op", "subscribe"}, {"subscriptions", {{{"id", 10}, {"channelId", 999}}}}});
+  EXPECT_NE(c.next("status")["message"].get<std::string>().find("no channel 999"), std::string::npos);
+  const io::PartialRecord r = record(40, 0.001, 4);
+  server.offer(r);
+  std::vector<io::live::Message> want;
+  io::live::encode_step(r, want);
+  bool message = false, time = false;
+  while (!message || !time) {
+    auto [text, data] = c.read();
+    if (text) continue;
+    if (data[0] == 0x02) {
+      EXPECT_EQ(u64(data, 1), 40'000'000u);
+      time = true;
+    } else {
+      ASSERT_EQ(data[0], 0x01);
+      EXPECT_EQ(u32(data, 1), 9u);
+      EXPECT_EQ(u64(data, 5), 40'000'000u);
+      EXPECT_EQ(data.substr(13), want[tool->id - 1].json);  // encode_step gives the channels in id order
+      message = true;
+    }
+  }
+  const json s = server.stats();
+  EXPECT_EQ(s["steps_offered"], 1);
+  EXPECT_EQ(s["clients_connected"], 1);
+}
+
+TEST(LiveServer, OffersOnlyEveryStrideStep) {
+  Commands cmds;
+  tl::LiveServer server(options(), cmds.submit(), quiet_log());  // 50 Hz at 1 ms: every 20th step
+  for (int k = 0; k < 100; ++k) server.offer(record(k, 0.001, 2));
+  EXPECT_EQ(server.stats()["steps_offered"], 5);
+  EXPECT_EQ(server.stats()["offer_stride_steps"], 20);
+}
+
+TEST(LiveServer, CommandsGoToSubmitAndTheirAnswersComeBackAsStatus) {
+  Commands cmds;
+  tl::LiveServer server(options(), cmds.submit(), quiet_log());
+  Client c(server.port());
+  c.publish_command(R"({"command": "waypoint 7 2 5"})");
+  json s = c.next("status");
+  EXPECT_EQ(s["level"], 0);
+  EXPECT_EQ(s["message"], "command 1 sent to tandem-tool-uav: waypoint 7 2 5");
+  s = c.next("status");
+  EXPECT_EQ(s["message"], "ack 1: accepted by tandem-tool-uav at step 40");
+  c.publish_command(R"({"command": "fly away"})");
+  s = c.next("status");
+  EXPECT_EQ(s["level"], 2);
+  EXPECT_EQ(s["message"], "error: fly away: unknown command (try 'help')");
+  // Not a command object: refused by the server itself, never reaching the station.
+  c.publish_command("waypoint 7 2 5");
+  s = c.next("status");
+  EXPECT_EQ(s["level"], 2);
+  EXPECT_NE(s["message"].get<std::string>().find("not JSON"), std::string::npos);
+  std::lock_guard<std::mutex> lk(cmds.mu);
+  EXPECT_EQ(cmds.lines, (std::vector<std::string>{"waypoint 7 2 5", "fly away"}));
+}
+
+TEST(LiveServer, BadInputIsAnsweredCountedAndTheConnectionGoesOn) {
+  Commands cmds;
+  tl::LiveServer server(options(), cmds.submit(), quiet_log());
+  Client c(server.port());
+  c.send_binary("");  // empty binary
+  EXPECT_NE(c.next("status")["message"].get<std::string>().find("empty binary message"), std::string::npos);
+  c.ws.text(true);
+  c.ws.write(asio::buffer(std::string("{not json")));
+  EXPECT_EQ(c.next("status")["message"], "malformed message: not JSON");
+  c.send({{"op", "fetchAsset"}, {"uri", "x"}});
+  json s = c.next("status");
+  EXPECT_EQ(s["level"], 1);
+  EXPECT_EQ(s["message"], "unknown op 'fetchAsset': ignored");
+  c.send_binary(std::string("\x01\x07\x00\x00\x00{}", 7));  // a channel never advertised
+  EXPECT_NE(c.next("status")["message"].get<std::string>().find("not advertised"), std::string::npos);
+  c.send({{"op", "advertise"}, {"channels", {{{"id", 2}, {"topic", "/command"}, {"encoding", "cdr"}}}}});
+  EXPECT_NE(c.next("status")["message"].get<std::string>().find("not supported"), std::string::npos);
+  const json st = server.stats();
+  EXPECT_EQ(st["malformed_messages"], 4);
+  EXPECT_EQ(st["unknown_ops"], 1);
+}
+
+TEST(LiveServer, AnOversizedMessageClosesThatClientOnly) {
+  Commands cmds;
+  tl::LiveServerOptions o = options();
+  o.max_message_bytes = 1024;
+  tl::LiveServer server(o, cmds.submit(), quiet_log());
+  Client big(server.port()), other(server.port());
+  big.next("advertise");
+  beast::error_code ec;
+  big.ws.text(true);
+  big.ws.auto_fragment(false);  // one frame: its header alone tells the server it is too big,
+  big.ws.write_buffer_bytes(64 * 1024);  // masked and written in one piece
+  // The server closes as soon as it sees the frame's length: this write may fail (broken pipe), the read below
+  // gets the close frame all the same.
+  big.ws.write(asio::buffer(json{{"op", "subscribe"}, {"pad", std::string(4096, 'x')}}.dump()), ec);
+  ASSERT_FALSE(ec) << ec.message();
+  beast::flat_buffer b;
+  for (int i = 0; i < 100 && !ec; ++i) big.ws.read(b, ec);  // the close frame ends the reads
+  // The server closes with 1009 and drops the connection: the client's read ends with its reply to the close
+  // failing (broken pipe, reset) or with the close itself.
+  EXPECT_TRUE(ec == websocket::error::closed || ec == asio::error::broken_pipe || ec == asio::error::connection_reset)
+      << ec.message();
+  EXPECT_EQ(big.ws.reason().code, websocket::close_code::too_big);
+  other.publish_command(R"({"command": "fly"})");
+  EXPECT_EQ(other.next("status")["level"], 2);  // still served
+  EXPECT_EQ(server.stats()["oversized_messages"], 1);
+}
+
+TEST(LiveServer, RefusesAClientWithoutTheSubprotocolOrWithAWrongToken) {
+  Commands cmds;
+  tl::LiveServerOptions o = options();
+  o.token = "0123456789abcdef";
+  tl::LiveServer server(o, cmds.submit(), quiet_log());
+  // The upgrade request by hand: the answer's status is what a client is told.
+  auto status_of = [&](const std::string& target, bool subprotocol) {
+    asio::io_context io;
+    beast::tcp_stream s(io);
+    tcp::resolver r(io);
+    s.connect(r.resolve("127.0.0.1", std::to_string(server.port())));
+    http::request<http::empty_body> req{http::verb::get, target, 11};
+    req.set(http::field::host, "127.0.0.1");
+    req.set(http::field::connection, "Upgrade");
+    req.set(http::field::upgrade, "websocket");
+    req.set(http::field::sec_websocket_version, "13");
+    req.set(http::field::sec_websocket_key, "dGhlIHNhbXBsZSBub25jZQ==");
+    if (subprotocol) req.set(http::field::sec_websocket_protocol, "foxglove.websocket.v1");
+    http::write(s, req);
+    beast::flat_buffer b;
+    http::response_parser<http::empty_body> res;
+    res.skip(true);  // the head is enough (a 101 has no body to wait for)
+    http::read_header(s, b, res);
+    return res.get().result_int();
+  };
+  EXPECT_EQ(status_of("/", false), 400);
+  EXPECT_EQ(status_of("/?token=0123456789abcdeX", true), 401);
+  EXPECT_EQ(status_of("/?token=0123456789abcdef", true), 101);
+  EXPECT_EQ(server.stats()["clients_refused"], 2);
+}
+
+TEST(LiveServer, ServesThePageFilesAndNamesWhatIsMissing) {
+  const auto dir = std::filesystem::temp_directory_path() / ("tandem-live-web-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "index.html") << "<!doctype html><title>t</title>";
+  std::ofstream(dir / "app.js") << "//";
+  Commands cmds;
+  tl::LiveServerOptions o = options();
+  o.web_dir = dir;
+  tl::LiveServer server(o, cmds.submit(), quiet_log());
+  auto get = [](int port, const std::string& target) {
+    asio::io_context io;
+    beast::tcp_stream s(io);
+    tcp::resolver r(io);
+    s.connect(r.resolve("127.0.0.1", std::to_string(port)));
+    http::request<http::empty_body> req{http::verb::get, target, 11};
+    req.set(http::field::host, "127.0.0.1");
+    http::write(s, req);
+    beast::flat_buffer b;
+    http::response<http::string_body> res;
+    http::read(s, b, res);
+    return res;
+  };
+  auto res = get(server.port(), "/");
+  EXPECT_EQ(res.result_int(), 200);
+  EXPECT_EQ(res.body(), "<!doctype html><title>t</title>");
+  EXPECT_EQ(res[http::field::content_type], "text/html; charset=utf-8");
+  EXPECT_EQ(get(server.port(), "/app.js?x=1").result_int(), 200);
+  EXPECT_EQ(get(server.port(), "/../CMakeLists.txt").result_int(), 404);  // only the page's own names
+  EXPECT_EQ(get(server.port(), "/style.css").result_int(), 404);
+  // Without index.html the page answers why.
+  std::filesystem::remove(dir / "index.html");
+  tl::LiveServer bare(o, cmds.submit(), quiet_log());
+  res = get(bare.port(), "/");
+  EXPECT_EQ(res.result_int(), 404);
+  EXPECT_NE(res.body().find("missing index.html"), std::string::npos) << res.body();
+  EXPECT_NE(res.body().find("npm ci"), std::string::npos) << res.body();
+  std::filesystem::remove_all(dir);
+}
+
+TEST(LiveServer, AStuckClientLosesFramesWhileAReadingOneGetsAllOfItsOwn) {
+  Commands cmds;
+  tl::LiveServerOptions o = options();
+  o.rate_hz = 1000.0;  // a step every tick: the stuck client's buffers fill in well under a second
+  tl::LiveServer server(o, cmds.submit(), quiet_log());
+  Client stuck(server.port(), "/", 4096);
+  stuck.subscribe_all(stuck.next("advertise"));
+  Client reader(server.port());
+  const io::live::Channel* tool = io::live::find_channel("/tool/state");
+  reader.next("advertise");
+  reader.send({{"op", "subscribe"}, {"subscriptions", {{{"id", 1}, {"channelId", tool->id}}}}});
+  reader.send({{"op", "subscribe"}, {"subscriptions", {{{"id", 2}, {"channelId", 999}}}}});
+  reader.next("status");  // its subscription is in
+  std::atomic<bool> stop{false};
+  std::atomic<long> received{0};
+  std::thread t([&] {
+    beast::error_code ec;
+    while (!stop) {
+      beast::flat_buffer b;
+      reader.ws.read(b, ec);
+      if (ec) return;
+      if (!reader.ws.got_text() && static_cast<const char*>(b.data().data())[0] == 0x01) ++received;
+    }
+  });
+  // The recorder's side: steps offered at 1 kHz of wall time (its pace, not a synchronisation), until the stuck
+  // client has lost frames, for at most 20 s.
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  std::int64_t k = 0;
+  while (server.stats()["frames_dropped_slow_clients"] == 0 && std::chrono::steady_clock::now() < end) {
+    for (int i = 0; i < 10; ++i) server.offer(record(k++, 0.001, 256));
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  const json s = server.stats();
+  EXPECT_GT(s["frames_dropped_slow_clients"].get<long>(), 0);
+  for (const auto& c : s["clients"]) {
+    if (c["id"] == 2) {
+      EXPECT_EQ(c["frames_dropped"], 0) << c.dump();  // the reader
+    } else if (c["id"] == 1) {
+      EXPECT_GT(c["frames_dropped"].get<long>(), 0) << c.dump();
+    }
+  }
+  stop = true;
+  reader.ws.next_layer().shutdown(tcp::socket::shutdown_both);
+  t.join();
+  EXPECT_GT(received.load(), 0);
+}
+
+}  // namespace
