@@ -116,8 +116,8 @@ void StationNode::on_ack(const msg::CommandAck& m) {
     }
     command_log_.acked(m.command_id(), {{"accepted", m.accepted()}, {"reason", m.reason().to_string()}, {"by", who},
                                         {"step", m.step()}, {"t_s", m.t_s()}});
+    note_event_locked({m.step(), m.t_s(), m.accepted() ? "ack" : "refused", text, m.command_id()});
     reply = it->second.reply;
-    live_event_locked(m.step(), m.accepted() ? "ack" : "refused", text, m.command_id());
   }
   log_.info("{}", text);
   if (reply) reply(text);
@@ -165,6 +165,7 @@ void StationNode::submit(const std::string& line, const Reply& reply) {
   auto publish = [&](auto& writer, auto& m, const char* responder, std::string text) {
     m.step(step);
     m.t_s(t_s);
+    note_event_locked({step, t_s, "command", text, id});  // before its acknowledgement can come in
     commands_[id] = SentCommand{std::move(text), responder, reply};
     command_log_.open(id);
     lk.unlock();
@@ -194,7 +195,7 @@ void StationNode::submit(const std::string& line, const Reply& reply) {
   auto& entry = commands_[id];
   // The acknowledgement may already be in (the responder was faster than this thread): kept, not overwritten.
   command_log_.sent(id, entry.text, step, ok);
-  if (ok) live_event_locked(step, "command", entry.text, id);
+  if (!ok) note_event_locked({step, t_s, "refused", "not delivered: " + entry.responder + " is not connected", id});
   lk.unlock();
   if (ok) {
     log_.info("command {} sent to {}: {}", id, entry.responder, entry.text);
@@ -209,9 +210,9 @@ void StationNode::set_live(live::LiveServer* server) {
   live_ = server;
 }
 
-void StationNode::live_event_locked(std::int64_t step, const char* kind, const std::string& text,
-                                    std::uint64_t command_id) {
-  if (live_) live_->event({step, scenario_.clock().t_of(step), kind, text, command_id});
+void StationNode::note_event_locked(io::live::Event e) {
+  if (live_) live_->event(e);
+  events_.push_back(std::move(e));
 }
 
 bool StationNode::endpoints_matched() const {

@@ -26,6 +26,7 @@
 #include "tandem/ground_station/run_report.hpp"
 #include "tandem/ground_station/step_assembly.hpp"
 #include "tandem/ground_station/stream_alarms.hpp"
+#include "tandem/io/live_channels.hpp"
 #include "tandem/io/recorder.hpp"
 #include "tandem/io/run_folder.hpp"
 #include "tandem/live/live_server.hpp"
@@ -85,12 +86,15 @@ class StationNode {
   std::string record(std::unique_lock<std::mutex>& lk, bool* operator_stop);
   /// Real time: raises or clears the stream alarms at step now_step (the newest step of any stream).
   void update_alarms_locked(std::int64_t now_step);
+  /// Writes the events taken from events_ into run.mcap (run thread, without the lock); "" or the error.
+  std::string write_events(std::vector<io::live::Event> events);
   void gather_reports(std::unique_lock<std::mutex>& lk);
   ReportInputs report_inputs_locked(bool ok, const std::string& error, bool operator_stop) const;
   /// Summary, figure and console report after the run; returns the exit status.
   int finish(bool ok, const std::string& error, const nlohmann::json& extra);
-  /// An event for the live view (under sync_.mu).
-  void live_event_locked(std::int64_t step, const char* kind, const std::string& text, std::uint64_t command_id);
+  /// An alarm, command or acknowledgement (under sync_.mu): to the live server at once, to run.mcap with the
+  /// next rows.
+  void note_event_locked(io::live::Event e);
 
   app::NodeOptions opts_;
   core::Scenario scenario_;
@@ -124,6 +128,7 @@ class StationNode {
   std::map<std::uint64_t, SentCommand> commands_;
   CommandLog command_log_;  // summary.json "commands"
   live::LiveServer* live_{nullptr};  // offer() on the run thread only
+  std::vector<io::live::Event> events_;  // alarms, commands, acknowledgements for run.mcap, written by the run thread
 
   std::unique_ptr<dds::Participant> participant_;
   std::unique_ptr<dds::Session> session_;
