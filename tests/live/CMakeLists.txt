@@ -1,7 +1,7 @@
 # The live view (docs/ARCHITECTURE.md, "Live server"): the server's library in-process (unit; no DDS), and real
 # runs watched by real clients (the npm packages @foxglove/ws-protocol over ws, puppeteer-core driving Debian's
-# chromium). Multiprocess tests: label live, each on its own DDS domain (110-119; 120-129 are the MCAP tests')
-# and its own live port (48000 + domain), under the CPU lock of the DDS tests.
+# chromium). Multiprocess tests: label live, each on its own DDS domain (110-119)
+# and its own live port (48000 + domain), under the CPU lock of the DDS tests. (live.mcap_check: mcap_check.cmake.)
 add_executable(tandem_live_tests test_live_protocol.cpp test_live_server.cpp)
 target_link_libraries(tandem_live_tests PRIVATE tandem_live_server GTest::gtest_main)
 gtest_discover_tests(tandem_live_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit;live")

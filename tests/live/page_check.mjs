@@ -1,6 +1,6 @@
 // The live page in headless Chromium (Debian's /usr/bin/chromium, driven by puppeteer-core) during a run:
 // the page loads from the ground station, its plots fill and keep filling, a waypoint sent from its form is
-// acknowledged in its log, and a screenshot is written.
+// acknowledged in its log, a screenshot is written, and its stop button stops the run.
 //
 // usage: node page_check.mjs WEB_DIR URL SCREENSHOT.png
 // Exits 0 when all of that holds, 1 naming what did not (within its time-outs), 2 on a usage error.
@@ -15,7 +15,16 @@ const require = createRequire(`${webDir}/package.json`);
 const puppeteer = require("puppeteer-core");
 
 const say = (s) => console.log(`page_check: ${s}`);
-let browser;
+let browser, page;
+const problems = [];
+/// waitForFunction that names what it waited for.
+async function until(what, fn, timeout, arg) {
+  try {
+    await page.waitForFunction(fn, { timeout }, arg);
+  } catch (e) {
+    throw new Error(`${what}: ${e.message}`);
+  }
+}
 try {
   browser = await puppeteer.launch({
     executablePath: process.env.CHROMIUM || "/usr/bin/chromium",
@@ -23,18 +32,17 @@ try {
     // Root in a container: no sandbox; no GPU.
     args: ["--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage"],
   });
-  const page = await browser.newPage();
+  page = await browser.newPage();
   await page.setViewport({ width: 1400, height: 980 });
-  const problems = [];
   page.on("pageerror", (e) => problems.push(`page error: ${e.message}`));
   page.on("console", (m) => { if (m.type() === "error") problems.push(`console: ${m.text()}`); });
   const res = await page.goto(url, { waitUntil: "load", timeout: 30000 });
   if (!res || res.status() !== 200) throw new Error(`GET ${url}: ${res ? res.status() : "no response"}`);
   if (!(await page.evaluate(() => typeof uPlot === "function"))) throw new Error("uPlot did not load from the ground station");
   // The plots fill: some points, then more a moment later (the run streams).
-  await page.waitForFunction(() => window.tandemLive && window.tandemLive.plotPoints() >= 20, { timeout: 30000 });
+  await until("the plots fill", () => window.tandemLive && window.tandemLive.plotPoints() >= 20, 30000);
   const first = await page.evaluate(() => window.tandemLive.plotPoints());
-  await page.waitForFunction((n) => window.tandemLive.plotPoints() >= n + 20, { timeout: 20000 }, first);
+  await until("the plots keep filling", (n) => window.tandemLive.plotPoints() >= n + 20, 20000, first);
   const second = await page.evaluate(() => window.tandemLive.plotPoints());
   say(`plot points ${first} then ${second}`);
   // A waypoint from the form, acknowledged by the tool in the page's log.
@@ -42,20 +50,36 @@ try {
   await page.$eval("#wp-y", (e) => { e.value = "1"; });
   await page.$eval("#wp-d", (e) => { e.value = "2"; });
   await page.click("#wp-send");
-  await page.waitForFunction(
+  await until("the waypoint's acknowledgement in the page's log",
     () => [...document.querySelectorAll("#log li")].some((li) => /ack \d+: accepted by tandem-tool-uav/.test(li.textContent)),
-    { timeout: 20000 });
+    20000);
   const acked = await page.$$eval("#log li", (lis) => lis.map((l) => l.textContent).find((t) => /ack \d+: accepted/.test(t)));
   say(`acknowledged: ${acked}`);
   // Let the plots draw the latest points, then the picture.
-  await page.waitForFunction((n) => window.tandemLive.plotPoints() >= n + 20, { timeout: 20000 }, second);
+  await until("the plots after the waypoint", (n) => window.tandemLive.plotPoints() >= n + 20, 20000, second);
   await page.screenshot({ path: shot });
   say(`screenshot ${shot}`);
+  // The stop button ends the run.
+  await page.click("#stop");
+  await until("the stop's answer", () => [...document.querySelectorAll("#log li")].some((li) => /stopping the run/.test(li.textContent)),
+              20000);
+  say("stop answered");
   if (problems.length) throw new Error(problems.join("; "));
   await browser.close();
   process.exit(0);
 } catch (e) {
   console.error(`page_check: FAIL: ${e.message}`);
+  if (page) {
+    const state = await page.evaluate(() => ({
+      live: window.tandemLive ? { ...window.tandemLive.counts, points: window.tandemLive.plotPoints(),
+                                  t: window.tandemLive.simTime() } : null,
+      connection: document.getElementById("connection")?.textContent,
+      log: [...document.querySelectorAll("#log li")].slice(0, 10).map((l) => l.textContent),
+    })).catch((x) => ({ error: x.message }));
+    console.error(`page_check: page state ${JSON.stringify(state)}`);
+    if (problems.length) console.error(`page_check: ${problems.join("; ")}`);
+    await page.screenshot({ path: shot.replace(/\.png$/, "-failed.png") }).catch(() => {});
+  }
   if (browser) await browser.close().catch(() => {});
   process.exit(1);
 }

@@ -1,16 +1,18 @@
 #!/usr/bin/env bash
-# The live page in headless Chromium during a real-time run started as a user would (deploy/launch.sh with
-# --live-port; paper.yaml run for 30 s): the page and uPlot come from the ground station, the plots update, a
-# waypoint sent from the page's form is acknowledged, and the screenshot is kept as WORK/live-page.png (the
-# copy in docs/figures/ is taken from it). The waypoint is in summary.json's commands, accepted.
+# The live page in headless Chromium during a run started as a user would (deploy/launch.sh with --live-port;
+# paper.yaml made 600 s long, lockstep, so that the run outlasts the browser's start on a loaded machine and no
+# real-time deadline depends on Chromium's load): the page and uPlot come from the ground station, the plots
+# update, a waypoint sent from the page's form is acknowledged, the screenshot is kept as WORK/live-page.png
+# (docs/figures/live-page.png is a copy of one), and the page's stop button ends the run. summary.json then has
+# the waypoint, accepted, and the operator's stop.
 source "$(dirname "$0")/../dds/lib.sh"
 PORT=$((48000 + DOMAIN))
 CHROMIUM=${CHROMIUM:-/usr/bin/chromium}
 [ -x "$CHROMIUM" ] || fail "$CHROMIUM not found (Debian's chromium: apt-get install chromium; deploy/bootstrap.sh does)"
 [ -d "$SRC/web/node_modules/puppeteer-core" ] || fail "web/node_modules missing: cd web && npm ci --ignore-scripts"
-scenario_with_duration 30 "$WORK/paper30.yaml"
-spawn launch env TANDEM_BIN_DIR="$BIN" "$SRC/deploy/launch.sh" "$WORK/paper30.yaml" --mode realtime --domain "$DOMAIN" \
-  --out "$WORK/run" --live-port "$PORT"
+scenario_with_duration 600 "$WORK/paper600.yaml"
+spawn launch env TANDEM_BIN_DIR="$BIN" "$SRC/deploy/launch.sh" "$WORK/paper600.yaml" --domain "$DOMAIN" \
+  --peer-timeout-s 5 --out "$WORK/run" --live-port "$PORT"
 launch=$LAST_PID
 wait_for_line "$WORK/launch.out" "live server on http://127.0.0.1:$PORT/" 30 || fail "no live server: $(tail "$WORK/launch.out")"
 CHROMIUM="$CHROMIUM" node "$SRC/tests/live/page_check.mjs" "$SRC/web" "http://127.0.0.1:$PORT/" "$WORK/live-page.png" \
@@ -22,8 +24,11 @@ wait_pid "$launch" 60; status=$?
 python3 - "$WORK/run/summary.json" <<'PY' || fail "summary.json check failed"
 import json, sys
 s = json.load(open(sys.argv[1]))
+assert s["stopped_by_operator"] is True, "not stopped by the operator"
 cmds = [c for c in s["commands"] if "waypoint (6, 1) in 2 s" in c["command"]]
 assert cmds and cmds[0]["ack"]["accepted"], s["commands"]
 assert s["live"]["clients_connected"] >= 1 and s["live"]["http_requests"] >= 5, s["live"]
+print("steps recorded before the stop:", s.get("steps_recorded"), "; live:", {k: s["live"][k] for k in
+      ("clients_connected", "http_requests", "messages_sent", "commands_received")})
 PY
-pass "the live page plotted the run and its waypoint was acknowledged; screenshot $WORK/live-page.png"
+pass "the live page plotted the run, its waypoint was acknowledged, its stop button ended the run; screenshot $WORK/live-page.png"

@@ -81,11 +81,15 @@
     }
   }
   const handlers = {
-    "/tool/state": onToolState, "/tool/telemetry": onTelemetry, "/base/state": (m) => { latest.base = m; },
+    "/tool/state": onToolState, "/tool/telemetry": onTelemetry, "/base/state": (m) => { latest.base = m; dirty = true; },
     "/cable": onCable, "/events": onEvent,
   };
 
+  const recent = [];  // the last lines logged: an answer that comes both as a status and on /events is shown once
   function log(level, text, kind) {
+    if (recent.includes(text)) return;
+    recent.push(text);
+    if (recent.length > 20) recent.shift();
     const li = document.createElement("li");
     li.className = kind === "sent" ? "sent" : level;
     li.textContent = `${simTime.toFixed(2)} s  ${text}`;
@@ -198,13 +202,15 @@
     if (base) body(base.p_m, base.beta_rad, "#9467bd", "base");
   }
 
-  function frame() {
-    if (dirty && plots) {
-      for (const [name, p] of Object.entries(plots)) p.setData(series[name]);
-      dirty = false;
-    }
-    drawSideView();
+  // Drawn at most 10 times a second: enough to watch, and light on a machine that also runs the simulation.
+  let lastDraw = 0;
+  function frame(now) {
     requestAnimationFrame(frame);
+    if (!dirty || now - lastDraw < 100) return;
+    lastDraw = now;
+    dirty = false;
+    if (plots) for (const [name, p] of Object.entries(plots)) p.setData(series[name]);
+    drawSideView();
   }
 
   function resize() {
