@@ -4,7 +4,7 @@
 # and its own live port (48000 + domain), under the CPU lock of the DDS tests. (live.mcap_check: mcap_check.cmake.)
 add_executable(tandem_live_tests test_live_protocol.cpp test_live_server.cpp)
 target_link_libraries(tandem_live_tests PRIVATE tandem_live_server GTest::gtest_main)
-gtest_discover_tests(tandem_live_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit;live")
+gtest_discover_tests(tandem_live_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
 # tandem_live_script_test(NAME SCRIPT DOMAIN TIMEOUT_S [ARGS...]): live.NAME runs test_SCRIPT.sh ARGS on its own
 # domain and port (48000 + DOMAIN), in work/NAME, under the CPU lock.

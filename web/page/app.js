@@ -71,9 +71,16 @@
       const list = $("alarms");
       const none = list.querySelector(".none");
       if (none) none.remove();
-      if (e.kind === "alarm_cleared") for (const li of list.querySelectorAll(".raised")) li.className = "cleared";
+      if (e.kind === "alarm_cleared") {
+        // "alarm cleared at step K: CableState from tandem-cable-sim again" clears "ALARM ...: no CableState from
+        // tandem-cable-sim since ...".
+        const m = /: (.+) again$/.exec(e.text);
+        for (const li of list.querySelectorAll(".raised"))
+          if (m && li.textContent.includes(`no ${m[1]} since`)) li.className = "cleared";
+        return;
+      }
       const li = document.createElement("li");
-      li.className = e.kind === "alarm" ? "raised" : "cleared";
+      li.className = "raised";
       li.textContent = e.text;
       list.prepend(li);
     } else if (e.kind === "ack" || e.kind === "refused") {
