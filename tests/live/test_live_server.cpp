@@ -3,9 +3,6 @@
 // that loses frames while another one gets all of its own. No DDS: the commands go to a recording Submit.
 #include <gtest/gtest.h>
 
-#include <sys/socket.h>
-#include <sys/time.h>
-
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -61,7 +58,7 @@ io::PartialRecord record(std::int64_t k, double dt, int nodes) {
   return r;
 }
 
-/// A synchronous Foxglove client (reads time out after 10 s: a missing frame fails the test, never hangs it).
+/// A Foxglove client for the tests: blocking writes, reads bounded in time (a missing frame fails the test).
 struct Client {
   asio::io_context io;
   websocket::stream<tcp::socket> ws{io};
@@ -72,16 +69,31 @@ struct Client {
       ws.next_layer().set_option(asio::socket_base::receive_buffer_size(rcvbuf));
     }
     asio::connect(ws.next_layer(), r.resolve("127.0.0.1", std::to_string(port)));
-    timeval tv{10, 0};
-    setsockopt(ws.next_layer().native_handle(), SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
     ws.set_option(websocket::stream_base::decorator(
         [](websocket::request_type& req) { req.set(http::field::sec_websocket_protocol, "foxglove.websocket.v1"); }));
     ws.read_message_max(16 * 1024 * 1024);
     ws.handshake("127.0.0.1:" + std::to_string(port), target);
   }
+  /// The next message: (text?, bytes). Throws when none comes within 10 s (a missing answer fails the test
+  /// instead of hanging it: SO_RCVTIMEO does not bound Asio's blocking reads, so the read is asynchronous).
   std::pair<bool, std::string> read() {
     beast::flat_buffer b;
-    ws.read(b);
+    beast::error_code ec;
+    bool done = false;
+    ws.async_read(b, [&](beast::error_code e, std::size_t) {
+      ec = e;
+      done = true;
+    });
+    io.restart();
+    io.run_for(std::chrono::seconds(10));
+    if (!done) {
+      beast::error_code ignored;
+      ws.next_layer().close(ignored);
+      io.restart();
+      io.run();
+      throw std::runtime_error("no message from the live server within 10 s");
+    }
+    if (ec) throw beast::system_error(ec);
     return {ws.got_text(), beast::buffers_to_string(b.data())};
   }
   /// The next text message whose op is `op` (binary frames and other ops skipped).
@@ -256,6 +268,32 @@ TEST(LiveServer, BadInputIsAnsweredCountedAndTheConnectionGoesOn) {
   EXPECT_EQ(st["unknown_ops"], 1);
 }
 
+TEST(LiveServer, AFloodIsDroppedCountedAndAnswered) {
+  Commands cmds;
+  tl::LiveServer server(options(), cmds.submit(), quiet_log());
+  Client c(server.port());
+  c.next("advertise");
+  // 1000 messages at once: about 400 (the bucket's burst) are read, the rest dropped, and the client is told.
+  constexpr int kFlood = 1000;
+  for (int i = 0; i < kFlood; ++i) c.send({{"op", "flood"}, {"i", i}});
+  for (;;) {
+    const json s = c.next("status");
+    if (s["message"] == "more than 200 messages a second from this client: dropped") {
+      EXPECT_EQ(s["level"], 1);
+      break;
+    }
+  }
+  // Every message is either taken (an unknown op) or dropped: counted, one way or the other.
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  json st = server.stats();
+  while (st["unknown_ops"].get<int>() + st["rate_limited_messages"].get<int>() < kFlood &&
+         std::chrono::steady_clock::now() < end)
+    st = server.stats();
+  EXPECT_EQ(st["unknown_ops"].get<int>() + st["rate_limited_messages"].get<int>(), kFlood);
+  EXPECT_GE(st["rate_limited_messages"].get<int>(), kFlood - 400 - 200) << st.dump();
+  EXPECT_LE(st["unknown_ops"].get<int>(), 400 + 200) << st.dump();  // burst + 1 s of refill at most
+}
+
 TEST(LiveServer, AnOversizedMessageClosesThatClientOnly) {
   Commands cmds;
   tl::LiveServerOptions o = options();
@@ -271,8 +309,13 @@ TEST(LiveServer, AnOversizedMessageClosesThatClientOnly) {
   // gets the close frame all the same.
   big.ws.write(asio::buffer(json{{"op", "subscribe"}, {"pad", std::string(4096, 'x')}}.dump()), ec);
   ASSERT_FALSE(ec) << ec.message();
-  beast::flat_buffer b;
-  for (int i = 0; i < 100 && !ec; ++i) big.ws.read(b, ec);  // the close frame ends the reads
+  for (int i = 0; i < 100 && !ec; ++i) {  // the close frame ends the reads
+    try {
+      big.read();
+    } catch (const beast::system_error& e) {
+      ec = e.code();
+    }
+  }
   // The server closes with 1009 and drops the connection: the client's read ends with its reply to the close
   // failing (broken pipe, reset) or with the close itself.
   EXPECT_TRUE(ec == websocket::error::closed || ec == asio::error::broken_pipe || ec == asio::error::connection_reset)

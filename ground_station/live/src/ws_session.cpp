@@ -88,7 +88,7 @@ void WsSession::on_read(beast::error_code ec, std::size_t) {
   buffer_.consume(buffer_.size());
   if (!input_.take(now)) {
     ++hub_.counters.rate_limited;
-    complain(Level::kWarning, "more than 200 messages a second from this client: dropped", now);
+    if (flood_notices_.take(now)) send_status(Level::kWarning, "more than 200 messages a second from this client: dropped");
   } else if (ws_.got_text()) {
     on_text(data);
   } else {

@@ -76,6 +76,7 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
   TokenBucket input_{200.0, 400.0};    // messages a second from the client
   TokenBucket commands_{10.0, 20.0};   // commands a second
   TokenBucket complaints_{1.0, 5.0};   // status answers to bad input
+  TokenBucket flood_notices_{1.0, 1.0};  // "more than 200 messages a second", once a second at most
 };
 
 /// Seconds on the steady clock.
