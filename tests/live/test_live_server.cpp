@@ -3,10 +3,14 @@
 // that loses frames while another one gets all of its own. No DDS: the commands go to a recording Submit.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <atomic>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <stdexcept>
 #include <thread>
 
 #include <boost/asio/connect.hpp>
