@@ -17,7 +17,9 @@ StationNode::StationNode(const app::NodeOptions& opts, const core::Scenario& sce
       overwrite_(overwrite),
       // Real time: a step is recorded once complete, or with what arrived once every stream is 2 x stale-after past it.
       assembly_({scenario.steps(), opts.mode == td::Mode::kRealtime, margin_steps(2.0 * opts.stale_after_s, scenario.control_period_s)}),
-      alarms_(margin_steps(opts.stale_after_s, scenario.control_period_s)) {
+      alarms_(margin_steps(opts.stale_after_s, scenario.control_period_s)),
+      plan_(scenario.tool.initial_position_m) {
+  plan_.append(scenario.tool.waypoints, 0.0);  // as the tool's logic loads them
   limits_ = td::sample_limits(scenario);
   td::ParticipantConfig cfg;
   cfg.name = td::participant_name(td::Role::kGroundStation);
@@ -118,6 +120,7 @@ void StationNode::on_ack(const msg::CommandAck& m) {
                                         {"step", m.step()}, {"t_s", m.t_s()}});
     note_event_locked({m.step(), m.t_s(), m.accepted() ? "ack" : "refused", text, m.command_id()});
     reply = it->second.reply;
+    if (m.accepted() && it->second.trajectory) note_plan_locked(*it->second.trajectory, m.step(), m.t_s());
   }
   log_.info("{}", text);
   if (reply) reply(text);
@@ -162,11 +165,12 @@ void StationNode::submit(const std::string& line, const Reply& reply) {
   const std::int64_t step = assembly_.next() > 0 ? assembly_.next() - 1 : 0;
   const double t_s = assembly_.latest_t_s();
   // Stamped with the station's step, noted (so that its acknowledgement is taken), published without the lock.
-  auto publish = [&](auto& writer, auto& m, const char* responder, std::string text) {
+  auto publish = [&](auto& writer, auto& m, const char* responder, std::string text,
+                     std::optional<core::TrajectoryCommand> trajectory = std::nullopt) {
     m.step(step);
     m.t_s(t_s);
     note_event_locked({step, t_s, "command", text, id});  // before its acknowledgement can come in
-    commands_[id] = SentCommand{std::move(text), responder, reply};
+    commands_[id] = SentCommand{std::move(text), responder, reply, std::move(trajectory)};
     command_log_.open(id);
     lk.unlock();
     return writer.matched() > 0 && writer.write(m);
@@ -182,7 +186,7 @@ void StationNode::submit(const std::string& line, const Reply& reply) {
     }
     msg::TrajectoryCommand m;
     td::to_msg(cmd, m);
-    ok = publish(*trajectory_writer_, m, td::participant_name(td::Role::kTool), describe(c));
+    ok = publish(*trajectory_writer_, m, td::participant_name(td::Role::kTool), describe(c), cmd);
   } else if (const auto* d = std::get_if<DisturbanceRequest>(&c)) {
     DisturbanceRequest req = *d;
     req.cmd.command_id = id;
@@ -208,6 +212,16 @@ void StationNode::submit(const std::string& line, const Reply& reply) {
 void StationNode::set_live(live::LiveServer* server) {
   std::lock_guard<std::mutex> lk(sync_.mu);
   live_ = server;
+}
+
+void StationNode::note_plan_locked(const core::TrajectoryCommand& cmd, std::int64_t step, double t_s) {
+  // What the tool did with it at that step (ToolUavLogic::apply, accepted).
+  if (cmd.hold) plan_.drop_pending(t_s);
+  else plan_.append(cmd.waypoints, t_s);
+  io::live::Path path{plan_.segments().empty() ? plan_.final_point_m() : plan_.segments().front().from_m};
+  for (const auto& s : plan_.segments()) path.push_back(s.to_m);
+  if (live_) live_->set_desired_path(path, step);
+  plan_changes_.push_back({step, std::move(path)});
 }
 
 void StationNode::note_event_locked(io::live::Event e) {

@@ -20,6 +20,7 @@
 #include "command_log.hpp"
 #include "commands.hpp"
 #include "tandem/app/options.hpp"
+#include "tandem/core/trajectory.hpp"
 #include "tandem/dds/node.hpp"
 #include "tandem/dds/validate.hpp"
 #include "tandem/ground_station/peer_watch.hpp"
@@ -62,6 +63,12 @@ class StationNode {
     std::string text;
     std::string responder;
     Reply reply;
+    std::optional<core::TrajectoryCommand> trajectory;  // a waypoint or hold command: the plan once accepted
+  };
+  /// A new desired path, drawn in the scene (run.mcap, live) from step from_step on.
+  struct PlanChange {
+    std::int64_t from_step;
+    io::live::Path path;
   };
   enum class Phase { kWaiting, kRunning, kOver };
 
@@ -88,6 +95,8 @@ class StationNode {
   void update_alarms_locked(std::int64_t now_step);
   /// Writes the events taken from events_ into run.mcap (run thread, without the lock); "" or the error.
   std::string write_events(std::vector<io::live::Event> events);
+  /// Writes the rows, each scene drawing the plan that holds at its step (run thread, without the lock).
+  std::string write_rows_planned(const std::vector<io::PartialRecord>& rows, std::vector<PlanChange> changes);
   void gather_reports(std::unique_lock<std::mutex>& lk);
   ReportInputs report_inputs_locked(bool ok, const std::string& error, bool operator_stop) const;
   /// Summary, figure and console report after the run; returns the exit status.
@@ -95,6 +104,9 @@ class StationNode {
   /// An alarm, command or acknowledgement (under sync_.mu): to the live server at once, to run.mcap with the
   /// next rows.
   void note_event_locked(io::live::Event e);
+  /// An accepted trajectory command, applied by the tool at `step` (under sync_.mu): the new plan's path to
+  /// the live server at once, to run.mcap from that step on.
+  void note_plan_locked(const core::TrajectoryCommand& cmd, std::int64_t step, double t_s);
 
   app::NodeOptions opts_;
   core::Scenario scenario_;
@@ -129,6 +141,10 @@ class StationNode {
   CommandLog command_log_;  // summary.json "commands"
   live::LiveServer* live_{nullptr};  // offer() on the run thread only
   std::vector<io::live::Event> events_;  // alarms, commands, acknowledgements for run.mcap, written by the run thread
+  /// The tool's plan as its acknowledgements tell it (the scenario's, then each accepted trajectory command at
+  /// the step it was applied): the desired path the scene draws.
+  core::Trajectory plan_;
+  std::vector<PlanChange> plan_changes_;  // for run.mcap, taken by the run thread with events_
 
   std::unique_ptr<dds::Participant> participant_;
   std::unique_ptr<dds::Session> session_;

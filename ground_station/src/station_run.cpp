@@ -137,8 +137,10 @@ std::string StationNode::record(std::unique_lock<std::mutex>& lk, bool* operator
       const double latest_t_s = assembly_.latest_t_s();
       std::vector<io::live::Event> events;
       events.swap(events_);
+      std::vector<PlanChange> changes;
+      changes.swap(plan_changes_);
       lk.unlock();
-      std::string error = write_rows(*recorder_, ready);
+      std::string error = write_rows_planned(ready, std::move(changes));
       if (const std::string e = write_events(std::move(events)); error.empty()) error = e;
       if (live_)  // never blocks: a full hand-off drops the step (counted)
         for (const io::PartialRecord& r : ready) live_->offer(r);
@@ -164,6 +166,23 @@ std::string StationNode::record(std::unique_lock<std::mutex>& lk, bool* operator
     sync_.cv.wait_for(lk, std::chrono::milliseconds(realtime ? 10 : 50));
   }
   return "";
+}
+
+std::string StationNode::write_rows_planned(const std::vector<io::PartialRecord>& rows, std::vector<PlanChange> changes) {
+  // A plan applied at step k is drawn from row k on; the rows before k are written with the plan before it.
+  // A change for a step already written (the acknowledgement came after its row) applies from the next row.
+  std::size_t done = 0;
+  for (PlanChange& c : changes) {
+    std::size_t end = done;
+    while (end < rows.size() && rows[end].step() < c.from_step) ++end;
+    if (end > done) {
+      if (std::string e = write_rows(*recorder_, {rows.begin() + done, rows.begin() + end}); !e.empty()) return e;
+      done = end;
+    }
+    recorder_->set_desired_path(std::move(c.path));
+  }
+  if (done == 0) return write_rows(*recorder_, rows);
+  return done < rows.size() ? write_rows(*recorder_, {rows.begin() + done, rows.end()}) : "";
 }
 
 std::string StationNode::write_events(std::vector<io::live::Event> events) {

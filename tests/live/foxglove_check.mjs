@@ -26,7 +26,7 @@ const Ajv = require("ajv");
 const ajv = new Ajv({ strict: false });
 const decoder = new TextDecoder();
 const result = { url, mode, serverInfo: null, channels: {}, statuses: [], events: [], timeFrames: 0,
-                 lastTimeNs: null, commandsSent: [], errors: [], closed: false };
+                 lastTimeNs: null, commandsSent: [], desiredPaths: [], errors: [], closed: false };
 const ws = new WebSocket(url, [FoxgloveClient.SUPPORTED_SUBPROTOCOL]);
 const client = new FoxgloveClient({ ws });
 const bySubscription = new Map();
@@ -72,6 +72,12 @@ client.on("message", ({ subscriptionId, timestamp, data }) => {
     if (st.invalidExamples.length < 3) st.invalidExamples.push(ajv.errorsText(s.validate.errors));
   }
   if (s.topic === "/events") result.events.push(msg);
+  if (s.topic === "/scene") {  // the desired path drawn, each time it changes: [t_ns, [[x, z], ...]]
+    const e = (msg.entities || []).find((x) => x.id === "desired_path");
+    const pts = e && e.lines && e.lines.length ? e.lines[0].points.map((p) => [p.x, p.z]) : [];
+    const last = result.desiredPaths[result.desiredPaths.length - 1];
+    if (!last || JSON.stringify(last[1]) !== JSON.stringify(pts)) result.desiredPaths.push([timestamp, pts]);
+  }
   const t = timestamp;
   if (st.lastNs !== null) {
     if (t < st.lastNs) ++st.outOfOrder;

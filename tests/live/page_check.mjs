@@ -1,6 +1,7 @@
 // The live page in headless Chromium (Debian's /usr/bin/chromium, driven by puppeteer-core) during a run:
-// the page loads from the ground station, its plots fill and keep filling, a waypoint sent from its form is
-// acknowledged in its log, a screenshot is written, and its stop button stops the run.
+// the page loads from the ground station, its plots fill and keep filling, its side view draws the scenario's
+// desired path (paper.yaml: from (5, 0) to (7, 2)), a waypoint sent from its form is acknowledged in its log and
+// then ends the drawn path, a screenshot is written, and its stop button stops the run.
 //
 // usage: node page_check.mjs WEB_DIR URL SCREENSHOT.png
 // Exits 0 when all of that holds, 1 naming what did not (within its time-outs), 2 on a usage error.
@@ -45,6 +46,11 @@ try {
   await until("the plots keep filling", (n) => window.tandemLive.plotPoints() >= n + 20, 20000, first);
   const second = await page.evaluate(() => window.tandemLive.plotPoints());
   say(`plot points ${first} then ${second}`);
+  const planned = [[5, 0], [7, 2]];
+  await until("the scenario's desired path drawn", (want) => {
+    const p = window.tandemLive.desiredPath();
+    return p.length === want.length && p.every((q, i) => q[0] === want[i][0] && q[1] === want[i][1]);
+  }, 20000, planned);
   // A waypoint from the form, acknowledged by the tool in the page's log.
   await page.$eval("#wp-x", (e) => { e.value = "6"; });
   await page.$eval("#wp-y", (e) => { e.value = "1"; });
@@ -55,6 +61,13 @@ try {
     20000);
   const acked = await page.$$eval("#log li", (lis) => lis.map((l) => l.textContent).find((t) => /ack \d+: accepted/.test(t)));
   say(`acknowledged: ${acked}`);
+  // The drawn path now ends at the waypoint (appended to the plan, as the tool did).
+  const steered = [...planned, [6, 1]];
+  await until("the desired path after the waypoint", (want) => {
+    const p = window.tandemLive.desiredPath();
+    return p.length === want.length && p.every((q, i) => q[0] === want[i][0] && q[1] === want[i][1]);
+  }, 20000, steered);
+  say(`desired path ${JSON.stringify(await page.evaluate(() => window.tandemLive.desiredPath()))}`);
   // Let the plots draw the latest points, then the picture.
   await until("the plots after the waypoint", (n) => window.tandemLive.plotPoints() >= n + 20, 20000, second);
   await page.screenshot({ path: shot });

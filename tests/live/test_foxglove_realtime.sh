@@ -7,7 +7,8 @@
 #   message per 1/25 s of simulation time, 250 in 10 s), no two closer than 1/25 s, and no fewer than 90 % of
 #   them (a message dropped to a slow moment is counted, not an error);
 # - commands on /command: a reachable waypoint is sent, acknowledged (status and /events) and steers the run
-#   (tool.csv's desired position reaches it); a payload that is not JSON, a waypoint out of the cable's reach
+#   (tool.csv's desired position reaches it, the scene's desired path ends at it from the step the tool took
+#   it on); a payload that is not JSON, a waypoint out of the cable's reach
 #   and an unknown command each get an error status saying why. summary.json's "live" counts it all.
 source "$(dirname "$0")/../dds/lib.sh"
 PORT=$((48000 + DOMAIN))
@@ -78,6 +79,13 @@ rows = list(csv.DictReader(open(f"{run}/tool.csv")))
 assert [int(r["step"]) for r in rows] == list(range(steps)), "tool.csv incomplete"
 late = [r for r in rows if float(r["t_s"]) >= 7.01]
 assert late and all(abs(float(r["xd_m"]) - 6.0) < 1e-12 and abs(float(r["yd_m"]) - 1.0) < 1e-12 for r in late), late[:1]
+# The scene's desired path: the scenario's plan, then, from the step the tool took the waypoint, that plan
+# with (6, 1) appended (the far waypoint was refused: no change).
+ack_step = next(e["step"] for e in c["events"] if e["kind"] == "ack" and e["command_id"] == wid)
+paths = [(int(t), p) for t, p in c["desiredPaths"]]
+assert [p for _, p in paths] == [[[5, 0], [7, 2]], [[5, 0], [7, 2], [6, 1]]], paths
+assert paths[1][0] >= ack_step * 1_000_000, (paths, ack_step)  # never drawn before the tool took it
+print("scene's desired path:", paths)
 cmds = {x["id"]: x for x in summary["commands"]}
 assert cmds[wid]["ack"]["accepted"] and "waypoint (6, 1)" in cmds[wid]["command"], cmds[wid]
 live = summary["live"]

@@ -219,6 +219,41 @@ TEST(LiveServer, StreamsSubscribedChannelsWithSimulationTimeAndTheSameJson) {
   EXPECT_EQ(s["clients_connected"], 1);
 }
 
+TEST(LiveServer, TheSceneDrawsANewDesiredPathFromTheStepItWasSetFor) {
+  Commands cmds;
+  tl::LiveServerOptions o = options();
+  const io::live::Path planned{{5.0, 0.0}, {7.0, 2.0}};
+  const io::live::Path steered{{5.0, 0.0}, {7.0, 2.0}, {6.0, 1.0}};
+  o.desired_path = planned;
+  tl::LiveServer server(o, cmds.submit(), quiet_log());
+  Client c(server.port());
+  c.next("serverInfo");
+  c.next("advertise");
+  const io::live::Channel* scene = io::live::find_channel("/scene");
+  ASSERT_NE(scene, nullptr);
+  c.send({{"op", "subscribe"}, {"subscriptions", {{{"id", 3}, {"channelId", scene->id}}}}});
+  c.send({{"op", "subscribe"}, {"subscriptions", {{{"id", 4}, {"channelId", 999}}}}});
+  c.next("status");  // the subscription is taken
+  // The plan changes at step 60 (a waypoint the tool took then): step 40 still draws the old one.
+  server.set_desired_path(steered, 60);
+  auto scene_of = [&](std::int64_t k, const io::live::Path& path) {
+    const io::PartialRecord r = record(k, 0.001, 4);
+    server.offer(r);
+    std::vector<io::live::Message> want;
+    io::live::encode_step(r, want, &path);
+    for (;;) {
+      auto [text, data] = c.read();
+      if (text || data[0] != 0x01) continue;
+      EXPECT_EQ(u32(data, 1), 3u);
+      EXPECT_EQ(u64(data, 5), static_cast<std::uint64_t>(k) * 1'000'000u);
+      EXPECT_EQ(data.substr(13), want[scene->id - 1].json) << "step " << k;
+      return;
+    }
+  };
+  scene_of(40, planned);
+  scene_of(60, steered);
+}
+
 TEST(LiveServer, OffersOnlyEveryStrideStep) {
   Commands cmds;
   tl::LiveServer server(options(), cmds.submit(), quiet_log());  // 50 Hz at 1 ms: every 20th step

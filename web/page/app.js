@@ -1,13 +1,14 @@
 // The live page: a client of the ground station's Foxglove WebSocket protocol (foxglove.websocket.v1) on the
 // port that served it. It subscribes to the tool, telemetry, base, cable and event channels, plots them with
-// uPlot, draws the side view on a canvas, and publishes operator commands on /command as
+// uPlot, draws the side view on a canvas (with the desired path that the /scene channel draws: the plan as the
+// tool's acknowledgements left it), and publishes operator commands on /command as
 // {"command": "LINE"} — the lines of the ground station's terminal. With ?token=TOKEN in the page's address
 // the token goes with the WebSocket (needed for commands from a client that is not on loopback).
 "use strict";
 
 (() => {
   const MAX_POINTS = 30000;  // per series: 10 min at 50 Hz
-  const TOPICS = ["/tool/state", "/tool/telemetry", "/base/state", "/cable", "/events"];
+  const TOPICS = ["/tool/state", "/tool/telemetry", "/base/state", "/cable", "/scene", "/events"];
   const $ = (id) => document.getElementById(id);
 
   // ---- state ----
@@ -17,6 +18,7 @@
   let ws = null;
   let commandChannel = 0;
   let latest = { tool: null, telemetry: null, base: null, cable: null };
+  let desiredPath = [];  // planar points of the scene's "desired_path" line strip (scene (x, 0, z) is planar (x, y))
   let simTime = 0;
   let dirty = false;
   const counts = { messages: 0, statuses: 0 };
@@ -87,9 +89,17 @@
       log(e.kind === "refused" ? "error" : "info", e.text, "event");
     }
   }
+  function onScene(m) {
+    const e = m.entities.find((x) => x.id === "desired_path");
+    if (!e || !e.lines.length) return;
+    const pts = e.lines[0].points;
+    if (pts.length === desiredPath.length && pts.every((p, i) => p.x === desiredPath[i].x && p.z === desiredPath[i].y)) return;
+    desiredPath = pts.map((p) => ({ x: p.x, y: p.z }));
+    dirty = true;
+  }
   const handlers = {
     "/tool/state": onToolState, "/tool/telemetry": onTelemetry, "/base/state": (m) => { latest.base = m; dirty = true; },
-    "/cable": onCable, "/events": onEvent,
+    "/cable": onCable, "/scene": onScene, "/events": onEvent,
   };
 
   const recent = [];  // the last lines logged: an answer that comes both as a status and on /events is shown once
@@ -182,6 +192,7 @@
     if (tool) pts.push(tool.p_m, tool.p_desired_m);
     if (base) pts.push(base.p_m);
     if (!pts.length) return;
+    pts.push(...desiredPath);
     let [x0, x1, y0, y1] = [Infinity, -Infinity, Infinity, -Infinity];
     for (const p of pts) { x0 = Math.min(x0, p.x); x1 = Math.max(x1, p.x); y0 = Math.min(y0, p.y); y1 = Math.max(y1, p.y); }
     const pad = 1.0, span = Math.max(x1 - x0, y1 - y0, 1) + 2 * pad;
@@ -201,6 +212,13 @@
       g.fillStyle = color; g.fillRect(-16, -4, 32, 8); g.restore();
       g.fillStyle = color; g.font = "12px system-ui"; g.fillText(label, X(p.x) + 18, Y(p.y) - 8);
     };
+    if (desiredPath.length) {
+      g.strokeStyle = "#ff7f0e"; g.lineWidth = 1.5; g.setLineDash([6, 4]); g.beginPath();
+      desiredPath.forEach((p, i) => (i ? g.lineTo(X(p.x), Y(p.y)) : g.moveTo(X(p.x), Y(p.y))));
+      g.stroke(); g.setLineDash([]);
+      g.fillStyle = "#ff7f0e";
+      for (const p of desiredPath) { g.beginPath(); g.arc(X(p.x), Y(p.y), 3, 0, 2 * Math.PI); g.fill(); }
+    }
     if (tool) {
       g.strokeStyle = "#ff7f0e"; g.lineWidth = 2; g.beginPath();
       g.arc(X(tool.p_desired_m.x), Y(tool.p_desired_m.y), 6, 0, 2 * Math.PI); g.stroke();
@@ -238,7 +256,8 @@
   window.addEventListener("resize", resize);
 
   // For the page's tests (tests/live/page_check.mjs): what arrived and what the plots hold.
-  window.tandemLive = { counts, plotPoints: () => (plots ? plots.x.data[0].length : 0), simTime: () => simTime };
+  window.tandemLive = { counts, plotPoints: () => (plots ? plots.x.data[0].length : 0), simTime: () => simTime,
+                        desiredPath: () => desiredPath.map((p) => [p.x, p.y]) };
 
   connect();
   resize();

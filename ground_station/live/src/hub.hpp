@@ -43,10 +43,16 @@ struct Note {
   std::string text;
 };
 
+/// A new desired path for the scene, drawn from step from_step on.
+struct PathUpdate {
+  io::live::Path path;
+  std::int64_t from_step{0};
+};
+
 /// Bounded, from any thread to the server's thread (drained at each tick). A full outbox drops (counted).
 class Outbox {
  public:
-  using Item = std::variant<Note, io::live::Event>;
+  using Item = std::variant<Note, io::live::Event, PathUpdate>;
   explicit Outbox(std::size_t capacity) : capacity_(capacity) {}
   bool push(Item item) {
     std::lock_guard<std::mutex> lk(mu_);

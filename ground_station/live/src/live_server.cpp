@@ -30,12 +30,6 @@ constexpr std::size_t kHandoffSteps = 64;
 /// Sessions still closing this long after the end are cut.
 constexpr auto kCloseGrace = std::chrono::milliseconds(1000);
 
-std::int64_t step_of(const io::PartialRecord& r) {
-  if (r.tool) return r.tool->step;
-  if (r.base) return r.base->step;
-  if (r.cable) return r.cable->step;
-  return r.telemetry ? r.telemetry->step : -1;
-}
 double time_of(const io::PartialRecord& r) {
   if (r.tool) return r.tool->t_s;
   if (r.base) return r.base->t_s;
@@ -110,6 +104,10 @@ struct LiveServer::Impl {
   void deliver_outbox() {
     hub.outbox->drain(items);
     for (auto& item : items) {
+      if (auto* u = std::get_if<detail::PathUpdate>(&item)) {
+        paths.push_back(std::move(*u));
+        continue;
+      }
       if (const auto* n = std::get_if<detail::Note>(&item)) {
         for_each_session([&](detail::WsSession& s) {
           if (n->client == 0 || s.id() == n->client) s.send_status(n->level, n->text);
@@ -142,9 +140,15 @@ struct LiveServer::Impl {
       got = true;
     }
     const double now = detail::now_s();
+    if (got) {  // the newest plan that applies to this step
+      while (!paths.empty() && paths.front().from_step <= newest.step()) {
+        path = std::move(paths.front().path);
+        paths.pop_front();
+      }
+    }
     if (got && !hub.sessions.empty()) {
       msgs.clear();
-      io::live::encode_step(newest, msgs, hub.opts.desired_path.empty() ? nullptr : &hub.opts.desired_path);
+      io::live::encode_step(newest, msgs, path.empty() ? nullptr : &path);
       ++hub.counters.steps_streamed;
       for (const io::live::Message& m : msgs) {
         if (m.channel < buckets.size() && buckets[m.channel].take(now)) broadcast(m);
@@ -194,6 +198,8 @@ struct LiveServer::Impl {
   // The server's thread only:
   std::vector<TokenBucket> buckets;  // by channel id
   io::PartialRecord scratch, newest;
+  io::live::Path path{hub.opts.desired_path};  // drawn in the scene
+  std::deque<detail::PathUpdate> paths;         // plans for steps not streamed yet, in step order
   std::vector<io::live::Message> msgs;
   std::deque<detail::Outbox::Item> items;
   std::uint64_t last_time_sent{~std::uint64_t{0}};
@@ -250,7 +256,7 @@ int LiveServer::port() const { return impl_->port; }
 
 void LiveServer::offer(const io::PartialRecord& r) {
   Impl& m = *impl_;
-  const std::int64_t step = step_of(r);
+  const std::int64_t step = r.step();
   if (step < 0) return;
   m.newest_t_ns.store(io::live::t_ns_of(time_of(r)), std::memory_order_relaxed);
   m.have_time.store(true, std::memory_order_release);
@@ -263,6 +269,10 @@ void LiveServer::event(const io::live::Event& e) { impl_->hub.outbox->push(e); }
 
 void LiveServer::notice(int level, const std::string& text) {
   impl_->hub.outbox->push(detail::Note{0, static_cast<Level>(std::clamp(level, 0, 2)), text});
+}
+
+void LiveServer::set_desired_path(io::live::Path path, std::int64_t from_step) {
+  impl_->hub.outbox->push(detail::PathUpdate{std::move(path), from_step});
 }
 
 nlohmann::json LiveServer::stats() const {

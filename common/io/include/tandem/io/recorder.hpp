@@ -31,6 +31,10 @@ struct PartialRecord {
   std::optional<core::VehicleSample> tool, base;
   std::optional<core::CableSample> cable;
   std::optional<core::ToolTelemetry> telemetry;
+  /// The step of the parts present (they share it), -1 when none is.
+  std::int64_t step() const {
+    return tool ? tool->step : base ? base->step : cable ? cable->step : telemetry ? telemetry->step : -1;
+  }
 };
 
 /// Steps whose row a recorder could not write, per file (record() calls with that row's parts missing).

@@ -35,7 +35,7 @@ struct LiveServerOptions {
   std::string token;
   std::filesystem::path web_dir;   ///< the page's files; empty or missing: the page answers 404 with why
   std::map<std::string, std::string> metadata;  ///< serverInfo metadata (scenario, steps, ...)
-  io::live::Path desired_path;     ///< drawn in the scene (io::live::planned_path)
+  io::live::Path desired_path;     ///< drawn in the scene (io::live::planned_path) until set_desired_path()
   std::size_t max_clients{16};     ///< WebSocket clients at once; more are refused (HTTP 503)
   std::size_t max_message_bytes{64 * 1024};  ///< longest message read from a client; longer ones close it (1009)
 };
@@ -60,6 +60,9 @@ class LiveServer {
   void event(const io::live::Event& e);
   /// A status message to every client (any thread): the run started, completed, failed.
   void notice(int level, const std::string& text);
+  /// The desired path the scene draws from step `from_step` on (any thread): the plan after an accepted
+  /// waypoint or hold command.
+  void set_desired_path(io::live::Path path, std::int64_t from_step);
   /// Counters for summary.json "live" (any thread).
   nlohmann::json stats() const;
 
