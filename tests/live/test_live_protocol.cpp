@@ -47,17 +47,17 @@ TEST(LiveProtocol, BinaryFramesAreLittleEndian) {
 TEST(LiveProtocol, ParsesSubscribeUnsubscribeAndClientChannels) {
   auto s = std::get<tl::Subscribe>(tl::parse_client_text(
       R"({"op":"subscribe","subscriptions":[{"id":0,"channelId":3},{"id":7,"channelId":1}]})"));
-  ASSERT_EQ(s.subscriptions.size(), 2u);
-  EXPECT_EQ(s.subscriptions[1].id, 7u);
-  EXPECT_EQ(s.subscriptions[1].channel_id, 1u);
+  ASSERT_EQ(s.items.size(), 2u);
+  EXPECT_EQ(s.items[1].id, 7u);
+  EXPECT_EQ(s.items[1].channel_id, 1u);
   auto u = std::get<tl::Unsubscribe>(tl::parse_client_text(R"({"op":"unsubscribe","subscriptionIds":[0,7]})"));
-  EXPECT_EQ(u.subscription_ids, (std::vector<std::uint32_t>{0, 7}));
+  EXPECT_EQ(u.items, (std::vector<std::uint32_t>{0, 7}));
   auto a = std::get<tl::ClientAdvertise>(tl::parse_client_text(
       R"({"op":"advertise","channels":[{"id":1,"topic":"/command","encoding":"json","schemaName":"c"}]})"));
-  ASSERT_EQ(a.channels.size(), 1u);
-  EXPECT_EQ(a.channels[0].topic, "/command");
+  ASSERT_EQ(a.items.size(), 1u);
+  EXPECT_EQ(a.items[0].topic, "/command");
   auto ua = std::get<tl::ClientUnadvertise>(tl::parse_client_text(R"({"op":"unadvertise","channelIds":[1]})"));
-  EXPECT_EQ(ua.channel_ids, (std::vector<std::uint32_t>{1}));
+  EXPECT_EQ(ua.items, (std::vector<std::uint32_t>{1}));
 }
 
 TEST(LiveProtocol, MalformedMessagesNameWhatIsWrong) {

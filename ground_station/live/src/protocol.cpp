@@ -148,13 +148,13 @@ ClientText parse_client_text(std::string_view text) {
       Subscription sub{};
       if (!u32_field(e, "id", where, &sub.id, &why) || !u32_field(e, "channelId", where, &sub.channel_id, &why))
         return Malformed{why};
-      s.subscriptions.push_back(sub);
+      s.items.push_back(sub);
     }
     return s;
   }
   if (op == "unsubscribe") {
     Unsubscribe u;
-    if (!u32_array(j, "subscriptionIds", &u.subscription_ids, &why)) return Malformed{"unsubscribe: " + why};
+    if (!u32_array(j, "subscriptionIds", &u.items, &why)) return Malformed{"unsubscribe: " + why};
     return u;
   }
   if (op == "advertise") {
@@ -171,13 +171,13 @@ ClientText parse_client_text(std::string_view text) {
         return Malformed{why};
       // schemaName is optional here: a JSON /command needs no schema.
       if (const auto sn = e.find("schemaName"); sn != e.end() && sn->is_string()) c.schema_name = sn->get<std::string>();
-      adv.channels.push_back(std::move(c));
+      adv.items.push_back(std::move(c));
     }
     return adv;
   }
   if (op == "unadvertise") {
     ClientUnadvertise u;
-    if (!u32_array(j, "channelIds", &u.channel_ids, &why)) return Malformed{"unadvertise: " + why};
+    if (!u32_array(j, "channelIds", &u.items, &why)) return Malformed{"unadvertise: " + why};
     return u;
   }
   return UnknownOp{bounded(op)};

@@ -101,7 +101,7 @@ void WsSession::on_text(const std::string& text) {
   const double now = now_s();
   const ClientText m = parse_client_text(text);
   if (const auto* s = std::get_if<Subscribe>(&m)) {
-    for (const Subscription& sub : s->subscriptions) {
+    for (const Subscription& sub : s->items) {
       const io::live::Channel* c = channel_by_id(sub.channel_id);
       std::string why;
       if (!c) why = "no channel " + std::to_string(sub.channel_id);
@@ -117,7 +117,7 @@ void WsSession::on_text(const std::string& text) {
       by_channel_[c->id] = sub.id;
     }
   } else if (const auto* u = std::get_if<Unsubscribe>(&m)) {
-    for (std::uint32_t sid : u->subscription_ids) {
+    for (std::uint32_t sid : u->items) {
       const auto it = subs_.find(sid);
       if (it == subs_.end()) {
         complain(Level::kWarning, "unsubscribe: no subscription " + std::to_string(sid), now);
@@ -127,7 +127,7 @@ void WsSession::on_text(const std::string& text) {
       subs_.erase(it);
     }
   } else if (const auto* a = std::get_if<ClientAdvertise>(&m)) {
-    for (const ClientChannel& c : a->channels) {
+    for (const ClientChannel& c : a->items) {
       std::string why;
       if (c.encoding != "json") why = "encoding " + quoted(c.encoding) + " is not supported (supportedEncodings: json)";
       else if (c.topic != kCommandTopic) why = "topic " + quoted(c.topic) + ": only /command is taken";
@@ -141,7 +141,7 @@ void WsSession::on_text(const std::string& text) {
       client_channels_[c.id] = c;
     }
   } else if (const auto* ua = std::get_if<ClientUnadvertise>(&m)) {
-    for (std::uint32_t cid : ua->channel_ids) client_channels_.erase(cid);
+    for (std::uint32_t cid : ua->items) client_channels_.erase(cid);
   } else if (const auto* op = std::get_if<UnknownOp>(&m)) {
     ++hub_.counters.unknown_ops;
     complain(Level::kWarning, "unknown op '" + op->op + "': ignored", now);

@@ -48,22 +48,19 @@ struct Subscription {
   std::uint32_t id;
   std::uint32_t channel_id;
 };
-struct Subscribe {
-  std::vector<Subscription> subscriptions;
-};
-struct Unsubscribe {
-  std::vector<std::uint32_t> subscription_ids;
-};
 struct ClientChannel {
   std::uint32_t id;
   std::string topic, encoding, schema_name;
 };
-struct ClientAdvertise {
-  std::vector<ClientChannel> channels;
+/// One of a client's ops, each a list: Op (a tag) tells them apart in ClientText.
+template <class Op, class Item>
+struct ClientOp {
+  std::vector<Item> items;
 };
-struct ClientUnadvertise {
-  std::vector<std::uint32_t> channel_ids;
-};
+using Subscribe = ClientOp<struct SubscribeOp, Subscription>;            ///< "subscriptions"
+using Unsubscribe = ClientOp<struct UnsubscribeOp, std::uint32_t>;       ///< "subscriptionIds"
+using ClientAdvertise = ClientOp<struct AdvertiseOp, ClientChannel>;     ///< "channels"
+using ClientUnadvertise = ClientOp<struct UnadvertiseOp, std::uint32_t>; ///< "channelIds"
 /// A text message the server does not take: its op, as sent (bounded).
 struct UnknownOp {
   std::string op;
