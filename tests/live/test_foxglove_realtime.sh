@@ -8,7 +8,7 @@
 #   them (a message dropped to a slow moment is counted, not an error);
 # - commands on /command: a reachable waypoint is sent, acknowledged (status and /events) and steers the run
 #   (tool.csv's desired position reaches it, the scene's desired path ends at it from the step the tool took
-#   it on); a payload that is not JSON, a waypoint out of the cable's reach
+#   it on, in the live scene and in run.mcap); a payload that is not JSON, a waypoint out of the cable's reach
 #   and an unknown command each get an error status saying why. summary.json's "live" counts it all.
 source "$(dirname "$0")/../dds/lib.sh"
 PORT=$((48000 + DOMAIN))
@@ -31,7 +31,9 @@ wait_pid "$gs" 90; status=$?
 [ $status -eq 0 ] || fail "ground station exited $status: $(tail -5 "$WORK/gs.out")"
 wait_pid "$client" 20; cstatus=$?
 [ $cstatus -eq 0 ] || fail "client exited $cstatus: $(cat "$WORK/client.out"; head -c 2000 "$WORK/client.json")"
-python3 - "$WORK/client.json" "$WORK/run" "$RATE" <<'PY' || fail "live client check failed (see $WORK/client.json)"
+node "$SRC/tests/live/scene_paths.mjs" "$SRC/web" "$WORK/run/run.mcap" >"$WORK/mcap_paths.json" ||
+  fail "cannot read the scene of $WORK/run/run.mcap"
+python3 - "$WORK/client.json" "$WORK/run" "$RATE" "$WORK/mcap_paths.json" <<'PY' || fail "live client check failed (see $WORK/client.json)"
 import csv, json, sys
 c = json.load(open(sys.argv[1]))
 run, rate = sys.argv[2], float(sys.argv[3])
@@ -86,6 +88,11 @@ paths = [(int(t), p) for t, p in c["desiredPaths"]]
 assert [p for _, p in paths] == [[[5, 0], [7, 2]], [[5, 0], [7, 2], [6, 1]]], paths
 assert paths[1][0] >= ack_step * 1_000_000, (paths, ack_step)  # never drawn before the tool took it
 print("scene's desired path:", paths)
+# run.mcap draws the same two paths, the new one from the acknowledgement's step on (or, when the row of that
+# step was written before the acknowledgement came in, from the next row written).
+recorded = [(int(t), p) for t, p in json.load(open(sys.argv[4]))]
+assert [p for _, p in recorded] == [p for _, p in paths] and recorded[1][0] >= ack_step * 1_000_000, (recorded, ack_step)
+print("run.mcap's desired path:", recorded)
 cmds = {x["id"]: x for x in summary["commands"]}
 assert cmds[wid]["ack"]["accepted"] and "waypoint (6, 1)" in cmds[wid]["command"], cmds[wid]
 live = summary["live"]
