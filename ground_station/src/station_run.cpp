@@ -107,7 +107,7 @@ void StationNode::update_alarms_locked(std::int64_t now_step) {
     loss[st] = {peer.lost, peer.lost_detail};
   }
   for (const AlarmChange& c : alarms_.update(now_step, assembly_.last_steps(), loss)) {
-    events_.push_back({c.step, scenario_.clock().t_of(c.step), c.raised ? "alarm" : "alarm_cleared", c.text, 0});
+    note_event_locked({c.step, scenario_.clock().t_of(c.step), c.raised ? "alarm" : "alarm_cleared", c.text, 0});
     if (c.raised) {
       log_.error("{}", c.text);
       std::printf("%s\n", c.text.c_str());
@@ -137,9 +137,13 @@ std::string StationNode::record(std::unique_lock<std::mutex>& lk, bool* operator
       const double latest_t_s = assembly_.latest_t_s();
       std::vector<io::live::Event> events;
       events.swap(events_);
+      std::vector<PlanChange> changes;
+      changes.swap(plan_changes_);
       lk.unlock();
-      std::string error = write_rows(*recorder_, ready);
+      std::string error = write_rows_planned(ready, std::move(changes));
       if (const std::string e = write_events(std::move(events)); error.empty()) error = e;
+      if (live_)  // never blocks: a full hand-off drops the step (counted)
+        for (const io::PartialRecord& r : ready) live_->offer(r);
       if (next / td::kRecorderProgressEvery != reported_ / td::kRecorderProgressEvery) {
         // Progress for the vehicles' flow control.
         reported_ = next;
@@ -162,6 +166,23 @@ std::string StationNode::record(std::unique_lock<std::mutex>& lk, bool* operator
     sync_.cv.wait_for(lk, std::chrono::milliseconds(realtime ? 10 : 50));
   }
   return "";
+}
+
+std::string StationNode::write_rows_planned(const std::vector<io::PartialRecord>& rows, std::vector<PlanChange> changes) {
+  // A plan applied at step k is drawn from row k on; the rows before k are written with the plan before it.
+  // A change for a step already written (the acknowledgement came after its row) applies from the next row.
+  std::size_t done = 0;
+  for (PlanChange& c : changes) {
+    std::size_t end = done;
+    while (end < rows.size() && rows[end].step() < c.from_step) ++end;
+    if (end > done) {
+      if (std::string e = write_rows(*recorder_, {rows.begin() + done, rows.begin() + end}); !e.empty()) return e;
+      done = end;
+    }
+    recorder_->set_desired_path(std::move(c.path));
+  }
+  if (done == 0) return write_rows(*recorder_, rows);
+  return done < rows.size() ? write_rows(*recorder_, {rows.begin() + done, rows.end()}) : "";
 }
 
 std::string StationNode::write_events(std::vector<io::live::Event> events) {
@@ -334,6 +355,9 @@ int StationNode::run() {
   std::fflush(stdout);
   session_->set_start_time_ns(start_ns_);
   session_->publish(msg::RUN_START, rejoin_ ? "rejoined" : "start", true);
+  if (live_)
+    live_->notice(0, std::string(rejoin_ ? "rejoined " : "running ") + scenario_.name + " (" + td::to_string(opts_.mode) +
+                         "): " + std::to_string(scenario_.steps()) + " steps, run " + run_id_);
   lk.lock();
   bool operator_stop = false;
   std::string error = record(lk, &operator_stop);
@@ -355,7 +379,11 @@ int StationNode::run() {
   if (!ok) log_.error("run failed: {}", error);
   lk.lock();
   gather_reports(lk);
-  const nlohmann::json extra = report_extras(report_inputs_locked(ok, error, operator_stop), alarms_, command_log_);
+  nlohmann::json extra = report_extras(report_inputs_locked(ok, error, operator_stop), alarms_, command_log_);
+  if (live_) {
+    extra["live"] = live_->stats();
+    live_->notice(ok ? 0 : 2, ok ? (operator_stop ? "run stopped by the operator" : "run complete") : "RUN FAILED: " + error);
+  }
   lk.unlock();
   return finish(ok, error, extra);
 }
