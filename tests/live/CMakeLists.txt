@@ -14,11 +14,13 @@ function(tandem_live_script_test name script domain timeout)
             ${CMAKE_CURRENT_BINARY_DIR}/work/${name} ${ARGN})
   set_tests_properties(live.${name} PROPERTIES LABELS live TIMEOUT ${timeout} RESOURCE_LOCK tandem_dds_cpu)
 endfunction()
+# (live.foxglove_realtime also carries label timing: a real-time run's deadlines, left out of the sanitized suite.)
 
 tandem_live_script_test(options options 110 60)                     # bad --live-* options: exit 2 before DDS
 tandem_live_script_test(foxglove_realtime foxglove_realtime 111 150)  # a real Foxglove client on a real-time run
+set_tests_properties(live.foxglove_realtime PROPERTIES LABELS "live;timing")
 tandem_live_script_test(lockstep_clients_0 lockstep_clients 112 150 0)  # lockstep: tool.csv identical with 0,
 tandem_live_script_test(lockstep_clients_1 lockstep_clients 113 150 1)  # 1 and 3 clients (one of them stuck)
 tandem_live_script_test(lockstep_clients_3 lockstep_clients 114 150 3)
-tandem_live_script_test(page page 115 180)                          # the page in headless Chromium; screenshot
+tandem_live_script_test(page page 115 600)                          # the page in headless Chromium; screenshot
 tandem_live_script_test(port_taken port_taken 116 120)              # a port in use: reported, the run goes on

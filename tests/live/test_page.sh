@@ -18,7 +18,9 @@ wait_for_line "$WORK/launch.out" "live server on http://127.0.0.1:$PORT/" 30 || 
 CHROMIUM="$CHROMIUM" node "$SRC/tests/live/page_check.mjs" "$SRC/web" "http://127.0.0.1:$PORT/" "$WORK/live-page.png" \
   >"$WORK/page.out" 2>&1 || fail "page check failed: $(cat "$WORK/page.out")"
 cat "$WORK/page.out"
-wait_pid "$launch" 60; status=$?
+# A hang guard, not a speed claim: after the stop the ground station closes some 10^5 steps of CSV and run.mcap
+# (several hundred MB) and draws tracking.png, which takes tens of seconds on a loaded machine.
+wait_pid "$launch" $((150 * ${TANDEM_TEST_TIME_FACTOR:-1})); status=$?
 [ $status -eq 0 ] || fail "run failed ($status): $(tail -20 "$WORK/launch.out")"
 [ -s "$WORK/live-page.png" ] || fail "no screenshot"
 python3 - "$WORK/run/summary.json" <<'PY' || fail "summary.json check failed"
