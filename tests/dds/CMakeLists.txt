@@ -58,7 +58,8 @@ add_test(NAME dds.lockstep_identical_model_error
 set_tests_properties(dds.lockstep_identical_model_error PROPERTIES LABELS dds TIMEOUT 150 RESOURCE_LOCK tandem_dds_cpu)
 
 # Real-time faults: the cable simulator killed (the tool flies on its catenary estimate, alarm), the ground station
-# killed and restarted (it rejoins), domains 71-72.
+# killed and restarted (it rejoins), domains 71-72. Label timing too: which alarms a run raises depends on every
+# participant keeping its 1 kHz deadline, which a sanitized build cannot (tests/sanitizers/run.sh leaves them out).
 set(_rt_faults cable 71 gs 72)
 foreach(i RANGE 0 2 2)
   math(EXPR j "${i} + 1")
@@ -67,7 +68,7 @@ foreach(i RANGE 0 2 2)
   add_test(NAME dds.realtime_kill_${victim}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_realtime_faults.sh ${TANDEM_DDS_TEST_BIN} ${PROJECT_SOURCE_DIR} ${domain}
             ${CMAKE_CURRENT_BINARY_DIR}/work/realtime_kill_${victim} ${victim})
-  set_tests_properties(dds.realtime_kill_${victim} PROPERTIES LABELS dds TIMEOUT 120 RESOURCE_LOCK tandem_dds_cpu)
+  set_tests_properties(dds.realtime_kill_${victim} PROPERTIES LABELS "dds;timing" TIMEOUT 120 RESOURCE_LOCK tandem_dds_cpu)
 endforeach()
 
 # Run folders and outputs: a full disk under a distributed run (domain 80, needs root: else skipped), two launches
