@@ -14,9 +14,18 @@ pass() { echo "PASS: $*"; exit 0; }
 TIME_FACTOR=${TANDEM_TEST_TIME_FACTOR:-1}
 [[ $TIME_FACTOR =~ ^[1-9][0-9]?$ ]] || fail "TANDEM_TEST_TIME_FACTOR = '$TIME_FACTOR': must be an integer 1..99"
 
+# A test that passes keeps its logs, summaries and small artefacts (the page's screenshot), not its recordings:
+# the files over 1 MiB (run.mcap, the CSV files of long runs, generated oversized inputs) go. One pass of the suite
+# records ~6 GB, and CI runs it twice (Release, ASan). A failing test keeps everything; so does every test with
+# TANDEM_KEEP_TEST_OUTPUT=1.
 cleanup() {
+  local status=$?
   for p in "${SPAWNED[@]}"; do kill -TERM "$p" 2>/dev/null; done
   for p in "${SPAWNED[@]}"; do wait "$p" 2>/dev/null; done
+  if [ "$status" -eq 0 ] && [ -z "${TANDEM_KEEP_TEST_OUTPUT:-}" ]; then
+    find "$WORK" -type f -size +1M -delete 2>/dev/null
+  fi
+  return 0
 }
 trap cleanup EXIT
 
