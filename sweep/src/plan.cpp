@@ -42,7 +42,9 @@ SweepPlan::SweepPlan(SweepSpec spec) : spec_(std::move(spec)) {
   const std::string file = spec_.file.string();
   // The base scenario alone, with the loader's own message (file name, key, line).
   try {
-    io::load_scenario(spec_.scenario_path);
+    if (io::load_scenario(spec_.scenario_path).dimension == 3)
+      throw std::invalid_argument(spec_.scenario_path.string() +
+                                  ": the scenario is 3-D (dimension: 3): tandem-sweep runs planar scenarios for now");
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(file + ": scenario: " + e.what());
   }

@@ -96,10 +96,11 @@ TEST(SweepPlan, AnAxisWithKeysSetsEachOfThem) {
   EXPECT_EQ(s->base.disturbance.axis[0].amplitude, 0.3);
   EXPECT_EQ(s->base.disturbance.axis[1].amplitude, 0.3);
   EXPECT_EQ(p.values(1)[0].text, "0.1");
-  // One of its keys unknown: the loader names it, and the refusal names the axis.
+  // One of its keys not valid in this (planar) scenario: the loader names it, and the refusal names the axis.
   EXPECT_EQ(plan_refusal(d, "grid:\n  d:\n    keys: [base.disturbance.x.amplitude_m, base.disturbance.z.amplitude_m]\n"
                             "    values: [0.1]\n"),
-            (d.path() / "s.yaml").string() + ": grid axis 'd': value '0.1': scenario.base.disturbance.z: unknown key");
+            (d.path() / "s.yaml").string() +
+                ": grid axis 'd': value '0.1': scenario.base.disturbance.z = <map>: only in a 3-D scenario (dimension: 3)");
 }
 
 TEST(SweepPlan, TheControllerColumnIsTheBaseScenarioOneWhenNotSwept) {

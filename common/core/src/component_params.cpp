@@ -27,6 +27,15 @@ void require_point(const std::string& path, const Vec2& p) {
       fail(key, p[i], "|x| must be <= " + detail::fmt_value(limits::kMaxAbsPositionM) + " m");
   }
 }
+void require_point3(const std::string& path, const Vec3& p) {
+  static const char* const kIndex[] = {"[0]", "[1]", "[2]"};
+  for (int i = 0; i < 3; ++i) {
+    const std::string key = path + kIndex[i];
+    if (!std::isfinite(p[i])) fail(key, p[i], "must be finite");
+    if (!(std::abs(p[i]) <= limits::kMaxAbsPositionM))
+      fail(key, p[i], "|x| must be <= " + detail::fmt_value(limits::kMaxAbsPositionM) + " m");
+  }
+}
 void require(const std::string& why) {
   if (!why.empty()) throw std::invalid_argument(why);
 }
@@ -42,6 +51,53 @@ void require_tilt_margin(double margin_rad) {
 void require_catenary_cable(double length_m, double lambda_kgpm) {
   detail::require_positive("scenario.cable", "length_m", length_m);
   detail::require_positive("scenario.cable", "lambda_kgpm", lambda_kgpm);
+}
+
+// The lumped-mass cable's params from the scenario's cable and the run's gravity (planar and 3-D alike).
+CableParams cable_params(const CableProperties& cable, double gravity_mps2) {
+  CableParams p;
+  p.length_m = cable.length_m;
+  p.lambda_kgpm = cable.lambda_kgpm;
+  p.segments = cable.segments;
+  p.axial_stiffness_n = cable.axial_stiffness_n;
+  p.damping_ratio = cable.damping_ratio;
+  p.g_mps2 = gravity_mps2;
+  return p;
+}
+// The dynamic cable's rules: its params, a finite EA, the RK4 sub-step bound at this clock.
+void require_dynamic_cable(const CableParams& m, const SimClock& clock) {
+  core::validate(m, "scenario.cable");
+  if (!std::isfinite(m.axial_stiffness_n))
+    fail("scenario.cable.axial_stiffness_n", m.axial_stiffness_n, "must be finite for the dynamic cable");
+  require(check_cable_substeps(m, clock.dt_s, "scenario.cable"));
+}
+// The tool's guard (L* < L, delta), then its plant's body (body_rules), then what its controller believes (the
+// model's values, L* < its believed L): in this order, planar and 3-D alike.
+template <class BodyRules>
+void require_tool(const GuardParams& guard, double cable_length_m, const BodyRules& body_rules,
+                  const ControllerModel& model) {
+  detail::require_positive("scenario.guard", "max_distance_m", guard.max_distance_m);
+  if (!(guard.max_distance_m < cable_length_m))
+    fail("scenario.guard.max_distance_m", guard.max_distance_m, "must be < cable.length_m");
+  require_tilt_margin(guard.tilt_margin_rad);
+  body_rules();
+  core::validate(model, "scenario.tool.controller_model");
+  // The guard keeps goals where the controller's catenary is slack: inside its believed length too.
+  if (!(guard.max_distance_m < model.cable_length_m))
+    fail("scenario.tool.controller_model.cable_length_m", model.cable_length_m,
+         "must be > guard.max_distance_m = " + detail::fmt_value(guard.max_distance_m) + " m");
+}
+// The domain guard's context (planar GuardContext or GuardContext3) with the base at base_m.
+template <class Context, class V>
+Context guard_context_of(const V& base_m, const ControllerModel& model, double g_mps2, const GuardParams& guard) {
+  Context c;
+  c.base_m = base_m;
+  c.catenary = model.catenary(g_mps2);
+  c.mass_kg = model.mass_kg;
+  c.g_mps2 = g_mps2;
+  c.max_distance_m = guard.max_distance_m;
+  c.max_tilt_rad = max_tilt_rad(guard.tilt_margin_rad);
+  return c;
 }
 
 }  // namespace
@@ -122,16 +178,7 @@ void ToolUavParams::validate() const {
   core::validate(clock);
   validate_gravity(gravity_mps2);
   require_catenary_cable(cable_length_m, cable_lambda_kgpm);
-  detail::require_positive("scenario.guard", "max_distance_m", guard.max_distance_m);
-  if (!(guard.max_distance_m < cable_length_m))
-    fail("scenario.guard.max_distance_m", guard.max_distance_m, "must be < cable.length_m");
-  require_tilt_margin(guard.tilt_margin_rad);
-  require_body("scenario.tool", body);
-  core::validate(controller_model, "scenario.tool.controller_model");
-  // The guard keeps goals where the controller's catenary is slack: inside its believed length too.
-  if (!(guard.max_distance_m < controller_model.cable_length_m))
-    fail("scenario.tool.controller_model.cable_length_m", controller_model.cable_length_m,
-         "must be > guard.max_distance_m = " + detail::fmt_value(guard.max_distance_m) + " m");
+  require_tool(guard, cable_length_m, [&] { require_body("scenario.tool", body); }, controller_model);
   core::validate(gains, "scenario.tool.gains");
   core::validate(ehgo, "scenario.tool.ehgo");
   require_point("scenario.tool.initial_position_m", initial_position_m);
@@ -174,14 +221,7 @@ ControllerParams ToolUavParams::controller() const {
 CatenaryParams ToolUavParams::controller_catenary() const { return controller_model.catenary(gravity_mps2); }
 
 GuardContext ToolUavParams::guard_context(const Vec2& base_m) const {
-  GuardContext g;
-  g.base_m = base_m;
-  g.catenary = controller_catenary();
-  g.mass_kg = controller_model.mass_kg;
-  g.g_mps2 = gravity_mps2;
-  g.max_distance_m = guard.max_distance_m;
-  g.max_tilt_rad = max_tilt_rad(guard.tilt_margin_rad);
-  return g;
+  return guard_context_of<GuardContext>(base_m, controller_model, gravity_mps2, guard);
 }
 
 // ---- cable ----
@@ -189,24 +229,100 @@ GuardContext ToolUavParams::guard_context(const Vec2& base_m) const {
 void CableSimParams::validate() const {
   core::validate(clock);
   validate_gravity(gravity_mps2);
-  const CableParams m = model();
-  core::validate(m, "scenario.cable");
-  if (!std::isfinite(m.axial_stiffness_n))
-    fail("scenario.cable.axial_stiffness_n", m.axial_stiffness_n, "must be finite for the dynamic cable");
-  require(check_cable_substeps(m, clock.dt_s, "scenario.cable"));
+  require_dynamic_cable(model(), clock);
   require_point("scenario.base.hover_position_m", initial_base_position_m);
   require_point("scenario.tool.initial_position_m", initial_tool_position_m);
 }
 
-CableParams CableSimParams::model() const {
-  CableParams p;
-  p.length_m = cable.length_m;
-  p.lambda_kgpm = cable.lambda_kgpm;
-  p.segments = cable.segments;
-  p.axial_stiffness_n = cable.axial_stiffness_n;
-  p.damping_ratio = cable.damping_ratio;
+CableParams CableSimParams::model() const { return cable_params(cable, gravity_mps2); }
+
+// ---- 3-D run ----
+
+void SpaceRunParams::validate() const {
+  core::validate(clock);
+  validate_gravity(gravity_mps2);
+  require_dynamic_cable(cable_model(), clock);  // as the planar cable process checks it
+  // The tool: guard, plant (the 3-D body and its actuator bounds), believed model; then the gains.
+  const auto body_rules = [&] {
+    detail::require_positive("scenario.tool", "mass_kg", tool.mass_kg);
+    detail::require_positive_components("scenario.tool", "inertia_kgm2", tool.inertia_kgm2.data(), 3);
+    detail::require_positive("scenario.tool", "max_thrust_n", tool.max_thrust_n);
+    detail::require_positive("scenario.tool", "max_torque_nm", tool.max_torque_nm);
+  };
+  require_tool(guard, cable.length_m, body_rules, controller_model);
+  core::validate(gains, "scenario.tool.gains");
+  core::validate(ehgo, "scenario.tool.ehgo");
+  require_point3("scenario.tool.initial_position_m", initial_tool_position_m);
+  detail::require_finite("scenario.tool", "initial_yaw_rad", initial_yaw_rad);
+  // The base: its hover point and its per-axis disturbance, with the kinematic base's limits.
+  require_point3("scenario.base.hover_position_m", hover_position_m);
+  CommandLimits lim;
+  lim.cable_length_m = cable.length_m;
+  lim.control_period_s = clock.dt_s;
+  static const char* const kAxis[] = {"scenario.base.disturbance.x", "scenario.base.disturbance.y",
+                                      "scenario.base.disturbance.z"};
+  for (std::size_t i = 0; i < 3; ++i) require(check_disturbance(disturbance_m.axis[i], kAxis[i], lim));
+  // The waypoints, each as the planar ones, then the 3-D domain guard from where the base is at t = 0.
+  if (waypoints.size() > limits::kMaxWaypoints)
+    fail("scenario.tool.waypoints", static_cast<double>(waypoints.size()),
+         "at most " + std::to_string(limits::kMaxWaypoints) + " waypoints (TrajectoryCommand's bound)");
+  const Vec3 base0 = initial_base_position_m();
+  const double d0 = (initial_tool_position_m - base0).norm();
+  if (!(d0 < guard.max_distance_m))
+    fail("scenario.tool.initial_position_m", d0, "distance to the base must be < guard.max_distance_m");
+  std::vector<Waypoint3> plain;
+  for (std::size_t i = 0; i < waypoints.size(); ++i) {
+    const std::string key = "scenario.tool.waypoints[" + std::to_string(i) + "]";
+    const Waypoint3& w = waypoints[i].waypoint;
+    require_point3(key + ".position_m", w.p_m);
+    require(check_waypoint(Waypoint{Vec2(w.p_m.x(), w.p_m.z()), w.duration_s}, key, clock.dt_s));
+    detail::require_finite(key.c_str(), "yaw_rad", waypoints[i].yaw_rad);
+    const double d = (w.p_m - base0).norm();
+    if (!(d < guard.max_distance_m))
+      fail(key + ".position_m", d,
+           "distance to the base must be < guard.max_distance_m = " + detail::fmt_value(guard.max_distance_m) + " m");
+    plain.push_back(w);
+  }
+  if (!plain.empty()) {
+    const std::string why =
+        check_guard3d(Trajectory3(initial_tool_position_m), plain, 0.0, guard_context(base0), nullptr);
+    if (!why.empty()) throw std::invalid_argument("scenario.tool.waypoints: " + why);
+  }
+}
+
+Vec3 SpaceRunParams::initial_base_position_m() const { return hover_position_m + disturbance_m.value(0.0); }
+
+CableParams SpaceRunParams::cable_model() const { return cable_params(cable, gravity_mps2); }
+
+Controller3dParams SpaceRunParams::controller() const {
+  Controller3dParams p;
+  p.mass_kg = controller_model.mass_kg;
+  p.inertia_kgm2 = tool.inertia_kgm2;
   p.g_mps2 = gravity_mps2;
+  p.period_s = clock.dt_s;
+  p.max_tilt_rad = max_tilt_rad(guard.tilt_margin_rad);
+  p.gains = gains;
+  p.ehgo = ehgo;
   return p;
+}
+
+CatenaryParams SpaceRunParams::catenary() const { return CatenaryParams{cable.length_m, cable.lambda_kgpm, gravity_mps2}; }
+
+CatenaryParams SpaceRunParams::controller_catenary() const { return controller_model.catenary(gravity_mps2); }
+
+GuardContext3 SpaceRunParams::guard_context(const Vec3& base_m) const {
+  return guard_context_of<GuardContext3>(base_m, controller_model, gravity_mps2, guard);
+}
+
+double SpaceRunParams::yaw_at(double t_s) const {
+  double yaw = initial_yaw_rad, t0 = 0.0;
+  for (const YawWaypoint3& w : waypoints) {
+    const double t1 = t0 + w.waypoint.duration_s;
+    if (t_s < t1) return yaw + (w.yaw_rad - yaw) * std::max(0.0, t_s - t0) / w.waypoint.duration_s;
+    yaw = w.yaw_rad;
+    t0 = t1;
+  }
+  return yaw;
 }
 
 // ---- from the scenario: every key once ----
@@ -252,6 +368,27 @@ ToolUavParams tool_uav_params(const Scenario& s) {
   p.ehgo = s.tool.ehgo;
   p.waypoints = s.tool.waypoints;
   return p;
+}
+
+SpaceRunParams space_run_params(const Scenario& s) {
+  // Every field named, in declaration order: the shared sections as the planar tool reads them, s.space for
+  // the 3-D forms.
+  return SpaceRunParams{
+      .clock = s.clock(),
+      .gravity_mps2 = s.gravity_mps2,
+      .cable = s.cable,
+      .tool = RigidBodyParams{s.tool.body.mass_kg, s.space.tool_inertia_kgm2, s.gravity_mps2,
+                              s.space.tool_max_thrust_n, s.space.tool_max_torque_nm},
+      .controller_model = tool_controller_model(s),
+      .guard = s.guard,
+      .gains = s.tool.gains,
+      .ehgo = s.tool.ehgo,
+      .initial_tool_position_m = s.space.tool_initial_position_m,
+      .initial_yaw_rad = s.space.tool_initial_yaw_rad,
+      .waypoints = s.space.waypoints,
+      .hover_position_m = s.space.base_hover_position_m,
+      .disturbance_m = s.space.base_disturbance,
+  };
 }
 
 CableSimParams cable_sim_params(const Scenario& s) {

@@ -16,6 +16,7 @@ CatenaryParams Scenario::catenary() const { return CatenaryParams{cable.length_m
 void validate(const Scenario& s) {
   using detail::fail;
   // The run-wide keys first: every component's params carry the clock and the gravity.
+  if (s.dimension != 2 && s.dimension != 3) fail("scenario.dimension", s.dimension, "must be 2 or 3");
   detail::require_positive("scenario", "duration_s", s.duration_s);
   validate(s.clock());
   if (s.duration_s / s.control_period_s > limits::kMaxSteps)
@@ -36,6 +37,7 @@ void validate(const Scenario& s) {
   // Then each component's params, exactly as the runners build them. The base first: the cable and the tool
   // start from where it is at t = 0 (its hover point and its disturbance, which it checks). Then the cable (its
   // sub-step bound) and the tool (the guard on the scenario's waypoints).
+  if (s.dimension == 3) return space_run_params(s).validate();
   base_uav_params(s).validate();
   cable_sim_params(s).validate();
   tool_uav_params(s).validate();

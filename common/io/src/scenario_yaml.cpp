@@ -21,6 +21,7 @@
 namespace tandem::io {
 
 using core::Vec2;
+using core::Vec3;
 
 namespace {
 
@@ -124,6 +125,19 @@ class Section {
     out = as_point(n, path(key));
   }
 
+  void point3(const std::string& key, Vec3& out) {
+    if (!has(key)) return defaulted(key);
+    const YAML::Node n = get(key);
+    if (!n.IsSequence() || n.size() != 3) bad(path(key), n, "must be a list of 3 numbers [x, y, z] (dimension: 3)");
+    for (int i = 0; i < 3; ++i) out[i] = as_number(n[static_cast<std::size_t>(i)], path(key) + "[" + std::to_string(i) + "]");
+  }
+  /// A key of the other dimension's scenario only: refused, naming the key and the dimension it belongs to.
+  void refuse_if_present(const std::string& key, int its_dimension) {
+    if (!has(key)) return;
+    bad(path(key), get(key),
+        its_dimension == 3 ? "only in a 3-D scenario (dimension: 3)" : "planar only: not valid with dimension: 3");
+  }
+
   static double as_number(const YAML::Node& n, const std::string& path) {
     if (!n.IsScalar()) bad(path, n, "must be a number");
     const std::string& s = n.Scalar();
@@ -165,9 +179,10 @@ void parse_gains(Section& sec, const std::string& key, core::TrackingGains& g, b
 
 // scenario.tool.controller_model: what the controller believes. Each key it omits is the plant's value; a file
 // without the section has no model error, which is no default of its own (not listed in defaults_used).
-void parse_controller_model(Section& tool, core::ControllerModelScenario& m) {
+void parse_controller_model(Section& tool, core::ControllerModelScenario& m, int dimension) {
   const bool present = tool.has("controller_model");
   Section s = tool.child("controller_model");
+  if (dimension == 3) s.refuse_if_present("inertia_kgm2", 2);  // the 3-D controller uses the plant's J
   const auto believed = [&](const char* key, std::optional<double>& out) {
     if (!s.has(key)) return s.defaulted(key, present);
     double v = 0.0;
@@ -175,7 +190,7 @@ void parse_controller_model(Section& tool, core::ControllerModelScenario& m) {
     out = v;
   };
   believed("mass_kg", m.mass_kg);
-  believed("inertia_kgm2", m.inertia_kgm2);
+  if (dimension == 2) believed("inertia_kgm2", m.inertia_kgm2);
   believed("cable_lambda_kgpm", m.cable_lambda_kgpm);
   believed("cable_length_m", m.cable_length_m);
 }
@@ -212,6 +227,13 @@ core::Scenario parse_root(const YAML::Node& root) {
   {
     Section top(root, "scenario", &defaults);
     top.text("name", sc.name);
+    if (top.has("dimension")) {
+      const YAML::Node n = top.get("dimension");
+      const double v = Section::as_number(n, "scenario.dimension");
+      if (v != 2.0 && v != 3.0) bad("scenario.dimension", n, "must be 2 (planar) or 3");
+      sc.dimension = static_cast<int>(v);
+    }
+    const bool space = sc.dimension == 3;
     top.number("duration_s", sc.duration_s);
     top.number("control_period_s", sc.control_period_s);
     top.number("g_mps2", sc.gravity_mps2);
@@ -231,9 +253,18 @@ core::Scenario parse_root(const YAML::Node& root) {
     {
       Section t = top.child("tool");
       t.number("mass_kg", sc.tool.body.mass_kg);
-      t.number("inertia_kgm2", sc.tool.body.inertia_kgm2);
-      parse_controller_model(t, sc.tool.controller_model);
-      t.point("initial_position_m", sc.tool.initial_position_m);
+      if (space) {
+        t.point3("inertia_kgm2", sc.space.tool_inertia_kgm2);
+        t.point3("initial_position_m", sc.space.tool_initial_position_m);
+        t.number("initial_yaw_rad", sc.space.tool_initial_yaw_rad);
+        t.number("max_thrust_n", sc.space.tool_max_thrust_n);
+        t.number("max_torque_nm", sc.space.tool_max_torque_nm);
+      } else {
+        for (const char* key : {"initial_yaw_rad", "max_thrust_n", "max_torque_nm"}) t.refuse_if_present(key, 3);
+        t.number("inertia_kgm2", sc.tool.body.inertia_kgm2);
+      }
+      parse_controller_model(t, sc.tool.controller_model, sc.dimension);
+      if (!space) t.point("initial_position_m", sc.tool.initial_position_m);
       std::string ctl = "ehgo";
       t.text("controller", ctl);
       const auto kind = core::parse_controller_kind(ctl);
@@ -260,8 +291,21 @@ core::Scenario parse_root(const YAML::Node& root) {
         if (list.size() > core::limits::kMaxWaypoints)
           throw std::invalid_argument("scenario.tool.waypoints: " + std::to_string(list.size()) +
                                       " waypoints, at most " + std::to_string(core::limits::kMaxWaypoints));
+        double yaw = sc.space.tool_initial_yaw_rad;  // each waypoint's yaw defaults to the previous one
         for (std::size_t i = 0; i < list.size(); ++i) {
           Section w(list[i], "scenario.tool.waypoints[" + std::to_string(i) + "]", nullptr);
+          if (space) {
+            core::YawWaypoint3 wp;
+            if (!w.has("position_m")) throw std::invalid_argument(w.path("position_m") + ": missing");
+            w.point3("position_m", wp.waypoint.p_m);
+            if (!w.has("duration_s")) throw std::invalid_argument(w.path("duration_s") + ": missing");
+            w.number("duration_s", wp.waypoint.duration_s);
+            w.number("yaw_rad", yaw);
+            wp.yaw_rad = yaw;
+            sc.space.waypoints.push_back(wp);
+            continue;
+          }
+          w.refuse_if_present("yaw_rad", 3);
           core::Waypoint wp;
           if (!w.has("position_m")) throw std::invalid_argument(w.path("position_m") + ": missing");
           w.point("position_m", wp.p_m);
@@ -282,13 +326,25 @@ core::Scenario parse_root(const YAML::Node& root) {
       else if (mode == "dynamic") sc.base.mode = core::BaseMode::kDynamic;
       else throw std::invalid_argument("scenario.base.mode = " + quote_value(mode) + ": must be kinematic or dynamic");
       const bool dynamic = sc.base.mode == core::BaseMode::kDynamic;
-      b.point("hover_position_m", sc.base.hover_position_m);
-      b.number("mass_kg", sc.base.body.mass_kg, dynamic);
-      b.number("inertia_kgm2", sc.base.body.inertia_kgm2, dynamic);
-      parse_gains(b, "gains", sc.base.gains, dynamic);
-      Section d = b.child("disturbance");
-      parse_disturbance(d, "x", sc.base.mode, sc.base.disturbance.axis[0]);
-      parse_disturbance(d, "y", sc.base.mode, sc.base.disturbance.axis[1]);
+      if (space) {
+        if (dynamic)
+          throw std::invalid_argument("scenario.base.mode = 'dynamic': with dimension: 3 only the kinematic base "
+                                      "runs from a scenario for now");
+        for (const char* key : {"mass_kg", "inertia_kgm2", "gains"}) b.refuse_if_present(key, 2);
+        b.point3("hover_position_m", sc.space.base_hover_position_m);
+        Section d = b.child("disturbance");
+        for (std::size_t i = 0; i < 3; ++i)
+          parse_disturbance(d, std::string(1, "xyz"[i]), sc.base.mode, sc.space.base_disturbance.axis[i]);
+      } else {
+        b.point("hover_position_m", sc.base.hover_position_m);
+        b.number("mass_kg", sc.base.body.mass_kg, dynamic);
+        b.number("inertia_kgm2", sc.base.body.inertia_kgm2, dynamic);
+        parse_gains(b, "gains", sc.base.gains, dynamic);
+        Section d = b.child("disturbance");
+        parse_disturbance(d, "x", sc.base.mode, sc.base.disturbance.axis[0]);
+        parse_disturbance(d, "y", sc.base.mode, sc.base.disturbance.axis[1]);
+        d.refuse_if_present("z", 3);
+      }
     }
     {
       Section m = top.child("metrics");
@@ -380,7 +436,41 @@ nlohmann::json disturbance(const core::AxisDisturbance& d, core::BaseMode mode) 
 }
 }  // namespace
 
+namespace {
+nlohmann::json point3(const Vec3& p) { return nlohmann::json::array({p.x(), p.y(), p.z()}); }
+
+// A dimension: 3 scenario: the planar JSON with the 3-D forms of its vector keys and the 3-D-only keys.
+nlohmann::json space_to_json(const core::Scenario& s, nlohmann::json j) {
+  const core::SpaceScenario& sp = s.space;
+  j["dimension"] = 3;
+  nlohmann::json& t = j["tool"];
+  t["inertia_kgm2"] = point3(sp.tool_inertia_kgm2);
+  t["initial_position_m"] = point3(sp.tool_initial_position_m);
+  t["initial_yaw_rad"] = sp.tool_initial_yaw_rad;
+  t["max_thrust_n"] = sp.tool_max_thrust_n;
+  t["max_torque_nm"] = sp.tool_max_torque_nm;
+  t["controller_model"].erase("inertia_kgm2");
+  nlohmann::json wps = nlohmann::json::array();
+  for (const auto& w : sp.waypoints)
+    wps.push_back({{"position_m", point3(w.waypoint.p_m)}, {"duration_s", w.waypoint.duration_s}, {"yaw_rad", w.yaw_rad}});
+  t["waypoints"] = wps;
+  nlohmann::json& b = j["base"];
+  for (const char* key : {"mass_kg", "inertia_kgm2", "gains"}) b.erase(key);
+  b["hover_position_m"] = point3(sp.base_hover_position_m);
+  b["disturbance"] = {{"x", disturbance(sp.base_disturbance.axis[0], s.base.mode)},
+                      {"y", disturbance(sp.base_disturbance.axis[1], s.base.mode)},
+                      {"z", disturbance(sp.base_disturbance.axis[2], s.base.mode)}};
+  return j;
+}
+nlohmann::json planar_to_json(const core::Scenario& s);
+}  // namespace
+
 nlohmann::json scenario_to_json(const core::Scenario& s) {
+  return s.dimension == 3 ? space_to_json(s, planar_to_json(s)) : planar_to_json(s);
+}
+
+namespace {
+nlohmann::json planar_to_json(const core::Scenario& s) {
   nlohmann::json wps = nlohmann::json::array();
   for (const auto& w : s.tool.waypoints) wps.push_back({{"position_m", point(w.p_m)}, {"duration_s", w.duration_s}});
   const auto& e = s.tool.ehgo;
@@ -425,6 +515,7 @@ nlohmann::json scenario_to_json(const core::Scenario& s) {
       {"metrics", {{"window_s", {s.metrics.window_start_s, s.metrics.window_end_s}}}},
   };
 }
+}  // namespace
 
 std::string scenario_hash(const core::Scenario& s) {
   const std::string text = scenario_to_json(s).dump();

@@ -18,6 +18,9 @@
 #include "tandem/core/cable.hpp"
 #include "tandem/core/catenary.hpp"
 #include "tandem/core/controller.hpp"
+#include "tandem/core/controller3d.hpp"
+#include "tandem/core/guard3d.hpp"
+#include "tandem/core/rigid_body.hpp"
 #include "tandem/core/disturbance.hpp"
 #include "tandem/core/limits.hpp"
 #include "tandem/core/sim_clock.hpp"
@@ -152,6 +155,42 @@ struct CableSimParams {
   CableParams model() const;
 };
 
+/// A 3-D waypoint with the yaw reference it brings (scenario.tool.waypoints[i] of a dimension: 3 scenario).
+struct YawWaypoint3 {
+  Waypoint3 waypoint{};
+  double yaw_rad{0.0};  ///< reached at the waypoint's arrival, linearly in time over its segment
+};
+
+/// A dimension: 3 run (tandem-sim's 3-D runner): the tool as a rigid body with the 3-D SF or EHGO controller,
+/// the 3-D lumped-mass cable and the kinematic base, built from the scenario here once (space_run_params).
+struct SpaceRunParams {
+  SimClock clock{};
+  double gravity_mps2{9.81};
+  CableProperties cable{};
+  RigidBodyParams tool{};              ///< the plant: mass, inertia, thrust and torque bounds, the run's gravity
+  ControllerModel controller_model{};  ///< believed mass and cable (the believed inertia is the plant's)
+  GuardParams guard{};
+  TrackingGains gains{};
+  EhgoParams ehgo{};
+  Vec3 initial_tool_position_m{5.0, 0.0, 0.0};
+  double initial_yaw_rad{0.0};
+  std::vector<YawWaypoint3> waypoints{};
+  Vec3 hover_position_m{Vec3::Zero()};
+  SpatialDisturbance disturbance_m{};  ///< displaces the kinematic base per axis
+
+  /// Names scenario keys as the file writes them (the 3-D forms: "scenario.tool.inertia_kgm2[2]"); the
+  /// waypoints go through the 3-D domain guard with the base where it is at t = 0.
+  void validate() const;
+  Vec3 initial_base_position_m() const;  ///< hover point displaced by the disturbance at t = 0
+  CableParams cable_model() const;
+  Controller3dParams controller() const;
+  CatenaryParams catenary() const;             ///< the true cable's
+  CatenaryParams controller_catenary() const;  ///< the controller's (controller_model)
+  GuardContext3 guard_context(const Vec3& base_m) const;
+  /// The yaw reference at t: initial_yaw_rad, then towards each waypoint's yaw linearly over its segment.
+  double yaw_at(double t_s) const;
+};
+
 /// The one mapping of a vehicle's parameters to its controller's (the base's hover controller and the tool's).
 ControllerParams controller_params(const BodyParams& body, double gravity_mps2, const SimClock& clock,
                                    double tilt_margin_rad, const TrackingGains& gains, const EhgoParams& ehgo = {});
@@ -165,5 +204,7 @@ ControllerModel tool_controller_model(const Scenario& s);
 BaseUavParams base_uav_params(const Scenario& s);
 ToolUavParams tool_uav_params(const Scenario& s);
 CableSimParams cable_sim_params(const Scenario& s);
+/// Dimension 3: the run's params (s.space and the shared sections).
+SpaceRunParams space_run_params(const Scenario& s);
 
 }  // namespace tandem::core

@@ -45,6 +45,20 @@ struct BaseScenario {
   PlanarDisturbance disturbance{};
 };
 
+/// dimension: 3 only (world x, y horizontal, z up): the keys whose planar form is a 2-vector or a scalar
+/// inertia, in their 3-D form, and the keys only 3-D has. The planar sections above keep the rest (cable,
+/// guard, gains, ehgo, controller_model's mass and cable, metrics), read by both dimensions.
+struct SpaceScenario {
+  Vec3 tool_initial_position_m{5.0, 0.0, 0.0};       ///< scenario.tool.initial_position_m
+  double tool_initial_yaw_rad{0.0};                  ///< scenario.tool.initial_yaw_rad
+  Vec3 tool_inertia_kgm2{0.03, 0.03, 0.05};          ///< scenario.tool.inertia_kgm2 [Ixx, Iyy, Izz]
+  double tool_max_thrust_n{60.0};                    ///< scenario.tool.max_thrust_n
+  double tool_max_torque_nm{2.0};                    ///< scenario.tool.max_torque_nm (each body axis)
+  std::vector<YawWaypoint3> waypoints{};             ///< scenario.tool.waypoints, absolute world positions
+  Vec3 base_hover_position_m{0.0, 0.0, 0.0};         ///< scenario.base.hover_position_m
+  SpatialDisturbance base_disturbance{};             ///< scenario.base.disturbance.{x, y, z} [m]
+};
+
 /// What a run's record measures, beside the whole run (recording only: no model reads it).
 struct MetricsScenario {
   double window_start_s{5.0};  ///< the paper's window for the tracking RMS: 5 s <= t <= 10 s
@@ -53,6 +67,7 @@ struct MetricsScenario {
 
 struct Scenario {
   std::string name{"unnamed"};
+  int dimension{2};  ///< scenario.dimension: 2 (the paper's plane, x horizontal, y up) or 3 (space, below)
   double duration_s{10.0};
   double control_period_s{0.001};
   double gravity_mps2{9.81};  ///< scenario.g_mps2: the run's one gravity, copied into each component's params
@@ -61,6 +76,7 @@ struct Scenario {
   ToolScenario tool{};
   BaseScenario base{};
   MetricsScenario metrics{};
+  SpaceScenario space{};  ///< dimension 3 only (its defaults otherwise, never read)
   /// Key paths the scenario file omitted, whose defaults were used ("scenario.cable.damping_ratio").
   /// A record of where the values came from, not a parameter: not part of the scenario's hash.
   std::vector<std::string> defaults_used{};
@@ -74,7 +90,8 @@ struct Scenario {
 };
 
 /// Throws std::invalid_argument "scenario.<path> = <value>: <rule>" for the first bad field: the run-wide
-/// keys, then base_uav_params(s), cable_sim_params(s) and tool_uav_params(s) through their validate().
+/// keys, then base_uav_params(s), cable_sim_params(s) and tool_uav_params(s) through their validate() (dimension
+/// 2), or space_run_params(s).validate() (dimension 3).
 void validate(const Scenario& s);
 
 }  // namespace tandem::core

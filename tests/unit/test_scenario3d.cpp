@@ -1,0 +1,152 @@
+// Scenario files with dimension: 3: the 3-D keys load as written, the planar scenario stays as it was, and
+// every refusal names its key (a planar-only key in a 3-D file, a 3-D-only key in a planar file, a vector of
+// the wrong length, a bad 3-D value).
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "tandem/io/scenario_yaml.hpp"
+
+using namespace tandem;
+
+namespace {
+
+std::string text_of(const char* file) {
+  std::ifstream f(std::string(TANDEM_SOURCE_DIR) + "/deploy/scenarios/" + file);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+// Replaces the first match of `pattern` in the scenario file.
+std::string mutate(const char* file, const std::string& pattern, const std::string& replacement) {
+  const std::string text = text_of(file);
+  const std::string out = std::regex_replace(text, std::regex(pattern), replacement, std::regex_constants::format_first_only);
+  EXPECT_NE(out, text) << "pattern not found: " << pattern;
+  return out;
+}
+
+std::string error_of(const std::string& yaml) {
+  try {
+    io::parse_scenario(yaml);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(Scenario3d, Paper3dLoadsWithTheIssuesValues) {
+  const core::Scenario s = io::parse_scenario(text_of("paper3d.yaml"));
+  EXPECT_EQ(s.dimension, 3);
+  EXPECT_EQ(s.space.tool_initial_position_m, core::Vec3(5, 0, 0));
+  ASSERT_EQ(s.space.waypoints.size(), 1u);
+  EXPECT_EQ(s.space.waypoints[0].waypoint.p_m, core::Vec3(7, 1.5, 2));
+  EXPECT_EQ(s.space.waypoints[0].waypoint.duration_s, 5.0);
+  EXPECT_EQ(s.space.tool_inertia_kgm2, core::Vec3(0.03, 0.03, 0.05));
+  EXPECT_EQ(s.space.tool_max_thrust_n, 60.0);
+  EXPECT_EQ(s.space.tool_max_torque_nm, 2.0);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(s.space.base_disturbance.axis[i].kind, core::DisturbanceKind::kSinusoid) << i;
+    EXPECT_EQ(s.space.base_disturbance.axis[i].amplitude, 0.1) << i;
+  }
+  EXPECT_TRUE(s.defaults_used.empty()) << io::join_keys(s.defaults_used);
+  // The parameters record the 3-D forms; the hash tells paper3d from paper.
+  const nlohmann::json j = io::scenario_to_json(s);
+  EXPECT_EQ(j.at("dimension"), 3);
+  EXPECT_EQ(j.at("tool").at("initial_position_m").size(), 3u);
+  EXPECT_EQ(j.at("base").at("disturbance").count("z"), 1u);
+  EXPECT_NE(io::scenario_hash(s), io::scenario_hash(io::parse_scenario(text_of("paper.yaml"))));
+}
+
+TEST(Scenario3d, APlanarScenarioIsDimensionTwoAndItsParametersHaveNoDimensionKey) {
+  const core::Scenario s = io::parse_scenario(text_of("paper.yaml"));
+  EXPECT_EQ(s.dimension, 2);
+  EXPECT_EQ(io::scenario_to_json(s).count("dimension"), 0u);  // the planar hash is the one it always was
+  // Writing dimension: 2 explicitly is the same scenario.
+  const core::Scenario explicit2 = io::parse_scenario(mutate("paper.yaml", "name: paper", "name: paper\ndimension: 2"));
+  EXPECT_EQ(io::scenario_hash(explicit2), io::scenario_hash(s));
+}
+
+TEST(Scenario3d, YawDefaultsToThePreviousWaypointsAndIsRampedOverEachSegment) {
+  const std::string yaml = mutate("paper3d.yaml", R"(    - \{position_m: \[7.0, 1.5, 2.0\], duration_s: 5.0, yaw_rad: 0.0\})",
+                                  "    - {position_m: [7.0, 1.5, 2.0], duration_s: 5.0, yaw_rad: 0.5}\n"
+                                  "    - {position_m: [6.0, 1.0, 1.0], duration_s: 2.0}");
+  const core::Scenario s = io::parse_scenario(yaml);
+  ASSERT_EQ(s.space.waypoints.size(), 2u);
+  EXPECT_EQ(s.space.waypoints[1].yaw_rad, 0.5);
+  const core::SpaceRunParams p = core::space_run_params(s);
+  EXPECT_EQ(p.yaw_at(0.0), 0.0);
+  EXPECT_DOUBLE_EQ(p.yaw_at(2.5), 0.25);
+  EXPECT_EQ(p.yaw_at(5.0), 0.5);
+  EXPECT_EQ(p.yaw_at(9.0), 0.5);
+}
+
+struct Bad3d {
+  const char* file;
+  const char* pattern;
+  const char* replacement;
+  const char* expected;  // must appear in the message
+};
+void PrintTo(const Bad3d& b, std::ostream* os) { *os << b.file << ": " << b.replacement; }
+
+class Scenario3dRejects : public ::testing::TestWithParam<Bad3d> {};
+
+TEST_P(Scenario3dRejects, NamesTheKey) {
+  const Bad3d& b = GetParam();
+  const std::string msg = error_of(mutate(b.file, b.pattern, b.replacement));
+  EXPECT_NE(msg.find(b.expected), std::string::npos) << "message: '" << msg << "'";
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    EveryKey, Scenario3dRejects,
+    ::testing::Values(
+        Bad3d{"paper3d.yaml", "dimension: 3", "dimension: 4", "scenario.dimension = '4': must be 2 (planar) or 3"},
+        // Vectors of the wrong length.
+        Bad3d{"paper3d.yaml", R"(initial_position_m: \[5.0, 0.0, 0.0\])", "initial_position_m: [5.0, 0.0]",
+              "scenario.tool.initial_position_m = <list>: must be a list of 3 numbers [x, y, z]"},
+        Bad3d{"paper3d.yaml", R"(inertia_kgm2: \[0.03, 0.03, 0.05\])", "inertia_kgm2: 0.03",
+              "scenario.tool.inertia_kgm2 = '0.03': must be a list of 3 numbers"},
+        Bad3d{"paper3d.yaml", R"(hover_position_m: \[0.0, 0.0, 0.0\])", "hover_position_m: [0.0, 0.0]",
+              "scenario.base.hover_position_m = <list>: must be a list of 3 numbers"},
+        Bad3d{"paper3d.yaml", R"(position_m: \[7.0, 1.5, 2.0\])", "position_m: [7.0, 1.5]",
+              "scenario.tool.waypoints[0].position_m = <list>: must be a list of 3 numbers"},
+        Bad3d{"paper.yaml", R"(initial_position_m: \[5.0, 0.0\])", "initial_position_m: [5.0, 0.0, 0.0]",
+              "scenario.tool.initial_position_m = <list>: must be a list of 2 numbers [x, y]"},
+        // Bad 3-D values.
+        Bad3d{"paper3d.yaml", R"(inertia_kgm2: \[0.03, 0.03, 0.05\])", "inertia_kgm2: [0.03, 0.03, -1]",
+              "scenario.tool.inertia_kgm2[2] = -1: must be > 0 and finite"},
+        Bad3d{"paper3d.yaml", "max_thrust_n: 60.0", "max_thrust_n: 0", "scenario.tool.max_thrust_n = 0: must be > 0"},
+        Bad3d{"paper3d.yaml", "max_torque_nm: 2.0", "max_torque_nm: .nan", "scenario.tool.max_torque_nm = nan"},
+        Bad3d{"paper3d.yaml", "initial_yaw_rad: 0.0", "initial_yaw_rad: .inf", "scenario.tool.initial_yaw_rad = inf"},
+        Bad3d{"paper3d.yaml", R"(initial_position_m: \[5.0, 0.0, 0.0\])", "initial_position_m: [5.0, 0.0, .nan]",
+              "scenario.tool.initial_position_m[2] = nan: must be finite"},
+        Bad3d{"paper3d.yaml", R"(initial_position_m: \[5.0, 0.0, 0.0\])", "initial_position_m: [5.0, 9.0, 0.0]",
+              "scenario.tool.initial_position_m = "},  // beyond the guard's reach of the base
+        Bad3d{"paper3d.yaml", R"(position_m: \[7.0, 1.5, 2.0\])", "position_m: [7.0, 6.5, 2.0]",
+              "scenario.tool.waypoints[0].position_m = "},  // beyond L* of the base
+        Bad3d{"paper3d.yaml", "yaw_rad: 0.0}", "yaw_rad: abc}", "scenario.tool.waypoints[0].yaw_rad = 'abc': must be a number"},
+        Bad3d{"paper3d.yaml", "    z: \\{kind: sinusoid, amplitude_m: 0.1",
+              "    z: {kind: sinusoid, amplitude_m: 20", "scenario.base.disturbance.z.amplitude_m = 20"},
+        Bad3d{"paper3d.yaml", "    z: \\{kind: sinusoid", "    z: {kind: wobble", "scenario.base.disturbance.z.kind = 'wobble'"},
+        Bad3d{"paper3d.yaml", "mode: kinematic", "mode: dynamic", "scenario.base.mode = 'dynamic': with dimension: 3"},
+        // Planar-only keys in a 3-D scenario.
+        Bad3d{"paper3d.yaml", "mode: kinematic", "mode: kinematic\n  mass_kg: 4.0",
+              "scenario.base.mass_kg = '4.0': planar only: not valid with dimension: 3"},
+        Bad3d{"paper3d.yaml", "controller: ehgo", "controller: ehgo\n  controller_model: {inertia_kgm2: 0.03}",
+              "scenario.tool.controller_model.inertia_kgm2 = '0.03': planar only"},
+        // 3-D-only keys in a planar scenario.
+        Bad3d{"paper.yaml", "mass_kg: 1.5", "mass_kg: 1.5\n  max_thrust_n: 60",
+              "scenario.tool.max_thrust_n = '60': only in a 3-D scenario (dimension: 3)"},
+        Bad3d{"paper.yaml", "mass_kg: 1.5", "mass_kg: 1.5\n  max_torque_nm: 2",
+              "scenario.tool.max_torque_nm = '2': only in a 3-D scenario"},
+        Bad3d{"paper.yaml", "mass_kg: 1.5", "mass_kg: 1.5\n  initial_yaw_rad: 0",
+              "scenario.tool.initial_yaw_rad = '0': only in a 3-D scenario"},
+        Bad3d{"paper.yaml", R"(duration_s: 5.0\})", "duration_s: 5.0, yaw_rad: 1}",
+              "scenario.tool.waypoints[0].yaw_rad = '1': only in a 3-D scenario"},
+        Bad3d{"paper.yaml", "    y: \\{kind: sinusoid", "    z: {kind: off}\n    y: {kind: sinusoid",
+              "scenario.base.disturbance.z = <map>: only in a 3-D scenario"}),
+    [](const ::testing::TestParamInfo<Bad3d>& info) { return "case" + std::to_string(info.index); });
