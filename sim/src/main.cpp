@@ -1,5 +1,6 @@
 // tandem-sim: runs base, tool and cable in one process by direct calls (deterministic; the reference
 // for the distributed run) and writes a run folder.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -15,6 +16,7 @@
 #include "tandem/io/run_folder.hpp"
 #include "tandem/io/scenario_yaml.hpp"
 #include "tandem/sim/lockstep.hpp"
+#include "tandem/sim/run3d.hpp"
 
 namespace {
 
@@ -28,6 +30,8 @@ constexpr const char* kUsage =
     "  run.mcap                        every live channel at each step, for Foxglove (docs/ARCHITECTURE.md)\n"
     "  summary.json                    tracking metrics per controller and every parameter used\n"
     "  tracking.png                    x, y tracking and the tracking errors (needs gnuplot)\n"
+    "A dimension: 3 scenario runs the 3-D models (tool.csv with z, the attitude, three torques; tracking.png\n"
+    "with x, y, z, the error norm and the path from above and from the side); run.mcap is planar-only for now.\n"
     "With --controller both, the SF and EHGO runs go into DIR/sf and DIR/ehgo.\n"
     "Without --controller, the scenario's tool.controller runs.\n"
     "DIR is refused when another run is writing into it, or when it already holds a run (tool.csv,\n"
@@ -94,19 +98,46 @@ int main(int argc, char** argv) {
   std::map<std::string, io::TrackingMetrics> metrics;
   std::map<std::string, std::filesystem::path> run_dirs;
   nlohmann::json extra = {{"runner", "tandem-sim"}, {"mode", "in-process"}};
+  std::vector<std::vector<core::Vec3>> cable_snapshots;  // 3-D: the figure's cable
   int status = 0;
   try {
+    const bool space = scenario.dimension == 3;
+    if (space) std::cerr << "tandem-sim: run.mcap is planar-only for now: this 3-D run writes no run.mcap\n";
     for (const core::ControllerKind kind : kinds) {
       const std::string name = core::to_string(kind);
       const std::filesystem::path dir = kinds.size() > 1 ? out / name : out;
-      io::RunRecorder rec(dir, scenario);
-      const auto t0 = std::chrono::steady_clock::now();
-      const sim::RunResult r = sim::run_in_process(scenario, kind, [&](const core::StepRecord& s) { rec.record(s); });
-      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      rec.close();  // checked: a row that did not reach the disk fails the run
-      metrics[name] = rec.metrics();
-      run_dirs[name] = dir;
-      extra["runs"][name] = {{"steps", r.steps}, {"ok", r.ok}, {"error", r.error}, {"wall_time_s", wall}};
+      // The run, timed, then its rows closed (checked: a row that did not reach the disk fails the run).
+      const auto timed = [&](auto& rec, const auto& run) {
+        const auto t0 = std::chrono::steady_clock::now();
+        const sim::RunResult r = run();
+        const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        rec.close();
+        metrics[name] = rec.metrics();
+        run_dirs[name] = dir;
+        extra["runs"][name] = {{"steps", r.steps}, {"ok", r.ok}, {"error", r.error}, {"wall_time_s", wall}};
+        return r;
+      };
+      sim::RunResult r;
+      if (space) {
+        io::SpaceRunRecorder rec(dir, scenario);
+        cable_snapshots.clear();  // the figure's cable: the last controller's run, at five instants
+        const long long every = std::max(1LL, scenario.steps() / 4);
+        r = timed(rec, [&] {
+          return sim::run_in_process3d(scenario, kind, [&](const core::StepRecord3& s) {
+            rec.record(s);
+            if (s.step % every == 0 || s.step + 1 == scenario.steps()) cable_snapshots.push_back(s.nodes_m);
+          });
+        });
+        const io::SaturationCounts sat = rec.saturation();
+        extra["runs"][name]["saturation"] = {{"thrust_steps", sat.thrust_steps},
+                                             {"torque_steps", sat.torque_steps},
+                                             {"tilt_clamped_steps", sat.tilt_clamped_steps}};
+      } else {
+        io::RunRecorder rec(dir, scenario);
+        r = timed(rec, [&] {
+          return sim::run_in_process(scenario, kind, [&](const core::StepRecord& s) { rec.record(s); });
+        });
+      }
       if (!r.ok) {
         std::cerr << "tandem-sim: " << name << " run stopped: " << r.error << "\n";
         status = 1;
@@ -119,7 +150,10 @@ int main(int argc, char** argv) {
   }
   std::string why;
   try {
-    if (!io::write_tracking_plot(out / "tracking.png", run_dirs, &why)) std::cerr << "tandem-sim: no figure: " << why << "\n";
+    const bool drawn = scenario.dimension == 3
+                           ? io::write_tracking_plot3(out / "tracking.png", run_dirs, cable_snapshots, &why)
+                           : io::write_tracking_plot(out / "tracking.png", run_dirs, &why);
+    if (!drawn) std::cerr << "tandem-sim: no figure: " << why << "\n";
   } catch (const std::exception& e) {
     std::cerr << "tandem-sim: " << e.what() << "\n";
     return 1;

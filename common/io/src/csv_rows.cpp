@@ -1,5 +1,6 @@
 #include "tandem/io/csv_rows.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <stdexcept>
@@ -30,6 +31,11 @@ void put(std::string& b, const core::Vec2* v) {
   if (v) put(b, *v);
   else put_empty(b, 2);
 }
+void put(std::string& b, const core::Vec3& v) {
+  put(b, v.x());
+  put(b, v.y());
+  put(b, v.z());
+}
 void put(std::string& b, const char* s) {
   b += s;
   b.push_back(',');
@@ -42,6 +48,37 @@ void begin_row(std::string& b, const Fields&... fields) {
   (put(b, fields), ...);
 }
 
+// The cable's columns for these axes ("xy" planar, "xyz" 3-D): end forces, status, then every node.
+std::string cable_header_of(int segments, const std::string& axes) {
+  std::string h = "step,t_s";
+  for (const char* end : {"_on_base_n", "_on_tool_n"})
+    for (const char a : axes) h.append(",f").append(1, a).append(end);
+  h.append(",status");
+  for (int i = 0; i <= segments; ++i)
+    for (const char a : axes) h.append(",node").append(std::to_string(i)).append("_").append(1, a).append("_m");
+  return h;
+}
+// The base's columns for these axes: position, velocity, the planar attitude (`attitude`, with its comma), the
+// cable's force on it.
+std::string base_header_of(const std::string& axes, const char* attitude) {
+  std::string h = "step,t_s,";
+  for (const char a : axes) h.append(1, a).append("_m,");
+  for (const char a : axes) h.append("v").append(1, a).append("_mps,");
+  h.append(attitude);
+  for (const char a : axes) h.append("cable_f").append(1, a).append("_on_base_n,");
+  h.pop_back();
+  return h;
+}
+// N+1 nodes (NaN for any the sample lacks).
+template <class V>
+void put_nodes(std::string& b, const std::vector<V>& nodes, int segments) {
+  for (int i = 0; i <= segments; ++i) {
+    const auto idx = static_cast<std::size_t>(i);
+    put(b, idx < nodes.size() ? nodes[idx] : V::Constant(NAN));
+  }
+}
+
+
 }  // namespace
 
 std::string tool_header() {
@@ -50,17 +87,8 @@ std::string tool_header() {
          "catenary_tx_n,catenary_ty_n,cable_fx_on_tool_n,cable_fy_on_tool_n,base_x_m,base_y_m,"
          "catenary_status";
 }
-std::string base_header() {
-  return "step,t_s,x_m,y_m,vx_mps,vy_mps,beta_rad,omega_radps,cable_fx_on_base_n,cable_fy_on_base_n";
-}
-std::string cable_header(int segments) {
-  std::string h = "step,t_s,fx_on_base_n,fy_on_base_n,fx_on_tool_n,fy_on_tool_n,status";
-  for (int i = 0; i <= segments; ++i) {
-    const std::string idx = std::to_string(i);
-    h.append(",node").append(idx).append("_x_m,node").append(idx).append("_y_m");
-  }
-  return h;
-}
+std::string base_header() { return base_header_of("xy", "beta_rad,omega_radps,"); }
+std::string cable_header(int segments) { return cable_header_of(segments, "xy"); }
 
 void tool_row(std::string& b, const core::VehicleSample& t, const core::ToolTelemetry& tl,
               const core::Vec2* force_on_tool_n) {
@@ -78,10 +106,48 @@ void base_row(std::string& b, const core::VehicleSample& base, const core::Vec2*
 
 void cable_row(std::string& b, const core::CableSample& c, int segments) {
   begin_row(b, c.step, c.t_s, c.force_on_base_n, c.force_on_tool_n, core::to_string(c.status));
-  for (int i = 0; i <= segments; ++i) {
-    const auto idx = static_cast<std::size_t>(i);
-    put(b, idx < c.nodes_m.size() ? c.nodes_m[idx] : core::Vec2(NAN, NAN));
-  }
+  put_nodes(b, c.nodes_m, segments);
+  end_row(b);
+}
+
+// ---- dimension: 3 ----
+
+std::string tool_header3() {
+  return "step,t_s,xd_m,yd_m,zd_m,x_m,y_m,z_m,ex_m,ey_m,ez_m,error_m,qw,qx,qy,qz,roll_rad,pitch_rad,yaw_rad,"
+         "yaw_ref_rad,thrust_n,torque_x_nm,torque_y_nm,torque_z_nm,"
+         "sigma_x_true_mps2,sigma_y_true_mps2,sigma_z_true_mps2,sigma_x_hat_mps2,sigma_y_hat_mps2,sigma_z_hat_mps2,"
+         "catenary_tx_n,catenary_ty_n,catenary_tz_n,cable_fx_on_tool_n,cable_fy_on_tool_n,cable_fz_on_tool_n,"
+         "base_x_m,base_y_m,base_z_m,thrust_saturated,torque_saturated,tilt_clamped,catenary_status";
+}
+std::string base_header3() { return base_header_of("xyz", ""); }
+std::string cable_header3(int segments) { return cable_header_of(segments, "xyz"); }
+
+void tool_row3(std::string& b, const core::StepRecord3& r) {
+  const core::Vec3 e = r.p_desired_m - r.tool.p_m;
+  const core::Mat3& R = r.tool.r_wb;
+  Eigen::Quaterniond q(R);
+  q.normalize();
+  if (q.w() < 0.0) q.coeffs() = -q.coeffs();  // one of the two: w >= 0
+  // Z-Y-X (yaw, pitch, roll) angles of R_WB.
+  const double roll = std::atan2(R(2, 1), R(2, 2));
+  const double pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
+  const double yaw = std::atan2(R(1, 0), R(0, 0));
+  const auto flag = [](bool v) { return static_cast<std::int64_t>(v); };
+  begin_row(b, r.step, r.t_s, r.p_desired_m, r.tool.p_m, e, e.norm(), q.w(), q.x(), q.y(), q.z(), roll, pitch, yaw,
+            r.yaw_reference_rad, r.control.thrust_n, r.control.torque_nm, r.sigma_true_mps2, r.control.sigma_hat_mps2,
+            r.catenary_tension_n, r.force_on_tool_n, r.base.p_m, flag(r.saturation.thrust),
+            flag(r.saturation.torque), flag(r.control.tilt_clamped), core::to_string(r.catenary_status));
+  end_row(b);
+}
+
+void base_row3(std::string& b, const core::StepRecord3& r) {
+  begin_row(b, r.step, r.t_s, r.base.p_m, r.base.v_mps, r.force_on_base_n);
+  end_row(b);
+}
+
+void cable_row3(std::string& b, const core::StepRecord3& r, int segments) {
+  begin_row(b, r.step, r.t_s, r.force_on_base_n, r.force_on_tool_n, core::to_string(r.cable_status));
+  put_nodes(b, r.nodes_m, segments);
   end_row(b);
 }
 

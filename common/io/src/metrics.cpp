@@ -12,8 +12,20 @@ void MetricsAccumulator::add(const core::VehicleSample& tool, const core::ToolTe
                              const std::optional<core::Vec2>& cable_force_on_tool_n,
                              const std::optional<core::Vec2>& p_base_m) {
   const double e = (telemetry.p_desired_m - tool.p_m).norm();
-  if (!std::isfinite(e) || !telemetry.sigma_hat_mps2.allFinite() || !std::isfinite(telemetry.thrust_n) ||
-      (cable_force_on_tool_n && !cable_force_on_tool_n->allFinite()) || (p_base_m && !p_base_m->allFinite())) {
+  add_error(tool.t_s, e,
+            std::isfinite(e) && telemetry.sigma_hat_mps2.allFinite() && std::isfinite(telemetry.thrust_n) &&
+                (!cable_force_on_tool_n || cable_force_on_tool_n->allFinite()) && (!p_base_m || p_base_m->allFinite()));
+}
+
+void MetricsAccumulator::add(const core::StepRecord3& r) {
+  const double e = (r.p_desired_m - r.tool.p_m).norm();
+  add_error(r.t_s, e,
+            std::isfinite(e) && r.control.sigma_hat_mps2.allFinite() && std::isfinite(r.control.thrust_n) &&
+                r.force_on_tool_n.allFinite() && r.base.p_m.allFinite());
+}
+
+void MetricsAccumulator::add_error(double t_s, double e, bool finite) {
+  if (!finite) {
     ++non_finite_;
     return;
   }
@@ -22,7 +34,7 @@ void MetricsAccumulator::add(const core::VehicleSample& tool, const core::ToolTe
   if (e > max_) max_ = e;
   last_ = e;
   // The window, robust to rounding of k * T.
-  if (tool.t_s >= window_start_s_ - 1e-9 && tool.t_s <= window_end_s_ + 1e-9) {
+  if (t_s >= window_start_s_ - 1e-9 && t_s <= window_end_s_ + 1e-9) {
     sum_sq_5_10_ += e * e;
     ++n_5_10_;
   }

@@ -126,8 +126,12 @@ std::string tracking_plot_script(const std::string& quoted_png, const std::map<s
   return g.str();
 }
 
-bool write_tracking_plot(const std::filesystem::path& png, const std::map<std::string, std::filesystem::path>& runs,
-                         std::string* why) {
+namespace {
+// Quotes the figure and each run's tool.csv, writes tracking.gp beside the figure from script(png, csvs) and
+// runs gnuplot on it.
+template <class Script>
+bool write_plot(const std::filesystem::path& png, const std::map<std::string, std::filesystem::path>& runs,
+                std::string* why, const Script& script_of) {
   if (runs.empty()) {
     if (why) *why = "no runs to plot";
     return false;
@@ -138,8 +142,74 @@ bool write_tracking_plot(const std::filesystem::path& png, const std::map<std::s
   if (!gnuplot_quoted(png, &q_png, why)) return false;
   for (const auto& [name, dir] : runs)
     if (!gnuplot_quoted(dir / "tool.csv", &csv[name], why)) return false;
-  write_file_atomically(script, tracking_plot_script(q_png, csv));
+  write_file_atomically(script, script_of(q_png, csv));
   return run_gnuplot(script, png, why);
+}
+}  // namespace
+
+bool write_tracking_plot(const std::filesystem::path& png, const std::map<std::string, std::filesystem::path>& runs,
+                         std::string* why) {
+  return write_plot(png, runs, why, tracking_plot_script);
+}
+
+std::string tracking_plot_script3(const std::string& quoted_png, const std::map<std::string, std::string>& quoted_csv,
+                                  const std::vector<std::vector<core::Vec3>>& cable_snapshots) {
+  const auto col = [](const char* x, const char* y) {
+    return std::string("using (column('") + x + "')):(column('" + y + "'))";
+  };
+  std::ostringstream g;
+  g.precision(17);
+  // The cable's nodes at a few instants, inline (one block per instant): no file beside the figure.
+  // Comma-separated after a header line, as the CSV files are read (datafile separator and columnheaders).
+  g << "$cable << EOD\nx_m,y_m,z_m\n";
+  for (const auto& nodes : cable_snapshots) {
+    for (const core::Vec3& q : nodes) g << q.x() << ',' << q.y() << ',' << q.z() << '\n';
+    g << "\n\n";
+  }
+  g << "EOD\n";
+  const std::string& first = quoted_csv.begin()->second;
+  g << "set terminal pngcairo size 1400,1300 font 'sans,10'\n"
+    << "set output " << quoted_png << "\n"
+    << "set datafile separator ','\nset datafile columnheaders\nset key autotitle columnhead\nset grid\n"
+    << "set multiplot layout 3,2 title 'Tool UAV tracking in 3-D (x, y horizontal, z up)'\n";
+  const char* axes[][3] = {{"x", "xd_m", "x_m"}, {"y", "yd_m", "y_m"}, {"z", "zd_m", "z_m"}};
+  char panel = 'a';
+  for (const auto& a : axes) {
+    g << "set xlabel 't [s]'\nset ylabel '" << a[0] << " [m]'\nset title '(" << panel++ << ") " << a[0]
+      << " tracking'\nplot " << first << " " << col("t_s", a[1])
+      << " with lines lw 2 dt 2 lc 'black' title 'desired'";
+    for (const auto& [name, q] : quoted_csv)
+      g << ", " << q << " " << col("t_s", a[2]) << " with lines lw 1.5 title '" << name << "'";
+    g << "\n";
+  }
+  g << "set ylabel '|e| [m]'\nset title '(" << panel++ << ") tracking error norm'\nset logscale y\nset yrange [1e-5:*]\nset format y '%g'\nplot ";
+  bool comma = false;
+  for (const auto& [name, q] : quoted_csv) {
+    g << (comma ? ", " : "") << q << " " << col("t_s", "error_m") << " with lines title '" << name << "'";
+    comma = true;
+  }
+  g << "\nunset logscale y\nset autoscale y\nset format y\n";
+  // Two views of the path: from above (x-y) and from the side (x-z), the cable drawn at the instants above.
+  const char* views[][4] = {{"y", "yd_m", "y_m", "2"}, {"z", "zd_m", "z_m", "3"}};
+  for (const auto& v : views) {
+    g << "set xlabel 'x [m]'\nset ylabel '" << v[0] << " [m]'\nset size ratio -1\nset title '(" << panel++ << ") "
+      << (v[0][0] == 'y' ? "top view (x-y)" : "side view (x-z)") << ", cable at "
+      << cable_snapshots.size() << " instants'\n"
+      << "plot $cable using 1:" << v[3] << " with linespoints pt 7 ps 0.4 lc 'gray50' title 'cable', " << first
+      << " " << col("xd_m", v[1]) << " with lines lw 2 dt 2 lc 'black' title 'desired'";
+    for (const auto& [name, q] : quoted_csv)
+      g << ", " << q << " " << col("x_m", v[2]) << " with lines lw 1.5 title '" << name << "'";
+    g << "\nset size noratio\n";
+  }
+  g << "unset multiplot\n";
+  return g.str();
+}
+
+bool write_tracking_plot3(const std::filesystem::path& png, const std::map<std::string, std::filesystem::path>& runs,
+                          const std::vector<std::vector<core::Vec3>>& cable_snapshots, std::string* why) {
+  return write_plot(png, runs, why, [&](const std::string& q_png, const std::map<std::string, std::string>& csv) {
+    return tracking_plot_script3(q_png, csv, cable_snapshots);
+  });
 }
 
 }  // namespace tandem::io

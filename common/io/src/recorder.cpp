@@ -20,15 +20,33 @@ OutFile open_csv(const std::filesystem::path& p, const std::string& header) {
   return f;
 }
 
+std::filesystem::path make_run_dir(const std::filesystem::path& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw std::runtime_error("cannot create run folder '" + dir.string() + "': " + ec.message());
+  return dir;
+}
+
+// Closes every file, even when one fails, so that the others' rows still reach the disk; the first error is
+// returned ("" when none).
+std::string close_all(std::initializer_list<OutFile*> files) {
+  std::string error;
+  for (OutFile* f : files) {
+    try {
+      f->close();
+    } catch (const std::runtime_error& e) {
+      if (error.empty()) error = e.what();
+    }
+  }
+  return error;
+}
+
 }  // namespace
 
 RunRecorder::RunRecorder(const std::filesystem::path& dir, const core::Scenario& scenario)
-    : dir_(dir),
+    : dir_(make_run_dir(dir)),
       segments_(scenario.cable.segments),
       metrics_(scenario.metrics.window_start_s, scenario.metrics.window_end_s) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir_, ec);
-  if (ec) throw std::runtime_error("cannot create run folder '" + dir_.string() + "': " + ec.message());
   tool_ = open_csv(dir_ / "tool.csv", csv::tool_header());
   base_ = open_csv(dir_ / "base.csv", csv::base_header());
   cable_ = open_csv(dir_ / "cable.csv", csv::cable_header(segments_));
@@ -97,19 +115,47 @@ void RunRecorder::flush() {
 void RunRecorder::close() {
   since_flush_ = 0;
   // All of them, even when one fails: the others' rows still reach the disk. The first error is reported.
-  std::string error;
-  for (OutFile* f : {&tool_, &base_, &cable_}) {
-    try {
-      f->close();
-    } catch (const std::runtime_error& e) {
-      if (error.empty()) error = e.what();
-    }
-  }
+  std::string error = close_all({&tool_, &base_, &cable_});
   try {
     mcap_->close();
   } catch (const std::runtime_error& e) {
     if (error.empty()) error = e.what();
   }
+  if (!error.empty()) throw std::runtime_error(error);
+}
+
+// ---- dimension: 3 ----
+
+SpaceRunRecorder::SpaceRunRecorder(const std::filesystem::path& dir, const core::Scenario& scenario)
+    : dir_(make_run_dir(dir)),
+      segments_(scenario.cable.segments),
+      tool_(open_csv(dir_ / "tool.csv", csv::tool_header3())),
+      base_(open_csv(dir_ / "base.csv", csv::base_header3())),
+      cable_(open_csv(dir_ / "cable.csv", csv::cable_header3(segments_))),
+      metrics_(scenario.metrics.window_start_s, scenario.metrics.window_end_s) {
+  buf_.reserve(2048);
+}
+
+void SpaceRunRecorder::record(const core::StepRecord3& r) {
+  csv::tool_row3(buf_, r);
+  tool_.write(buf_);
+  csv::base_row3(buf_, r);
+  base_.write(buf_);
+  csv::cable_row3(buf_, r, segments_);
+  cable_.write(buf_);
+  metrics_.add(r);
+  saturation_.thrust_steps += r.saturation.thrust;
+  saturation_.torque_steps += r.saturation.torque;
+  saturation_.tilt_clamped_steps += r.control.tilt_clamped;
+  if (++since_flush_ >= kFlushEvery) {
+    since_flush_ = 0;
+    for (OutFile* f : {&tool_, &base_, &cable_}) f->flush();
+  }
+}
+
+void SpaceRunRecorder::close() {
+  since_flush_ = 0;
+  const std::string error = close_all({&tool_, &base_, &cable_});
   if (!error.empty()) throw std::runtime_error(error);
 }
 

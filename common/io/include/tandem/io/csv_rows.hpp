@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "tandem/core/samples.hpp"
+#include "tandem/core/samples3d.hpp"
 
 namespace tandem::io::csv {
 
@@ -26,6 +27,15 @@ void base_row(std::string& b, const core::VehicleSample& base, const core::Vec2*
 void cable_row(std::string& b, const core::CableSample& c, int segments);
 
 /// The fields of one line between its commas (no quoting: no field holds a comma).
+/// dimension: 3 (x, y horizontal, z up): tool.csv, base.csv and cable.csv of a 3-D run, numbers as the planar
+/// rows (shortest round-trip). The attitude: unit quaternion of R_WB (w >= 0) and its Z-Y-X roll, pitch, yaw.
+std::string tool_header3();
+std::string base_header3();
+std::string cable_header3(int segments);
+void tool_row3(std::string& b, const core::StepRecord3& r);
+void base_row3(std::string& b, const core::StepRecord3& r);
+void cable_row3(std::string& b, const core::StepRecord3& r, int segments);
+
 std::vector<std::string_view> split(std::string_view line);
 /// Index of the column `name` in a header line; throws std::logic_error when it has none.
 std::size_t column_of(const std::string& header, std::string_view name);

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tandem/core/samples.hpp"
+#include "tandem/core/samples3d.hpp"
 
 namespace tandem::io {
 
@@ -38,9 +39,12 @@ class MetricsAccumulator {
   /// the tool (N) and of the base position (m) is checked only for the parts given.
   void add(const core::VehicleSample& tool, const core::ToolTelemetry& telemetry,
            const std::optional<core::Vec2>& cable_force_on_tool_n, const std::optional<core::Vec2>& p_base_m);
+  /// A 3-D step: the same metrics of |q1^d - q1| in space.
+  void add(const core::StepRecord3& r);
   TrackingMetrics result() const;
 
  private:
+  void add_error(double t_s, double error_m, bool finite);
   double window_start_s_{5.0}, window_end_s_{10.0};
   double sum_sq_{0.0}, sum_sq_5_10_{0.0}, max_{0.0}, last_{0.0};
   std::int64_t n_{0}, n_5_10_{0}, non_finite_{0};

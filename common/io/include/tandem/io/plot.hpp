@@ -5,6 +5,9 @@
 #include <filesystem>
 #include <map>
 #include <string>
+#include <vector>
+
+#include "tandem/core/types.hpp"
 
 namespace tandem::io {
 
@@ -20,6 +23,13 @@ bool write_tracking_plot(const std::filesystem::path& png, const std::map<std::s
 /// quoted for gnuplot (quoted_csv not empty). It names the columns it plots by their header ("t_s", "x_m", ...).
 std::string tracking_plot_script(const std::string& quoted_png, const std::map<std::string, std::string>& quoted_csv);
 
+/// dimension: 3: tracking.png of a 3-D run: x, y and z against the desired, the error norm, and the path seen
+/// from above (x-y) and from the side (x-z) with the cable's nodes drawn at each of cable_snapshots' instants.
+/// As write_tracking_plot otherwise (no shell, tracking.gp beside png, false with *why).
+bool write_tracking_plot3(const std::filesystem::path& png, const std::map<std::string, std::filesystem::path>& runs,
+                          const std::vector<std::vector<core::Vec3>>& cable_snapshots, std::string* why);
+std::string tracking_plot_script3(const std::string& quoted_png, const std::map<std::string, std::string>& quoted_csv,
+                                  const std::vector<std::vector<core::Vec3>>& cable_snapshots);
 /// p as a gnuplot single-quoted string into *out: nothing is special inside one but the quote itself, written
 /// twice (no backquote substitution, no macros). A line break would end the command: false, with *why.
 bool gnuplot_quoted(const std::filesystem::path& p, std::string* out, std::string* why);

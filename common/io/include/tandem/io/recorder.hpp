@@ -103,4 +103,30 @@ class RunRecorder {
   std::int64_t since_flush_{0};
 };
 
+/// Steps of a 3-D run at which a bound acted (summary.json's "saturation").
+struct SaturationCounts {
+  std::int64_t thrust_steps{0}, torque_steps{0}, tilt_clamped_steps{0};
+};
+
+/// The run folder of a dimension: 3 run: tool.csv, base.csv and cable.csv (csv_rows.hpp's 3-D rows), written
+/// and flushed as RunRecorder writes the planar ones (a row that does not reach the disk fails close(); what was
+/// written before an error stays). run.mcap is planar-only for now: this recorder writes none.
+class SpaceRunRecorder {
+ public:
+  SpaceRunRecorder(const std::filesystem::path& dir, const core::Scenario& scenario);
+  void record(const core::StepRecord3& r);
+  void close();
+  TrackingMetrics metrics() const { return metrics_.result(); }
+  SaturationCounts saturation() const { return saturation_; }
+
+ private:
+  std::filesystem::path dir_;
+  int segments_;
+  OutFile tool_, base_, cable_;
+  std::string buf_;
+  MetricsAccumulator metrics_;
+  SaturationCounts saturation_;
+  std::int64_t since_flush_{0};
+};
+
 }  // namespace tandem::io

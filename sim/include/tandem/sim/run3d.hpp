@@ -1,0 +1,23 @@
+#pragma once
+/// @file run3d.hpp
+/// The in-process run of a dimension: 3 scenario: the tool UAV as a rigid body flown by the 3-D SF or EHGO
+/// controller (controller3d.hpp), the 3-D lumped-mass cable and the kinematic 3-D base, wired by direct calls
+/// in the planar runner's order (lockstep.hpp): the states of step k -> cable.step -> the tool's control at k
+/// -> the tool's plant over the period under cable k's force -> the base at k+1.
+#include <functional>
+
+#include "tandem/core/controller_kind.hpp"
+#include "tandem/core/samples3d.hpp"
+#include "tandem/core/scenario.hpp"
+#include "tandem/sim/lockstep.hpp"
+
+namespace tandem::sim {
+
+/// Called once per completed step with everything about it. May be empty.
+using StepSink3 = std::function<void(const core::StepRecord3&)>;
+
+/// Runs a dimension: 3 scenario (validated) with the given controller. Throws std::invalid_argument for a
+/// planar scenario, or when the cable has no static equilibrium between the initial ends.
+RunResult run_in_process3d(const core::Scenario& scenario, core::ControllerKind kind, const StepSink3& sink);
+
+}  // namespace tandem::sim

@@ -1,0 +1,189 @@
+// tandem-sim on dimension: 3 scenarios, end to end through its run folder (the binary, its CSV and its
+// summary.json; in process, no DDS):
+// - paper3d.yaml --controller both: EHGO within 2 cm RMS, SF/EHGO >= 5, no non-finite value, no saturation;
+//   the summary's RMS is the one tool.csv's rows give, and each error column is desired minus actual;
+// - a scenario in the x-z plane (goal, base and disturbance with y = 0): every y column of tool.csv, base.csv
+//   and cable.csv is exactly 0 (and paper3d's are not, so the check can fail).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kSim = std::string(TANDEM_BIN_DIR) + "/tandem-sim";
+
+std::string read(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+struct Csv {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  std::size_t col(const std::string& name) const {
+    for (std::size_t i = 0; i < header.size(); ++i)
+      if (header[i] == name) return i;
+    ADD_FAILURE() << "no column " << name;
+    return 0;
+  }
+  double at(std::size_t row, const std::string& name) const { return std::stod(rows[row][col(name)]); }
+};
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  std::string cell;
+  while (std::getline(ss, cell, ',')) out.push_back(cell);
+  if (!line.empty() && line.back() == ',') out.emplace_back();
+  return out;
+}
+
+Csv read_csv(const fs::path& p) {
+  Csv c;
+  std::ifstream f(p);
+  std::string line;
+  if (std::getline(f, line)) c.header = split(line);
+  while (std::getline(f, line)) c.rows.push_back(split(line));
+  return c;
+}
+
+// Runs tandem-sim on `scenario` with --controller both into a fresh folder; returns it.
+fs::path run_sim(const fs::path& scenario, const std::string& name) {
+  const fs::path out = fs::path(TANDEM_BIN_DIR).parent_path() / "tests" / "work" / ("sim3d_" + name);
+  fs::remove_all(out);
+  fs::create_directories(out.parent_path());
+  const std::string cmd = "'" + kSim + "' '" + scenario.string() + "' --controller both --out '" + out.string() +
+                          "' >'" + out.string() + ".log' 2>&1";
+  const int rc = std::system(cmd.c_str());
+  EXPECT_EQ(rc, 0) << read(out.string() + ".log");
+  return out;
+}
+
+const fs::path kPaper3d = fs::path(TANDEM_SOURCE_DIR) / "deploy/scenarios/paper3d.yaml";
+
+// The paper3d scenario in the x-z plane: goal (7, 0, 2), the base disturbed in x and z only.
+fs::path xz_scenario() {
+  std::string text = read(kPaper3d);
+  const std::string before = text;
+  text = std::regex_replace(text, std::regex(R"(position_m: \[7\.0, 1\.5, 2\.0\])"), "position_m: [7.0, 0.0, 2.0]");
+  text = std::regex_replace(text, std::regex(R"(    y: \{kind: sinusoid[^\n]*)"), "    y: {kind: off}");
+  EXPECT_NE(text, before);
+  const fs::path p = fs::path(TANDEM_BIN_DIR).parent_path() / "tests" / "work" / "paper3d_xz.yaml";
+  fs::create_directories(p.parent_path());
+  std::ofstream(p) << text;
+  return p;
+}
+
+// The y columns of a 3-D run's CSV, and in the x-z plane the attitude's off-plane parts (a pitch only).
+bool is_y_column(const std::string& name, bool tool) {
+  static const std::regex y(R"((^|_)(y|yd|ey|vy|fy|ty)(_|$)|^node[0-9]+_y_m$|^sigma_y_)");
+  if (name == "torque_y_nm") return false;  // the pitch torque: the motion in the plane
+  if (std::regex_search(name, y)) return true;
+  return tool && (name == "qx" || name == "qz" || name == "roll_rad" || name == "yaw_rad" || name == "torque_x_nm" ||
+                  name == "torque_z_nm");
+}
+
+// Non-zero values in the y columns of dir's three CSV files; *columns counts the columns looked at.
+long long nonzero_y(const fs::path& dir, int* columns) {
+  long long n = 0;
+  *columns = 0;
+  for (const char* file : {"tool.csv", "base.csv", "cable.csv"}) {
+    const Csv c = read_csv(dir / file);
+    EXPECT_EQ(c.rows.size(), 10000u) << file;
+    for (std::size_t j = 0; j < c.header.size(); ++j) {
+      if (!is_y_column(c.header[j], std::string(file) == "tool.csv")) continue;
+      ++*columns;
+      for (const auto& r : c.rows) n += std::stod(r[j]) != 0.0;
+    }
+  }
+  return n;
+}
+
+}  // namespace
+
+TEST(Sim3d, Paper3dBothControllersMeetTheIssuesBoundsFromTheRunFolder) {
+  const fs::path out = run_sim(kPaper3d, "paper3d");
+  const nlohmann::json summary = nlohmann::json::parse(read(out / "summary.json"));
+  const auto& ctl = summary.at("controllers");
+  const double sf = ctl.at("sf").at("rms_error_m"), eh = ctl.at("ehgo").at("rms_error_m");
+  std::printf("tandem-sim paper3d: SF rms %.5f m, EHGO rms %.5f m, SF/EHGO %.2f\n", sf, eh, sf / eh);
+  EXPECT_LE(eh, 0.02);
+  EXPECT_GE(sf / eh, 5.0);
+  EXPECT_DOUBLE_EQ(summary.at("sf_over_ehgo_rms_ratio").get<double>(), sf / eh);
+  EXPECT_EQ(summary.at("parameters").at("dimension"), 3);
+  for (const char* name : {"sf", "ehgo"}) {
+    EXPECT_EQ(ctl.at(name).at("non_finite_values"), 0) << name;
+    EXPECT_EQ(ctl.at(name).at("steps"), 10000) << name;
+    const auto& run = summary.at("runs").at(name);
+    EXPECT_TRUE(run.at("ok").get<bool>()) << name;
+    EXPECT_EQ(run.at("saturation").at("thrust_steps"), 0) << name;
+    EXPECT_EQ(run.at("saturation").at("torque_steps"), 0) << name;
+    EXPECT_EQ(run.at("saturation").at("tilt_clamped_steps"), 0) << name;
+
+    // The CSV: every value a finite number, the errors desired minus actual, the summary's RMS its rows'.
+    const Csv tool = read_csv(out / name / "tool.csv");
+    ASSERT_EQ(tool.rows.size(), 10000u);
+    const std::vector<std::string> first = {"step", "t_s", "xd_m", "yd_m", "zd_m", "x_m", "y_m",
+                                            "z_m", "ex_m", "ey_m", "ez_m", "error_m"};
+    EXPECT_EQ(std::vector<std::string>(tool.header.begin(), tool.header.begin() + 12), first);
+    double sum_sq = 0.0, max_thrust = 0.0;
+    const std::size_t status = tool.col("catenary_status");
+    for (std::size_t i = 0; i < tool.rows.size(); ++i) {
+      for (std::size_t j = 0; j < tool.header.size(); ++j) {
+        if (j == status) continue;
+        ASSERT_TRUE(std::isfinite(std::stod(tool.rows[i][j]))) << tool.header[j] << " row " << i;
+      }
+      const double ex = tool.at(i, "xd_m") - tool.at(i, "x_m"), ey = tool.at(i, "yd_m") - tool.at(i, "y_m"),
+                   ez = tool.at(i, "zd_m") - tool.at(i, "z_m");
+      ASSERT_EQ(tool.at(i, "ex_m"), ex);
+      ASSERT_EQ(tool.at(i, "ez_m"), ez);
+      ASSERT_NEAR(tool.at(i, "error_m"), std::sqrt(ex * ex + ey * ey + ez * ez), 1e-15);
+      const double q = std::hypot(std::hypot(tool.at(i, "qw"), tool.at(i, "qx")), std::hypot(tool.at(i, "qy"), tool.at(i, "qz")));
+      ASSERT_NEAR(q, 1.0, 1e-12) << "row " << i;
+      sum_sq += tool.at(i, "error_m") * tool.at(i, "error_m");
+      max_thrust = std::max(max_thrust, tool.at(i, "thrust_n"));
+      ASSERT_EQ(tool.at(i, "thrust_saturated") + tool.at(i, "torque_saturated"), 0.0) << "row " << i;
+    }
+    EXPECT_NEAR(std::sqrt(sum_sq / 10000.0), ctl.at(name).at("rms_error_m").get<double>(), 1e-12) << name;
+    EXPECT_LT(max_thrust, 60.0) << name;
+    // The tool reaches its goal (7, 1.5, 2): the last desired point, and within 5 cm of it.
+    const std::size_t last = tool.rows.size() - 1;
+    EXPECT_NEAR(tool.at(last, "xd_m"), 7.0, 1e-12);
+    EXPECT_NEAR(tool.at(last, "yd_m"), 1.5, 1e-12);
+    EXPECT_NEAR(tool.at(last, "zd_m"), 2.0, 1e-12);
+    EXPECT_LT(tool.at(last, "error_m"), name == std::string("ehgo") ? 0.05 : 0.2) << name;
+    // The base follows 0.1 sin t on each axis (kinematic: exactly the disturbance).
+    const Csv base = read_csv(out / name / "base.csv");
+    ASSERT_EQ(base.rows.size(), 10000u);
+    for (std::size_t i : {std::size_t{0}, std::size_t{1234}, std::size_t{9999}})
+      for (const char* c : {"x_m", "y_m", "z_m"}) EXPECT_NEAR(base.at(i, c), 0.1 * std::sin(base.at(i, "t_s")), 1e-15) << c;
+  }
+  EXPECT_TRUE(fs::exists(out / "tracking.png") || read(out.string() + ".log").find("no figure") != std::string::npos);
+}
+
+TEST(Sim3d, InTheXzPlaneEveryYColumnIsExactlyZero) {
+  const fs::path out = run_sim(xz_scenario(), "xz");
+  for (const char* name : {"sf", "ehgo"}) {
+    int columns = 0;
+    EXPECT_EQ(nonzero_y(out / name, &columns), 0) << name;
+    EXPECT_EQ(columns, 14 + 3 + 13) << name;  // tool: 8 y and 6 off-plane columns; base 3; cable 2 + 11 nodes
+  }
+  // The count can fail: paper3d, whose goal is 1.5 m out in y, has non-zero y values everywhere.
+  const fs::path paper = run_sim(kPaper3d, "paper3d_y");
+  int columns = 0;
+  EXPECT_GT(nonzero_y(paper / "ehgo", &columns), 100000);
+}
