@@ -25,5 +25,10 @@ add_test(NAME integration.sim_folder
 add_test(NAME integration.launch_folder
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_launch_folder.sh ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/work/launch_folder)
+# The participants refuse a dimension: 3 scenario before joining a run (no DDS traffic).
+add_test(NAME integration.participants_3d
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_participants_3d.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/work/participants_3d)
 set_tests_properties(integration.full_disk_sim integration.plot_paths integration.sim_folder integration.launch_folder
+  integration.participants_3d
   PROPERTIES LABELS integration TIMEOUT 120 SKIP_RETURN_CODE 77)

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <filesystem>
 #include <pthread.h>
+#include <stdexcept>
 #include <sched.h>
 #include <time.h>
 #include <vector>
@@ -69,6 +70,11 @@ SignalWatcher::~SignalWatcher() {
 
 core::Scenario load_scenario(NodeOptions* opts, spdlog::logger& log) {
   core::Scenario scenario = io::load_scenario(opts->scenario_path);
+  // The participants' topics carry the planar state only: a 3-D scenario is refused before joining any run.
+  if (scenario.dimension == 3)
+    throw std::invalid_argument(opts->scenario_path +
+                                ": the scenario is 3-D (dimension: 3) and the distributed 3-D run is not available "
+                                "yet (tandem-sim runs it)");
   if (!scenario.defaults_used.empty()) log.info("defaults used for keys the scenario omits: {}", io::join_keys(scenario.defaults_used));
   opts->scenario_hash = io::scenario_hash(scenario);
   return scenario;

@@ -42,7 +42,8 @@ class SignalWatcher {
 };
 
 /// Loads opts->scenario_path (io::load_scenario: throws, naming the key, on a bad scenario), logs the keys it
-/// left at their defaults, and sets opts->scenario_hash, the identity the transport announces.
+/// left at their defaults, and sets opts->scenario_hash, the identity the transport announces. A dimension: 3
+/// scenario is refused (std::invalid_argument): the distributed run is planar for now.
 core::Scenario load_scenario(NodeOptions* opts, spdlog::logger& log);
 
 /// The main of a stepping participant (base, tool, cable): options, logger, scenario, real-time priority
