@@ -6,6 +6,7 @@
 #include "tandem/io/recorder.hpp"
 #include "tandem/io/scenario_yaml.hpp"
 #include "tandem/sim/lockstep.hpp"
+#include "tandem/sim/run3d.hpp"
 
 using namespace tandem;
 
@@ -70,5 +71,17 @@ static void BM_PaperRunEhgoRecorded(benchmark::State& state) {
   std::filesystem::remove_all(dir);
 }
 BENCHMARK(BM_PaperRunEhgoRecorded)->Unit(benchmark::kMillisecond);
+
+// tandem-sim paper3d.yaml --controller ehgo without file output: the 3-D models, 10 000 steps = 10 s simulated.
+static void BM_Paper3dRun(benchmark::State& state) {
+  static const core::Scenario s3 =
+      io::load_scenario(std::string(TANDEM_SOURCE_DIR) + "/deploy/scenarios/paper3d.yaml");
+  for (auto _ : state) {
+    const sim::RunResult r = sim::run_in_process3d(s3, core::ControllerKind::kEhgo, {});
+    benchmark::DoNotOptimize(r);
+  }
+  state.counters["sim_s_per_wall_s"] = benchmark::Counter(10.0 * state.iterations(), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_Paper3dRun)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();
