@@ -3,7 +3,9 @@
 // - paper3d.yaml --controller both: EHGO within 2 cm RMS, SF/EHGO >= 5, no non-finite value, no saturation;
 //   the summary's RMS is the one tool.csv's rows give, and each error column is desired minus actual;
 // - a scenario in the x-z plane (goal, base and disturbance with y = 0): every y column of tool.csv, base.csv
-//   and cable.csv is exactly 0 (and paper3d's are not, so the check can fail).
+//   and cable.csv is exactly 0 (and paper3d's are not, so the check can fail);
+// - paper3d turned about z by 0.7 rad in its file (positions, yaw, the disturbance's amplitudes): the tool and
+//   the base follow the turned paths of paper3d's run to 1e-7 m.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -83,6 +85,39 @@ fs::path xz_scenario() {
   text = std::regex_replace(text, std::regex(R"(    y: \{kind: sinusoid[^\n]*)"), "    y: {kind: off}");
   EXPECT_NE(text, before);
   const fs::path p = fs::path(TANDEM_BIN_DIR).parent_path() / "tests" / "work" / "paper3d_xz.yaml";
+  fs::create_directories(p.parent_path());
+  std::ofstream(p) << text;
+  return p;
+}
+
+std::string num(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+// paper3d turned about z by a: every position, the yaw references and the disturbance's amplitude vector.
+fs::path turned_scenario(double a) {
+  const double c = std::cos(a), s = std::sin(a);
+  const auto turn = [&](double x, double y, double z) {
+    std::string v("[");
+    v.append(num(c * x - s * y)).append(", ").append(num(s * x + c * y)).append(", ").append(num(z)).append("]");
+    return v;
+  };
+  std::string text = read(kPaper3d);
+  const std::string before = text;
+  const auto sub = [&](const std::string& pattern, const std::string& with) {
+    const std::string was = text;
+    text = std::regex_replace(text, std::regex(pattern), with, std::regex_constants::format_first_only);
+    EXPECT_NE(text, was) << pattern;
+  };
+  sub(R"(initial_position_m: \[5\.0, 0\.0, 0\.0\])", "initial_position_m: " + turn(5.0, 0.0, 0.0));
+  sub(R"(initial_yaw_rad: 0\.0)", "initial_yaw_rad: " + num(a));
+  sub(R"(position_m: \[7\.0, 1\.5, 2\.0\], duration_s: 5\.0, yaw_rad: 0\.0)",
+      "position_m: " + turn(7.0, 1.5, 2.0) + ", duration_s: 5.0, yaw_rad: " + num(a));
+  sub(R"(    x: \{kind: sinusoid, amplitude_m: 0\.1)", "    x: {kind: sinusoid, amplitude_m: " + num(0.1 * (c - s)));
+  sub(R"(    y: \{kind: sinusoid, amplitude_m: 0\.1)", "    y: {kind: sinusoid, amplitude_m: " + num(0.1 * (s + c)));
+  const fs::path p = fs::path(TANDEM_BIN_DIR).parent_path() / "tests" / "work" / "paper3d_turned.yaml";
   fs::create_directories(p.parent_path());
   std::ofstream(p) << text;
   return p;
@@ -186,4 +221,28 @@ TEST(Sim3d, InTheXzPlaneEveryYColumnIsExactlyZero) {
   const fs::path paper = run_sim(kPaper3d, "paper3d_y");
   int columns = 0;
   EXPECT_GT(nonzero_y(paper / "ehgo", &columns), 100000);
+}
+
+TEST(Sim3d, TurnedAboutZInTheScenarioFileGivesTheTurnedPaths) {
+  const double a = 0.7, c = std::cos(a), s = std::sin(a);
+  const fs::path ref = run_sim(kPaper3d, "paper3d_ref"), turned = run_sim(turned_scenario(a), "turned");
+  for (const char* name : {"sf", "ehgo"}) {
+    double worst = 0.0;
+    for (const char* file : {"tool.csv", "base.csv"}) {
+      const Csv r = read_csv(ref / name / file), t = read_csv(turned / name / file);
+      ASSERT_EQ(r.rows.size(), 10000u);
+      ASSERT_EQ(t.rows.size(), r.rows.size());
+      for (std::size_t i = 0; i < r.rows.size(); ++i) {
+        const double x = r.at(i, "x_m"), y = r.at(i, "y_m");
+        worst = std::max({worst, std::abs(t.at(i, "x_m") - (c * x - s * y)), std::abs(t.at(i, "y_m") - (s * x + c * y)),
+                          std::abs(t.at(i, "z_m") - r.at(i, "z_m"))});
+      }
+    }
+    std::printf("turned by %.1f rad (%s): worst tool/base position difference from the turned run %.2e m\n", a, name,
+                worst);
+    EXPECT_LE(worst, 1e-7) << name;
+    // Not the same run: the turned one differs from the reference by metres.
+    EXPECT_GT(std::abs(read_csv(turned / name / "tool.csv").at(9999, "x_m") - read_csv(ref / name / "tool.csv").at(9999, "x_m")),
+              0.5);
+  }
 }
