@@ -461,3 +461,19 @@ TEST(TrackingPlot, FigureSurvivesAColumnInsertedAndColumnsReordered) {
   // The same figure data from the original: gnuplot found x_m in either order (both succeed, neither warns).
   EXPECT_TRUE(io::write_tracking_plot(run / "tracking.png", {{"sf", run}}, &why)) << why;
 }
+
+TEST(TrackingPlot3d, ScriptNamesItsColumnsAndCarriesTheCableSnapshotsInline) {
+  // Two instants of a 3-node cable: two data blocks after a header line, comma-separated like the CSV files.
+  const std::vector<std::vector<core::Vec3>> cable = {{core::Vec3(0, 0, 0), core::Vec3(1, 0.5, -1), core::Vec3(2, 1, 0)},
+                                                      {core::Vec3(0, 0, 0.1), core::Vec3(1, 0.25, -2), core::Vec3(3, 0, 1)}};
+  const std::string g = io::tracking_plot_script3("'f.png'", {{"ehgo", "'a/tool.csv'"}, {"sf", "'b/tool.csv'"}}, cable);
+  for (const char* name : {"t_s", "xd_m", "yd_m", "zd_m", "x_m", "y_m", "z_m", "error_m"})
+    EXPECT_NE(g.find(std::string("column('") + name + "')"), std::string::npos) << name << "\n" << g;
+  EXPECT_NE(g.find("$cable << EOD\nx_m,y_m,z_m\n0,0,0\n1,0.5,-1\n2,1,0\n\n\n0,0,0.10000000000000001\n1,0.25,-2\n3,0,1\n\n\nEOD\n"),
+            std::string::npos)
+      << g;
+  EXPECT_NE(g.find("plot $cable using 1:2 "), std::string::npos) << g;  // top view: x-y
+  EXPECT_NE(g.find("plot $cable using 1:3 "), std::string::npos) << g;  // side view: x-z
+  EXPECT_NE(g.find("cable at 2 instants"), std::string::npos) << g;
+  EXPECT_NE(g.find("'b/tool.csv'"), std::string::npos);
+}
