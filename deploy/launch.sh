@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Runs a scenario across the four Tandem participants on this host (shared memory transport):
 #   deploy/launch.sh SCENARIO [--mode lockstep|realtime] [--domain N] [--out DIR] [--controller sf|ehgo]
-#                    [--command-port N] [--commands FILE] [--peer-timeout-s S] [--join-timeout-s S] [--no-pin] [--overwrite]
+#                    [--command-port N] [--commands FILE] [--lease-s S] [--peer-timeout-s S] [--join-timeout-s S] [--no-pin] [--overwrite]
 #                    [--live-port N (default 8765, 0 = off)] [--live-bind ADDR] [--live-rate-hz R] [--live-token-file F]
 # Starts tandem-cable-sim, tandem-base-uav, tandem-tool-uav and tandem-ground-station, waits for the
 # ground station, then stops the others (SIGTERM; SIGKILL after 10 s) and exits with the ground station's status.
@@ -42,7 +42,7 @@ while [ $# -gt 0 ]; do
     --command-port|--commands) gs_extra+=("$1" "${2:?$1 needs a value}"); shift 2 ;;
     --live-port) live_port=${2:?--live-port needs a value}; shift 2 ;;
     --live-bind|--live-rate-hz|--live-token-file) gs_extra+=("$1" "${2:?$1 needs a value}"); shift 2 ;;
-    --peer-timeout-s|--join-timeout-s) common_extra+=("$1" "${2:?$1 needs a value}"); shift 2 ;;
+    --lease-s|--peer-timeout-s|--join-timeout-s) common_extra+=("$1" "${2:?$1 needs a value}"); shift 2 ;;
     --no-pin) pin=0; shift ;;
     --overwrite) overwrite=1; gs_extra+=(--overwrite); shift ;;
     -*) echo "launch.sh: unknown option '$1'" >&2; usage >&2; exit 2 ;;

@@ -33,6 +33,8 @@ constexpr const char* kUsage =
     "  --no-stdin              do not read commands from the terminal\n"
     "  --log-dir DIR           also log to DIR/tandem-ground-station.log\n"
     "  --dds-profile FILE      Fast DDS XML profile for the participant (else $TANDEM_DDS_PROFILE)\n"
+    "  --lease-s S             the built-in QoS's lease: a peer silent for S seconds is lost (default 1;\n"
+    "                          a profile sets its own)\n"
     "  --join-timeout-s S      give up when a participant is not ready after S seconds (default 30);\n"
     "                          the error names who is missing\n"
     "  --peer-timeout-s S      peers' stall timeout; the ground station's own backstop is S + 1 s (default 2)\n"

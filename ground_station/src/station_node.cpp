@@ -26,6 +26,8 @@ StationNode::StationNode(const app::NodeOptions& opts, const core::Scenario& sce
   cfg.domain = opts.domain;
   cfg.role_slot = static_cast<int>(td::Role::kGroundStation);
   cfg.profile_file = opts.dds_profile;
+  cfg.lease_duration_s = opts.lease_s;
+  cfg.announcement_period_s = opts.lease_s / 4.0;
   cfg.security_dir = opts.security_dir;
   cfg.security_role = td::security_role(td::Role::kGroundStation);
   participant_ = std::make_unique<td::Participant>(cfg);

@@ -27,7 +27,8 @@ tandem_dds_script_tests(150
   disturbance 62
   waypoint_refused 63
   realtime 64
-  missing_peer 65)
+  missing_peer 65
+  lease_option 66)
 # dds.realtime holds the paper's tracking bound at 1 kHz in real time: it measures timing (label timing), which the
 # sanitized run, several times slower, cannot keep; that run leaves it out (tests/sanitizers/run.sh).
 set_tests_properties(dds.realtime PROPERTIES LABELS "dds;timing")

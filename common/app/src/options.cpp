@@ -55,7 +55,7 @@ std::optional<NodeOptions> parse_node_options(int argc, char** argv, dds::Role r
       continue;
     }
     const bool known = a == "--scenario" || a == "--domain" || a == "--mode" || a == "--log-dir" ||
-                       a == "--dds-profile" || a == "--security-dir" || a == "--peer-timeout-s" || a == "--join-timeout-s" ||
+                       a == "--dds-profile" || a == "--security-dir" || a == "--lease-s" || a == "--peer-timeout-s" || a == "--join-timeout-s" ||
                        a == "--resend-interval-s" || a == "--stale-after-s" || (a == "--rt-priority" && !gs) || (a == "--controller" && role == dds::Role::kTool) ||
                        (gs && (a == "--out" || a == "--command-port" || a == "--commands"));
     if (!known) return fail("unknown option '" + a + "'");
@@ -73,7 +73,10 @@ std::optional<NodeOptions> parse_node_options(int argc, char** argv, dds::Role r
     } else if (a == "--log-dir") o.log_dir = v;
     else if (a == "--dds-profile") profile = v;
     else if (a == "--security-dir") o.security_dir = v;
-    else if (a == "--peer-timeout-s" || a == "--join-timeout-s" || a == "--resend-interval-s" || a == "--stale-after-s") {
+    else if (a == "--lease-s") {
+      if (!parse_double(v, &o.lease_s) || !(o.lease_s >= 0.1 && o.lease_s <= 3600.0))
+        return fail("--lease-s = '" + v + "': must be a number of seconds in 0.1..3600");
+    } else if (a == "--peer-timeout-s" || a == "--join-timeout-s" || a == "--resend-interval-s" || a == "--stale-after-s") {
       double d = 0;
       if (!parse_double(v, &d) || d <= 0) return fail(a + " = '" + v + "': must be a number > 0");
       (a == "--peer-timeout-s"      ? o.peer_timeout_s
@@ -111,6 +114,8 @@ std::string stepping_usage(dds::Role role, const SteppingUsage& u) {
          "  --log-dir DIR           also log to DIR/" + name + ".log\n" +
          "  --dds-profile FILE      Fast DDS XML profile for the participant (else $TANDEM_DDS_PROFILE, else\n"
          "                          shared memory only with a 1 s lease)\n"
+         "  --lease-s S             the built-in QoS's lease: a peer silent for S seconds is lost (default 1;\n"
+         "                          a profile sets its own)\n"
          "  --peer-timeout-s S      lockstep: a peer silent for S seconds stops the run with an error (default 2)\n"
          "  --join-timeout-s S      give up waiting for the peers / the start after S seconds (default 30)\n"
          "  --resend-interval-s S   lockstep: re-publish " + u.resent + " after S seconds without progress (0.002)\n" +

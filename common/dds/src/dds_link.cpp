@@ -12,6 +12,8 @@ DdsLink::DdsLink(Role role, const NodeConfig& opts, NodeSync& sync, spdlog::logg
   cfg.domain = opts.domain;
   cfg.role_slot = static_cast<int>(role);
   cfg.profile_file = opts.dds_profile;
+  cfg.lease_duration_s = opts.lease_s;
+  cfg.announcement_period_s = opts.lease_s / 4.0;
   cfg.security_dir = opts.security_dir;
   cfg.security_role = security_role(role);
   participant_ = std::make_unique<Participant>(cfg);

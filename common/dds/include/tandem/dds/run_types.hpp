@@ -33,6 +33,9 @@ struct NodeConfig {
   Mode mode{Mode::kLockstep};
   std::string dds_profile;  ///< resolved: --dds-profile, else $TANDEM_DDS_PROFILE
   std::string security_dir; ///< resolved: --security-dir, else $TANDEM_SECURITY_DIR ("" = no DDS-Security by code)
+  /// The built-in QoS's participant lease (--lease-s; an XML profile sets its own): a peer silent this long is
+  /// lost. Announcements go out four times per lease.
+  double lease_s{1.0};
   double peer_timeout_s{2.0};
   double join_timeout_s{30.0};
   double resend_interval_s{0.002};  ///< lockstep resend after this wait (see lockstep.hpp: a lost sample costs one interval)
