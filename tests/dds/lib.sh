@@ -60,11 +60,22 @@ wait_pid() {
   wait "$pid"
 }
 
-# node NAME [args]: one of the four executables on this test's domain (its peer timeout, 2 s, times TIME_FACTOR).
+# TOLERANT: the lease and peer timeout of every participant of a test (node_cmd, and the tests' launch.sh
+# commands): 4 s and 8 s (times TIME_FACTOR), so that a stall of a second or two of a shared machine (seen on
+# CI's virtual machines: every participant of a run silent for > 1 s at once) cannot end a run whose test is
+# not about failure detection. The tests that time detection (test_kill.sh, test_launch_shm_kill.sh,
+# test_realtime_faults.sh) set DETECTION_TIMING=1 before sourcing this and keep the defaults: 1 s lease,
+# 2 s peer timeout (times TIME_FACTOR).
+if [ -n "${DETECTION_TIMING:-}" ]; then
+  TOLERANT=(); [ "$TIME_FACTOR" = 1 ] || TOLERANT=(--peer-timeout-s $((2 * TIME_FACTOR)))
+else
+  TOLERANT=(--lease-s $((4 * TIME_FACTOR)) --peer-timeout-s $((8 * TIME_FACTOR)))
+fi
+
+# node NAME [args]: one of the four executables on this test's domain, with the test's TOLERANT timing.
 node_cmd() {
-  local n=$1 t=(); shift
-  [ "$TIME_FACTOR" = 1 ] || t=(--peer-timeout-s $((2 * TIME_FACTOR)))
-  echo "$BIN/$n" --domain "$DOMAIN" --log-dir "$WORK/logs" "${t[@]}" "$@"
+  local n=$1; shift
+  echo "$BIN/$n" --domain "$DOMAIN" --log-dir "$WORK/logs" "${TOLERANT[@]}" "$@"
 }
 
 # scenario_with_duration DURATION_S OUT: $PAPER with its top-level duration_s (the run's length) set to

@@ -11,7 +11,7 @@ waypoint 6 1 1e300
 waypoint 6 1e300 1
 disturb x step 0.5 1.0
 CMDS
-TANDEM_BIN_DIR="$BIN" timeout 120 "$SRC/deploy/launch.sh" "$WORK/short.yaml" --domain "$DOMAIN" --peer-timeout-s 5 \
+TANDEM_BIN_DIR="$BIN" timeout 120 "$SRC/deploy/launch.sh" "$WORK/short.yaml" --domain "$DOMAIN" "${TOLERANT[@]}" \
   --out "$WORK/run" --commands "$WORK/commands.txt" </dev/null >"$WORK/launch.out" 2>&1
 status=$?
 [ $status -eq 0 ] || fail "launch.sh exited $status (the run must go on): $(tail -20 "$WORK/launch.out")"

@@ -7,7 +7,7 @@ cat >"$WORK/commands.txt" <<'CMDS'
 disturb x sin 0.3 3.0 0.5 2.0
 disturb y step -0.2 4.0
 CMDS
-TANDEM_BIN_DIR="$BIN" timeout 120 "$SRC/deploy/launch.sh" "$PAPER" --domain "$DOMAIN" --peer-timeout-s 5 --out "$WORK/run" \
+TANDEM_BIN_DIR="$BIN" timeout 120 "$SRC/deploy/launch.sh" "$PAPER" --domain "$DOMAIN" "${TOLERANT[@]}" --out "$WORK/run" \
   --commands "$WORK/commands.txt" </dev/null >"$WORK/launch.out" 2>&1
 status=$?
 [ $status -eq 0 ] || fail "launch.sh exited $status: $(tail -20 "$WORK/launch.out")"

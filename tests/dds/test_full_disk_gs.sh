@@ -12,7 +12,7 @@ BIN=$1; SRC=$2; DOMAIN=$3; WORK=$4; PAPER=$5
 fail() { echo "FAIL: $*" >&2; exit 1; }
 mount -t tmpfs -o size=3m tmpfs "$WORK/disk" || fail "cannot mount a 3 MB tmpfs on $WORK/disk"
 out="$WORK/disk/run"
-TANDEM_BIN_DIR="$BIN" timeout 120 "$SRC/deploy/launch.sh" "$PAPER" --domain "$DOMAIN" --peer-timeout-s 5 --out "$out" \
+TANDEM_BIN_DIR="$BIN" timeout 120 "$SRC/deploy/launch.sh" "$PAPER" --domain "$DOMAIN" "${TOLERANT[@]}" --out "$out" \
   </dev/null >"$WORK/launch.out" 2>&1; status=$?
 cat "$WORK/launch.out"
 [ $status -eq 1 ] || fail "launch.sh exited $status on a full disk, want 1"

@@ -9,6 +9,7 @@
 #     exactly summary.json's steps_recorded rows, and they are the in-process run's first rows;
 #   - leave none of their own Fast DDS shared-memory segments in /dev/shm (a segment's owner holds its
 #     "_el" lock file open; the shared per-port semaphores sem.fastrtps_port*_mutex are not owned by anyone).
+DETECTION_TIMING=1  # times failure detection: the default lease and peer timeout (lib.sh, TOLERANT)
 source "$(dirname "$0")/lib.sh"
 VICTIM=${5:?victim: cable, base, tool or gs}
 rows_msg=""

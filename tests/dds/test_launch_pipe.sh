@@ -7,7 +7,7 @@ source "$(dirname "$0")/lib.sh"
 export TANDEM_BIN_DIR="$BIN"
 clear_stale_domain_files "$DOMAIN"
 (
-  "$SRC/deploy/launch.sh" "$PAPER" --domain "$DOMAIN" --out "$WORK/run" </dev/null 2>"$WORK/launch.err" | head -1 >"$WORK/head.out"
+  "$SRC/deploy/launch.sh" "$PAPER" --domain "$DOMAIN" "${TOLERANT[@]}" --out "$WORK/run" </dev/null 2>"$WORK/launch.err" | head -1 >"$WORK/head.out"
   echo "${PIPESTATUS[0]}" >"$WORK/launch.status"
 ) &
 pipeline=$!

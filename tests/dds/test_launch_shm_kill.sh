@@ -4,6 +4,7 @@
 # After launch.sh returns, none of the /dev/shm files its participants held (segments, lock files, the domain's
 # port files) may remain, and the files of an unrelated participant running on another domain (started by this
 # test, still running) must all be there.
+DETECTION_TIMING=1  # times failure detection: the default lease and peer timeout (lib.sh, TOLERANT)
 source "$(dirname "$0")/lib.sh"
 OTHER_DOMAIN=$((DOMAIN + 1))
 SCENARIO="$WORK/paper.yaml"

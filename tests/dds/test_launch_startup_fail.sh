@@ -14,7 +14,7 @@ echo "tandem-tool-uav: refusing to start: broken on purpose"
 exit 3
 WRAP
 chmod +x "$WORK/bin/tandem-tool-uav"
-TANDEM_BIN_DIR="$WORK/bin" timeout 100 "$SRC/deploy/launch.sh" "$PAPER" --domain "$DOMAIN" --out "$WORK/run" \
+TANDEM_BIN_DIR="$WORK/bin" timeout 100 "$SRC/deploy/launch.sh" "$PAPER" --domain "$DOMAIN" "${TOLERANT[@]}" --out "$WORK/run" \
   --join-timeout-s 30 </dev/null >"$WORK/launch.out" 2>&1
 s=$?
 [ "$s" != 124 ] || fail "launch.sh did not return within 100 s"

@@ -8,14 +8,12 @@ SCENARIO="$WORK/paper.yaml"
 scenario_with_duration 120.0 "$SCENARIO"
 "$BIN/tandem-sim" "$SCENARIO" --out "$WORK/ref" >"$WORK/sim.out" 2>&1 || fail "tandem-sim failed: $(tail -3 "$WORK/sim.out")"
 export TANDEM_BIN_DIR="$BIN"
-# The participants' peer timeout (2 s) times TIME_FACTOR, as node_cmd gives it (a sanitized run is slower).
-pt=(); [ "$TIME_FACTOR" = 1 ] || pt=(--peer-timeout-s $((2 * TIME_FACTOR)))
-spawn launch1 "$SRC/deploy/launch.sh" "$SCENARIO" --domain "$DOMAIN" --out "$WORK/run1" --join-timeout-s 20 "${pt[@]}"
+spawn launch1 "$SRC/deploy/launch.sh" "$SCENARIO" --domain "$DOMAIN" --out "$WORK/run1" --join-timeout-s 20 "${TOLERANT[@]}"
 l1=$LAST_PID
 wait_for_line "$WORK/run1/logs/tandem-tool-uav.log" "run [0-9-]+ started" 30 || fail "the first launch's run did not start: $(tail -3 "$WORK/launch1.out")"
 run_id=$(grep -oE "run [0-9-]+ started" "$WORK/run1/logs/tandem-tool-uav.log" | head -1 | cut -d' ' -f2)
 
-"$SRC/deploy/launch.sh" "$SCENARIO" --domain "$DOMAIN" --out "$WORK/run2" --join-timeout-s 10 "${pt[@]}" </dev/null >"$WORK/launch2.out" 2>&1 &
+"$SRC/deploy/launch.sh" "$SCENARIO" --domain "$DOMAIN" --out "$WORK/run2" --join-timeout-s 10 "${TOLERANT[@]}" </dev/null >"$WORK/launch2.out" 2>&1 &
 l2=$!
 wait_pid "$l2" 40; s2=$?
 kill -0 "$l1" 2>/dev/null || fail "the first launch ended while the second was there (stopped by it, or too short): $(tail -2 "$WORK/launch1.out")"

@@ -6,7 +6,7 @@
 source "$(dirname "$0")/lib.sh"
 [ -z "${5:-}" ] || PAPER="$SRC/deploy/scenarios/$5"
 "$BIN/tandem-sim" "$PAPER" --controller ehgo --out "$WORK/sim" >"$WORK/sim.out" 2>&1 || fail "tandem-sim failed: $(cat "$WORK/sim.out")"
-TANDEM_BIN_DIR="$BIN" timeout 120 "$SRC/deploy/launch.sh" "$PAPER" --domain "$DOMAIN" --peer-timeout-s 5 --out "$WORK/dist" --controller ehgo \
+TANDEM_BIN_DIR="$BIN" timeout 120 "$SRC/deploy/launch.sh" "$PAPER" --domain "$DOMAIN" "${TOLERANT[@]}" --out "$WORK/dist" --controller ehgo \
   </dev/null >"$WORK/launch.out" 2>&1
 status=$?
 [ $status -eq 0 ] || fail "launch.sh exited $status: $(tail -20 "$WORK/launch.out")"

@@ -8,6 +8,7 @@
 #   gs:    the ground station is SIGKILLed mid-run. The others keep flying; a ground station started again on
 #          the same run folder rejoins the run, appends to the CSVs it left, records to the end and exits 0;
 #          its summary covers every row on disk.
+DETECTION_TIMING=1  # times failure detection: the default lease and peer timeout (lib.sh, TOLERANT)
 source "$(dirname "$0")/lib.sh"
 VICTIM=${5:?victim: cable or gs}
 mkdir -p "$WORK/logs"

@@ -13,7 +13,7 @@ scenario_with_duration 1 "$SHORT"
 out="$WORK/run"
 launch() { TANDEM_BIN_DIR="$BIN" timeout 120 "$SRC/deploy/launch.sh" "$@" </dev/null; }
 
-spawn first env TANDEM_BIN_DIR="$BIN" "$SRC/deploy/launch.sh" "$LONG" --domain "$DOMAIN" --peer-timeout-s 5 \
+spawn first env TANDEM_BIN_DIR="$BIN" "$SRC/deploy/launch.sh" "$LONG" --domain "$DOMAIN" "${TOLERANT[@]}" \
   --out "$out" --command-port "$PORT"
 first=$LAST_PID
 wait_for_line "$WORK/first.out" "^running paper" 30 || fail "first run did not start: $(tail "$WORK/first.out")"

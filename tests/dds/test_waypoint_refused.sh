@@ -7,7 +7,7 @@ waypoint 50 0 2
 waypoint 6 1 1
 waypoint 1 two 3
 CMDS
-TANDEM_BIN_DIR="$BIN" timeout 120 "$SRC/deploy/launch.sh" "$PAPER" --domain "$DOMAIN" --peer-timeout-s 5 --out "$WORK/run" \
+TANDEM_BIN_DIR="$BIN" timeout 120 "$SRC/deploy/launch.sh" "$PAPER" --domain "$DOMAIN" "${TOLERANT[@]}" --out "$WORK/run" \
   --commands "$WORK/commands.txt" </dev/null >"$WORK/launch.out" 2>&1
 status=$?
 [ $status -eq 0 ] || fail "launch.sh exited $status (the run must go on): $(tail -20 "$WORK/launch.out")"

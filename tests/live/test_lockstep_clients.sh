@@ -11,7 +11,7 @@ PORT=$((48000 + DOMAIN))
   fail "web/node_modules missing: cd web && npm ci --ignore-scripts"
 "$BIN/tandem-sim" "$PAPER" --controller ehgo --out "$WORK/sim" >"$WORK/sim.out" 2>&1 || fail "tandem-sim failed: $(cat "$WORK/sim.out")"
 mkdir -p "$WORK/logs"
-spawn gs $(node_cmd tandem-ground-station --scenario "$PAPER" --out "$WORK/run" --no-stdin --peer-timeout-s 5 --live-port "$PORT")
+spawn gs $(node_cmd tandem-ground-station --scenario "$PAPER" --out "$WORK/run" --no-stdin "${TOLERANT[@]}" --live-port "$PORT")
 gs=$LAST_PID
 wait_for_line "$WORK/gs.out" "live server on http://127.0.0.1:$PORT/" 20 || fail "no live server: $(tail -3 "$WORK/gs.out")"
 modes=()
@@ -28,9 +28,9 @@ for i in "${!modes[@]}"; do
   clients+=("$LAST_PID")
   wait_for_line "$WORK/client$i.out" "^subscribed [0-9]+ channels" 20 || fail "client $i did not subscribe: $(cat "$WORK/client$i.out")"
 done
-spawn cable $(node_cmd tandem-cable-sim --scenario "$PAPER" --peer-timeout-s 5)
-spawn base $(node_cmd tandem-base-uav --scenario "$PAPER" --peer-timeout-s 5)
-spawn tool $(node_cmd tandem-tool-uav --scenario "$PAPER" --peer-timeout-s 5 --controller ehgo)
+spawn cable $(node_cmd tandem-cable-sim --scenario "$PAPER" "${TOLERANT[@]}")
+spawn base $(node_cmd tandem-base-uav --scenario "$PAPER" "${TOLERANT[@]}")
+spawn tool $(node_cmd tandem-tool-uav --scenario "$PAPER" "${TOLERANT[@]}" --controller ehgo)
 wait_pid "$gs" 120; status=$?
 [ $status -eq 0 ] || fail "ground station exited $status: $(tail -5 "$WORK/gs.out")"
 for f in tool.csv base.csv cable.csv; do

@@ -12,7 +12,7 @@ CHROMIUM=${CHROMIUM:-/usr/bin/chromium}
 [ -d "$SRC/web/node_modules/puppeteer-core" ] || fail "web/node_modules missing: cd web && npm ci --ignore-scripts"
 scenario_with_duration 600 "$WORK/paper600.yaml"
 spawn launch env TANDEM_BIN_DIR="$BIN" "$SRC/deploy/launch.sh" "$WORK/paper600.yaml" --domain "$DOMAIN" \
-  --peer-timeout-s 5 --out "$WORK/run" --live-port "$PORT"
+  "${TOLERANT[@]}" --out "$WORK/run" --live-port "$PORT"
 launch=$LAST_PID
 wait_for_line "$WORK/launch.out" "live server on http://127.0.0.1:$PORT/" 30 || fail "no live server: $(tail "$WORK/launch.out")"
 CHROMIUM="$CHROMIUM" node "$SRC/tests/live/page_check.mjs" "$SRC/web" "http://127.0.0.1:$PORT/" "$WORK/live-page.png" \

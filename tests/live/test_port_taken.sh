@@ -8,7 +8,7 @@ s = socket.socket(); s.bind(("127.0.0.1", int(sys.argv[1]))); s.listen()
 print("listening", flush=True)
 time.sleep(600)  # holds the port until the test ends (cleanup stops it)' "$PORT"
 wait_for_line "$WORK/holder.out" "^listening" 10 || fail "cannot hold port $PORT: $(cat "$WORK/holder.out")"
-TANDEM_BIN_DIR="$BIN" timeout 120 "$SRC/deploy/launch.sh" "$PAPER" --domain "$DOMAIN" --peer-timeout-s 5 --out "$WORK/run" \
+TANDEM_BIN_DIR="$BIN" timeout 120 "$SRC/deploy/launch.sh" "$PAPER" --domain "$DOMAIN" "${TOLERANT[@]}" --out "$WORK/run" \
   --live-port "$PORT" </dev/null >"$WORK/launch.out" 2>&1
 status=$?
 [ $status -eq 0 ] || fail "launch.sh exited $status: $(tail -20 "$WORK/launch.out")"
