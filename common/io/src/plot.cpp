@@ -2,6 +2,8 @@
 
 #include <cerrno>
 #include <cstring>
+#include <iterator>
+#include <map>
 #include <fcntl.h>
 #include <spawn.h>
 #include <sstream>
@@ -172,6 +174,10 @@ std::string tracking_plot_script3(const std::string& quoted_png, const std::map<
     << "set output " << quoted_png << "\n"
     << "set datafile separator ','\nset datafile columnheaders\nset key autotitle columnhead\nset grid\n"
     << "set multiplot layout 3,2 title 'Tool UAV tracking in 3-D (x, y horizontal, z up)'\n";
+  // Each run keeps one colour in every panel (the Okabe-Ito palette, in the runs' order).
+  const char* palette[] = {"#0072b2", "#d55e00", "#009e73", "#cc79a7", "#e69f00", "#56b4e9"};
+  std::map<std::string, std::string> colour;
+  for (const auto& [name, q] : quoted_csv) colour[name] = palette[colour.size() % std::size(palette)];
   const char* axes[][3] = {{"x", "xd_m", "x_m"}, {"y", "yd_m", "y_m"}, {"z", "zd_m", "z_m"}};
   char panel = 'a';
   for (const auto& a : axes) {
@@ -179,13 +185,14 @@ std::string tracking_plot_script3(const std::string& quoted_png, const std::map<
       << " tracking'\nplot " << first << " " << col("t_s", a[1])
       << " with lines lw 2 dt 2 lc 'black' title 'desired'";
     for (const auto& [name, q] : quoted_csv)
-      g << ", " << q << " " << col("t_s", a[2]) << " with lines lw 1.5 title '" << name << "'";
+      g << ", " << q << " " << col("t_s", a[2]) << " with lines lw 1.5 lc '" << colour[name] << "' title '" << name << "'";
     g << "\n";
   }
   g << "set ylabel '|e| [m]'\nset title '(" << panel++ << ") tracking error norm'\nset logscale y\nset yrange [1e-5:*]\nset format y '%g'\nplot ";
   bool comma = false;
   for (const auto& [name, q] : quoted_csv) {
-    g << (comma ? ", " : "") << q << " " << col("t_s", "error_m") << " with lines title '" << name << "'";
+    g << (comma ? ", " : "") << q << " " << col("t_s", "error_m") << " with lines lc '" << colour[name] << "' title '"
+      << name << "'";
     comma = true;
   }
   g << "\nunset logscale y\nset autoscale y\nset format y\n";
@@ -198,7 +205,8 @@ std::string tracking_plot_script3(const std::string& quoted_png, const std::map<
       << "plot $cable using 1:" << v[3] << " with linespoints pt 7 ps 0.4 lc 'gray50' title 'cable', " << first
       << " " << col("xd_m", v[1]) << " with lines lw 2 dt 2 lc 'black' title 'desired'";
     for (const auto& [name, q] : quoted_csv)
-      g << ", " << q << " " << col("x_m", v[2]) << " with lines lw 1.5 title '" << name << "'";
+      g << ", " << q << " " << col("x_m", v[2]) << " with lines lw 1.5 lc '" << colour[name] << "' title '" << name
+        << "'";
     g << "\nset size noratio\n";
   }
   g << "unset multiplot\n";
