@@ -20,7 +20,7 @@ for n in tandem-cable-sim tandem-base-uav tandem-tool-uav tandem-ground-station;
   timeout 20 "$BIN/\$n" --scenario "$PAPER" --domain "$DOMAIN" --log-dir "$WORK/ro" >"$WORK/\$n.existing.out" 2>&1
   echo "\$n.existing \$?" >>"$WORK/status"
 done
-TANDEM_BIN_DIR="$BIN" timeout 30 "$SRC/deploy/launch.sh" "$PAPER" --domain "$DOMAIN" "${TOLERANT[@]}" --out "$WORK/ro/run" </dev/null >"$WORK/launch.out" 2>&1
+TANDEM_BIN_DIR="$BIN" timeout 30 "$SRC/deploy/launch.sh" "$PAPER" --domain "$DOMAIN" ${TOLERANT[*]} --out "$WORK/ro/run" </dev/null >"$WORK/launch.out" 2>&1
 echo "launch \$?" >>"$WORK/status"
 INNER
 unshare -m bash "$WORK/inner.sh" || fail "the read-only mount failed inside the namespace"
