@@ -128,10 +128,14 @@ int main(int argc, char** argv) {
             if (s.step % every == 0 || s.step + 1 == scenario.steps()) cable_snapshots.push_back(s.nodes_m);
           });
         });
-        const io::SaturationCounts sat = rec.saturation();
-        extra["runs"][name]["saturation"] = {{"thrust_steps", sat.thrust_steps},
-                                             {"torque_steps", sat.torque_steps},
-                                             {"tilt_clamped_steps", sat.tilt_clamped_steps}};
+        const auto counts = [](const io::SaturationCounts& sat) {
+          return nlohmann::json{{"thrust_steps", sat.thrust_steps},
+                                {"torque_steps", sat.torque_steps},
+                                {"tilt_clamped_steps", sat.tilt_clamped_steps}};
+        };
+        extra["runs"][name]["saturation"] = counts(rec.saturation());
+        if (scenario.base.mode == core::BaseMode::kDynamic)
+          extra["runs"][name]["base_saturation"] = counts(rec.base_saturation());
       } else {
         io::RunRecorder rec(dir, scenario);
         r = timed(rec, [&] {

@@ -1,5 +1,6 @@
 #include "tandem/sim/run3d.hpp"
 
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -79,13 +80,39 @@ class Tool3d {
   core::Vec3 tension_n_{core::Vec3::Zero()};
 };
 
+// The base's side of a 3-D run: kinematic (a function of time) or dynamic (a rigid body flown by its hover law,
+// trimmed against the catenary to the tool's initial position).
+class Base3d {
+ public:
+  explicit Base3d(const core::SpaceRunParams& p) {
+    if (p.base_mode == core::BaseMode::kDynamic) dynamic_.emplace(p.dynamic_base(), p.initial_tool_position_m);
+    else kinematic_.emplace(p.hover_position_m, p.base_disturbance);
+  }
+
+  /// The state at step k's time t_s (the dynamic base's current state: it is at step k).
+  core::RigidBodyState state_at(double t_s) const { return dynamic_ ? dynamic_->state() : kinematic_->state_at(t_s); }
+
+  /// k -> k+1, as the planar BaseUavLogic::advance: the dynamic base's hover law at t_s from its state and the
+  /// catenary to the tool at step k, then its plant over the period under cable k's force and the disturbance
+  /// at t_s. Fills the record's base control fields. The kinematic base has nothing to integrate.
+  void advance(double t_s, const core::Vec3& force_on_base_n, const core::Vec3& tool_k_m, core::StepRecord3& r) {
+    if (!dynamic_) return;
+    r.base_saturation = dynamic_->advance(t_s, force_on_base_n, tool_k_m);
+    r.base_control = dynamic_->last_control();
+  }
+
+ private:
+  std::optional<core::KinematicBase3d> kinematic_;
+  std::optional<core::DynamicBase3d> dynamic_;
+};
+
 }  // namespace
 
 RunResult run_in_process3d(const core::Scenario& scenario, core::ControllerKind kind, const StepSink3& sink) {
   if (scenario.dimension != 3) throw std::invalid_argument("run_in_process3d: scenario.dimension = " +
                                                            std::to_string(scenario.dimension) + ": must be 3");
   const core::SpaceRunParams p = core::space_run_params(scenario);
-  const core::KinematicBase3d base(p.hover_position_m, p.disturbance_m);
+  Base3d base(p);
   core::LumpedMassCable3 cable(p.cable_model());
   const core::Vec3 base0 = base.state_at(0.0).p_m;
   if (cable.init_static(base0, p.initial_tool_position_m) != core::CableStatus::kOk)
@@ -107,7 +134,9 @@ RunResult run_in_process3d(const core::Scenario& scenario, core::ControllerKind 
     rec.force_on_base_n = f.force_on_base_n;
     rec.cable_status = f.status;
     rec.nodes_m = cable.nodes_m();
+    const core::Vec3 tool_k_m = tool_k.p_m;  // tool_k is the tool's state: advance() moves it to k+1
     tool.advance(rec.t_s, rec.base.p_m, f.force_on_tool_n, rec);
+    base.advance(rec.t_s, f.force_on_base_n, tool_k_m, rec);
     if (sink) sink(rec);
     ++result.steps;
     if (f.status != core::CableStatus::kOk) {

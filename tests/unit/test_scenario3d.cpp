@@ -1,6 +1,7 @@
-// Scenario files with dimension: 3: the 3-D keys load as written, the planar scenario stays as it was, and
-// every refusal names its key (a planar-only key in a 3-D file, a 3-D-only key in a planar file, a vector of
-// the wrong length, a bad 3-D value).
+// Scenario files with dimension: 3: the 3-D keys load as written (the dynamic base's too, with MODEL.md's
+// defaults), the planar scenario stays as it was, and every refusal names its key (a planar-only key in a 3-D
+// file, a 3-D-only key in a planar file, a vector of the wrong length, a bad 3-D value, a force where a
+// displacement belongs).
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -71,6 +72,66 @@ TEST(Scenario3d, APlanarScenarioIsDimensionTwoAndItsParametersHaveNoDimensionKey
   EXPECT_EQ(io::scenario_hash(explicit2), io::scenario_hash(s));
 }
 
+TEST(Scenario3d, DynamicBase3dLoadsWithItsBodyAndForcesAndMapsToTheBasesModel) {
+  const core::Scenario s = io::parse_scenario(text_of("dynamic_base3d.yaml"));
+  EXPECT_EQ(s.base.mode, core::BaseMode::kDynamic);
+  EXPECT_TRUE(s.defaults_used.empty()) << io::join_keys(s.defaults_used);
+  const core::SpaceRunParams p = core::space_run_params(s);
+  EXPECT_EQ(p.base_mode, core::BaseMode::kDynamic);
+  EXPECT_EQ(p.base_body.mass_kg, 4.0);
+  EXPECT_EQ(p.base_body.inertia_kgm2, core::Vec3(0.15, 0.15, 0.25));
+  EXPECT_EQ(p.base_body.max_thrust_n, 150.0);
+  EXPECT_EQ(p.base_body.max_torque_nm, 10.0);
+  EXPECT_EQ(p.base_body.g_mps2, s.gravity_mps2);
+  // The dynamic base starts on its hover point (the kinematic one where the disturbance puts it at t = 0).
+  EXPECT_EQ(p.initial_base_position_m(), core::Vec3::Zero());
+  const core::DynamicBase3dParams b = p.dynamic_base();
+  EXPECT_EQ(b.period_s, s.control_period_s);
+  EXPECT_EQ(b.max_tilt_rad, core::max_tilt_rad(s.guard.tilt_margin_rad));
+  EXPECT_EQ(b.catenary.length_m, s.cable.length_m);
+  EXPECT_EQ(b.catenary.lambda_kgpm, s.cable.lambda_kgpm);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(b.disturbance_n.axis[i].kind, core::DisturbanceKind::kSinusoid) << i;
+    EXPECT_EQ(b.disturbance_n.axis[i].amplitude, 2.0) << i;  // newtons
+  }
+  const nlohmann::json j = io::scenario_to_json(s);
+  EXPECT_EQ(j.at("base").at("inertia_kgm2").size(), 3u);
+  EXPECT_EQ(j.at("base").at("max_thrust_n"), 150.0);
+  EXPECT_EQ(j.at("base").at("disturbance").at("z").at("amplitude_n"), 2.0);
+  // A key of the dynamic base enters the hash.
+  const core::Scenario heavier = io::parse_scenario(
+      mutate("dynamic_base3d.yaml", R"(inertia_kgm2: \[0.15, 0.15, 0.25\])", "inertia_kgm2: [0.15, 0.15, 0.3]"));
+  EXPECT_NE(io::scenario_hash(heavier), io::scenario_hash(s));
+}
+
+TEST(Scenario3d, TheDynamicBasesKeysDefaultToMODELmdsTableAndMatterOnlyInDynamicMode) {
+  std::string yaml = text_of("dynamic_base3d.yaml");
+  for (const char* line : {R"(  mass_kg: 4\.0\n)", R"(  inertia_kgm2: \[0\.15[^\n]*\n)",
+                           R"(  max_thrust_n: 150\.0\n)", R"(  max_torque_nm: 10\.0\n)", R"(  gains: [^\n]*\n(?=  disturbance))"}) {
+    const std::string before = yaml;
+    yaml = std::regex_replace(yaml, std::regex(line), "", std::regex_constants::format_first_only);
+    EXPECT_NE(yaml, before) << line;
+  }
+  const core::Scenario s = io::parse_scenario(yaml);
+  const core::SpaceRunParams p = core::space_run_params(s);
+  EXPECT_EQ(p.base_body.mass_kg, 4.0);
+  EXPECT_EQ(p.base_body.inertia_kgm2, core::Vec3(0.15, 0.15, 0.25));
+  EXPECT_EQ(p.base_body.max_thrust_n, 150.0);
+  EXPECT_EQ(p.base_body.max_torque_nm, 10.0);
+  EXPECT_EQ(p.base_gains.k1, 4.0);
+  EXPECT_EQ(p.base_gains.k4, 40.0);
+  const std::string listed = io::join_keys(s.defaults_used);
+  for (const char* key : {"scenario.base.mass_kg", "scenario.base.inertia_kgm2", "scenario.base.max_thrust_n",
+                          "scenario.base.max_torque_nm", "scenario.base.gains.k3_per_s2"})
+    EXPECT_NE(listed.find(key), std::string::npos) << key << " not in " << listed;
+  // The kinematic base does not read them: paper3d omits them, lists none, and writing one changes nothing of
+  // the run (as the planar kinematic base: its parameters and hash stay paper3d's).
+  const core::Scenario paper = io::parse_scenario(text_of("paper3d.yaml"));
+  const core::Scenario with_mass = io::parse_scenario(mutate("paper3d.yaml", "mode: kinematic", "mode: kinematic\n  mass_kg: 5.0"));
+  EXPECT_EQ(io::scenario_hash(with_mass), io::scenario_hash(paper));
+  EXPECT_EQ(io::scenario_to_json(paper).at("base").count("mass_kg"), 0u);
+}
+
 TEST(Scenario3d, YawDefaultsToThePreviousWaypointsAndIsRampedOverEachSegment) {
   const std::string yaml = mutate("paper3d.yaml", R"(    - \{position_m: \[7.0, 1.5, 2.0\], duration_s: 5.0, yaw_rad: 0.0\})",
                                   "    - {position_m: [7.0, 1.5, 2.0], duration_s: 5.0, yaw_rad: 0.5}\n"
@@ -132,10 +193,7 @@ INSTANTIATE_TEST_SUITE_P(
         Bad3d{"paper3d.yaml", "    z: \\{kind: sinusoid, amplitude_m: 0.1",
               "    z: {kind: sinusoid, amplitude_m: 20", "scenario.base.disturbance.z.amplitude_m = 20"},
         Bad3d{"paper3d.yaml", "    z: \\{kind: sinusoid", "    z: {kind: wobble", "scenario.base.disturbance.z.kind = 'wobble'"},
-        Bad3d{"paper3d.yaml", "mode: kinematic", "mode: dynamic", "scenario.base.mode = 'dynamic': with dimension: 3"},
         // Planar-only keys in a 3-D scenario.
-        Bad3d{"paper3d.yaml", "mode: kinematic", "mode: kinematic\n  mass_kg: 4.0",
-              "scenario.base.mass_kg = '4.0': planar only: not valid with dimension: 3"},
         Bad3d{"paper3d.yaml", "controller: ehgo", "controller: ehgo\n  controller_model: {inertia_kgm2: 0.03}",
               "scenario.tool.controller_model.inertia_kgm2 = '0.03': planar only"},
         // 3-D-only keys in a planar scenario.
@@ -148,5 +206,37 @@ INSTANTIATE_TEST_SUITE_P(
         Bad3d{"paper.yaml", R"(duration_s: 5.0\})", "duration_s: 5.0, yaw_rad: 1}",
               "scenario.tool.waypoints[0].yaw_rad = '1': only in a 3-D scenario"},
         Bad3d{"paper.yaml", "    y: \\{kind: sinusoid", "    z: {kind: off}\n    y: {kind: sinusoid",
-              "scenario.base.disturbance.z = <map>: only in a 3-D scenario"}),
+              "scenario.base.disturbance.z = <map>: only in a 3-D scenario"},
+        // The dynamic 3-D base: its vectors' length, its values, its forces.
+        Bad3d{"dynamic_base3d.yaml", R"(inertia_kgm2: \[0.15, 0.15, 0.25\])", "inertia_kgm2: 0.15",
+              "scenario.base.inertia_kgm2 = '0.15': must be a list of 3 numbers"},
+        Bad3d{"dynamic_base3d.yaml", R"(inertia_kgm2: \[0.15, 0.15, 0.25\])", "inertia_kgm2: [0.15, 0.25]",
+              "scenario.base.inertia_kgm2 = <list>: must be a list of 3 numbers"},
+        Bad3d{"dynamic_base3d.yaml", R"(inertia_kgm2: \[0.15, 0.15, 0.25\])", "inertia_kgm2: [0.15, -1, 0.25]",
+              "scenario.base.inertia_kgm2[1] = -1: must be > 0 and finite"},
+        Bad3d{"dynamic_base3d.yaml", R"(inertia_kgm2: \[0.15, 0.15, 0.25\])", "inertia_kgm2: [0.15, 0.15, x]",
+              "scenario.base.inertia_kgm2[2] = 'x': must be a number"},
+        Bad3d{"dynamic_base3d.yaml", "  mass_kg: 4.0", "  mass_kg: 0", "scenario.base.mass_kg = 0: must be > 0"},
+        Bad3d{"dynamic_base3d.yaml", "max_thrust_n: 150.0", "max_thrust_n: -150",
+              "scenario.base.max_thrust_n = -150: must be > 0"},
+        Bad3d{"dynamic_base3d.yaml", "max_torque_nm: 10.0", "max_torque_nm: .nan", "scenario.base.max_torque_nm = nan"},
+        Bad3d{"dynamic_base3d.yaml", "k3_per_s2: 400.0, k4_per_s: 40.0\\}   # attitude: k_R = K3 J, k_Omega = K4 J\n  disturbance",
+              "k3_per_s2: 0, k4_per_s: 40.0}\n  disturbance", "scenario.base.gains.k3_per_s2 = 0: must be > 0"},
+        Bad3d{"dynamic_base3d.yaml", "    z: \\{kind: sinusoid, amplitude_n: 2.0", "    z: {kind: sinusoid, amplitude_n: 40",
+              "scenario.base.disturbance.z.amplitude_n = 40: |A| must be < the base's weight M g = 39.24 N"},
+        Bad3d{"dynamic_base3d.yaml", "    y: \\{kind: sinusoid, amplitude_n: 2.0", "    y: {kind: sinusoid, amplitude_m: 0.1",
+              "scenario.base.disturbance.y.amplitude_m: not valid for base.mode = dynamic (use amplitude_n)"},
+        Bad3d{"paper3d.yaml", "mode: kinematic", "mode: dynamic",  // paper3d's displacements with a dynamic base
+              "scenario.base.disturbance.x.amplitude_m: not valid for base.mode = dynamic (use amplitude_n)"},
+        Bad3d{"paper3d.yaml", "    z: \\{kind: sinusoid, amplitude_m: 0.1", "    z: {kind: sinusoid, amplitude_n: 1",
+              "scenario.base.disturbance.z.amplitude_n: not valid for base.mode = kinematic (use amplitude_m)"},
+        // The 3-D base's keys in a planar scenario, and the planar base's scalar inertia given as a 3-D one.
+        Bad3d{"dynamic_base.yaml", "  mass_kg: 4.0", "  mass_kg: 4.0\n  max_thrust_n: 150",
+              "scenario.base.max_thrust_n = '150': only in a 3-D scenario (dimension: 3)"},
+        Bad3d{"dynamic_base.yaml", "  mass_kg: 4.0", "  mass_kg: 4.0\n  max_torque_nm: 10",
+              "scenario.base.max_torque_nm = '10': only in a 3-D scenario (dimension: 3)"},
+        Bad3d{"paper.yaml", "mode: kinematic", "mode: kinematic\n  max_thrust_n: 150",
+              "scenario.base.max_thrust_n = '150': only in a 3-D scenario (dimension: 3)"},
+        Bad3d{"dynamic_base.yaml", "inertia_kgm2: 0.15", "inertia_kgm2: [0.15, 0.15, 0.25]",
+              "scenario.base.inertia_kgm2 = <list>: must be a number"}),
     [](const ::testing::TestParamInfo<Bad3d>& info) { return "case" + std::to_string(info.index); });

@@ -39,6 +39,13 @@ void require_point3(const std::string& path, const Vec3& p) {
 void require(const std::string& why) {
   if (!why.empty()) throw std::invalid_argument(why);
 }
+// A 3-D vehicle's plant: mass, principal moments, actuator bounds (the tool's and the dynamic base's).
+void require_rigid_body(const char* prefix, const RigidBodyParams& b) {
+  detail::require_positive(prefix, "mass_kg", b.mass_kg);
+  detail::require_positive_components(prefix, "inertia_kgm2", b.inertia_kgm2.data(), 3);
+  detail::require_positive(prefix, "max_thrust_n", b.max_thrust_n);
+  detail::require_positive(prefix, "max_torque_nm", b.max_torque_nm);
+}
 void require_body(const char* prefix, const BodyParams& b) {
   detail::require_positive(prefix, "mass_kg", b.mass_kg);
   detail::require_positive(prefix, "inertia_kgm2", b.inertia_kgm2);
@@ -243,25 +250,24 @@ void SpaceRunParams::validate() const {
   validate_gravity(gravity_mps2);
   require_dynamic_cable(cable_model(), clock);  // as the planar cable process checks it
   // The tool: guard, plant (the 3-D body and its actuator bounds), believed model; then the gains.
-  const auto body_rules = [&] {
-    detail::require_positive("scenario.tool", "mass_kg", tool.mass_kg);
-    detail::require_positive_components("scenario.tool", "inertia_kgm2", tool.inertia_kgm2.data(), 3);
-    detail::require_positive("scenario.tool", "max_thrust_n", tool.max_thrust_n);
-    detail::require_positive("scenario.tool", "max_torque_nm", tool.max_torque_nm);
-  };
-  require_tool(guard, cable.length_m, body_rules, controller_model);
+  require_tool(guard, cable.length_m, [&] { require_rigid_body("scenario.tool", tool); }, controller_model);
   core::validate(gains, "scenario.tool.gains");
   core::validate(ehgo, "scenario.tool.ehgo");
   require_point3("scenario.tool.initial_position_m", initial_tool_position_m);
   detail::require_finite("scenario.tool", "initial_yaw_rad", initial_yaw_rad);
-  // The base: its hover point and its per-axis disturbance, with the kinematic base's limits.
+  // The base: its hover point; the dynamic base's plant and hover gains (checked whatever the mode, as the
+  // planar base's); its per-axis disturbance, with the limits of its mode (a displacement or a force).
   require_point3("scenario.base.hover_position_m", hover_position_m);
+  require_rigid_body("scenario.base", base_body);
+  core::validate(base_gains, "scenario.base.gains");
   CommandLimits lim;
+  lim.dynamic_base = base_mode == BaseMode::kDynamic;
   lim.cable_length_m = cable.length_m;
+  lim.base_weight_n = base_body.mass_kg * gravity_mps2;
   lim.control_period_s = clock.dt_s;
   static const char* const kAxis[] = {"scenario.base.disturbance.x", "scenario.base.disturbance.y",
                                       "scenario.base.disturbance.z"};
-  for (std::size_t i = 0; i < 3; ++i) require(check_disturbance(disturbance_m.axis[i], kAxis[i], lim));
+  for (std::size_t i = 0; i < 3; ++i) require(check_disturbance(base_disturbance.axis[i], kAxis[i], lim));
   // The waypoints, each as the planar ones, then the 3-D domain guard from where the base is at t = 0.
   if (waypoints.size() > limits::kMaxWaypoints)
     fail("scenario.tool.waypoints", static_cast<double>(waypoints.size()),
@@ -290,7 +296,22 @@ void SpaceRunParams::validate() const {
   }
 }
 
-Vec3 SpaceRunParams::initial_base_position_m() const { return hover_position_m + disturbance_m.value(0.0); }
+Vec3 SpaceRunParams::initial_base_position_m() const {
+  return base_mode == BaseMode::kKinematic ? Vec3(hover_position_m + base_disturbance.value(0.0)) : hover_position_m;
+}
+
+DynamicBase3dParams SpaceRunParams::dynamic_base() const {
+  DynamicBase3dParams b;
+  b.body = base_body;
+  b.gains = base_gains;
+  b.period_s = clock.dt_s;
+  b.max_tilt_rad = max_tilt_rad(guard.tilt_margin_rad);
+  b.yaw_rad = 0.0;
+  b.hover_position_m = hover_position_m;
+  b.catenary = catenary();
+  b.disturbance_n = base_disturbance;
+  return b;
+}
 
 CableParams SpaceRunParams::cable_model() const { return cable_params(cable, gravity_mps2); }
 
@@ -387,7 +408,11 @@ SpaceRunParams space_run_params(const Scenario& s) {
       .initial_yaw_rad = s.space.tool_initial_yaw_rad,
       .waypoints = s.space.waypoints,
       .hover_position_m = s.space.base_hover_position_m,
-      .disturbance_m = s.space.base_disturbance,
+      .base_mode = s.base.mode,
+      .base_body = RigidBodyParams{s.base.body.mass_kg, s.space.base_inertia_kgm2, s.gravity_mps2,
+                                   s.space.base_max_thrust_n, s.space.base_max_torque_nm},
+      .base_gains = s.base.gains,
+      .base_disturbance = s.space.base_disturbance,
   };
 }
 

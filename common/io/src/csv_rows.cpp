@@ -78,6 +78,20 @@ void put_nodes(std::string& b, const std::vector<V>& nodes, int segments) {
   }
 }
 
+// The unit quaternion of R_WB, the one of the two with w >= 0.
+Eigen::Quaterniond quaternion_of(const core::Mat3& r_wb) {
+  Eigen::Quaterniond q(r_wb);
+  q.normalize();
+  if (q.w() < 0.0) q.coeffs() = -q.coeffs();
+  return q;
+}
+std::int64_t flag(bool v) { return static_cast<std::int64_t>(v); }
+
+// The dynamic 3-D base's columns between its velocity and the cable's force: the planar dynamic base's attitude
+// and rate in 3-D, and what its hover law commanded, with the bounds that acted.
+constexpr const char* kDynamicBase3Columns =
+    "qw,qx,qy,qz,omega_x_radps,omega_y_radps,omega_z_radps,thrust_n,torque_x_nm,torque_y_nm,torque_z_nm,"
+    "thrust_saturated,torque_saturated,tilt_clamped,";
 
 }  // namespace
 
@@ -119,20 +133,17 @@ std::string tool_header3() {
          "catenary_tx_n,catenary_ty_n,catenary_tz_n,cable_fx_on_tool_n,cable_fy_on_tool_n,cable_fz_on_tool_n,"
          "base_x_m,base_y_m,base_z_m,thrust_saturated,torque_saturated,tilt_clamped,catenary_status";
 }
-std::string base_header3() { return base_header_of("xyz", ""); }
+std::string base_header3(bool dynamic) { return base_header_of("xyz", dynamic ? kDynamicBase3Columns : ""); }
 std::string cable_header3(int segments) { return cable_header_of(segments, "xyz"); }
 
 void tool_row3(std::string& b, const core::StepRecord3& r) {
   const core::Vec3 e = r.p_desired_m - r.tool.p_m;
   const core::Mat3& R = r.tool.r_wb;
-  Eigen::Quaterniond q(R);
-  q.normalize();
-  if (q.w() < 0.0) q.coeffs() = -q.coeffs();  // one of the two: w >= 0
+  const Eigen::Quaterniond q = quaternion_of(R);
   // Z-Y-X (yaw, pitch, roll) angles of R_WB.
   const double roll = std::atan2(R(2, 1), R(2, 2));
   const double pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
   const double yaw = std::atan2(R(1, 0), R(0, 0));
-  const auto flag = [](bool v) { return static_cast<std::int64_t>(v); };
   begin_row(b, r.step, r.t_s, r.p_desired_m, r.tool.p_m, e, e.norm(), q.w(), q.x(), q.y(), q.z(), roll, pitch, yaw,
             r.yaw_reference_rad, r.control.thrust_n, r.control.torque_nm, r.sigma_true_mps2, r.control.sigma_hat_mps2,
             r.catenary_tension_n, r.force_on_tool_n, r.base.p_m, flag(r.saturation.thrust),
@@ -140,8 +151,16 @@ void tool_row3(std::string& b, const core::StepRecord3& r) {
   end_row(b);
 }
 
-void base_row3(std::string& b, const core::StepRecord3& r) {
-  begin_row(b, r.step, r.t_s, r.base.p_m, r.base.v_mps, r.force_on_base_n);
+void base_row3(std::string& b, const core::StepRecord3& r, bool dynamic) {
+  if (dynamic) {
+    const Eigen::Quaterniond q = quaternion_of(r.base.r_wb);
+    const core::ControlOutput3& u = r.base_control;
+    begin_row(b, r.step, r.t_s, r.base.p_m, r.base.v_mps, q.w(), q.x(), q.y(), q.z(), r.base.omega_radps, u.thrust_n,
+              u.torque_nm, flag(r.base_saturation.thrust), flag(r.base_saturation.torque), flag(u.tilt_clamped),
+              r.force_on_base_n);
+  } else {
+    begin_row(b, r.step, r.t_s, r.base.p_m, r.base.v_mps, r.force_on_base_n);
+  }
   end_row(b);
 }
 

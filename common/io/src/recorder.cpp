@@ -126,11 +126,20 @@ void RunRecorder::close() {
 
 // ---- dimension: 3 ----
 
+namespace {
+void count(SaturationCounts& c, const core::ActuatorSaturation& sat, const core::ControlOutput3& u) {
+  c.thrust_steps += sat.thrust;
+  c.torque_steps += sat.torque;
+  c.tilt_clamped_steps += u.tilt_clamped;
+}
+}  // namespace
+
 SpaceRunRecorder::SpaceRunRecorder(const std::filesystem::path& dir, const core::Scenario& scenario)
     : dir_(make_run_dir(dir)),
       segments_(scenario.cable.segments),
+      dynamic_base_(scenario.base.mode == core::BaseMode::kDynamic),
       tool_(open_csv(dir_ / "tool.csv", csv::tool_header3())),
-      base_(open_csv(dir_ / "base.csv", csv::base_header3())),
+      base_(open_csv(dir_ / "base.csv", csv::base_header3(dynamic_base_))),
       cable_(open_csv(dir_ / "cable.csv", csv::cable_header3(segments_))),
       metrics_(scenario.metrics.window_start_s, scenario.metrics.window_end_s) {
   buf_.reserve(2048);
@@ -139,14 +148,13 @@ SpaceRunRecorder::SpaceRunRecorder(const std::filesystem::path& dir, const core:
 void SpaceRunRecorder::record(const core::StepRecord3& r) {
   csv::tool_row3(buf_, r);
   tool_.write(buf_);
-  csv::base_row3(buf_, r);
+  csv::base_row3(buf_, r, dynamic_base_);
   base_.write(buf_);
   csv::cable_row3(buf_, r, segments_);
   cable_.write(buf_);
   metrics_.add(r);
-  saturation_.thrust_steps += r.saturation.thrust;
-  saturation_.torque_steps += r.saturation.torque;
-  saturation_.tilt_clamped_steps += r.control.tilt_clamped;
+  count(saturation_, r.saturation, r.control);
+  count(base_saturation_, r.base_saturation, r.base_control);
   if (++since_flush_ >= kFlushEvery) {
     since_flush_ = 0;
     for (OutFile* f : {&tool_, &base_, &cable_}) f->flush();

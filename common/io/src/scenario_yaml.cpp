@@ -125,8 +125,8 @@ class Section {
     out = as_point(n, path(key));
   }
 
-  void point3(const std::string& key, Vec3& out) {
-    if (!has(key)) return defaulted(key);
+  void point3(const std::string& key, Vec3& out, bool matters = true) {
+    if (!has(key)) return defaulted(key, matters);
     const YAML::Node n = get(key);
     if (!n.IsSequence() || n.size() != 3) bad(path(key), n, "must be a list of 3 numbers [x, y, z] (dimension: 3)");
     for (int i = 0; i < 3; ++i) out[i] = as_number(n[static_cast<std::size_t>(i)], path(key) + "[" + std::to_string(i) + "]");
@@ -326,16 +326,19 @@ core::Scenario parse_root(const YAML::Node& root) {
       else if (mode == "dynamic") sc.base.mode = core::BaseMode::kDynamic;
       else throw std::invalid_argument("scenario.base.mode = " + quote_value(mode) + ": must be kinematic or dynamic");
       const bool dynamic = sc.base.mode == core::BaseMode::kDynamic;
+      // The dynamic base's keys, read (and listed as defaults) as the planar ones: they matter in dynamic mode.
       if (space) {
-        if (dynamic)
-          throw std::invalid_argument("scenario.base.mode = 'dynamic': with dimension: 3 only the kinematic base "
-                                      "runs from a scenario for now");
-        for (const char* key : {"mass_kg", "inertia_kgm2", "gains"}) b.refuse_if_present(key, 2);
         b.point3("hover_position_m", sc.space.base_hover_position_m);
+        b.number("mass_kg", sc.base.body.mass_kg, dynamic);
+        b.point3("inertia_kgm2", sc.space.base_inertia_kgm2, dynamic);
+        b.number("max_thrust_n", sc.space.base_max_thrust_n, dynamic);
+        b.number("max_torque_nm", sc.space.base_max_torque_nm, dynamic);
+        parse_gains(b, "gains", sc.base.gains, dynamic);
         Section d = b.child("disturbance");
         for (std::size_t i = 0; i < 3; ++i)
           parse_disturbance(d, std::string(1, "xyz"[i]), sc.base.mode, sc.space.base_disturbance.axis[i]);
       } else {
+        for (const char* key : {"max_thrust_n", "max_torque_nm"}) b.refuse_if_present(key, 3);
         b.point("hover_position_m", sc.base.hover_position_m);
         b.number("mass_kg", sc.base.body.mass_kg, dynamic);
         b.number("inertia_kgm2", sc.base.body.inertia_kgm2, dynamic);
@@ -455,7 +458,14 @@ nlohmann::json space_to_json(const core::Scenario& s, nlohmann::json j) {
     wps.push_back({{"position_m", point3(w.waypoint.p_m)}, {"duration_s", w.waypoint.duration_s}, {"yaw_rad", w.yaw_rad}});
   t["waypoints"] = wps;
   nlohmann::json& b = j["base"];
-  for (const char* key : {"mass_kg", "inertia_kgm2", "gains"}) b.erase(key);
+  // The dynamic base's keys in their 3-D forms; a kinematic base has none (its run does not read them).
+  if (s.base.mode == core::BaseMode::kDynamic) {
+    b["inertia_kgm2"] = point3(sp.base_inertia_kgm2);
+    b["max_thrust_n"] = sp.base_max_thrust_n;
+    b["max_torque_nm"] = sp.base_max_torque_nm;
+  } else {
+    for (const char* key : {"mass_kg", "inertia_kgm2", "gains"}) b.erase(key);
+  }
   b["hover_position_m"] = point3(sp.base_hover_position_m);
   b["disturbance"] = {{"x", disturbance(sp.base_disturbance.axis[0], s.base.mode)},
                       {"y", disturbance(sp.base_disturbance.axis[1], s.base.mode)},

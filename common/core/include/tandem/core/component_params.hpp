@@ -15,6 +15,7 @@
 ///   checks the run-wide keys and then calls these three.
 #include <vector>
 
+#include "tandem/core/base3d.hpp"
 #include "tandem/core/cable.hpp"
 #include "tandem/core/catenary.hpp"
 #include "tandem/core/controller.hpp"
@@ -162,7 +163,8 @@ struct YawWaypoint3 {
 };
 
 /// A dimension: 3 run (tandem-sim's 3-D runner): the tool as a rigid body with the 3-D SF or EHGO controller,
-/// the 3-D lumped-mass cable and the kinematic base, built from the scenario here once (space_run_params).
+/// the 3-D lumped-mass cable and the base (base3d.hpp: kinematic, or dynamic: a rigid body with its hover law),
+/// built from the scenario here once (space_run_params).
 struct SpaceRunParams {
   SimClock clock{};
   double gravity_mps2{9.81};
@@ -176,12 +178,21 @@ struct SpaceRunParams {
   double initial_yaw_rad{0.0};
   std::vector<YawWaypoint3> waypoints{};
   Vec3 hover_position_m{Vec3::Zero()};
-  SpatialDisturbance disturbance_m{};  ///< displaces the kinematic base per axis
+  BaseMode base_mode{BaseMode::kKinematic};
+  /// The dynamic base's plant and bounds (scenario.base.mass_kg, inertia_kgm2, max_thrust_n, max_torque_nm).
+  RigidBodyParams base_body{4.0, Vec3(0.15, 0.15, 0.25), 9.81, 150.0, 10.0};
+  TrackingGains base_gains{4.0, 4.0, 400.0, 40.0};  ///< the dynamic base's hover law (K3, K4 scale its J)
+  /// Per axis: displaces the kinematic base [m], pushes the dynamic one [N].
+  SpatialDisturbance base_disturbance{};
 
   /// Names scenario keys as the file writes them (the 3-D forms: "scenario.tool.inertia_kgm2[2]"); the
   /// waypoints go through the 3-D domain guard with the base where it is at t = 0.
   void validate() const;
-  Vec3 initial_base_position_m() const;  ///< hover point displaced by the disturbance at t = 0
+  /// The hover point, displaced by the kinematic disturbance at t = 0 (the dynamic base starts on it).
+  Vec3 initial_base_position_m() const;
+  /// The dynamic base (base3d.hpp): its body, hover gains, the run's period, the tool's tilt bound pi/2 - delta
+  /// (as the planar base's hover controller), yaw 0, the true cable's catenary and the disturbance forces.
+  DynamicBase3dParams dynamic_base() const;
   CableParams cable_model() const;
   Controller3dParams controller() const;
   CatenaryParams catenary() const;             ///< the true cable's

@@ -17,6 +17,8 @@ struct StepRecord3 {
   double t_s{0.0};
   RigidBodyState tool{};           ///< at t_s, before the step's control acts
   RigidBodyState base{};           ///< at t_s
+  ControlOutput3 base_control{};         ///< dynamic base: what its hover law computed at t_s (else zero)
+  ActuatorSaturation base_saturation{};  ///< dynamic base: its bounds clamped thrust or torque over the period
   Vec3 p_desired_m{Vec3::Zero()};  ///< q1^d(t_s)
   double yaw_reference_rad{0.0};
   ControlOutput3 control{};        ///< what the controller computed at t_s

@@ -56,7 +56,12 @@ struct SpaceScenario {
   double tool_max_torque_nm{2.0};                    ///< scenario.tool.max_torque_nm (each body axis)
   std::vector<YawWaypoint3> waypoints{};             ///< scenario.tool.waypoints, absolute world positions
   Vec3 base_hover_position_m{0.0, 0.0, 0.0};         ///< scenario.base.hover_position_m
-  SpatialDisturbance base_disturbance{};             ///< scenario.base.disturbance.{x, y, z} [m]
+  /// scenario.base.disturbance.{x, y, z}: [m] for the kinematic base, [N] for the dynamic one (as planar)
+  SpatialDisturbance base_disturbance{};
+  // The dynamic base's 3-D forms (its mass and gains are base.mass_kg and base.gains, as planar).
+  Vec3 base_inertia_kgm2{0.15, 0.15, 0.25};          ///< scenario.base.inertia_kgm2 [Ixx, Iyy, Izz]
+  double base_max_thrust_n{150.0};                   ///< scenario.base.max_thrust_n (3-D only)
+  double base_max_torque_nm{10.0};                   ///< scenario.base.max_torque_nm (each body axis; 3-D only)
 };
 
 /// What a run's record measures, beside the whole run (recording only: no model reads it).

@@ -30,10 +30,13 @@ void cable_row(std::string& b, const core::CableSample& c, int segments);
 /// dimension: 3 (x, y horizontal, z up): tool.csv, base.csv and cable.csv of a 3-D run, numbers as the planar
 /// rows (shortest round-trip). The attitude: unit quaternion of R_WB (w >= 0) and its Z-Y-X roll, pitch, yaw.
 std::string tool_header3();
-std::string base_header3();
+/// base.csv: position, velocity and the cable's force; a dynamic base (base.mode: dynamic) adds, after the velocity,
+/// its attitude quaternion, body rates, the thrust and three torques its hover law commanded, and the flags of
+/// the bounds that acted (as tool.csv's).
+std::string base_header3(bool dynamic);
 std::string cable_header3(int segments);
 void tool_row3(std::string& b, const core::StepRecord3& r);
-void base_row3(std::string& b, const core::StepRecord3& r);
+void base_row3(std::string& b, const core::StepRecord3& r, bool dynamic);
 void cable_row3(std::string& b, const core::StepRecord3& r, int segments);
 
 std::vector<std::string_view> split(std::string_view line);

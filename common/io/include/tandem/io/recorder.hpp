@@ -118,14 +118,17 @@ class SpaceRunRecorder {
   void close();
   TrackingMetrics metrics() const { return metrics_.result(); }
   SaturationCounts saturation() const { return saturation_; }
+  /// The dynamic base's (base.mode: dynamic; zero for the kinematic base).
+  SaturationCounts base_saturation() const { return base_saturation_; }
 
  private:
   std::filesystem::path dir_;
   int segments_;
+  bool dynamic_base_;
   OutFile tool_, base_, cable_;
   std::string buf_;
   MetricsAccumulator metrics_;
-  SaturationCounts saturation_;
+  SaturationCounts saturation_, base_saturation_;
   std::int64_t since_flush_{0};
 };
 
