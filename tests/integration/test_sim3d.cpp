@@ -6,9 +6,18 @@
 //   and cable.csv is exactly 0 (and paper3d's are not, so the check can fail);
 // - paper3d turned about z by 0.7 rad in its file (positions, yaw, the disturbance's amplitudes): the tool and
 //   the base follow the turned paths of paper3d's run to 1e-7 m.
+// The dynamic base (dynamic_base3d.yaml):
+// - undisturbed, the tool holding its initial point: the base hovers, in equilibrium from the first step, at
+//   the offset its law's closed form gives for the one force it does not cancel (the lumped-mass cable's static
+//   pull minus the catenary's), through the runner in process;
+// - in the x-z plane every y column of the three files is exactly 0, the base's off-plane attitude too;
+// - --controller both: the issue's bounds (EHGO within 2 cm RMS, SF/EHGO >= 5, nothing non-finite, no bound of
+//   the tool or the base acting), the base's thrust and torques within its bounds.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <complex>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -20,9 +29,16 @@
 
 #include <nlohmann/json.hpp>
 
+#include "tandem/core/catenary.hpp"
+#include "tandem/io/scenario_yaml.hpp"
+#include "tandem/sim/run3d.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
+namespace core = tandem::core;
+namespace io = tandem::io;
+namespace sim = tandem::sim;
 
 const std::string kSim = std::string(TANDEM_BIN_DIR) + "/tandem-sim";
 
@@ -123,13 +139,15 @@ fs::path turned_scenario(double a) {
   return p;
 }
 
-// The y columns of a 3-D run's CSV, and in the x-z plane the attitude's off-plane parts (a pitch only).
-bool is_y_column(const std::string& name, bool tool) {
+// The y columns of a 3-D run's CSV, and in the x-z plane the attitude's off-plane parts (a pitch only) of a
+// file with a vehicle's attitude (tool.csv; base.csv of a dynamic base).
+bool is_y_column(const std::string& name, bool attitude) {
   static const std::regex y(R"((^|_)(y|yd|ey|vy|fy|ty)(_|$)|^node[0-9]+_y_m$|^sigma_y_)");
-  if (name == "torque_y_nm") return false;  // the pitch torque: the motion in the plane
+  if (name == "torque_y_nm" || name == "omega_y_radps") return false;  // the pitch torque and rate: in the plane
   if (std::regex_search(name, y)) return true;
-  return tool && (name == "qx" || name == "qz" || name == "roll_rad" || name == "yaw_rad" || name == "torque_x_nm" ||
-                  name == "torque_z_nm");
+  return attitude && (name == "qx" || name == "qz" || name == "roll_rad" || name == "yaw_rad" ||
+                      name == "torque_x_nm" || name == "torque_z_nm" || name == "omega_x_radps" ||
+                      name == "omega_z_radps");
 }
 
 // Non-zero values in the y columns of dir's three CSV files; *columns counts the columns looked at.
@@ -139,13 +157,33 @@ long long nonzero_y(const fs::path& dir, int* columns) {
   for (const char* file : {"tool.csv", "base.csv", "cable.csv"}) {
     const Csv c = read_csv(dir / file);
     EXPECT_EQ(c.rows.size(), 10000u) << file;
+    const bool attitude = std::find(c.header.begin(), c.header.end(), "qw") != c.header.end();
     for (std::size_t j = 0; j < c.header.size(); ++j) {
-      if (!is_y_column(c.header[j], std::string(file) == "tool.csv")) continue;
+      if (!is_y_column(c.header[j], attitude)) continue;
       ++*columns;
       for (const auto& r : c.rows) n += std::stod(r[j]) != 0.0;
     }
   }
   return n;
+}
+
+const fs::path kDynamic3d = fs::path(TANDEM_SOURCE_DIR) / "deploy/scenarios/dynamic_base3d.yaml";
+
+// Replaces every match of each pattern in text (each must match).
+std::string substitute(std::string text, const std::vector<std::pair<std::string, std::string>>& subs) {
+  for (const auto& [pattern, with] : subs) {
+    const std::string was = text;
+    text = std::regex_replace(text, std::regex(pattern), with);
+    EXPECT_NE(text, was) << pattern;
+  }
+  return text;
+}
+
+fs::path write_scenario(const std::string& text, const std::string& name) {
+  const fs::path p = fs::path(TANDEM_BIN_DIR).parent_path() / "tests" / "work" / (name + ".yaml");
+  fs::create_directories(p.parent_path());
+  std::ofstream(p) << text;
+  return p;
 }
 
 }  // namespace
@@ -244,5 +282,111 @@ TEST(Sim3d, TurnedAboutZInTheScenarioFileGivesTheTurnedPaths) {
     // Not the same run: the turned one differs from the reference by metres.
     EXPECT_GT(std::abs(read_csv(turned / name / "tool.csv").at(9999, "x_m") - read_csv(ref / name / "tool.csv").at(9999, "x_m")),
               0.5);
+  }
+}
+
+// Undisturbed, with no waypoint: the tool holds its initial point and the dynamic base its hover point. The base
+// starts in trim against the catenary to the tool, which its law cancels; what it does not cancel is the
+// lumped-mass cable's static pull minus that catenary's, dF (the discrete, stretched cable is not the continuous
+// one). Its law then settles where M K1 e1 = -dF, e1 = hover - p: p - hover = dF / (M K1) in closed form
+// (0.32 mm). The base must end within 5 % of that equilibrium (direction included), never leave its hover
+// point by more than 1.1 times it (the cable's end moves with the tool's own small offset, which changes dF a
+// little on the way: measured 1.05), and be at rest by the end (below 0.1 mm/s).
+TEST(Sim3d, UndisturbedDynamicBaseHoldsItsHoverEquilibrium) {
+  const std::string text = substitute(read(kDynamic3d), {{R"(  waypoints:\n    - [^\n]*\n)", ""},
+                                                         {R"(\{kind: sinusoid[^}]*\})", "{kind: off}"}});
+  const core::Scenario scenario = io::parse_scenario(text);
+  const core::SpaceRunParams p = core::space_run_params(scenario);
+  ASSERT_EQ(p.base_mode, core::BaseMode::kDynamic);
+  ASSERT_TRUE(p.waypoints.empty());
+  for (const core::ControllerKind kind : {core::ControllerKind::kStateFeedback, core::ControllerKind::kEhgo}) {
+    const char* name = core::to_string(kind);
+    core::Vec3 df = core::Vec3::Zero(), last = core::Vec3::Zero(), last_v = core::Vec3::Zero();
+    double worst = 0.0, worst_tool = 0.0;
+    bool saturated = false;
+    const sim::RunResult r = sim::run_in_process3d(scenario, kind, [&](const core::StepRecord3& s) {
+      if (s.step == 0)
+        df = s.force_on_base_n - core::solve_catenary(s.base.p_m, s.tool.p_m, p.catenary()).force_on_base_n;
+      worst = std::max(worst, (s.base.p_m - p.hover_position_m).norm());
+      worst_tool = std::max(worst_tool, (s.tool.p_m - p.initial_tool_position_m).norm());
+      saturated = saturated || s.base_saturation.any() || s.base_control.tilt_clamped;
+      last = s.base.p_m - p.hover_position_m;
+      last_v = s.base.v_mps;
+    });
+    ASSERT_TRUE(r.ok) << r.error;
+    ASSERT_EQ(r.steps, 10000);
+    const core::Vec3 offset = df / (p.base_body.mass_kg * p.base_gains.k1);  // p - hover
+    std::printf("dynamic base hover (%s): |dF| %.3e N, closed-form offset %.3e m; drift max %.3e m, final %.3e m "
+                "(from the closed form %.3e m), final speed %.2e m/s; tool max %.3e m from its point\n",
+                name, df.norm(), offset.norm(), worst, last.norm(), (last - offset).norm(), last_v.norm(), worst_tool);
+    EXPECT_GT(df.norm(), 0.0) << name;  // the check is not of an exact cancellation
+    EXPECT_LE(worst, 1.1 * offset.norm()) << name;
+    EXPECT_LE((last - offset).norm(), 0.05 * offset.norm()) << name;
+    EXPECT_LT(last_v.norm(), 1e-4) << name;
+    EXPECT_FALSE(saturated) << name;
+  }
+}
+
+TEST(Sim3d, DynamicBaseInTheXzPlaneKeepsEveryYColumnExactlyZero) {
+  const fs::path xz = write_scenario(
+      substitute(read(kDynamic3d), {{R"(position_m: \[7\.0, 1\.5, 2\.0\])", "position_m: [7.0, 0.0, 2.0]"},
+                                    {R"(    y: \{kind: sinusoid[^\n]*)", "    y: {kind: off}"}}),
+      "dynamic_base3d_xz");
+  const fs::path out = run_sim(xz, "dynamic_xz");
+  for (const char* name : {"sf", "ehgo"}) {
+    int columns = 0;
+    EXPECT_EQ(nonzero_y(out / name, &columns), 0) << name;
+    // tool: 8 y and 6 off-plane columns; base: 3 y and 6 off-plane (qx, qz, omega_x, omega_z, torque_x, torque_z);
+    // cable: 2 + 11 nodes
+    EXPECT_EQ(columns, 14 + 9 + 13) << name;
+  }
+  // The count can fail: dynamic_base3d itself, 1.5 m out in y and pushed in y, has non-zero y values.
+  const fs::path full = run_sim(kDynamic3d, "dynamic_y");
+  int columns = 0;
+  EXPECT_GT(nonzero_y(full / "ehgo", &columns), 100000);
+}
+
+TEST(Sim3d, DynamicBase3dBothControllersMeetTheIssuesBoundsFromTheRunFolder) {
+  const fs::path out = run_sim(kDynamic3d, "dynamic_base3d");
+  const nlohmann::json summary = nlohmann::json::parse(read(out / "summary.json"));
+  const auto& ctl = summary.at("controllers");
+  const double sf = ctl.at("sf").at("rms_error_m"), eh = ctl.at("ehgo").at("rms_error_m");
+  std::printf("tandem-sim dynamic_base3d: SF rms %.5f m, EHGO rms %.5f m, SF/EHGO %.2f\n", sf, eh, sf / eh);
+  EXPECT_LE(eh, 0.02);
+  EXPECT_GE(sf / eh, 5.0);
+  EXPECT_EQ(summary.at("parameters").at("base").at("mode"), "dynamic");
+  // Reported beside the base's motion: its answer to the 2 sin t N pushes alone, its law's closed loop
+  // M (e1'' + K2 e1' + K1 e1) = -F, is |F| / (M |K1 - w^2 + i K2 w|) = 0.1 m at w = 1 rad/s; the cable's force
+  // beyond the catenary the base cancels comes on top (not checked: the two vehicles' loops share it).
+  const core::Scenario s = io::load_scenario(kDynamic3d);
+  const double w = 1.0, expect = 2.0 / (s.base.body.mass_kg * std::abs(std::complex<double>(s.base.gains.k1 - w * w,
+                                                                                             s.base.gains.k2 * w)));
+  for (const char* name : {"sf", "ehgo"}) {
+    EXPECT_EQ(ctl.at(name).at("non_finite_values"), 0) << name;
+    EXPECT_EQ(ctl.at(name).at("steps"), 10000) << name;
+    const auto& run = summary.at("runs").at(name);
+    EXPECT_TRUE(run.at("ok").get<bool>()) << name;
+    for (const char* who : {"saturation", "base_saturation"})
+      for (const char* bound : {"thrust_steps", "torque_steps", "tilt_clamped_steps"})
+        EXPECT_EQ(run.at(who).at(bound), 0) << name << " " << who << "." << bound;
+    const Csv base = read_csv(out / name / "base.csv");
+    ASSERT_EQ(base.rows.size(), 10000u);
+    double max_thrust = 0.0, max_torque = 0.0;
+    core::Vec3 amplitude = core::Vec3::Zero();  // over the last two periods, 10 - 4 pi .. 10 s
+    for (std::size_t i = 0; i < base.rows.size(); ++i) {
+      for (std::size_t j = 0; j < base.header.size(); ++j)
+        ASSERT_TRUE(std::isfinite(std::stod(base.rows[i][j]))) << base.header[j] << " row " << i;
+      const double q = std::hypot(std::hypot(base.at(i, "qw"), base.at(i, "qx")), std::hypot(base.at(i, "qy"), base.at(i, "qz")));
+      ASSERT_NEAR(q, 1.0, 1e-12) << "row " << i;
+      ASSERT_EQ(base.at(i, "thrust_saturated") + base.at(i, "torque_saturated") + base.at(i, "tilt_clamped"), 0.0) << i;
+      max_thrust = std::max(max_thrust, base.at(i, "thrust_n"));
+      for (const char* c : {"torque_x_nm", "torque_y_nm", "torque_z_nm"}) max_torque = std::max(max_torque, std::abs(base.at(i, c)));
+      if (base.at(i, "t_s") >= 10.0 - 4.0 * M_PI)
+        for (int a = 0; a < 3; ++a) amplitude[a] = std::max(amplitude[a], std::abs(base.at(i, std::string(1, "xyz"[a]) + "_m")));
+    }
+    std::printf("dynamic_base3d (%s): base max thrust %.2f N, max |torque| %.4f N m; late amplitude %.4f %.4f %.4f m "
+                "(closed form %.4f m)\n", name, max_thrust, max_torque, amplitude.x(), amplitude.y(), amplitude.z(), expect);
+    EXPECT_LT(max_thrust, s.space.base_max_thrust_n) << name;
+    EXPECT_LT(max_torque, s.space.base_max_torque_nm) << name;
   }
 }
