@@ -356,8 +356,10 @@ TEST(LiveServer, AnOversizedMessageClosesThatClientOnly) {
     }
   }
   // The server closes with 1009 and drops the connection: the client's read ends with its reply to the close
-  // failing (broken pipe, reset) or with the close itself.
-  EXPECT_TRUE(ec == websocket::error::closed || ec == asio::error::broken_pipe || ec == asio::error::connection_reset)
+  // failing (broken pipe, reset, or not connected once the server has shut the socket down) or with the close
+  // itself.
+  EXPECT_TRUE(ec == websocket::error::closed || ec == asio::error::broken_pipe ||
+              ec == asio::error::connection_reset || ec == asio::error::not_connected)
       << ec.message();
   EXPECT_EQ(big.ws.reason().code, websocket::close_code::too_big);
   other.publish_command(R"({"command": "fly"})");
