@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "tandem/core/catenary.hpp"
+#include "scenario_text.hpp"
 #include "tandem/io/scenario_yaml.hpp"
 #include "tandem/sim/lockstep.hpp"
 #include "tandem/tool_uav/tool_logic.hpp"
@@ -19,12 +20,7 @@ using core::Vec2;
 
 namespace {
 
-std::string paper_text() {
-  std::ifstream f(std::string(TANDEM_SOURCE_DIR) + "/deploy/scenarios/paper.yaml");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+std::string paper_text() { return test::scenario_text("paper.yaml"); }
 
 // paper.yaml with `section` (indented YAML lines) inserted into its tool section, after its inertia.
 std::string with_tool_lines(const std::string& section) {
@@ -35,14 +31,7 @@ std::string with_tool_lines(const std::string& section) {
   return out;
 }
 
-std::string error_of(const std::string& yaml) {
-  try {
-    io::parse_scenario(yaml);
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "";
-}
+std::string error_of(const std::string& yaml) { return test::scenario_error(yaml); }
 
 std::vector<core::StepRecord> run(const core::Scenario& s, core::ControllerKind kind) {
   std::vector<core::StepRecord> out;

@@ -13,6 +13,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "scenario_text.hpp"
 #include "tandem/io/scenario_yaml.hpp"
 #include "tandem/tool_uav/tool_logic.hpp"
 
@@ -20,29 +21,14 @@ using namespace tandem;
 
 namespace {
 
-std::string paper_text() {
-  std::ifstream f(std::string(TANDEM_SOURCE_DIR) + "/deploy/scenarios/paper.yaml");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+std::string paper_text() { return test::scenario_text("paper.yaml"); }
 
 // Replaces the first match of `pattern` in the paper scenario.
 std::string mutate(const std::string& pattern, const std::string& replacement) {
-  const std::string text = paper_text();
-  const std::string out = std::regex_replace(text, std::regex(pattern), replacement, std::regex_constants::format_first_only);
-  EXPECT_NE(out, text) << "pattern not found: " << pattern;
-  return out;
+  return test::replace_first(paper_text(), pattern, replacement);
 }
 
-std::string error_of(const std::string& yaml) {
-  try {
-    io::parse_scenario(yaml);
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "";
-}
+std::string error_of(const std::string& yaml) { return test::scenario_error(yaml); }
 
 }  // namespace
 

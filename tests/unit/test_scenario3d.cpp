@@ -8,35 +8,21 @@
 #include <regex>
 #include <sstream>
 
+#include "scenario_text.hpp"
 #include "tandem/io/scenario_yaml.hpp"
 
 using namespace tandem;
 
 namespace {
 
-std::string text_of(const char* file) {
-  std::ifstream f(std::string(TANDEM_SOURCE_DIR) + "/deploy/scenarios/" + file);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+std::string text_of(const char* file) { return test::scenario_text(file); }
 
 // Replaces the first match of `pattern` in the scenario file.
 std::string mutate(const char* file, const std::string& pattern, const std::string& replacement) {
-  const std::string text = text_of(file);
-  const std::string out = std::regex_replace(text, std::regex(pattern), replacement, std::regex_constants::format_first_only);
-  EXPECT_NE(out, text) << "pattern not found: " << pattern;
-  return out;
+  return test::replace_first(text_of(file), pattern, replacement);
 }
 
-std::string error_of(const std::string& yaml) {
-  try {
-    io::parse_scenario(yaml);
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "";
-}
+std::string error_of(const std::string& yaml) { return test::scenario_error(yaml); }
 
 }  // namespace
 
