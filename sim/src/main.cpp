@@ -31,7 +31,8 @@ constexpr const char* kUsage =
     "  summary.json                    tracking metrics per controller and every parameter used\n"
     "  tracking.png                    x, y tracking and the tracking errors (needs gnuplot)\n"
     "A dimension: 3 scenario runs the 3-D models (tool.csv with z, the attitude, three torques; tracking.png\n"
-    "with x, y, z, the error norm and the path from above and from the side); run.mcap is planar-only for now.\n"
+    "with x, y, z, the error norm and the path from above and from the side; run.mcap with the same channels in\n"
+    "their 3-D form: positions x, y, z, attitudes as quaternions, the scene in the run's own axes, z up).\n"
     "With --controller both, the SF and EHGO runs go into DIR/sf and DIR/ehgo.\n"
     "Without --controller, the scenario's tool.controller runs.\n"
     "DIR is refused when another run is writing into it, or when it already holds a run (tool.csv,\n"
@@ -102,7 +103,6 @@ int main(int argc, char** argv) {
   int status = 0;
   try {
     const bool space = scenario.dimension == 3;
-    if (space) std::cerr << "tandem-sim: run.mcap is planar-only for now: this 3-D run writes no run.mcap\n";
     for (const core::ControllerKind kind : kinds) {
       const std::string name = core::to_string(kind);
       const std::filesystem::path dir = kinds.size() > 1 ? out / name : out;

@@ -9,54 +9,15 @@
 
 #include "tandem/core/uav.hpp"
 #include "tandem/io/live_channels.hpp"
+#include "live_check.hpp"
 
 namespace {
 
 using namespace tandem;
 using nlohmann::json;
+using tandem::test_support::check;
+using tandem::test_support::rotate;
 namespace live = tandem::io::live;
-
-// The subset of JSON Schema (draft-07) the channels' schemas use: type, properties, required,
-// additionalProperties false, items, enum, const, oneOf, minimum, maximum. Returns "" or the first error.
-std::string check(const json& schema, const json& v, const std::string& at = "$") {
-  if (schema.contains("type")) {
-    const std::string t = schema["type"];
-    const bool ok = (t == "object" && v.is_object()) || (t == "array" && v.is_array()) ||
-                    (t == "string" && v.is_string()) || (t == "boolean" && v.is_boolean()) ||
-                    (t == "integer" && v.is_number_integer()) || (t == "number" && v.is_number());
-    if (!ok) return at + ": not of type " + t + ": " + v.dump();
-  }
-  if (schema.contains("enum")) {
-    bool found = false;
-    for (const auto& e : schema["enum"]) found = found || e == v;
-    if (!found) return at + ": not in enum: " + v.dump();
-  }
-  if (schema.contains("const") && schema["const"] != v) return at + ": not the const";
-  if (schema.contains("oneOf")) {
-    int matched = 0;
-    for (const auto& s : schema["oneOf"]) matched += check(s, v, at).empty() ? 1 : 0;
-    if (matched != 1) return at + ": matches " + std::to_string(matched) + " of oneOf";
-  }
-  if (schema.contains("minimum") && v.get<double>() < schema["minimum"].get<double>()) return at + ": below minimum";
-  if (schema.contains("maximum") && v.get<double>() > schema["maximum"].get<double>()) return at + ": above maximum";
-  if (v.is_object()) {
-    const json props = schema.value("properties", json::object());
-    for (const auto& r : schema.value("required", json::array()))
-      if (!v.contains(r.get<std::string>())) return at + ": missing " + r.get<std::string>();
-    for (const auto& [k, x] : v.items()) {
-      if (props.contains(k)) {
-        if (std::string e = check(props[k], x, at + "." + k); !e.empty()) return e;
-      } else if (schema.contains("additionalProperties") && schema["additionalProperties"] == false) {
-        return at + ": unexpected " + k;
-      }
-    }
-  }
-  if (v.is_array() && schema.contains("items")) {
-    for (std::size_t i = 0; i < v.size(); ++i)
-      if (std::string e = check(schema["items"], v[i], at + "[" + std::to_string(i) + "]"); !e.empty()) return e;
-  }
-  return "";
-}
 
 io::PartialRecord full_record() {
   core::StepRecord r;
@@ -172,13 +133,6 @@ TEST(LiveChannels, NonFiniteIsNullNotInvalidJson) {
   const json base = json::parse(out[2].json);
   EXPECT_TRUE(base["p_m"]["x"].is_null());
   EXPECT_TRUE(base["v_mps"]["y"].is_null());
-}
-
-// Rotates v by the unit quaternion q: v' = q v q*.
-live::Vec3d rotate(const live::Quat& q, const live::Vec3d& v) {
-  const double tx = 2 * (q.y * v.z - q.z * v.y), ty = 2 * (q.z * v.x - q.x * v.z), tz = 2 * (q.x * v.y - q.y * v.x);
-  return {v.x + q.w * tx + (q.y * tz - q.z * ty), v.y + q.w * ty + (q.z * tx - q.x * tz),
-          v.z + q.w * tz + (q.x * ty - q.y * tx)};
 }
 
 TEST(LiveScene, PitchTurnsTheBodyAsThePlantTurnsItsThrust) {

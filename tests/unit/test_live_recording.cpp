@@ -83,6 +83,32 @@ TEST(LiveRecording, EveryRunRecorderWritesRunMcapWithEveryStepAndEvent) {
   EXPECT_EQ(counts.at(live::kEvents), 2u);
 }
 
+TEST(LiveRecording, ASpaceRunRecorderWritesRunMcapOnThe3dChannels) {
+  TempDir tmp;
+  core::Scenario s = scenario();
+  s.dimension = 3;
+  fs::create_directories(tmp.path());
+  std::ofstream(tmp.path() / "run.1.mcap") << "a segment of an earlier run";
+  {
+    io::SpaceRunRecorder rec(tmp.path(), s);
+    EXPECT_EQ(rec.mcap_path(), tmp.path() / "run.mcap");
+    for (int k = 0; k < 4; ++k) {
+      core::StepRecord3 r;
+      r.step = k;
+      r.t_s = 0.001 * k;
+      r.nodes_m = {{0.0, 0.0, 0.0}, {2.5, 0.5, -1.0}, {5.0, 1.0, 0.0}};
+      rec.record(r);
+    }
+    rec.close();
+  }
+  EXPECT_FALSE(fs::exists(tmp.path() / "run.1.mcap"));
+  const auto counts = message_counts(tmp.path() / "run.mcap");
+  for (int ch = live::kToolState; ch <= live::kToolFrame; ++ch) EXPECT_EQ(counts.at(ch), 4u) << ch;
+  const std::string f = slurp(tmp.path() / "run.mcap");
+  for (const live::Channel& c : live::space_channels()) EXPECT_NE(f.find(c.schema), std::string::npos) << c.schema_name;
+  EXPECT_EQ(f.find(live::channels()[live::kToolState - 1].schema), std::string::npos);
+}
+
 TEST(LiveRecording, ResumedFolderGoesOnInANewSegmentAndLeavesTheEarlierOnes) {
   TempDir tmp;
   {
@@ -132,7 +158,7 @@ TEST(LiveRecording, AnMcapThatCannotBeCreatedIsAnErrorNamingIt) {
 
 TEST(LiveRecording, SceneDrawsThePathGivenLast) {
   TempDir tmp;
-  live::McapRecording rec(tmp.path() / "s.mcap", {{5.0, 0.0}, {7.0, 2.0}});
+  live::McapRecording rec(tmp.path() / "s.mcap", live::Path{{5.0, 0.0}, {7.0, 2.0}});
   rec.set_desired_path({{5.0, 0.0}, {7.0, 2.0}, {6.0, 3.0}});
   rec.record(step(0));
   rec.close();

@@ -153,6 +153,16 @@ const std::vector<Channel>& channels() {
   return kChannels;
 }
 
+const std::vector<Channel>& space_channels() {
+  static const std::vector<Channel> kChannels = [] {
+    std::vector<Channel> cs = channels();
+    for (Channel& c : cs)  // the tandem.* step streams: their 3-D schemas, named with a 3
+      if (c.id <= kCable) c = make_channel(static_cast<ChannelId>(c.id), c.topic.c_str(), (c.schema_name + "3").c_str());
+    return cs;
+  }();
+  return kChannels;
+}
+
 const Channel* find_channel(std::string_view topic) {
   for (const Channel& c : channels())
     if (c.topic == topic) return &c;

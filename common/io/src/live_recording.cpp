@@ -8,16 +8,25 @@ namespace tandem::io::live {
 
 McapRecording::McapRecording(const std::filesystem::path& path, Path desired_path)
     : writer_(path), path_(std::move(desired_path)) {
+  add_channels(channels());
+}
+
+McapRecording::McapRecording(const std::filesystem::path& path, Path3 desired_path)
+    : writer_(path), path3_(std::move(desired_path)) {
+  add_channels(space_channels());
+}
+
+void McapRecording::add_channels(const std::vector<Channel>& cs) {
   // One schema record per schema name (both frame channels share foxglove.FrameTransform); channel ids as live's.
   std::map<std::string, std::uint16_t> schema_ids;
-  for (const Channel& c : channels()) {
+  for (const Channel& c : cs) {
     auto it = schema_ids.find(c.schema_name);
     if (it == schema_ids.end())
       it = schema_ids.emplace(c.schema_name, writer_.add_schema(c.schema_name, "jsonschema", c.schema)).first;
     if (writer_.add_channel(it->second, c.topic, "json") != c.id)
       throw std::logic_error("MCAP channel ids out of step with the live channels");
   }
-  pending_.reserve(channels().size());
+  pending_.reserve(cs.size());
 }
 
 void McapRecording::write_pending() {
@@ -32,6 +41,11 @@ void McapRecording::record(const PartialRecord& r) {
 
 void McapRecording::record(const core::StepRecord& r) {
   encode_step(r, pending_, &path_);
+  write_pending();
+}
+
+void McapRecording::record(const core::StepRecord3& r) {
+  encode_step(r, pending_, &path3_);
   write_pending();
 }
 

@@ -1,9 +1,11 @@
-// The 3-D scene of a step in Foxglove's schemas: the vehicles as boxes posed in the x–z plane, the cable as a line
-// strip through its nodes, the desired point and path; and the vehicles' frames.
+// The 3-D scene of a step in Foxglove's schemas: the vehicles as boxes (posed in the x–z plane for a planar run,
+// by their attitudes for a 3-D one), the cable as a line strip through its nodes, the desired point and path; and
+// the vehicles' frames.
 #include <cmath>
 
 #include "live_json.hpp"
 #include "live_scene.hpp"
+#include "unit_quaternion.hpp"
 
 namespace tandem::io::live {
 
@@ -17,7 +19,24 @@ Quat scene_rotation(double beta_rad) {
 
 namespace detail {
 
+Quat scene_attitude(const core::Mat3& r_wb) {
+  const Eigen::Quaterniond q = io::detail::unit_quaternion(r_wb);
+  return {q.x(), q.y(), q.z(), q.w()};
+}
+
 namespace {
+
+/// Scene points: planar (x, y) is (x, 0, y); a 3-D point is itself.
+Vec3d scene_of(const core::Vec2& p) { return scene_point(p); }
+Vec3d scene_of(const core::Vec3& p) { return {p.x(), p.y(), p.z()}; }
+
+/// Where a body is drawn and how it is turned.
+struct Pose {
+  Vec3d p;
+  Quat q;
+};
+Pose pose_of(const core::VehicleSample& v) { return {scene_point(v.p_m), scene_rotation(v.beta_rad)}; }
+Pose pose_of(const core::RigidBodyState& v) { return {scene_of(v.p_m), scene_attitude(v.r_wb)}; }
 
 // Drawing sizes, m: the paper gives masses and inertias, not shapes; a box this size reads well beside a 10 m cable.
 constexpr double kBodyWidthM = 0.6;
@@ -91,12 +110,11 @@ void entity(Json& j, const char* id, const std::string& timestamp, Fill fill) {
   j.end();
 }
 
-void body(Json& j, const char* id, const core::VehicleSample& v, const std::string& color_member,
-          const std::string& timestamp) {
+void body(Json& j, const char* id, const Pose& at, const std::string& color_member, const std::string& timestamp) {
   entity(j, id, timestamp, [&](Json& jj, std::string_view kind) {
     if (kind != "cubes") return;
     jj.begin();
-    pose(jj, scene_point(v.p_m), scene_rotation(v.beta_rad));
+    pose(jj, at.p, at.q);
     jj.member(constants().body_size).member(color_member);
     jj.end();
   });
@@ -108,8 +126,8 @@ void line_strip(Json& j, const Points& points, double thickness_m, const std::st
   j.member(constants().origin_pose);
   j.field("thickness", thickness_m).field("scale_invariant", false);
   j.key("points").begin_array();
-  for (const core::Vec2& p : points) {
-    const Vec3d s = scene_point(p);
+  for (const auto& p : points) {
+    const Vec3d s = scene_of(p);
     j.begin().field("x", s.x).field("y", s.y).field("z", s.z).end();
   }
   j.end_array();
@@ -119,9 +137,18 @@ void line_strip(Json& j, const Points& points, double thickness_m, const std::st
   j.end();
 }
 
-}  // namespace
+/// What a step's scene draws, each part null when it is missing. Point: core::Vec2 (planar) or core::Vec3.
+template <class Point>
+struct SceneParts {
+  const Pose* base{nullptr};
+  const Pose* tool{nullptr};
+  const std::vector<Point>* cable_nodes{nullptr};
+  const Point* desired{nullptr};
+  const std::vector<Point>* desired_path{nullptr};
+};
 
-std::string scene_json(const Parts& r, const Path* desired_path, std::uint64_t t_ns) {
+template <class Point>
+std::string scene(const SceneParts<Point>& r, std::uint64_t t_ns) {
   std::string out;
   out.reserve(4096);
   Json j(out);
@@ -132,23 +159,23 @@ std::string scene_json(const Parts& r, const Path* desired_path, std::uint64_t t
   const std::string timestamp = member([&](Json& jj) { jj.time("timestamp", t_ns); });
   if (r.base) body(j, "base", *r.base, k.base_color, timestamp);
   if (r.tool) body(j, "tool", *r.tool, k.tool_color, timestamp);
-  if (r.cable) {
+  if (r.cable_nodes) {
     entity(j, "cable", timestamp, [&](Json& jj, std::string_view kind) {
-      if (kind == "lines") line_strip(jj, r.cable->nodes_m, kCableThicknessM, k.cable_color);
+      if (kind == "lines") line_strip(jj, *r.cable_nodes, kCableThicknessM, k.cable_color);
     });
   }
-  if (r.telemetry) {
+  if (r.desired) {
     entity(j, "desired", timestamp, [&](Json& jj, std::string_view kind) {
       if (kind != "spheres") return;
       jj.begin();
-      pose(jj, scene_point(r.telemetry->p_desired_m), kIdentity);
+      pose(jj, scene_of(*r.desired), kIdentity);
       jj.member(k.desired_size).member(k.desired_color);
       jj.end();
     });
   }
-  if (desired_path) {
+  if (r.desired_path) {
     entity(j, "desired_path", timestamp, [&](Json& jj, std::string_view kind) {
-      if (kind == "lines") line_strip(jj, *desired_path, kPathThicknessM, k.desired_color);
+      if (kind == "lines") line_strip(jj, *r.desired_path, kPathThicknessM, k.desired_color);
     });
   }
   j.end_array();
@@ -156,15 +183,37 @@ std::string scene_json(const Parts& r, const Path* desired_path, std::uint64_t t
   return out;
 }
 
-std::string frame_json(const core::VehicleSample& v, const char* child, std::uint64_t t_ns) {
+std::string frame(const Pose& at, const char* child, std::uint64_t t_ns) {
   std::string out;
   out.reserve(256);
   Json j(out);
   j.begin().time("timestamp", t_ns).field("parent_frame_id", "world").field("child_frame_id", child);
-  vec3(j, "translation", scene_point(v.p_m));
-  quat(j, "rotation", scene_rotation(v.beta_rad));
+  vec3(j, "translation", at.p);
+  quat(j, "rotation", at.q);
   j.end();
   return out;
+}
+
+}  // namespace
+
+std::string scene_json(const Parts& r, const Path* desired_path, std::uint64_t t_ns) {
+  const Pose base = r.base ? pose_of(*r.base) : Pose{}, tool = r.tool ? pose_of(*r.tool) : Pose{};
+  return scene<core::Vec2>({r.base ? &base : nullptr, r.tool ? &tool : nullptr, r.cable ? &r.cable->nodes_m : nullptr,
+                            r.telemetry ? &r.telemetry->p_desired_m : nullptr, desired_path},
+                           t_ns);
+}
+
+std::string frame_json(const core::VehicleSample& v, const char* child, std::uint64_t t_ns) {
+  return frame(pose_of(v), child, t_ns);
+}
+
+std::string scene_json(const core::StepRecord3& r, const Path3* desired_path, std::uint64_t t_ns) {
+  const Pose base = pose_of(r.base), tool = pose_of(r.tool);
+  return scene<core::Vec3>({&base, &tool, &r.nodes_m, &r.p_desired_m, desired_path}, t_ns);
+}
+
+std::string frame_json(const core::RigidBodyState& v, const char* child, std::uint64_t t_ns) {
+  return frame(pose_of(v), child, t_ns);
 }
 
 }  // namespace detail

@@ -1,5 +1,5 @@
 #pragma once
-// The foxglove.* messages of a step (live_scene.cpp), for live_channels.cpp.
+// The foxglove.* messages of a step (live_scene.cpp), for live_channels.cpp and live_channels3d.cpp.
 #include <cstdint>
 #include <string>
 
@@ -22,5 +22,11 @@ struct Parts {
 std::string scene_json(const Parts& r, const Path* desired_path, std::uint64_t t_ns);
 /// foxglove.FrameTransform world → child ("base" or "tool") at the vehicle's pose.
 std::string frame_json(const core::VehicleSample& v, const char* child, std::uint64_t t_ns);
+
+/// The same for a step of a dimension: 3 run, in its own x, y, z, the bodies turned by their attitudes.
+std::string scene_json(const core::StepRecord3& r, const Path3* desired_path, std::uint64_t t_ns);
+std::string frame_json(const core::RigidBodyState& v, const char* child, std::uint64_t t_ns);
+/// The scene's quaternion of an attitude R_WB: unit_quaternion(r_wb), (x, y, z, w).
+Quat scene_attitude(const core::Mat3& r_wb);
 
 }  // namespace tandem::io::live::detail

@@ -27,17 +27,19 @@ std::filesystem::path make_run_dir(const std::filesystem::path& dir) {
   return dir;
 }
 
-// Closes every file, even when one fails, so that the others' rows still reach the disk; the first error is
-// returned ("" when none).
-std::string close_all(std::initializer_list<OutFile*> files) {
+// Closes every file and the recording, even when one fails, so that the others' rows still reach the disk; the
+// first error is returned ("" when none).
+std::string close_all(std::initializer_list<OutFile*> files, live::McapRecording* mcap) {
   std::string error;
-  for (OutFile* f : files) {
+  const auto checked = [&](auto&& close) {
     try {
-      f->close();
+      close();
     } catch (const std::runtime_error& e) {
       if (error.empty()) error = e.what();
     }
-  }
+  };
+  for (OutFile* f : files) checked([f] { f->close(); });
+  checked([mcap] { mcap->close(); });
   return error;
 }
 
@@ -115,12 +117,7 @@ void RunRecorder::flush() {
 void RunRecorder::close() {
   since_flush_ = 0;
   // All of them, even when one fails: the others' rows still reach the disk. The first error is reported.
-  std::string error = close_all({&tool_, &base_, &cable_});
-  try {
-    mcap_->close();
-  } catch (const std::runtime_error& e) {
-    if (error.empty()) error = e.what();
-  }
+  const std::string error = close_all({&tool_, &base_, &cable_}, mcap_.get());
   if (!error.empty()) throw std::runtime_error(error);
 }
 
@@ -142,8 +139,14 @@ SpaceRunRecorder::SpaceRunRecorder(const std::filesystem::path& dir, const core:
       base_(open_csv(dir_ / "base.csv", csv::base_header3(dynamic_base_))),
       cable_(open_csv(dir_ / "cable.csv", csv::cable_header3(segments_))),
       metrics_(scenario.metrics.window_start_s, scenario.metrics.window_end_s) {
+  live::remove_mcap_segments(dir_);
+  mcap_ = std::make_unique<live::McapRecording>(live::mcap_segment_path(dir_, false), live::planned_path3(scenario));
   buf_.reserve(2048);
 }
+
+SpaceRunRecorder::~SpaceRunRecorder() = default;
+
+const std::filesystem::path& SpaceRunRecorder::mcap_path() const { return mcap_->path(); }
 
 void SpaceRunRecorder::record(const core::StepRecord3& r) {
   csv::tool_row3(buf_, r);
@@ -152,18 +155,20 @@ void SpaceRunRecorder::record(const core::StepRecord3& r) {
   base_.write(buf_);
   csv::cable_row3(buf_, r, segments_);
   cable_.write(buf_);
+  mcap_->record(r);
   metrics_.add(r);
   count(saturation_, r.saturation, r.control);
   count(base_saturation_, r.base_saturation, r.base_control);
   if (++since_flush_ >= kFlushEvery) {
     since_flush_ = 0;
     for (OutFile* f : {&tool_, &base_, &cable_}) f->flush();
+    mcap_->flush();
   }
 }
 
 void SpaceRunRecorder::close() {
   since_flush_ = 0;
-  const std::string error = close_all({&tool_, &base_, &cable_});
+  const std::string error = close_all({&tool_, &base_, &cable_}, mcap_.get());
   if (!error.empty()) throw std::runtime_error(error);
 }
 

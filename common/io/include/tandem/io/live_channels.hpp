@@ -6,7 +6,8 @@
 ///
 /// Planar runs are drawn in the x–z plane of the 3-D scene: planar (x, y) is scene (x, 0, y), and the planar
 /// pitch β (counter-clockwise from the x axis towards y, as in core/uav.cpp) is a rotation of −β about the
-/// scene's y axis (scene_rotation()). The scene's fixed frame is "world"; the vehicles' frames are "base" and
+/// scene's y axis (scene_rotation()). A dimension: 3 run is drawn in its own x, y, z (z up) with the vehicles'
+/// attitudes, on space_channels(). The scene's fixed frame is "world"; the vehicles' frames are "base" and
 /// "tool".
 ///
 /// The JSON is deterministic: fields in a fixed order, doubles in shortest round-trip form (std::to_chars, the
@@ -17,6 +18,7 @@
 #include <string_view>
 #include <vector>
 
+#include "tandem/core/samples3d.hpp"
 #include "tandem/core/scenario.hpp"
 #include "tandem/core/types.hpp"
 #include "tandem/io/recorder.hpp"
@@ -55,12 +57,20 @@ enum ChannelId : std::uint16_t {
 const std::vector<Channel>& channels();
 /// The channel with this topic, or nullptr.
 const Channel* find_channel(std::string_view topic);
+/// The channels of a dimension: 3 run: the ids and topics of channels(), the tandem.* step schemas in their 3-D
+/// form ("tandem.ToolState3", "tandem.ToolTelemetry3", "tandem.BaseState3", "tandem.CableState3": vectors
+/// {x, y, z}, attitudes as unit quaternions {w, x, y, z}); the foxglove.* and "/events" channels as channels().
+const std::vector<Channel>& space_channels();
 
 /// The desired path drawn in the scene, in the plane: the tool's start, then each waypoint (core::Trajectory
 /// goes along straight segments between them).
 using Path = std::vector<core::Vec2>;
 /// The path the scenario plans: scenario.tool.initial_position_m, then scenario.tool.waypoints.
 Path planned_path(const core::Scenario& scenario);
+
+/// The desired path of a dimension: 3 run: scenario.space.tool_initial_position_m, then each waypoint.
+using Path3 = std::vector<core::Vec3>;
+Path3 planned_path3(const core::Scenario& scenario);
 
 /// Simulation time of a step in nanoseconds: t_s * 1e9 rounded to the nearest integer (0 for t_s < 0 or NaN).
 std::uint64_t t_ns_of(double t_s);
@@ -72,6 +82,9 @@ std::uint64_t t_ns_of(double t_s);
 void encode_step(const PartialRecord& r, std::vector<Message>& out, const Path* desired_path = nullptr);
 /// The same for a whole step (every part present), without copying it into a PartialRecord.
 void encode_step(const core::StepRecord& r, std::vector<Message>& out, const Path* desired_path = nullptr);
+/// The same for a step of a dimension: 3 run, on space_channels(): every step stream, in id order. The vehicles'
+/// attitude is unit_quaternion(r_wb) (w >= 0), tool.csv's qw..qz; the scene and the frames use it as it is.
+void encode_step(const core::StepRecord3& r, std::vector<Message>& out, const Path3* desired_path = nullptr);
 
 /// An event of the run that is not a step: an alarm raised or cleared, a command and its acknowledgement.
 struct Event {

@@ -1,7 +1,8 @@
 #pragma once
 /// @file live_recording.hpp
 /// run.mcap: every live channel (live_channels.hpp) at the full step rate, and the events, in an indexed MCAP
-/// file (mcap_writer.hpp) that Foxglove opens and seeks in. RunRecorder keeps one beside the CSV files.
+/// file (mcap_writer.hpp) that Foxglove opens and seeks in. RunRecorder keeps one beside the CSV files, and
+/// SpaceRunRecorder one for a dimension: 3 run.
 #include <filesystem>
 #include <vector>
 
@@ -15,10 +16,13 @@ class McapRecording {
   /// Creates path (truncating it) with the schemas and channels of channels(). The scene draws desired_path.
   /// Throws std::runtime_error naming the file.
   McapRecording(const std::filesystem::path& path, Path desired_path);
+  /// The same for a dimension: 3 run: the schemas and channels of space_channels(), record(StepRecord3).
+  McapRecording(const std::filesystem::path& path, Path3 desired_path);
 
   /// The messages of one step (encode_step()). Throws std::runtime_error naming the file when a write fails.
   void record(const PartialRecord& r);
   void record(const core::StepRecord& r);
+  void record(const core::StepRecord3& r);
   /// An event on "/events" (encode_event()); throws like record(), or std::invalid_argument for a bad kind.
   void record(const Event& e);
   /// The scene draws this path from the next step on (a waypoint command extended the plan).
@@ -31,10 +35,12 @@ class McapRecording {
   const std::filesystem::path& path() const { return writer_.path(); }
 
  private:
+  void add_channels(const std::vector<Channel>& cs);
   void write_pending();
 
   mcap::Writer writer_;
   Path path_;
+  Path3 path3_;
   std::vector<Message> pending_;
 };
 

@@ -108,14 +108,21 @@ struct SaturationCounts {
   std::int64_t thrust_steps{0}, torque_steps{0}, tilt_clamped_steps{0};
 };
 
-/// The run folder of a dimension: 3 run: tool.csv, base.csv and cable.csv (csv_rows.hpp's 3-D rows), written
-/// and flushed as RunRecorder writes the planar ones (a row that does not reach the disk fails close(); what was
-/// written before an error stays). run.mcap is planar-only for now: this recorder writes none.
+/// The run folder of a dimension: 3 run: tool.csv, base.csv and cable.csv (csv_rows.hpp's 3-D rows) and run.mcap
+/// (the live channels' 3-D forms, live::space_channels(); the scene draws live::planned_path3()), written and
+/// flushed as RunRecorder writes the planar ones (a row that does not reach the disk fails close(); what was
+/// written before an error stays).
 class SpaceRunRecorder {
  public:
+  /// Creates dir and the files as RunRecorder does (the run.<N>.mcap segments of an earlier run are removed).
   SpaceRunRecorder(const std::filesystem::path& dir, const core::Scenario& scenario);
+  ~SpaceRunRecorder();
+  SpaceRunRecorder(const SpaceRunRecorder&) = delete;
+  SpaceRunRecorder& operator=(const SpaceRunRecorder&) = delete;
   void record(const core::StepRecord3& r);
+  /// Closes every file, checked (run.mcap gets its index and summary); throws the first error.
   void close();
+  const std::filesystem::path& mcap_path() const;
   TrackingMetrics metrics() const { return metrics_.result(); }
   SaturationCounts saturation() const { return saturation_; }
   /// The dynamic base's (base.mode: dynamic; zero for the kinematic base).
@@ -127,6 +134,7 @@ class SpaceRunRecorder {
   bool dynamic_base_;
   OutFile tool_, base_, cable_;
   std::string buf_;
+  std::unique_ptr<live::McapRecording> mcap_;
   MetricsAccumulator metrics_;
   SaturationCounts saturation_, base_saturation_;
   std::int64_t since_flush_{0};
