@@ -7,8 +7,10 @@
 //   only the quaternions are compared to 1e-15, because they are sin/cos of the pitch, computed here by V8's Math
 //   and there by the C library, which may differ in the last bit;
 // - the data-section CRC equal to Node's own zlib.crc32 of those bytes (the reader checks chunk and summary CRCs).
+// A dimension: 3 run (tool.csv has z_m) is checked against the channels' 3-D schemas by mcap_space.mjs.
 //
-// usage: node tests/live/mcap_check.mjs TANDEM_SIM SOURCE_DIR      (runs tandem-sim on paper.yaml, EHGO)
+// usage: node tests/live/mcap_check.mjs TANDEM_SIM SOURCE_DIR [SCENARIO [sf|ehgo|both]]
+//          runs tandem-sim on SCENARIO (default deploy/scenarios/paper.yaml, EHGO); both: checks DIR/sf and DIR/ehgo
 //        node tests/live/mcap_check.mjs --dir RUN_DIR SOURCE_DIR   (a run folder written by any run, events allowed)
 // Needs web/node_modules (deploy/bootstrap.sh runs `npm ci` in web/).
 import { execFileSync } from "node:child_process";
@@ -18,8 +20,10 @@ import os from "node:os";
 import path from "node:path";
 import zlib from "node:zlib";
 
+import { compareSpace, spaceSchemas } from "./mcap_space.mjs";
+
 const given = process.argv[2] === "--dir" ? process.argv.slice(3) : null;
-const [sim, sourceArg] = given ? [null, given[1]] : process.argv.slice(2);
+const [sim, sourceArg, scenarioArg, controllerArg] = given ? [null, given[1]] : process.argv.slice(2);
 const sourceDir = sourceArg && path.resolve(sourceArg);
 if ((!sim && !(given && given[0])) || !sourceDir) {
   console.error("usage: node mcap_check.mjs TANDEM_SIM|--dir RUN_DIR SOURCE_DIR");
@@ -69,6 +73,7 @@ async function check(dir) {
   const cable = readCsv(path.join(dir, "cable.csv"));
   const steps = tool.length;
   if (steps < 1000 || base.length !== steps || cable.length !== steps) throw new Error(`CSV rows: ${steps} ${base.length} ${cable.length}`);
+  const space = tool[0].z_m !== undefined;  // a dimension: 3 run
 
   const bytes = fs.readFileSync(path.join(dir, "run.mcap"));
   const readable = {
@@ -77,7 +82,7 @@ async function check(dir) {
   };
   const reader = await McapIndexedReader.Initialize({ readable });
 
-  // Channels and schemas.
+  // Channels and schemas: a 3-D run's step streams have their 3-D schemas.
   const expected = [
     [1, "/tool/state", "tandem.ToolState"],
     [2, "/tool/telemetry", "tandem.ToolTelemetry"],
@@ -88,6 +93,7 @@ async function check(dir) {
     [7, "/tf/tool", "foxglove.FrameTransform"],
     [8, "/events", "tandem.Event"],
   ];
+  if (space) spaceSchemas.forEach((name, i) => (expected[i][2] = name));
   eq("channel count", reader.channelsById.size, expected.length);
   const ajv = new Ajv({ allErrors: false, strict: true });
   const validators = new Map();
@@ -146,18 +152,24 @@ async function check(dir) {
     }
     const t = tool[k], b = base[k], c = cable[k];
     eq(`${topicOf.get(id)}[${k}] log time`, m.logTime, BigInt(Math.round(num(t.t_s) * 1e9)));
-    compare(id, msg, t, b, c, k);
+    if (space) compareSpace({ eq, fail, num }, id, msg, t, b, c, tool[0], k);
+    else compare(id, msg, t, b, c, k);
   }
   eq("messages read", total, steps * stepChannels.length + events);
   for (const id of stepChannels) eq(`messages on ${topicOf.get(id)}`, count.get(id), steps);
   eq("invalid messages", invalid, 0);
 
-  console.log(`mcap_check: ${total} messages on ${reader.channelsById.size} channels, ${steps} steps, ${checks} checks`);
+  console.log(`mcap_check: ${dir}: ${space ? "3-D" : "planar"} run, ${bytes.length} bytes, ${total} messages on ${reader.channelsById.size} channels, ${steps} steps, ${checks} checks so far`);
+}
+
+// The verdict of every run checked; a failure sets the exit status (the run folder is still removed).
+function report() {
   if (failures.length) {
-    console.log(`0 passed, ${failures.length} failed`);
-    process.exit(1);
+    console.log(`${checks - failures.length} passed, ${failures.length} failed`);
+    process.exitCode = 1;
+  } else {
+    console.log(`${checks} passed, 0 failed`);
   }
-  console.log(`${checks} passed, 0 failed`);
 }
 
 function xyEq(what, v, x, y) {
@@ -255,14 +267,16 @@ function compare(id, msg, t, b, c, k) {
 // --- the run ------------------------------------------------------------------------------------------------
 if (given) {
   await check(path.resolve(given[0]));
-  process.exit(0);
-}
-const dir = fs.mkdtempSync(path.join(os.tmpdir(), "tandem-mcap-check-"));
-try {
-  execFileSync(sim, [path.join(sourceDir, "deploy", "scenarios", "paper.yaml"), "--controller", "ehgo", "--out", dir], {
-    stdio: ["ignore", "ignore", "inherit"],
-  });
-  await check(dir);
-} finally {
-  fs.rmSync(dir, { recursive: true, force: true });
+  report();
+} else {
+  const scenario = path.resolve(sourceDir, scenarioArg ?? path.join("deploy", "scenarios", "paper.yaml"));
+  const controller = controllerArg ?? "ehgo";
+  const dir = fs.mkdtempSync(path.join(os.tmpdir(), "tandem-mcap-check-"));
+  try {
+    execFileSync(sim, [scenario, "--controller", controller, "--out", dir], { stdio: ["ignore", "ignore", "inherit"] });
+    for (const sub of controller === "both" ? ["sf", "ehgo"] : ["."]) await check(path.join(dir, sub));
+    report();
+  } finally {
+    fs.rmSync(dir, { recursive: true, force: true });
+  }
 }
