@@ -20,6 +20,7 @@ import os from "node:os";
 import path from "node:path";
 import zlib from "node:zlib";
 
+import { frameIdsEq, sceneHeaderEq } from "./mcap_shared.mjs";
 import { compareSpace, spaceSchemas } from "./mcap_space.mjs";
 
 const given = process.argv[2] === "--dir" ? process.argv.slice(3) : null;
@@ -234,8 +235,7 @@ function compare(id, msg, t, b, c, k) {
     }
     case 5: {
       const byId = Object.fromEntries(msg.entities.map((e) => [e.id, e]));
-      eq(at("scene entities"), msg.entities.map((e) => e.id).join(","), "base,tool,cable,desired,desired_path");
-      for (const e of msg.entities) eq(at(`scene ${e.id} frame`), e.frame_id, "world");
+      sceneHeaderEq(eq, at, msg, t.t_s);
       const bc = byId.base.cubes[0], tc = byId.tool.cubes[0];
       sceneEq(at("scene base"), bc.pose.position, b.x_m, b.y_m);
       rotationNear(at("scene base rotation"), bc.pose.orientation, num(b.beta_rad));
@@ -246,15 +246,12 @@ function compare(id, msg, t, b, c, k) {
       line.points.forEach((p, i) => sceneEq(at(`scene cable point ${i}`), p, c[`node${i}_x_m`], c[`node${i}_y_m`]));
       sceneEq(at("scene desired"), byId.desired.spheres[0].pose.position, t.xd_m, t.yd_m);
       eq(at("scene desired path"), byId.desired_path.lines[0].points.length >= 2, true);
-      eq(at("scene time"), BigInt(msg.entities[0].timestamp.sec) * 1000000000n + BigInt(msg.entities[0].timestamp.nsec),
-         BigInt(Math.round(num(t.t_s) * 1e9)));
       break;
     }
     case 6:
     case 7: {
       const v = id === 6 ? b : t;
-      eq(at("tf parent"), msg.parent_frame_id, "world");
-      eq(at("tf child"), msg.child_frame_id, id === 6 ? "base" : "tool");
+      frameIdsEq(eq, at, msg, id);
       sceneEq(at(`tf ${msg.child_frame_id}`), msg.translation, v.x_m, v.y_m);
       rotationNear(at(`tf ${msg.child_frame_id} rotation`), msg.rotation, num(v.beta_rad));
       break;

@@ -3,6 +3,8 @@
 // quaternions of the state messages, the scene's bodies and the frames are tool.csv's (and a dynamic base's
 // base.csv's) qw, qx, qy, qz; a kinematic base, which has no attitude columns, keeps the identity.
 
+import { frameIdsEq, sceneHeaderEq } from "./mcap_shared.mjs";
+
 export const spaceSchemas = ["tandem.ToolState3", "tandem.ToolTelemetry3", "tandem.BaseState3", "tandem.CableState3"];
 
 const nodeCount = (cableRow) => Object.keys(cableRow).filter((h) => /^node\d+_z_m$/.test(h)).length;
@@ -19,13 +21,17 @@ export function compareSpace({ eq, fail, num }, id, msg, t, b, c, first, k) {
     const want = attitude(row);
     for (const a of ["w", "x", "y", "z"]) eq(`${what}.${a}`, q[a], want[a]);
   };
+  // step, t_s, position and attitude of a state message against its vehicle's row
+  const stateEq = (vehicle, row) => {
+    eq(at(`${vehicle}.step`), msg.step, num(row.step));
+    eq(at(`${vehicle}.t_s`), msg.t_s, num(row.t_s));
+    xyzEq(at(`${vehicle}.p_m`), msg.p_m, row, ["x_m", "y_m", "z_m"]);
+    quatEq(at(`${vehicle}.attitude`), msg.attitude, row);
+  };
   switch (id) {
     case 1:
-      eq(at("tool.step"), msg.step, num(t.step));
-      eq(at("tool.t_s"), msg.t_s, num(t.t_s));
-      xyzEq(at("tool.p_m"), msg.p_m, t, ["x_m", "y_m", "z_m"]);
+      stateEq("tool", t);
       xyzEq(at("tool.p_desired_m"), msg.p_desired_m, t, ["xd_m", "yd_m", "zd_m"]);
-      quatEq(at("tool.attitude"), msg.attitude, t);
       eq(at("tool.yaw_reference_rad"), msg.yaw_reference_rad, num(t.yaw_ref_rad));
       break;
     case 2:
@@ -43,11 +49,8 @@ export function compareSpace({ eq, fail, num }, id, msg, t, b, c, first, k) {
       eq(at("telemetry.tilt_clamped"), msg.tilt_clamped, flag(t.tilt_clamped));
       break;
     case 3:
-      eq(at("base.step"), msg.step, num(b.step));
-      eq(at("base.t_s"), msg.t_s, num(b.t_s));
-      xyzEq(at("base.p_m"), msg.p_m, b, ["x_m", "y_m", "z_m"]);
+      stateEq("base", b);
       xyzEq(at("base.v_mps"), msg.v_mps, b, ["vx_mps", "vy_mps", "vz_mps"]);
-      quatEq(at("base.attitude"), msg.attitude, b);
       if (b.omega_x_radps !== undefined) xyzEq(at("base.omega_radps"), msg.omega_radps, b, axes((a) => `omega_${a}_radps`));
       else for (const a of ["x", "y", "z"]) eq(at(`base.omega_radps.${a} (kinematic)`), msg.omega_radps[a], 0);
       break;
@@ -65,8 +68,7 @@ export function compareSpace({ eq, fail, num }, id, msg, t, b, c, first, k) {
     }
     case 5: {
       const byId = Object.fromEntries(msg.entities.map((e) => [e.id, e]));
-      eq(at("scene entities"), msg.entities.map((e) => e.id).join(","), "base,tool,cable,desired,desired_path");
-      for (const e of msg.entities) eq(at(`scene ${e.id} frame`), e.frame_id, "world");
+      sceneHeaderEq(eq, at, msg, t.t_s);
       if (!byId.base || !byId.tool || !byId.cable || !byId.desired || !byId.desired_path) return fail(at("scene: an entity is missing"));
       const bc = byId.base.cubes[0], tc = byId.tool.cubes[0];
       xyzEq(at("scene base"), bc.pose.position, b, ["x_m", "y_m", "z_m"]);
@@ -81,15 +83,12 @@ export function compareSpace({ eq, fail, num }, id, msg, t, b, c, first, k) {
       const path = byId.desired_path.lines[0].points;
       eq(at("scene desired path points"), path.length >= 2, true);
       xyzEq(at("scene desired path starts at the tool's start"), path[0], first, ["x_m", "y_m", "z_m"]);
-      eq(at("scene time"), BigInt(msg.entities[0].timestamp.sec) * 1000000000n + BigInt(msg.entities[0].timestamp.nsec),
-         BigInt(Math.round(num(t.t_s) * 1e9)));
       break;
     }
     case 6:
     case 7: {
       const v = id === 6 ? b : t;
-      eq(at("tf parent"), msg.parent_frame_id, "world");
-      eq(at("tf child"), msg.child_frame_id, id === 6 ? "base" : "tool");
+      frameIdsEq(eq, at, msg, id);
       xyzEq(at(`tf ${msg.child_frame_id}`), msg.translation, v, ["x_m", "y_m", "z_m"]);
       quatEq(at(`tf ${msg.child_frame_id} rotation`), msg.rotation, v);
       break;

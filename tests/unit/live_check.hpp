@@ -1,7 +1,12 @@
 #pragma once
-// What the live channels' tests share: a JSON Schema check of a message and the rotation of a scene quaternion.
+// What the live channels' tests share: a JSON Schema check of a message, the checks of a whole step's messages and
+// the rotation of a scene quaternion.
+#include <gtest/gtest.h>
+
+#include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "tandem/io/live_channels.hpp"
 
@@ -47,6 +52,29 @@ inline std::string check(const nlohmann::json& schema, const nlohmann::json& v, 
       if (std::string e = check(schema["items"], v[i], at + "[" + std::to_string(i) + "]"); !e.empty()) return e;
   }
   return "";
+}
+
+// A whole step's messages: one per step stream, in id order, at t_ns, each valid against its schema in channels.
+inline void expect_step_valid(const std::vector<io::live::Message>& out, const std::vector<io::live::Channel>& channels,
+                              std::uint64_t t_ns) {
+  ASSERT_EQ(out.size(), 7u);
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    const io::live::Channel& c = channels[out[i].channel - 1];
+    EXPECT_EQ(out[i].channel, i + 1);
+    EXPECT_EQ(out[i].t_ns, t_ns);
+    EXPECT_EQ(check(nlohmann::json::parse(c.schema), nlohmann::json::parse(out[i].json)), "") << c.topic << ": " << out[i].json;
+  }
+}
+
+// The same record encoded twice gives the same bytes; returns the first encoding.
+template <class Record>
+std::vector<io::live::Message> expect_same_bytes_twice(const Record& r) {
+  std::vector<io::live::Message> a, b;
+  io::live::encode_step(r, a);
+  io::live::encode_step(r, b);
+  EXPECT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size() && i < b.size(); ++i) EXPECT_EQ(a[i].json, b[i].json);
+  return a;
 }
 
 // Rotates v by the unit quaternion q: v' = q v q*.

@@ -63,14 +63,7 @@ TEST(LiveChannels, AFullStepGivesOneMessagePerStreamValidAgainstItsSchema) {
   std::vector<live::Message> out;
   const live::Path path = {{5.0, 0.0}, {7.0, 2.0}};
   live::encode_step(full_record(), out, &path);
-  ASSERT_EQ(out.size(), 7u);
-  for (std::size_t i = 0; i < out.size(); ++i) {
-    const live::Channel& c = live::channels()[out[i].channel - 1];
-    EXPECT_EQ(out[i].channel, i + 1);
-    EXPECT_EQ(out[i].t_ns, 1'234'000'000u);
-    const json m = json::parse(out[i].json);
-    EXPECT_EQ(check(json::parse(c.schema), m), "") << c.topic << ": " << out[i].json;
-  }
+  test_support::expect_step_valid(out, live::channels(), 1'234'000'000u);
 }
 
 TEST(LiveChannels, ValuesReadBackExactly) {
@@ -98,11 +91,8 @@ TEST(LiveChannels, ValuesReadBackExactly) {
 }
 
 TEST(LiveChannels, DeterministicBytes) {
-  std::vector<live::Message> a, b;
-  live::encode_step(full_record(), a);
-  live::encode_step(full_record(), b);
-  ASSERT_EQ(a.size(), b.size());
-  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i].json, b[i].json);
+  const std::vector<live::Message> a = test_support::expect_same_bytes_twice(full_record());
+  ASSERT_FALSE(a.empty());
   EXPECT_EQ(a[0].json.rfind("{\"step\":1234,\"t_s\":1.234,\"p_m\":{\"x\":5.1,\"y\":-0.2},", 0), 0u) << a[0].json;
 }
 

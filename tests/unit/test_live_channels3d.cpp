@@ -15,9 +15,8 @@ namespace {
 
 using namespace tandem;
 using nlohmann::json;
-using tandem::test_support::check;
-using tandem::test_support::rotate;
-namespace live = tandem::io::live;
+using test_support::check;
+namespace live = io::live;
 
 core::Mat3 rotation(double angle_rad, const core::Vec3& axis) {
   return Eigen::AngleAxisd(angle_rad, axis.normalized()).toRotationMatrix();
@@ -83,16 +82,11 @@ TEST(LiveChannels3d, AStepGivesOneMessagePerStreamValidAgainstItsSchema) {
   std::vector<live::Message> out;
   const live::Path3 path = {{5.0, 0.0, 0.0}, {7.0, 1.5, 2.0}};
   live::encode_step(full_record(), out, &path);
-  ASSERT_EQ(out.size(), 7u);
-  for (std::size_t i = 0; i < out.size(); ++i) {
-    const live::Channel& c = live::space_channels()[out[i].channel - 1];
-    EXPECT_EQ(out[i].channel, i + 1);
-    EXPECT_EQ(out[i].t_ns, 2'345'000'000u);
-    EXPECT_EQ(check(json::parse(c.schema), json::parse(out[i].json)), "") << c.topic << ": " << out[i].json;
-    // A planar schema refuses the 3-D message: the schemas do tell the two apart.
-    if (c.id <= live::kCable) {
-      EXPECT_NE(check(json::parse(live::channels()[i].schema), json::parse(out[i].json)), "") << c.topic;
-    }
+  test_support::expect_step_valid(out, live::space_channels(), 2'345'000'000u);
+  // A planar schema refuses a 3-D message: the schemas do tell the two apart.
+  for (int id = live::kToolState; id <= live::kCable; ++id) {
+    const live::Channel& planar = live::channels()[id - 1];
+    EXPECT_NE(check(json::parse(planar.schema), json::parse(out.at(id - 1).json)), "") << planar.topic;
   }
 }
 
@@ -176,7 +170,7 @@ TEST(LiveScene3d, BodiesAndFramesTurnAsRwbTurnsTheBodyAxes) {
     // Each body axis goes where R_WB sends it: its columns.
     for (int axis = 0; axis < 3; ++axis) {
       const core::Vec3 e = core::Vec3::Unit(axis);
-      const live::Vec3d turned = rotate(q, {e.x(), e.y(), e.z()});
+      const live::Vec3d turned = test_support::rotate(q, {e.x(), e.y(), e.z()});
       EXPECT_NEAR(turned.x, state->r_wb(0, axis), 1e-15) << topic << axis;
       EXPECT_NEAR(turned.y, state->r_wb(1, axis), 1e-15) << topic << axis;
       EXPECT_NEAR(turned.z, state->r_wb(2, axis), 1e-15) << topic << axis;
@@ -214,11 +208,8 @@ TEST(LiveScene3d, CableDesiredPointAndPathInTheRunsOwnAxes) {
 }
 
 TEST(LiveChannels3d, DeterministicBytes) {
-  std::vector<live::Message> a, b;
-  live::encode_step(full_record(), a);
-  live::encode_step(full_record(), b);
-  ASSERT_EQ(a.size(), b.size());
-  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i].json, b[i].json);
+  const std::vector<live::Message> a = test_support::expect_same_bytes_twice(full_record());
+  ASSERT_FALSE(a.empty());
   EXPECT_EQ(a[0].json.rfind("{\"step\":2345,\"t_s\":2.345,\"p_m\":{\"x\":6.1,\"y\":0.7,\"z\":0.3333333333333333},", 0), 0u)
       << a[0].json;
 }

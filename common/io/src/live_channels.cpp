@@ -50,19 +50,6 @@ std::string base_state_json(const core::VehicleSample& b) {
   return out;
 }
 
-std::string cable_json(const core::CableSample& c) {
-  std::string out;
-  out.reserve(64 + 48 * c.nodes_m.size());
-  detail::Json j(out);
-  j.begin().field("step", c.step).field("t_s", c.t_s).field("force_on_base_n", c.force_on_base_n);
-  j.field("force_on_tool_n", c.force_on_tool_n).field("tension_base_n", c.force_on_base_n.norm());
-  j.field("tension_tool_n", c.force_on_tool_n.norm()).field("status", core::to_string(c.status));
-  j.key("nodes_m").begin_array();
-  for (const core::Vec2& p : c.nodes_m) j.xy(p);
-  j.end_array().end();
-  return out;
-}
-
 /// The time of the step: every part present belongs to it.
 double step_time(const detail::Parts& r) {
   if (r.tool) return r.tool->t_s;
@@ -102,6 +89,25 @@ std::size_t utf8_length(std::string_view s, std::size_t i) {
 }  // namespace
 
 namespace detail {
+
+template <class V>
+std::string cable_json(std::int64_t step, double t_s, const V& force_on_base_n, const V& force_on_tool_n,
+                       const char* status, const std::vector<V>& nodes_m) {
+  std::string out;
+  out.reserve(64 + 24 * static_cast<std::size_t>(V::RowsAtCompileTime) * nodes_m.size());
+  Json j(out);
+  j.begin().field("step", step).field("t_s", t_s).field("force_on_base_n", force_on_base_n);
+  j.field("force_on_tool_n", force_on_tool_n).field("tension_base_n", force_on_base_n.norm());
+  j.field("tension_tool_n", force_on_tool_n.norm()).field("status", status);
+  j.key("nodes_m").begin_array();
+  for (const V& p : nodes_m) j.point(p);
+  j.end_array().end();
+  return out;
+}
+template std::string cable_json(std::int64_t, double, const core::Vec2&, const core::Vec2&, const char*,
+                                const std::vector<core::Vec2>&);
+template std::string cable_json(std::int64_t, double, const core::Vec3&, const core::Vec3&, const char*,
+                                const std::vector<core::Vec3>&);
 
 void Json::string_raw(std::string_view v) {
   static constexpr char kHex[] = "0123456789abcdef";
@@ -189,7 +195,12 @@ void encode_parts(const detail::Parts& r, std::vector<Message>& out, const Path*
     out.push_back({kToolTelemetry, t_ns, tool_telemetry_json(*r.tool, *r.telemetry)});
   }
   if (r.base) out.push_back({kBaseState, t_ns, base_state_json(*r.base)});
-  if (r.cable) out.push_back({kCable, t_ns, cable_json(*r.cable)});
+  if (r.cable) {
+    const core::CableSample& c = *r.cable;
+    out.push_back({kCable, t_ns,
+                   detail::cable_json(c.step, c.t_s, c.force_on_base_n, c.force_on_tool_n, core::to_string(c.status),
+                                      c.nodes_m)});
+  }
   if (r.tool || r.base || r.cable) out.push_back({kScene, t_ns, detail::scene_json(r, desired_path, t_ns)});
   if (r.base) out.push_back({kBaseFrame, t_ns, detail::frame_json(*r.base, "base", t_ns)});
   if (r.tool) out.push_back({kToolFrame, t_ns, detail::frame_json(*r.tool, "tool", t_ns)});

@@ -53,19 +53,6 @@ std::string base_state_json(const core::StepRecord3& r) {
   return out;
 }
 
-std::string cable_json(const core::StepRecord3& r) {
-  std::string out;
-  out.reserve(96 + 72 * r.nodes_m.size());
-  detail::Json j(out);
-  j.begin().field("step", r.step).field("t_s", r.t_s).field("force_on_base_n", r.force_on_base_n);
-  j.field("force_on_tool_n", r.force_on_tool_n).field("tension_base_n", r.force_on_base_n.norm());
-  j.field("tension_tool_n", r.force_on_tool_n.norm()).field("status", core::to_string(r.cable_status));
-  j.key("nodes_m").begin_array();
-  for (const core::Vec3& p : r.nodes_m) j.xyz(p);
-  j.end_array().end();
-  return out;
-}
-
 }  // namespace
 
 Path3 planned_path3(const core::Scenario& scenario) {
@@ -79,7 +66,9 @@ void encode_step(const core::StepRecord3& r, std::vector<Message>& out, const Pa
   out.push_back({kToolState, t_ns, tool_state_json(r)});
   out.push_back({kToolTelemetry, t_ns, tool_telemetry_json(r)});
   out.push_back({kBaseState, t_ns, base_state_json(r)});
-  out.push_back({kCable, t_ns, cable_json(r)});
+  out.push_back({kCable, t_ns,
+                  detail::cable_json(r.step, r.t_s, r.force_on_base_n, r.force_on_tool_n,
+                                     core::to_string(r.cable_status), r.nodes_m)});
   out.push_back({kScene, t_ns, detail::scene_json(r, desired_path, t_ns)});
   out.push_back({kBaseFrame, t_ns, detail::frame_json(r.base, "base", t_ns)});
   out.push_back({kToolFrame, t_ns, detail::frame_json(r.tool, "tool", t_ns)});

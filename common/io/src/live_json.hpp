@@ -65,11 +65,11 @@ class Json {
     return *this;
   }
   /// {"x": v.x, "y": v.y}
-  Json& field(std::string_view k, const core::Vec2& v) { return key(k).xy(v); }
-  Json& xy(const core::Vec2& v) { return begin().field("x", v.x()).field("y", v.y()).end(); }
+  Json& field(std::string_view k, const core::Vec2& v) { return key(k).point(v); }
+  Json& point(const core::Vec2& v) { return begin().field("x", v.x()).field("y", v.y()).end(); }
   /// {"x": v.x, "y": v.y, "z": v.z}
-  Json& field(std::string_view k, const core::Vec3& v) { return key(k).xyz(v); }
-  Json& xyz(const core::Vec3& v) { return begin().field("x", v.x()).field("y", v.y()).field("z", v.z()).end(); }
+  Json& field(std::string_view k, const core::Vec3& v) { return key(k).point(v); }
+  Json& point(const core::Vec3& v) { return begin().field("x", v.x()).field("y", v.y()).field("z", v.z()).end(); }
   /// {"sec": t_ns / 1e9, "nsec": t_ns % 1e9}
   Json& time(std::string_view k, std::uint64_t t_ns) {
     return key(k).begin().field("sec", t_ns / 1'000'000'000u).field("nsec", t_ns % 1'000'000'000u).end();

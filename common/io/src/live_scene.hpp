@@ -18,6 +18,12 @@ struct Parts {
   const core::ToolTelemetry* telemetry{nullptr};
 };
 
+/// tandem.CableState (V = core::Vec2) or tandem.CableState3 (core::Vec3): the end forces, their norms, the status
+/// and the nodes (live_channels.cpp).
+template <class V>
+std::string cable_json(std::int64_t step, double t_s, const V& force_on_base_n, const V& force_on_tool_n,
+                       const char* status, const std::vector<V>& nodes_m);
+
 /// foxglove.SceneUpdate of the parts present: base and tool bodies, the cable, the desired point and path.
 std::string scene_json(const Parts& r, const Path* desired_path, std::uint64_t t_ns);
 /// foxglove.FrameTransform world → child ("base" or "tool") at the vehicle's pose.
