@@ -9,54 +9,15 @@
 
 #include "tandem/core/uav.hpp"
 #include "tandem/io/live_channels.hpp"
+#include "live_check.hpp"
 
 namespace {
 
 using namespace tandem;
 using nlohmann::json;
+using tandem::test_support::check;
+using tandem::test_support::rotate;
 namespace live = tandem::io::live;
-
-// The subset of JSON Schema (draft-07) the channels' schemas use: type, properties, required,
-// additionalProperties false, items, enum, const, oneOf, minimum, maximum. Returns "" or the first error.
-std::string check(const json& schema, const json& v, const std::string& at = "$") {
-  if (schema.contains("type")) {
-    const std::string t = schema["type"];
-    const bool ok = (t == "object" && v.is_object()) || (t == "array" && v.is_array()) ||
-                    (t == "string" && v.is_string()) || (t == "boolean" && v.is_boolean()) ||
-                    (t == "integer" && v.is_number_integer()) || (t == "number" && v.is_number());
-    if (!ok) return at + ": not of type " + t + ": " + v.dump();
-  }
-  if (schema.contains("enum")) {
-    bool found = false;
-    for (const auto& e : schema["enum"]) found = found || e == v;
-    if (!found) return at + ": not in enum: " + v.dump();
-  }
-  if (schema.contains("const") && schema["const"] != v) return at + ": not the const";
-  if (schema.contains("oneOf")) {
-    int matched = 0;
-    for (const auto& s : schema["oneOf"]) matched += check(s, v, at).empty() ? 1 : 0;
-    if (matched != 1) return at + ": matches " + std::to_string(matched) + " of oneOf";
-  }
-  if (schema.contains("minimum") && v.get<double>() < schema["minimum"].get<double>()) return at + ": below minimum";
-  if (schema.contains("maximum") && v.get<double>() > schema["maximum"].get<double>()) return at + ": above maximum";
-  if (v.is_object()) {
-    const json props = schema.value("properties", json::object());
-    for (const auto& r : schema.value("required", json::array()))
-      if (!v.contains(r.get<std::string>())) return at + ": missing " + r.get<std::string>();
-    for (const auto& [k, x] : v.items()) {
-      if (props.contains(k)) {
-        if (std::string e = check(props[k], x, at + "." + k); !e.empty()) return e;
-      } else if (schema.contains("additionalProperties") && schema["additionalProperties"] == false) {
-        return at + ": unexpected " + k;
-      }
-    }
-  }
-  if (v.is_array() && schema.contains("items")) {
-    for (std::size_t i = 0; i < v.size(); ++i)
-      if (std::string e = check(schema["items"], v[i], at + "[" + std::to_string(i) + "]"); !e.empty()) return e;
-  }
-  return "";
-}
 
 io::PartialRecord full_record() {
   core::StepRecord r;
@@ -102,14 +63,7 @@ TEST(LiveChannels, AFullStepGivesOneMessagePerStreamValidAgainstItsSchema) {
   std::vector<live::Message> out;
   const live::Path path = {{5.0, 0.0}, {7.0, 2.0}};
   live::encode_step(full_record(), out, &path);
-  ASSERT_EQ(out.size(), 7u);
-  for (std::size_t i = 0; i < out.size(); ++i) {
-    const live::Channel& c = live::channels()[out[i].channel - 1];
-    EXPECT_EQ(out[i].channel, i + 1);
-    EXPECT_EQ(out[i].t_ns, 1'234'000'000u);
-    const json m = json::parse(out[i].json);
-    EXPECT_EQ(check(json::parse(c.schema), m), "") << c.topic << ": " << out[i].json;
-  }
+  test_support::expect_step_valid(out, live::channels(), 1'234'000'000u);
 }
 
 TEST(LiveChannels, ValuesReadBackExactly) {
@@ -137,11 +91,8 @@ TEST(LiveChannels, ValuesReadBackExactly) {
 }
 
 TEST(LiveChannels, DeterministicBytes) {
-  std::vector<live::Message> a, b;
-  live::encode_step(full_record(), a);
-  live::encode_step(full_record(), b);
-  ASSERT_EQ(a.size(), b.size());
-  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i].json, b[i].json);
+  const std::vector<live::Message> a = test_support::expect_same_bytes_twice(full_record());
+  ASSERT_FALSE(a.empty());
   EXPECT_EQ(a[0].json.rfind("{\"step\":1234,\"t_s\":1.234,\"p_m\":{\"x\":5.1,\"y\":-0.2},", 0), 0u) << a[0].json;
 }
 
@@ -172,13 +123,6 @@ TEST(LiveChannels, NonFiniteIsNullNotInvalidJson) {
   const json base = json::parse(out[2].json);
   EXPECT_TRUE(base["p_m"]["x"].is_null());
   EXPECT_TRUE(base["v_mps"]["y"].is_null());
-}
-
-// Rotates v by the unit quaternion q: v' = q v q*.
-live::Vec3d rotate(const live::Quat& q, const live::Vec3d& v) {
-  const double tx = 2 * (q.y * v.z - q.z * v.y), ty = 2 * (q.z * v.x - q.x * v.z), tz = 2 * (q.x * v.y - q.y * v.x);
-  return {v.x + q.w * tx + (q.y * tz - q.z * ty), v.y + q.w * ty + (q.z * tx - q.x * tz),
-          v.z + q.w * tz + (q.x * ty - q.y * tx)};
 }
 
 TEST(LiveScene, PitchTurnsTheBodyAsThePlantTurnsItsThrust) {
