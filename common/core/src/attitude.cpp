@@ -128,4 +128,11 @@ AttitudeReference AttitudeReferenceDifferentiator::update(const Mat3& r_d) {
   return ref;
 }
 
+Eigen::Quaterniond quaternion_of(const Mat3& r_wb) {
+  Eigen::Quaterniond q(r_wb);
+  q.normalize();
+  if (q.w() < 0.0) q.coeffs() = -q.coeffs();
+  return q;
+}
+
 }  // namespace tandem::core

@@ -78,13 +78,6 @@ void put_nodes(std::string& b, const std::vector<V>& nodes, int segments) {
   }
 }
 
-// The unit quaternion of R_WB, the one of the two with w >= 0.
-Eigen::Quaterniond quaternion_of(const core::Mat3& r_wb) {
-  Eigen::Quaterniond q(r_wb);
-  q.normalize();
-  if (q.w() < 0.0) q.coeffs() = -q.coeffs();
-  return q;
-}
 std::int64_t flag(bool v) { return static_cast<std::int64_t>(v); }
 
 // The dynamic 3-D base's columns between its velocity and the cable's force: the planar dynamic base's attitude
@@ -139,7 +132,7 @@ std::string cable_header3(int segments) { return cable_header_of(segments, "xyz"
 void tool_row3(std::string& b, const core::StepRecord3& r) {
   const core::Vec3 e = r.p_desired_m - r.tool.p_m;
   const core::Mat3& R = r.tool.r_wb;
-  const Eigen::Quaterniond q = quaternion_of(R);
+  const Eigen::Quaterniond q = core::quaternion_of(R);
   // Z-Y-X (yaw, pitch, roll) angles of R_WB.
   const double roll = std::atan2(R(2, 1), R(2, 2));
   const double pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
@@ -153,7 +146,7 @@ void tool_row3(std::string& b, const core::StepRecord3& r) {
 
 void base_row3(std::string& b, const core::StepRecord3& r, bool dynamic) {
   if (dynamic) {
-    const Eigen::Quaterniond q = quaternion_of(r.base.r_wb);
+    const Eigen::Quaterniond q = core::quaternion_of(r.base.r_wb);
     const core::ControlOutput3& u = r.base_control;
     begin_row(b, r.step, r.t_s, r.base.p_m, r.base.v_mps, q.w(), q.x(), q.y(), q.z(), r.base.omega_radps, u.thrust_n,
               u.torque_nm, flag(r.base_saturation.thrust), flag(r.base_saturation.torque), flag(u.tilt_clamped),

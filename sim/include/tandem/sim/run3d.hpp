@@ -1,8 +1,9 @@
 #pragma once
 /// @file run3d.hpp
-/// The in-process run of a dimension: 3 scenario: the tool UAV as a rigid body flown by the 3-D SF or EHGO
-/// controller (controller3d.hpp), the 3-D lumped-mass cable and the 3-D base (kinematic or dynamic,
-/// base3d.hpp), wired by direct calls in the planar runner's order (lockstep.hpp): the states of step k ->
+/// The in-process run of a dimension: 3 scenario: the three processes' 3-D logic (ToolUav3dLogic: the tool UAV as
+/// a rigid body flown by the 3-D SF or EHGO controller; CableSim3dLogic: the 3-D lumped-mass cable;
+/// BaseUav3dLogic: the 3-D base, kinematic or dynamic), wired by direct calls in the planar runner's order
+/// (lockstep.hpp): the states of step k ->
 /// cable.step -> the tool's control at k and its plant over the period under cable k's force -> the base to
 /// k+1 (dynamic: its hover law at k against the catenary to the tool at k, its plant under cable k's force).
 #include <functional>

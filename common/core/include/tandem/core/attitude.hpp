@@ -35,6 +35,9 @@ Mat3 project_to_so3(const Mat3& r);
 /// Rotation about the world z axis by yaw_rad.
 Mat3 rotation_z(double yaw_rad);
 
+/// The unit quaternion of R_WB, the one of the two with w >= 0 (what the recorder writes and VehicleState3 carries).
+Eigen::Quaterniond quaternion_of(const Mat3& r_wb);
+
 /// Attitude error function Psi = 1/2 tr(I - R_d^T R) = 1/4 ||I - R_d^T R||_F^2 (Lee eq. 10), evaluated
 /// in the Frobenius form, which keeps its digits when Psi is tiny. In [0, 2].
 double attitude_error_psi(const Mat3& r_d, const Mat3& r);

@@ -218,4 +218,11 @@ CableSimParams cable_sim_params(const Scenario& s);
 /// Dimension 3: the run's params (s.space and the shared sections).
 SpaceRunParams space_run_params(const Scenario& s);
 
+/// `p` after p.validate() (which throws naming the scenario key): for a logic's member initialiser list.
+template <class Params>
+const Params& validated(const Params& p) {
+  p.validate();
+  return p;
+}
+
 }  // namespace tandem::core
