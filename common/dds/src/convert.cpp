@@ -1,5 +1,7 @@
 #include "tandem/dds/convert.hpp"
 
+#include <algorithm>
+
 namespace tandem::dds {
 
 namespace {
@@ -11,6 +13,84 @@ msg::Vec2 v(const core::Vec2& a) {
   return m;
 }
 core::Vec2 v(const msg::Vec2& m) { return core::Vec2(m.x(), m.y()); }
+
+msg::Vec3 v(const core::Vec3& a) {
+  msg::Vec3 m;
+  m.x(a.x());
+  m.y(a.y());
+  m.z(a.z());
+  return m;
+}
+core::Vec3 v(const msg::Vec3& m) { return core::Vec3(m.x(), m.y(), m.z()); }
+
+msg::Quaternion q(const Eigen::Quaterniond& a) {
+  msg::Quaternion m;
+  m.w(a.w());
+  m.x(a.x());
+  m.y(a.y());
+  m.z(a.z());
+  return m;
+}
+// Eigen's (w, x, y, z) constructor copies the four doubles as given (no normalisation).
+Eigen::Quaterniond q(const msg::Quaternion& m) { return Eigen::Quaterniond(m.w(), m.x(), m.y(), m.z()); }
+
+msg::Actuation3 actuation(const core::Actuation3& a) {
+  msg::Actuation3 m;
+  m.thrust_n(a.thrust_n);
+  m.torque_nm(v(a.torque_nm));
+  m.tilt_clamped(a.tilt_clamped);
+  m.thrust_saturated(a.saturation.thrust);
+  m.torque_saturated(a.saturation.torque);
+  return m;
+}
+core::Actuation3 actuation(const msg::Actuation3& m) {
+  core::Actuation3 a;
+  a.thrust_n = m.thrust_n();
+  a.torque_nm = v(m.torque_nm());
+  a.tilt_clamped = m.tilt_clamped();
+  a.saturation.thrust = m.thrust_saturated();
+  a.saturation.torque = m.torque_saturated();
+  return a;
+}
+
+core::VehicleId vehicle_id(std::uint8_t id) { return id == 0 ? core::VehicleId::kBase : core::VehicleId::kTool; }
+
+// An unknown code (a newer peer's) reads as the worst known one: the sample is not usable.
+core::CableStatus cable_status(msg::CableStatusCode c) {
+  const auto code = static_cast<std::uint32_t>(c);
+  return code <= static_cast<std::uint32_t>(core::CableStatus::kNonFinite) ? static_cast<core::CableStatus>(code)
+                                                                            : core::CableStatus::kInvalidInput;
+}
+core::CatenaryStatus catenary_status(msg::CatenaryStatusCode c) {
+  const auto code = static_cast<std::uint32_t>(c);
+  return code <= static_cast<std::uint32_t>(core::CatenaryStatus::kInvalidInput) ? static_cast<core::CatenaryStatus>(code)
+                                                                                  : core::CatenaryStatus::kInvalidInput;
+}
+
+// CableState and CableState3 (CableSample, CableSample3) differ in their vectors only.
+template <class Sample, class Msg>
+void cable_to_msg(const Sample& in, Msg& out) {
+  out.step(in.step);
+  out.t_s(in.t_s);
+  out.force_on_base_n(v(in.force_on_base_n));
+  out.force_on_tool_n(v(in.force_on_tool_n));
+  out.status(static_cast<msg::CableStatusCode>(in.status));
+  auto& nodes = out.nodes_m();
+  const std::size_t n = std::min(in.nodes_m.size(), kMaxCableNodes);
+  nodes.resize(n);
+  for (std::size_t i = 0; i < n; ++i) nodes[i] = v(in.nodes_m[i]);
+}
+
+template <class Msg, class Sample>
+void cable_from_msg(const Msg& in, Sample& out) {
+  out.step = in.step();
+  out.t_s = in.t_s();
+  out.force_on_base_n = v(in.force_on_base_n());
+  out.force_on_tool_n = v(in.force_on_tool_n());
+  out.status = cable_status(in.status());
+  out.nodes_m.resize(in.nodes_m().size());
+  for (std::size_t i = 0; i < in.nodes_m().size(); ++i) out.nodes_m[i] = v(in.nodes_m()[i]);
+}
 
 }  // namespace
 
@@ -26,7 +106,7 @@ void to_msg(const core::VehicleSample& in, msg::VehicleState& out) {
 
 core::VehicleSample from_msg(const msg::VehicleState& in) {
   core::VehicleSample s;
-  s.vehicle = in.vehicle_id() == 0 ? core::VehicleId::kBase : core::VehicleId::kTool;
+  s.vehicle = vehicle_id(in.vehicle_id());
   s.step = in.step();
   s.t_s = in.t_s();
   s.p_m = v(in.p_m());
@@ -37,27 +117,11 @@ core::VehicleSample from_msg(const msg::VehicleState& in) {
 }
 
 void to_msg(const core::CableSample& in, msg::CableState& out) {
-  out.step(in.step);
-  out.t_s(in.t_s);
-  out.force_on_base_n(v(in.force_on_base_n));
-  out.force_on_tool_n(v(in.force_on_tool_n));
-  out.status(static_cast<msg::CableStatusCode>(in.status));
-  auto& nodes = out.nodes_m();
-  const std::size_t n = std::min(in.nodes_m.size(), kMaxCableNodes);
-  nodes.resize(n);
-  for (std::size_t i = 0; i < n; ++i) nodes[i] = v(in.nodes_m[i]);
+  cable_to_msg(in, out);
 }
 
 void from_msg(const msg::CableState& in, core::CableSample& out) {
-  out.step = in.step();
-  out.t_s = in.t_s();
-  out.force_on_base_n = v(in.force_on_base_n());
-  out.force_on_tool_n = v(in.force_on_tool_n());
-  const auto code = static_cast<std::uint32_t>(in.status());
-  out.status = code <= static_cast<std::uint32_t>(core::CableStatus::kNonFinite) ? static_cast<core::CableStatus>(code)
-                                                                                  : core::CableStatus::kInvalidInput;
-  out.nodes_m.resize(in.nodes_m().size());
-  for (std::size_t i = 0; i < in.nodes_m().size(); ++i) out.nodes_m[i] = v(in.nodes_m()[i]);
+  cable_from_msg(in, out);
 }
 
 void to_msg(const core::ToolTelemetry& in, msg::ToolTelemetry& out) {
@@ -91,10 +155,7 @@ core::ToolTelemetry from_msg(const msg::ToolTelemetry& in) {
   t.sigma_beta_hat_radps2 = in.sigma_beta_hat_radps2();
   t.velocity_error_hat_mps = v(in.velocity_error_hat_mps());
   t.catenary_tension_n = v(in.catenary_tension_n());
-  const auto code = static_cast<std::uint32_t>(in.catenary_status());
-  t.catenary_status = code <= static_cast<std::uint32_t>(core::CatenaryStatus::kInvalidInput)
-                          ? static_cast<core::CatenaryStatus>(code)
-                          : core::CatenaryStatus::kInvalidInput;
+  t.catenary_status = catenary_status(in.catenary_status());
   t.base_position_used_m = v(in.base_position_used_m());
   t.cable_estimated = in.cable_estimated();
   t.base_sample_step = in.base_sample_step();
@@ -155,6 +216,78 @@ bool from_msg(const msg::DisturbanceCommand& in, core::DisturbanceCommand& c, st
   c.disturbance.phase_rad = in.phase_rad();
   c.disturbance.start_s = in.start_s();
   return true;
+}
+
+// ---- 3-D types ----
+
+void to_msg(const core::VehicleSample3& in, msg::VehicleState3& out) {
+  out.vehicle_id(static_cast<std::uint8_t>(in.vehicle));
+  out.step(in.step);
+  out.t_s(in.t_s);
+  out.p_m(v(in.p_m));
+  out.v_mps(v(in.v_mps));
+  out.q_wb(q(in.q_wb));
+  out.omega_radps(v(in.omega_radps));
+}
+
+core::VehicleSample3 from_msg(const msg::VehicleState3& in) {
+  core::VehicleSample3 s;
+  s.vehicle = vehicle_id(in.vehicle_id());
+  s.step = in.step();
+  s.t_s = in.t_s();
+  s.p_m = v(in.p_m());
+  s.v_mps = v(in.v_mps());
+  s.q_wb = q(in.q_wb());
+  s.omega_radps = v(in.omega_radps());
+  return s;
+}
+
+void to_msg(const core::CableSample3& in, msg::CableState3& out) {
+  cable_to_msg(in, out);
+}
+
+void from_msg(const msg::CableState3& in, core::CableSample3& out) {
+  cable_from_msg(in, out);
+}
+
+void to_msg(const core::ToolTelemetry3& in, msg::ToolTelemetry3& out) {
+  out.step(in.step);
+  out.t_s(in.t_s);
+  out.p_desired_m(v(in.p_desired_m));
+  out.yaw_reference_rad(in.yaw_reference_rad);
+  out.actuation(actuation(in.actuation));
+  out.sigma_true_mps2(v(in.sigma_true_mps2));
+  out.sigma_hat_mps2(v(in.sigma_hat_mps2));
+  out.catenary_tension_n(v(in.catenary_tension_n));
+  out.catenary_status(static_cast<msg::CatenaryStatusCode>(in.catenary_status));
+}
+
+core::ToolTelemetry3 from_msg(const msg::ToolTelemetry3& in) {
+  core::ToolTelemetry3 t;
+  t.step = in.step();
+  t.t_s = in.t_s();
+  t.p_desired_m = v(in.p_desired_m());
+  t.yaw_reference_rad = in.yaw_reference_rad();
+  t.actuation = actuation(in.actuation());
+  t.sigma_true_mps2 = v(in.sigma_true_mps2());
+  t.sigma_hat_mps2 = v(in.sigma_hat_mps2());
+  t.catenary_tension_n = v(in.catenary_tension_n());
+  t.catenary_status = catenary_status(in.catenary_status());
+  return t;
+}
+
+void to_msg(const core::BaseTelemetry3& in, msg::BaseTelemetry3& out) {
+  out.step(in.step);
+  out.t_s(in.t_s);
+  out.actuation(actuation(in.actuation));
+}
+
+core::BaseTelemetry3 from_msg(const msg::BaseTelemetry3& in) {
+  core::BaseTelemetry3 t;
+  t.step = in.step();
+  t.t_s = in.t_s();
+  t.actuation = actuation(in.actuation());
+  return t;
 }
 
 }  // namespace tandem::dds

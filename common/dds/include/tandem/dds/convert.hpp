@@ -5,6 +5,7 @@
 #include <string>
 
 #include "tandem/core/samples.hpp"
+#include "tandem/core/samples3d.hpp"
 #include "tandem/core/wire_bounds.hpp"
 #include "tandemPubSubTypes.h"
 
@@ -26,6 +27,20 @@ core::TrajectoryCommand from_msg(const msg::TrajectoryCommand& in);
 void to_msg(const core::DisturbanceCommand& in, msg::DisturbanceCommand& out);
 /// False (with the reason) when the message names an unknown kind, axis or target.
 bool from_msg(const msg::DisturbanceCommand& in, core::DisturbanceCommand& out, std::string* why);
+
+// The 3-D types (not yet published by the nodes). The attitude travels as the sample's quaternion, unchanged.
+void to_msg(const core::VehicleSample3& in, msg::VehicleState3& out);
+core::VehicleSample3 from_msg(const msg::VehicleState3& in);
+
+/// Node positions beyond the IDL bound (kMaxCableNodes) are not sent, as for CableState.
+void to_msg(const core::CableSample3& in, msg::CableState3& out);
+void from_msg(const msg::CableState3& in, core::CableSample3& out);
+
+void to_msg(const core::ToolTelemetry3& in, msg::ToolTelemetry3& out);
+core::ToolTelemetry3 from_msg(const msg::ToolTelemetry3& in);
+
+void to_msg(const core::BaseTelemetry3& in, msg::BaseTelemetry3& out);
+core::BaseTelemetry3 from_msg(const msg::BaseTelemetry3& in);
 
 /// The IDL's bounds (CableState nodes, TrajectoryCommand waypoints): the core's constants, taken from the IDL.
 using core::wire::kMaxCableNodes;

@@ -8,6 +8,7 @@
 
 #include "tandem/core/limits.hpp"
 #include "tandem/core/samples.hpp"
+#include "tandem/core/samples3d.hpp"
 #include "tandem/core/scenario.hpp"
 
 namespace tandem::dds {
@@ -29,6 +30,7 @@ struct SampleLimits {
   double max_abs_rate_radps{1.0e4};
   double max_abs_force_n{1.0e7};
   std::size_t max_cable_nodes{core::limits::kMaxCableSegments + 1};
+  double unit_quaternion_tolerance{1.0e-9};  ///< 3-D attitude: | |q| - 1 | at most this
   core::CommandLimits commands{};  ///< what received commands are checked against (the scenario's)
 };
 
@@ -38,6 +40,15 @@ SampleLimits sample_limits(const core::Scenario& s);
 Verdict check(const core::VehicleSample& s, core::VehicleId expected, const SampleLimits& lim);
 Verdict check(const core::CableSample& s, const SampleLimits& lim);
 Verdict check(const core::ToolTelemetry& s, const SampleLimits& lim);
+
+/// 3-D samples, by the planar rules (finite, time stamp, ranges; the cable's node count within the IDL's bound)
+/// and the attitude a unit quaternion within lim.unit_quaternion_tolerance. A refusal writes to `why` (when not
+/// null) the field as the IDL names it and its value ("VehicleState3.p_m.z = nan: not finite").
+Verdict check(const core::VehicleSample3& s, core::VehicleId expected, const SampleLimits& lim,
+              std::string* why = nullptr);
+Verdict check(const core::CableSample3& s, const SampleLimits& lim, std::string* why = nullptr);
+Verdict check(const core::ToolTelemetry3& s, const SampleLimits& lim, std::string* why = nullptr);
+Verdict check(const core::BaseTelemetry3& s, const SampleLimits& lim, std::string* why = nullptr);
 
 /// Commands are not dropped silently: a problem comes back as a reason for the refusal ("" = fine).
 /// The rules are core's (tandem/core/limits.hpp), the same as for the scenario file and the operator's
