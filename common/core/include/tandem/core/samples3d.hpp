@@ -33,7 +33,7 @@ struct StepRecord3 {
   Vec3 force_on_tool_n{Vec3::Zero()};
   Vec3 force_on_base_n{Vec3::Zero()};
   CableStatus cable_status{CableStatus::kOk};
-  std::vector<Vec3> nodes_m;  ///< N+1 cable nodes at t_s, base first
+  std::vector<Vec3> nodes_m;  ///< N+1 cable nodes after the step (at t_s + period), base first: CableSample3::nodes_m
 };
 
 /// A vehicle's rigid-body state at step k, as its peers receive it (msg::VehicleState3).
