@@ -2,15 +2,15 @@
 // and frames (live_scene.cpp), and the desired path.
 #include "live_json.hpp"
 #include "live_scene.hpp"
-#include "unit_quaternion.hpp"
+#include "tandem/core/attitude.hpp"
 
 namespace tandem::io::live {
 
 namespace {
 
-/// The attitude as tool.csv writes it: {w, x, y, z} of unit_quaternion(r_wb).
+/// The attitude as tool.csv writes it: {w, x, y, z} of core::quaternion_of(r_wb).
 void attitude(detail::Json& j, const core::Mat3& r_wb) {
-  const Eigen::Quaterniond q = io::detail::unit_quaternion(r_wb);
+  const Eigen::Quaterniond q = core::quaternion_of(r_wb);
   j.key("attitude").begin().field("w", q.w()).field("x", q.x()).field("y", q.y()).field("z", q.z()).end();
 }
 

@@ -5,7 +5,7 @@
 
 #include "live_json.hpp"
 #include "live_scene.hpp"
-#include "unit_quaternion.hpp"
+#include "tandem/core/attitude.hpp"
 
 namespace tandem::io::live {
 
@@ -20,7 +20,7 @@ Quat scene_rotation(double beta_rad) {
 namespace detail {
 
 Quat scene_attitude(const core::Mat3& r_wb) {
-  const Eigen::Quaterniond q = io::detail::unit_quaternion(r_wb);
+  const Eigen::Quaterniond q = core::quaternion_of(r_wb);
   return {q.x(), q.y(), q.z(), q.w()};
 }
 

@@ -32,7 +32,7 @@ std::string frame_json(const core::VehicleSample& v, const char* child, std::uin
 /// The same for a step of a dimension: 3 run, in its own x, y, z, the bodies turned by their attitudes.
 std::string scene_json(const core::StepRecord3& r, const Path3* desired_path, std::uint64_t t_ns);
 std::string frame_json(const core::RigidBodyState& v, const char* child, std::uint64_t t_ns);
-/// The scene's quaternion of an attitude R_WB: unit_quaternion(r_wb), (x, y, z, w).
+/// The scene's quaternion of an attitude R_WB: core::quaternion_of(r_wb), (x, y, z, w).
 Quat scene_attitude(const core::Mat3& r_wb);
 
 }  // namespace tandem::io::live::detail

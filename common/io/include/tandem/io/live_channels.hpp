@@ -83,7 +83,7 @@ void encode_step(const PartialRecord& r, std::vector<Message>& out, const Path* 
 /// The same for a whole step (every part present), without copying it into a PartialRecord.
 void encode_step(const core::StepRecord& r, std::vector<Message>& out, const Path* desired_path = nullptr);
 /// The same for a step of a dimension: 3 run, on space_channels(): every step stream, in id order. The vehicles'
-/// attitude is unit_quaternion(r_wb) (w >= 0), tool.csv's qw..qz; the scene and the frames use it as it is.
+/// attitude is core::quaternion_of(r_wb) (w >= 0), tool.csv's qw..qz; the scene and the frames use it as it is.
 void encode_step(const core::StepRecord3& r, std::vector<Message>& out, const Path3* desired_path = nullptr);
 
 /// An event of the run that is not a step: an alarm raised or cleared, a command and its acknowledgement.
