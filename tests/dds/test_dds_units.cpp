@@ -1,5 +1,6 @@
 // Pure parts of the DDS layer: IDL <-> core conversions (bit-exact), validators, the lockstep step ring and
 // the ground station's command parser. No participant is created.
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -147,6 +148,34 @@ TEST(StepRing, KeepFollowsTheNewestOutput) {
   EXPECT_TRUE(out.has(9));
   EXPECT_TRUE(out.has(6));
   EXPECT_FALSE(out.has(5));
+}
+
+// The resends of one whole wait, as wait_step schedules them: the first after the resend interval, then doubling up
+// to resend_ceiling(limit).
+int resends_within(double limit_s) {
+  using D = std::chrono::duration<double>;
+  const D ceiling = tandem::dds::resend_ceiling(D(limit_s));
+  D every(0.002), at(0.002);
+  int n = 0;
+  for (; at.count() < limit_s; at += every = tandem::dds::next_resend_interval(every, ceiling)) ++n;
+  return n;
+}
+
+TEST(Resends, AWholeWaitNeverEvictsWhatTheRecorderMayStillRepair) {
+  using tandem::dds::kRecorderProgressEvery;
+  using tandem::dds::kRecorderWindowSteps;
+  using tandem::dds::kStepHistorySamples;
+  // The default peer timeout keeps the 20 ms ceiling; longer ones (--peer-timeout-s, the sanitized tests' 24 s,
+  // the bound 3600 s) stretch it, so that the count of one wait stays the same.
+  EXPECT_DOUBLE_EQ(tandem::dds::resend_ceiling(std::chrono::duration<double>(2.0)).count(), 0.02);
+  EXPECT_DOUBLE_EQ(tandem::dds::resend_ceiling(std::chrono::duration<double>(24.0)).count(), 0.24);
+  for (const double limit_s : {0.5, 2.0, 8.0, 24.0, 600.0, 3600.0}) {
+    const int n = resends_within(limit_s);
+    EXPECT_LE(n, 120) << limit_s;
+    // The cable resends two samples each time; the vehicles run at most a window and a progress report ahead of
+    // the recording; half the history stays for the resends of the ordinary short waits.
+    EXPECT_LT(2 * n + kRecorderWindowSteps + kRecorderProgressEvery, kStepHistorySamples / 2) << limit_s;
+  }
 }
 
 TEST(Commands, ParsesEveryForm) {

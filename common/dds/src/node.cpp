@@ -396,6 +396,7 @@ void finish_run(Session& session, NodeSync& sync, std::unique_lock<std::mutex>& 
   lk.lock();
   const auto give_up = clock::now() + std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(linger_s));
   const auto& gs = session.peer(Role::kGroundStation);
+  const auto ceiling = resend_ceiling(std::chrono::duration<double>(linger_s));
   auto every = std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(resend_interval_s));
   auto next_resend = clock::now() + every;
   for (;;) {
@@ -409,7 +410,7 @@ void finish_run(Session& session, NodeSync& sync, std::unique_lock<std::mutex>& 
       lk.unlock();
       resend();
       lk.lock();
-      every = next_resend_interval(every);  // bounded rate: see lockstep.hpp
+      every = next_resend_interval(every, ceiling);  // bounded rate: see lockstep.hpp
       next_resend = clock::now() + every;
       continue;
     }

@@ -22,10 +22,6 @@ eprosima::fastrtps::Duration_t duration(double s) {
 }
 
 constexpr double kHeartbeatPeriodS = 0.005;
-// Per instance. Must exceed the recorder's flow-control window (kRecorderWindowSteps) with margin: the
-// lockstep vehicles never run further ahead of the ground station's recording than that window, so a
-// KEEP_LAST history this deep still holds every sample the recorder may have to repair.
-constexpr int kStepHistorySamples = 1024;
 
 }  // namespace
 

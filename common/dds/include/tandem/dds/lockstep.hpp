@@ -12,6 +12,7 @@
 /// stale samples with re-publications instead recovers one hop faster but sets off echo cascades that
 /// follow the run.) Receivers drop what they already hold. No progress for the peer timeout ends the wait
 /// with kTimedOut.
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <condition_variable>
@@ -57,21 +58,29 @@ class StepRing {
   std::array<std::optional<T>, N> slots_{};
 };
 
-/// Resends back off: each one waits twice as long as the one before, up to kMaxResendInterval. A resend is a new
-/// sample in the writer's KEEP_LAST history, which the recorder's RELIABLE reader repairs from: an unbounded
-/// resend rate during a long wait (a lagging recorder, a dead peer) would evict the very samples the recorder
-/// still has to repair. Capped, a peer timeout's worth of waiting adds at most ~2 x 2 s / 20 ms = 200 samples.
+/// Resends back off: each one waits twice as long as the one before, up to a ceiling. A resend is a new sample in
+/// the writer's KEEP_LAST history (kStepHistorySamples per writer), which the recorder's RELIABLE reader repairs
+/// from: an unbounded resend rate during a long wait (a lagging recorder, a dead peer) would evict the very samples
+/// the recorder still has to repair, and that step would be lost for good. The ceiling is kMaxResendInterval, or a
+/// hundredth of the wait's limit (the peer timeout) when that is longer, so that a whole wait adds at most about
+/// 120 resends (the cable resends two samples each time), whatever --peer-timeout-s says.
 inline constexpr std::chrono::duration<double> kMaxResendInterval{0.02};
+inline constexpr double kResendsPerWait = 100.0;
+
+/// The back-off's ceiling of a wait that gives up after `limit`.
+inline std::chrono::duration<double> resend_ceiling(std::chrono::duration<double> limit) {
+  return std::max(kMaxResendInterval, limit / kResendsPerWait);
+}
 
 struct BarrierTiming {
   std::chrono::duration<double> resend_interval{0.002};  ///< first resend after this wait (a lost sample costs about this long)
   std::chrono::duration<double> peer_timeout{2.0};      ///< give up after this long without progress
 };
 
-/// The interval after `current`: doubled, at most kMaxResendInterval (never shorter than `current`).
+/// The interval after `current`: doubled, at most `ceiling` (never shorter than `current`).
 template <class D>
-D next_resend_interval(D current) {
-  const auto cap = std::chrono::duration_cast<D>(kMaxResendInterval);
+D next_resend_interval(D current, std::chrono::duration<double> ceiling) {
+  const auto cap = std::chrono::duration_cast<D>(ceiling);
   return current >= cap ? current : std::min(cap, current * 2);
 }
 
@@ -87,6 +96,7 @@ WaitStatus wait_step(std::unique_lock<std::mutex>& lk, std::condition_variable& 
   using clock = std::chrono::steady_clock;
   const auto start = clock::now();
   const auto give_up = start + std::chrono::duration_cast<clock::duration>(t.peer_timeout);
+  const auto ceiling = resend_ceiling(t.peer_timeout);
   auto every = std::chrono::duration_cast<clock::duration>(t.resend_interval);
   auto next_resend = start + every;
   for (;;) {
@@ -98,7 +108,7 @@ WaitStatus wait_step(std::unique_lock<std::mutex>& lk, std::condition_variable& 
       lk.unlock();
       resend();
       lk.lock();
-      every = next_resend_interval(every);
+      every = next_resend_interval(every, ceiling);
       next_resend = clock::now() + every;
       continue;
     }

@@ -28,6 +28,11 @@ namespace fdds = eprosima::fastdds::dds;
 /// step k - kRecorderWindowSteps (it reports its progress every kRecorderProgressEvery steps).
 inline constexpr std::int64_t kRecorderWindowSteps = 128;
 inline constexpr std::int64_t kRecorderProgressEvery = 32;
+/// A step writer's KEEP_LAST history, per instance. Must exceed the recorder's flow-control window with margin:
+/// the lockstep vehicles never run further ahead of the ground station's recording than that window, and the
+/// resends of a wait are bounded (tandem/dds/lockstep.hpp, resend_ceiling), so a history this deep still holds
+/// every sample the recorder may have to repair.
+inline constexpr int kStepHistorySamples = 1024;
 
 struct ParticipantConfig {
   std::string name;          ///< participant name, e.g. "tandem-base-uav" (peers are recognised by it)
