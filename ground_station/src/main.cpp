@@ -1,6 +1,7 @@
 // tandem-ground-station: starts, records and commands a distributed Tandem run (docs/ARCHITECTURE.md).
 #include <cstdio>
 #include <iostream>
+#include <optional>
 #include <string_view>
 #include <vector>
 
@@ -141,6 +142,8 @@ int main(int argc, char** argv) {
     sync.cv.notify_all();
   });
   try {
+    // Declared before the station, so that it outlives the station's DDS teardown (tandem/app/process.hpp).
+    std::optional<ta::TeardownGuard> teardown;
     gs::StationNode station(*opts, scenario, sync, *log, overwrite);
     auto submit = [&station](const std::string& line, const std::function<void(const std::string&)>& reply) {
       station.submit(line, reply);
@@ -165,7 +168,9 @@ int main(int argc, char** argv) {
     station.set_live(live.get());
     std::unique_ptr<gs::StdinReader> terminal;
     if (opts->read_stdin) terminal = std::make_unique<gs::StdinReader>(submit);
-    return station.run();
+    const int status = station.run();  // every output is closed and checked by now
+    teardown.emplace(status, *log);
+    return status;
   } catch (const std::exception& e) {
     log->error("{}", e.what());
     return 1;

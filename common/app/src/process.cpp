@@ -1,7 +1,9 @@
 #include "tandem/app/process.hpp"
 
 #include <cerrno>
+#include <chrono>
 #include <csignal>
+#include <cstdlib>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -66,6 +68,27 @@ SignalWatcher::SignalWatcher(std::function<void(int)> on_signal) : cb_(std::move
 SignalWatcher::~SignalWatcher() {
   quit_.store(true);
   thread_.join();
+}
+
+TeardownGuard::TeardownGuard(int status, spdlog::logger& log, double limit_s) {
+  dds::normal_process_priority(log);
+  watchdog_ = std::thread([this, status, &log, limit_s] {
+    std::unique_lock<std::mutex> lk(mu_);
+    if (cv_.wait_for(lk, std::chrono::duration<double>(limit_s), [this] { return done_; })) return;
+    log.error("the DDS teardown did not end within {} s; leaving with exit status {} without it", limit_s, status);
+    log.flush();
+    std::fflush(nullptr);
+    std::_Exit(status);
+  });
+}
+
+TeardownGuard::~TeardownGuard() {
+  {
+    std::lock_guard<std::mutex> lk(mu_);
+    done_ = true;
+  }
+  cv_.notify_all();
+  watchdog_.join();
 }
 
 core::Scenario load_scenario(NodeOptions* opts, spdlog::logger& log) {

@@ -3,10 +3,13 @@
 /// The process shell of a participant: logger, signals, real-time priority, the scenario, and
 /// participant_main / stepping_main, the main of the three stepping participants.
 #include <atomic>
+#include <condition_variable>
 #include <exception>
 #include <functional>
 #include <iostream>
 #include <memory>
+#include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -39,6 +42,26 @@ class SignalWatcher {
   std::atomic<bool> quit_{false};
   std::function<void(int)> cb_;
   std::thread thread_;
+};
+
+/// The end of a participant, once its run is over and its exit status known: every thread back to normal
+/// scheduling, then the DDS entities go (the caller destroys them while this guard lives). Should that teardown
+/// not end within `limit_s` — seen with Fast DDS 2.9: a writer's periodic heartbeat looping in its history while
+/// the writer is deleted, which held the deleting thread for good — the process logs it and leaves with `status`
+/// (std::_Exit): a run's result is never held hostage by its teardown, and no stuck thread stays behind at any
+/// priority to starve the next run on the machine.
+class TeardownGuard {
+ public:
+  TeardownGuard(int status, spdlog::logger& log, double limit_s = 10.0);
+  ~TeardownGuard();  ///< the teardown ended in time: the watchdog goes
+  TeardownGuard(const TeardownGuard&) = delete;
+  TeardownGuard& operator=(const TeardownGuard&) = delete;
+
+ private:
+  std::mutex mu_;
+  std::condition_variable cv_;
+  bool done_{false};
+  std::thread watchdog_;
 };
 
 /// Loads opts->scenario_path (io::load_scenario: throws, naming the key, on a bad scenario), logs the keys it
@@ -100,8 +123,12 @@ int stepping_main(int argc, char** argv, dds::Role role, const SteppingUsage& us
   return stepping_main(argc, argv, role, usage,
                        [](const NodeOptions& opts, const core::Scenario& scenario, dds::NodeSync& sync,
                           spdlog::logger& log) {
-                         Node node(opts, scenario, sync, log);
-                         return node.run();
+                         std::optional<Node> node;
+                         node.emplace(opts, scenario, sync, log);
+                         const int status = node->run();
+                         TeardownGuard guard(status, log);
+                         node.reset();
+                         return status;
                        });
 }
 

@@ -37,6 +37,10 @@ namespace tandem::dds {
 /// with that run's participants while it creates its DDS participant (which took them past their lease).
 void raise_process_priority(int priority, spdlog::logger& log);
 
+/// Every thread of this process back under normal scheduling (SCHED_OTHER): once the run is over, before the DDS
+/// entities go, so that nothing of the teardown holds a CPU at real-time priority.
+void normal_process_priority(spdlog::logger& log);
+
 /// State of one peer as this participant knows it. Guarded by the session's mutex.
 /// A peer is identified by the GUID of the participant that writes its run-control topic (with DDS-Security only
 /// the role's own identity may: the permissions prove the role), or, before that and without security, by its
