@@ -72,10 +72,20 @@ else
   TOLERANT=(--lease-s $((4 * TIME_FACTOR)) --peer-timeout-s $((8 * TIME_FACTOR)))
 fi
 
-# node NAME [args]: one of the four executables on this test's domain, with the test's TOLERANT timing.
+# node NAME [args]: one of the four executables on this test's domain, with the test's TOLERANT timing, placed on
+# the CPUs as deploy/launch.sh places them in lockstep (docs/ARCHITECTURE.md, "Placement and scheduling"): base,
+# tool and cable on the last CPU, the ground station on the others. Unplaced on two cores, the three SCHED_FIFO
+# participants can starve the ground station; the writers' heartbeats then carry ever more unacknowledged samples
+# and take the CPU themselves (seen under ASan: a lockstep run at 30 steps/s, its FIFO threads at 90 % each).
+# Real-time runs are not placed, as in launch.sh.
 node_cmd() {
-  local n=$1; shift
-  echo "$BIN/$n" --domain "$DOMAIN" --log-dir "$WORK/logs" "${TOLERANT[@]}" "$@"
+  local n=$1 cpus=() ncpu
+  shift
+  ncpu=$(nproc 2>/dev/null || echo 1)
+  if [ "$ncpu" -ge 2 ] && command -v taskset >/dev/null && [[ " $* " != *" realtime "* ]]; then
+    if [ "$n" = tandem-ground-station ]; then cpus=(taskset -c "0-$((ncpu - 2))"); else cpus=(taskset -c $((ncpu - 1))); fi
+  fi
+  echo "${cpus[@]}" "$BIN/$n" --domain "$DOMAIN" --log-dir "$WORK/logs" "${TOLERANT[@]}" "$@"
 }
 
 # scenario_with_duration DURATION_S OUT: $PAPER with its top-level duration_s (the run's length) set to
