@@ -14,6 +14,8 @@ namespace tandem::ground_station {
 
 namespace td = tandem::dds;
 using Clock = std::chrono::steady_clock;
+/// Lockstep: how long the recorder waits for a step before it reports its progress again.
+constexpr std::chrono::milliseconds kProgressRepeat{250};
 
 namespace {
 
@@ -122,6 +124,7 @@ std::string StationNode::record(std::unique_lock<std::mutex>& lk, bool* operator
   const std::int64_t n = scenario_.steps();
   const bool realtime = opts_.mode == td::Mode::kRealtime;
   auto last_progress = Clock::now();
+  auto last_report = Clock::now();
   while (assembly_.next() < n) {
     const std::int64_t newest = assembly_.newest();
     RecordingObservation obs;
@@ -149,11 +152,21 @@ std::string StationNode::record(std::unique_lock<std::mutex>& lk, bool* operator
         reported_ = next;
         session_->set_progress(reported_, latest_t_s);
         session_->publish(msg::RUN_START, "recording", true);
+        last_report = Clock::now();
       }
       lk.lock();
       last_progress = Clock::now();
       if (!error.empty()) return error;
       continue;
+    }
+    if (!realtime && Clock::now() - last_report > kProgressRepeat) {
+      // Waiting for a step: the progress once more. The run-control writer keeps one sample, and one progress
+      // report that did not arrive (seen under two concurrent sanitized runs) held every vehicle at the
+      // flow-control window until its peer timeout; a newer sample supersedes the missing one.
+      lk.unlock();
+      session_->publish(msg::RUN_START, "recording", true);
+      lk.lock();
+      last_report = Clock::now();
     }
     if (!realtime) obs.peers = peers_locked();  // real time: read above, the lock held since
     obs.stop_requested = stop_requested_;
