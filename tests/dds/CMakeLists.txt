@@ -130,3 +130,9 @@ tandem_dds_script_tests(180 SKIP_RETURN_CODE 77
   launch_shm_kill 93
   launch_pipe 95
   launch_startup_fail 96)
+# A second launch on the domain of a running lockstep run (label second_launch, left out of the sanitized suite):
+# under ASan, after the second launch's participants have come and gone, the first run's SCHED_FIFO writers were
+# seen spending their CPU in Fast DDS 2.9's heartbeats (one still looping in StatefulWriter::
+# add_gaps_for_holes_in_history_ after its run), and the run fell to 30-90 steps/s until its test's timeout
+# (docs/ARCHITECTURE.md, "Tests"). The Release suite runs both.
+set_tests_properties(dds.second_gs dds.launch_twice PROPERTIES LABELS "dds;second_launch")

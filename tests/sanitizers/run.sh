@@ -49,9 +49,13 @@ cd "$build"
 # The tests labelled timing assert real-time behaviour (deadlines at 1 kHz), which a sanitized build cannot keep.
 timing=$(ctest -N -L '^timing$' | sed -n 's/^ *Test *#[0-9]*: //p' | tr '\n' ' ')
 skipped_msg="sanitizers: not run here, they measure real-time behaviour that a sanitized build cannot keep: ${timing:-none}"
+# The tests labelled second_launch start a second launch on a running lockstep run's domain: under ASan the first
+# run then slows to a crawl inside Fast DDS's heartbeats (tests/dds/CMakeLists.txt); the Release suite runs them.
+second=$(ctest -N -L '^second_launch$' | sed -n 's/^ *Test *#[0-9]*: //p' | tr '\n' ' ')
+skipped_msg+=$'\n'"sanitizers: not run here, a known Fast DDS slowdown under ASan after a second launch (run in Release): ${second:-none}"
 echo "$skipped_msg"
 set +e
-ctest --output-on-failure -j"$jobs" --timeout 1800 --no-tests=error -LE '^timing$' "$@"
+ctest --output-on-failure -j"$jobs" --timeout 1800 --no-tests=error -LE '^(timing|second_launch)$' "$@"
 rc=$?
 set -e
 echo "$skipped_msg"
