@@ -74,10 +74,9 @@ fi
 
 # node NAME [args]: one of the four executables on this test's domain, with the test's TOLERANT timing, placed on
 # the CPUs as deploy/launch.sh places them in lockstep (docs/ARCHITECTURE.md, "Placement and scheduling"): base,
-# tool and cable on the last CPU, the ground station on the others. Unplaced on two cores, the three SCHED_FIFO
-# participants can starve the ground station; the writers' heartbeats then carry ever more unacknowledged samples
-# and take the CPU themselves (seen under ASan: a lockstep run at 30 steps/s, its FIFO threads at 90 % each).
-# Real-time runs are not placed, as in launch.sh.
+# tool and cable on the last CPU, the ground station on the others: the tests run what users run. Unplaced on two
+# cores, the three SCHED_FIFO participants can starve the ground station (docs/ARCHITECTURE.md, "Placement and
+# scheduling"). Real-time runs are not placed, as in launch.sh.
 node_cmd() {
   local n=$1 cpus=() ncpu
   shift
