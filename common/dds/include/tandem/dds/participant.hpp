@@ -39,6 +39,12 @@ inline constexpr const char* kToolTelemetryTopic = "tandem/tool_telemetry";
 inline constexpr const char* kTrajectoryCommandTopic = "tandem/trajectory_command";
 inline constexpr const char* kDisturbanceCommandTopic = "tandem/disturbance_command";
 inline constexpr const char* kCommandAckTopic = "tandem/command_ack";
+/// The step topics of a dimension: 3 run (the msg::*3 types; a planar run never writes them).
+inline constexpr const char* kVehicleState3BaseTopic = "tandem/vehicle_state3/base_uav";  ///< vehicle_id 0 only
+inline constexpr const char* kVehicleState3ToolTopic = "tandem/vehicle_state3/tool_uav";  ///< vehicle_id 1 only
+inline constexpr const char* kCableState3Topic = "tandem/cable_state3";
+inline constexpr const char* kToolTelemetry3Topic = "tandem/tool_telemetry3";
+inline constexpr const char* kBaseTelemetry3Topic = "tandem/base_telemetry3";
 /// Base of the per-role run-control topics: "tandem/run_control/<role>" (role as in security_role()).
 inline constexpr const char* kRunControlTopicBase = "tandem/run_control";
 
