@@ -91,16 +91,25 @@ TeardownGuard::~TeardownGuard() {
   watchdog_.join();
 }
 
-core::Scenario load_scenario(NodeOptions* opts, spdlog::logger& log) {
+core::Scenario load_scenario(NodeOptions* opts, spdlog::logger& log, Dimensions dims) {
   core::Scenario scenario = io::load_scenario(opts->scenario_path);
-  // The participants' topics carry the planar state only: a 3-D scenario is refused before joining any run.
-  if (scenario.dimension == 3)
+  // Refused before joining any run: this participant has no 3-D path (the ground station's recorder, for now).
+  if (scenario.dimension == 3 && dims == Dimensions::kPlanarOnly)
     throw std::invalid_argument(opts->scenario_path +
                                 ": the scenario is 3-D (dimension: 3) and the distributed 3-D run is not available "
                                 "yet (tandem-sim runs it)");
   if (!scenario.defaults_used.empty()) log.info("defaults used for keys the scenario omits: {}", io::join_keys(scenario.defaults_used));
   opts->scenario_hash = io::scenario_hash(scenario);
   return scenario;
+}
+
+void check_3d_scope(const NodeOptions& opts, const core::Scenario& scenario) {
+  // The 3-D logic has no real-time substitutes (no catenary estimate of a stopped CableState3, no stale-stream
+  // policy of its own): a 3-D scenario is refused in real time before joining any run.
+  if (scenario.dimension == 3 && opts.mode == dds::Mode::kRealtime)
+    throw std::invalid_argument("--mode realtime: " + opts.scenario_path +
+                                " is 3-D (dimension: 3) and the distributed 3-D run is lockstep only "
+                                "(--mode lockstep, or tandem-sim)");
 }
 
 }  // namespace tandem::app

@@ -13,6 +13,7 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <utility>
 
 #include <spdlog/logger.h>
 
@@ -64,12 +65,21 @@ class TeardownGuard {
   std::thread watchdog_;
 };
 
-/// Loads opts->scenario_path (io::load_scenario: throws, naming the key, on a bad scenario), logs the keys it
-/// left at their defaults, and sets opts->scenario_hash, the identity the transport announces. A dimension: 3
-/// scenario is refused (std::invalid_argument): the distributed run is planar for now.
-core::Scenario load_scenario(NodeOptions* opts, spdlog::logger& log);
+/// The scenarios a participant runs: the ground station records planar runs only for now; the three stepping
+/// participants also run dimension: 3 scenarios (in lockstep).
+enum class Dimensions { kPlanarOnly, kPlanarAnd3d };
 
-/// The main of a stepping participant (base, tool, cable): options, logger, scenario, real-time priority
+/// Loads opts->scenario_path (io::load_scenario: throws, naming the key, on a bad scenario), logs the keys it
+/// left at their defaults, and sets opts->scenario_hash, the identity the transport announces. With kPlanarOnly a
+/// dimension: 3 scenario is refused (std::invalid_argument).
+core::Scenario load_scenario(NodeOptions* opts, spdlog::logger& log, Dimensions dims = Dimensions::kPlanarOnly);
+
+/// The 3-D scope of the stepping participants: a dimension: 3 scenario runs in lockstep only. Throws
+/// std::invalid_argument naming the option and the scenario otherwise.
+void check_3d_scope(const NodeOptions& opts, const core::Scenario& scenario);
+
+/// The main of a stepping participant (base, tool, cable): options, logger, scenario (planar, or 3-D in lockstep:
+/// check_3d_scope), real-time priority
 /// and signal handling, then `run_node(opts, scenario, sync, log)` returns the exit status
 /// (0 run completed, 1 run failed, 2 bad command line or scenario).
 template <class RunNode>
@@ -87,7 +97,8 @@ int participant_main(int argc, char** argv, dds::Role role, const std::string& n
   }
   core::Scenario scenario;
   try {
-    scenario = load_scenario(&*opts, *log);
+    scenario = load_scenario(&*opts, *log, Dimensions::kPlanarAnd3d);
+    check_3d_scope(*opts, scenario);
   } catch (const std::exception& e) {
     log->error("{}", e.what());
     return 2;
@@ -117,18 +128,35 @@ int stepping_main(int argc, char** argv, dds::Role role, const SteppingUsage& us
   return participant_main(argc, argv, role, dds::participant_name(role), stepping_usage(role, usage), run_node);
 }
 
+/// Builds `Node node(args...)`, runs it (`node.run()` returns the exit status), then destroys it under a
+/// TeardownGuard; returns the status.
+template <class Node, class... Args>
+int run_guarded(spdlog::logger& log, Args&&... args) {
+  std::optional<Node> node;
+  node.emplace(std::forward<Args>(args)...);
+  const int status = node->run();
+  TeardownGuard guard(status, log);
+  node.reset();
+  return status;
+}
+
 /// The same for a node built as `Node node(opts, scenario, sync, log)` whose `node.run()` returns the exit status.
 template <class Node>
 int stepping_main(int argc, char** argv, dds::Role role, const SteppingUsage& usage) {
   return stepping_main(argc, argv, role, usage,
                        [](const NodeOptions& opts, const core::Scenario& scenario, dds::NodeSync& sync,
+                          spdlog::logger& log) { return run_guarded<Node>(log, opts, scenario, sync, log); });
+}
+
+/// The same for a process with a planar node `Node` and a 3-D one `Node3d` (both built as above), run on the
+/// scenario's dimension.
+template <class Node, class Node3d>
+int stepping_main(int argc, char** argv, dds::Role role, const SteppingUsage& usage) {
+  return stepping_main(argc, argv, role, usage,
+                       [](const NodeOptions& opts, const core::Scenario& scenario, dds::NodeSync& sync,
                           spdlog::logger& log) {
-                         std::optional<Node> node;
-                         node.emplace(opts, scenario, sync, log);
-                         const int status = node->run();
-                         TeardownGuard guard(status, log);
-                         node.reset();
-                         return status;
+                         return scenario.dimension == 3 ? run_guarded<Node3d>(log, opts, scenario, sync, log)
+                                                        : run_guarded<Node>(log, opts, scenario, sync, log);
                        });
 }
 

@@ -28,6 +28,7 @@
 #include <spdlog/logger.h>
 
 #include "tandem/core/samples.hpp"
+#include "tandem/core/samples3d.hpp"
 #include "tandem/core/sim_clock.hpp"
 #include "tandem/dds/lockstep.hpp"
 #include "tandem/dds/run_types.hpp"
@@ -108,10 +109,16 @@ struct InputSpec {
   bool wakes{true};                ///< real time: a new sample wakes the shell's thread (at the start)
 };
 
-/// What a step may not use of a sample that passed the validators: "" = usable. A CableState reports a failed
+/// What a step may not use of a sample that passed the validators: "" = usable (Input<T> needs one for its T).
+/// A CableState reports a failed
 /// cable ("cable: taut"); the run ends at the step that used it, in both modes.
 inline std::string use_error(const core::VehicleSample&) { return ""; }
 inline std::string use_error(const core::CableSample& s) {
+  return s.status == core::CableStatus::kOk ? std::string() : std::string("cable: ") + core::to_string(s.status);
+}
+/// The same for the 3-D samples (dimension: 3 runs, lockstep only).
+inline std::string use_error(const core::VehicleSample3&) { return ""; }
+inline std::string use_error(const core::CableSample3& s) {
   return s.status == core::CableStatus::kOk ? std::string() : std::string("cable: ") + core::to_string(s.status);
 }
 

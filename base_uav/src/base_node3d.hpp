@@ -1,0 +1,61 @@
+#pragma once
+/// @file base_node3d.hpp
+/// tandem-base-uav on a dimension: 3 scenario: BaseUav3dLogic with its DDS ports in a SteppingShell
+/// (tandem/dds/stepping_shell.hpp), lockstep only. Reads CableState3 and the tool's VehicleState3 (the dynamic
+/// base only); writes its VehicleState3 (tandem/vehicle_state3/base_uav) and a BaseTelemetry3 every step (zero
+/// for the kinematic base: the ground station records the dynamic base's hover law from it); the step itself is
+/// BaseStep3d's (base_step3d.hpp: what sim::run_in_process3d gives the logic). The 3-D logic has no command interface: this node takes no DisturbanceCommand (the scenario's disturbance acts).
+#include <cstdint>
+#include <memory>
+
+#include <spdlog/logger.h>
+
+#include "tandem/dds/dds_link.hpp"
+#include "tandem/dds/node3d.hpp"
+#include "tandem/dds/stepping_shell.hpp"
+#include "base_step3d.hpp"
+
+namespace tandem::base_uav {
+
+class BaseNode3d final : private dds::StepProcess {
+ public:
+  /// Creates the participant and endpoints. Throws std::runtime_error / std::invalid_argument (a scenario the
+  /// 3-D logic refuses). Precondition: scenario.dimension == 3, lockstep (app::check_3d_scope).
+  BaseNode3d(const dds::NodeConfig& opts, const core::Scenario& scenario, dds::NodeSync& sync, spdlog::logger& log);
+  ~BaseNode3d() override;
+  /// Runs until the end of the run; returns the exit status (0 ok, 1 failed, 2 refused).
+  int run() { return shell_.run(*link_, *this); }
+
+ private:
+  // StepProcess
+  bool endpoints_matched() const override;
+  void open_step(std::int64_t k) override;
+  std::string step(std::int64_t k) override;
+  void close_step(std::int64_t k) override;
+  void resend_latest() override;
+
+  void publish_state(const core::VehicleSample3& s, msg::VehicleState3& m);
+
+  spdlog::logger& log_;
+  dds::SampleLimits limits_;
+  dds::SteppingShell shell_;
+  BaseStep3d step_;
+  dds::Input<core::CableSample3>& cable_in_;
+  /// The dynamic base only (its hover law cancels the catenary to the tool); the kinematic base ignores the tool's
+  /// position and does not subscribe to it, which takes one delivery per step off the lockstep exchange.
+  dds::Input<core::VehicleSample3>* tool_in_{nullptr};
+  dds::Output<core::VehicleSample3> out_;
+  dds::FirstRefusal cable_refusal_{"CableState3"}, tool_refusal_{"VehicleState3 of the tool"};
+  // The stepping thread's (one at a time):
+  msg::VehicleState3 out_msg_;
+  msg::BaseTelemetry3 telemetry_msg_;
+  msg::VehicleState3 resend_msg_;  // the shell's own thread's (resends)
+
+  std::unique_ptr<dds::DdsLink> link_;
+  std::unique_ptr<dds::Writer<msg::VehicleState3PubSubType>> state_writer_;
+  std::unique_ptr<dds::Writer<msg::BaseTelemetry3PubSubType>> telemetry_writer_;
+  std::unique_ptr<dds::Reader<msg::VehicleState3PubSubType>> vehicle_reader_;
+  std::unique_ptr<dds::Reader<msg::CableState3PubSubType>> cable_reader_;
+};
+
+}  // namespace tandem::base_uav

@@ -1,0 +1,55 @@
+#pragma once
+/// @file cable_node3d.hpp
+/// tandem-cable-sim on a dimension: 3 scenario: CableSim3dLogic with its DDS ports in a SteppingShell
+/// (tandem/dds/stepping_shell.hpp), the replier of the lockstep barrier, lockstep only. Reads both vehicles'
+/// VehicleState3; once it holds both for step k it steps the cable (CableStep3d, cable_step3d.hpp) and writes
+/// CableState3 k (the forces of step k, the nodes after the step), as sim::run_in_process3d does.
+#include <cstdint>
+#include <memory>
+
+#include <spdlog/logger.h>
+
+#include "tandem/dds/dds_link.hpp"
+#include "tandem/dds/node3d.hpp"
+#include "tandem/dds/stepping_shell.hpp"
+#include "cable_step3d.hpp"
+
+namespace tandem::cable_sim {
+
+class CableNode3d final : private dds::StepProcess {
+ public:
+  /// Creates the participant and endpoints (the scenario's segments fit CableState3: validate(Scenario) checks
+  /// them against the IDL's bound). Throws std::runtime_error / std::invalid_argument (no static equilibrium).
+  /// Precondition: scenario.dimension == 3, lockstep (app::check_3d_scope).
+  CableNode3d(const dds::NodeConfig& opts, const core::Scenario& scenario, dds::NodeSync& sync, spdlog::logger& log);
+  ~CableNode3d() override;
+  /// Runs until the end of the run; returns the exit status (0 ok, 1 failed, 2 refused).
+  int run() { return shell_.run(*link_, *this); }
+
+ private:
+  // StepProcess
+  bool endpoints_matched() const override;
+  std::string step(std::int64_t k) override;
+  void close_step(std::int64_t k) override;
+  void resend_latest() override;
+
+  void publish(const core::CableSample3& s, msg::CableState3& m);
+
+  dds::SampleLimits limits_;
+  dds::SteppingShell shell_;
+  CableStep3d step_;
+  dds::Input<core::VehicleSample3>& base_in_;
+  dds::Input<core::VehicleSample3>& tool_in_;
+  dds::Output<core::CableSample3, 4> out_;
+  spdlog::logger& log_;
+  dds::FirstRefusal base_refusal_{"VehicleState3 of the base"}, tool_refusal_{"VehicleState3 of the tool"};
+  msg::CableState3 out_msg_;     // the stepping thread's (one at a time)
+  msg::CableState3 resend_msg_;  // the shell's own thread's (resends)
+
+  std::unique_ptr<dds::DdsLink> link_;
+  std::unique_ptr<dds::Writer<msg::CableState3PubSubType>> cable_writer_;
+  std::unique_ptr<dds::Reader<msg::VehicleState3PubSubType>> vehicle_reader_;       // tandem/vehicle_state3/base_uav
+  std::unique_ptr<dds::Reader<msg::VehicleState3PubSubType>> tool_vehicle_reader_;  // tandem/vehicle_state3/tool_uav
+};
+
+}  // namespace tandem::cable_sim
