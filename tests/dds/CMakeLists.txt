@@ -93,8 +93,12 @@ gtest_discover_tests(tandem_dds_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABEL
 # The ground station's operator input without DDS (parser, bounded line reader, the command port on a socket).
 # The stepping shell on an in-memory transport (no participant): also run under ThreadSanitizer (label shell;
 # one label only: CMake 3.25's gtest_discover_tests flattens a list, "unit;shell" gave LABELS unit and no shell).
+# The 3-D participants' steps (*_step3d.hpp, header-only, in the process folders) against tandem-sim's runner.
 add_executable(tandem_stepping_shell_tests test_stepping_shell.cpp)
-target_link_libraries(tandem_stepping_shell_tests PRIVATE tandem_dds GTest::gtest_main)
+target_include_directories(tandem_stepping_shell_tests PRIVATE ${PROJECT_SOURCE_DIR}/tool_uav/src
+                           ${PROJECT_SOURCE_DIR}/base_uav/src ${PROJECT_SOURCE_DIR}/cable_sim/src)
+target_link_libraries(tandem_stepping_shell_tests PRIVATE tandem_dds tandem_sim tandem_io GTest::gtest_main)
+target_compile_definitions(tandem_stepping_shell_tests PRIVATE TANDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(tandem_stepping_shell_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS shell)
 
 add_executable(tandem_command_input_tests test_command_input.cpp ${PROJECT_SOURCE_DIR}/ground_station/src/commands.cpp

@@ -1,7 +1,9 @@
 // The stepping shell (tandem/dds/stepping_shell.hpp) on an in-memory transport: three shells wired like the
 // participants (two vehicles and the cable as the replier), each subscription delivered by its own thread as a
 // DDS reader's listener would be, so that steps run on whichever thread completes them. No Fast DDS participant
-// exists here; these tests run under ThreadSanitizer too (label shell).
+// exists here; these tests run under ThreadSanitizer too (label shell). The 3-D participants' steps (ToolStep3d,
+// BaseStep3d, CableStep3d, what ToolNode3d, BaseNode3d and CableNode3d run) go through the wire types and the
+// validators on the same bus and equal sim::run_in_process3d bit for bit.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -18,7 +20,13 @@
 #include <spdlog/sinks/ostream_sink.h>
 #include <spdlog/spdlog.h>
 
+#include "base_step3d.hpp"
+#include "cable_step3d.hpp"
+#include "tandem/dds/node3d.hpp"
 #include "tandem/dds/stepping_shell.hpp"
+#include "tandem/io/scenario_yaml.hpp"
+#include "tandem/sim/run3d.hpp"
+#include "tool_step3d.hpp"
 
 namespace td = tandem::dds;
 namespace tc = tandem::core;
@@ -573,6 +581,319 @@ TEST(SteppingShell, RealTimeNamesTheFirstInputThatNeverCame) {
   p.shell.accept(p.a, td::Verdict::kOk, vs(0));
   EXPECT_EQ(p.shell.run(link, p), 1);
   EXPECT_EQ(link.finished_message, "no B from the cable within 0.100000 s of the start");
+}
+
+// ---- the 3-D participants' steps on the in-memory bus, through the wire types and the validators ----
+
+struct Bus3 {
+  Topic<tandem::msg::VehicleState3> base_state, tool_state;
+  Topic<tandem::msg::CableState3> cable_state;
+  void close() {
+    base_state.close();
+    tool_state.close();
+    cable_state.close();
+  }
+};
+
+/// What a reader callback of a 3-D node does: from_msg, the validators (the wire id against the stream), accept.
+template <std::size_t N>
+void deliver(td::SteppingShell& shell, td::Input<tc::VehicleSample3, N>& in, const tandem::msg::VehicleState3& m,
+             tc::VehicleId stream, const td::SampleLimits& lim) {
+  const tc::VehicleSample3 s = td::from_msg(m);
+  std::string why;
+  shell.accept(in, td::check_received(m, s, stream, lim, &why), s);
+}
+template <std::size_t N>
+void deliver(td::SteppingShell& shell, td::Input<tc::CableSample3, N>& in, const tandem::msg::CableState3& m,
+             const td::SampleLimits& lim) {
+  tc::CableSample3 s;
+  td::from_msg(m, s);
+  std::string why;
+  const td::Verdict v = td::check(s, lim, &why);
+  shell.accept(in, v, std::move(s));
+}
+
+/// What a 3-D node's writer does: to_msg, write.
+template <class M, class T>
+void publish(Topic<M>& topic, const T& s) {
+  M m;
+  td::to_msg(s, m);
+  topic.publish(m);
+}
+
+class Tool3 final : public td::StepProcess {
+ public:
+  Tool3(const td::ShellConfig& cfg, td::NodeSync& sync, spdlog::logger& log, const tc::Scenario& sc,
+        Topic<tandem::msg::VehicleState3>& out_topic)
+      : shell(cfg, sync, log), step_(tc::space_run_params(sc), sc.tool.controller, cfg.steps),
+        cable(shell.add_input<tc::CableSample3>({.name = "CableState3", .from = td::Role::kCable})),
+        base(shell.add_input<tc::VehicleSample3>({.name = "VehicleState3 of the base", .from = td::Role::kBase})),
+        out_topic_(out_topic), out_(shell.mutex()) {}
+  bool endpoints_matched() const override { return true; }
+  void open_step(std::int64_t) override {
+    const tc::VehicleSample3 s = step_.open();
+    out_.keep(s);
+    states.push_back(s);
+    publish(out_topic_, s);
+  }
+  std::string step(std::int64_t k) override { return step_.step(k, base.sample(), cable.sample()); }
+  void close_step(std::int64_t) override { telemetry.push_back(step_.telemetry()); }
+  void resend_latest() override {
+    for (const auto& s : shell.resends(out_, {-1, 0})) publish(out_topic_, s);
+  }
+
+  td::SteppingShell shell;
+  std::vector<tc::VehicleSample3> states;  // opened steps 0 ...
+  std::vector<tc::ToolTelemetry3> telemetry;
+
+ private:
+  tandem::tool_uav::ToolStep3d step_;
+
+ public:
+  td::Input<tc::CableSample3>& cable;
+  td::Input<tc::VehicleSample3>& base;
+
+ private:
+  Topic<tandem::msg::VehicleState3>& out_topic_;
+  td::Output<tc::VehicleSample3> out_;
+};
+
+class Base3 final : public td::StepProcess {
+ public:
+  Base3(const td::ShellConfig& cfg, td::NodeSync& sync, spdlog::logger& log, const tc::Scenario& sc,
+        Topic<tandem::msg::VehicleState3>& out_topic)
+      : shell(cfg, sync, log), step_(tc::space_run_params(sc), cfg.steps),
+        cable(shell.add_input<tc::CableSample3>({.name = "CableState3", .from = td::Role::kCable})),
+        tool(step_.reads_tool()
+                 ? &shell.add_input<tc::VehicleSample3>({.name = "VehicleState3 of the tool", .from = td::Role::kTool})
+                 : nullptr),
+        out_topic_(out_topic), out_(shell.mutex()) {}
+  bool endpoints_matched() const override { return true; }
+  void open_step(std::int64_t) override {
+    const tc::VehicleSample3 s = step_.open();
+    out_.keep(s);
+    states.push_back(s);
+    publish(out_topic_, s);
+  }
+  std::string step(std::int64_t k) override {
+    return step_.step(k, cable.sample(), tool ? &tool->sample() : nullptr);
+  }
+  void close_step(std::int64_t) override { telemetry.push_back(step_.telemetry()); }
+  void resend_latest() override {
+    for (const auto& s : shell.resends(out_, {-1, 0})) publish(out_topic_, s);
+  }
+
+  td::SteppingShell shell;
+  std::vector<tc::VehicleSample3> states;
+  std::vector<tc::BaseTelemetry3> telemetry;
+
+ private:
+  tandem::base_uav::BaseStep3d step_;
+
+ public:
+  td::Input<tc::CableSample3>& cable;
+  td::Input<tc::VehicleSample3>* tool;
+
+ private:
+  Topic<tandem::msg::VehicleState3>& out_topic_;
+  td::Output<tc::VehicleSample3> out_;
+};
+
+class Cable3 final : public td::StepProcess {
+ public:
+  Cable3(const td::ShellConfig& cfg, td::NodeSync& sync, spdlog::logger& log, const tc::Scenario& sc,
+         Topic<tandem::msg::CableState3>& out_topic)
+      : shell(cfg, sync, log), step_(tc::space_run_params(sc)),
+        base(shell.add_input<tc::VehicleSample3>({.name = "VehicleState3 of the base", .from = td::Role::kBase})),
+        tool(shell.add_input<tc::VehicleSample3>({.name = "VehicleState3 of the tool", .from = td::Role::kTool})),
+        out_topic_(out_topic), out_(shell.mutex()) {}
+  bool endpoints_matched() const override { return true; }
+  std::string step(std::int64_t k) override {
+    std::string error = step_.step(k, base.sample(), tool.sample());
+    out_.keep(step_.result());
+    return error;
+  }
+  void close_step(std::int64_t) override {
+    results.push_back(step_.result());
+    publish(out_topic_, step_.result());
+  }
+  void resend_latest() override {
+    for (const auto& s : shell.resends(out_, {-2, -1})) publish(out_topic_, s);
+  }
+
+  td::SteppingShell shell;
+  std::vector<tc::CableSample3> results;
+
+ private:
+  tandem::cable_sim::CableStep3d step_;
+
+ public:
+  td::Input<tc::VehicleSample3>& base;
+  td::Input<tc::VehicleSample3>& tool;
+
+ private:
+  Topic<tandem::msg::CableState3>& out_topic_;
+  td::Output<tc::CableSample3, 4> out_;
+};
+
+tc::Scenario scenario3d(const std::string& name) {
+  return tandem::io::load_scenario(std::string(TANDEM_SOURCE_DIR) + "/deploy/scenarios/" + name);
+}
+
+/// The three 3-D shells of one lockstep run of the scenario's first n steps, wired on `bus` as the 3-D nodes are.
+struct Team3 {
+  td::NodeSync base_sync, tool_sync, cable_sync;
+  std::shared_ptr<spdlog::logger> log = quiet_logger("shell-test-3d");
+  td::SampleLimits limits;
+  Bus3 bus;
+  Base3 base;
+  Tool3 tool;
+  Cable3 cable;
+  Finishers finishers{.expected = 3};
+  MemoryLink base_link{1 << 30, &finishers}, tool_link{1 << 30, &finishers}, cable_link{1 << 30, &finishers};
+  int base_rc{-1}, tool_rc{-1}, cable_rc{-1};
+
+  Team3(const tc::Scenario& sc, std::int64_t n, double loss)
+      : limits(td::sample_limits(sc)),
+        base(config(td::Role::kBase, sc, n), base_sync, *log, sc, bus.base_state),
+        tool(config(td::Role::kTool, sc, n), tool_sync, *log, sc, bus.tool_state),
+        cable(config(td::Role::kCable, sc, n), cable_sync, *log, sc, bus.cable_state) {
+    using tandem::msg::CableState3;
+    using tandem::msg::VehicleState3;
+    unsigned seed = 21;
+    bus.base_state.subscribe([this](const VehicleState3& m) { deliver(cable.shell, cable.base, m, tc::VehicleId::kBase, limits); }, loss, seed++);
+    bus.tool_state.subscribe([this](const VehicleState3& m) { deliver(cable.shell, cable.tool, m, tc::VehicleId::kTool, limits); }, loss, seed++);
+    bus.base_state.subscribe([this](const VehicleState3& m) { deliver(tool.shell, tool.base, m, tc::VehicleId::kBase, limits); }, loss, seed++);
+    if (base.tool)
+      bus.tool_state.subscribe([this](const VehicleState3& m) { deliver(base.shell, *base.tool, m, tc::VehicleId::kTool, limits); }, loss, seed++);
+    bus.cable_state.subscribe([this](const CableState3& m) { deliver(base.shell, base.cable, m, limits); }, loss, seed++);
+    bus.cable_state.subscribe([this](const CableState3& m) { deliver(tool.shell, tool.cable, m, limits); }, loss, seed++);
+  }
+  static td::ShellConfig config(td::Role role, const tc::Scenario& sc, std::int64_t n) {
+    td::ShellConfig c = lockstep_config(role, n);
+    c.period_s = sc.control_period_s;
+    return c;
+  }
+  void run() {
+    std::thread tb([this] { base_rc = base.shell.run(base_link, base); });
+    std::thread tt([this] { tool_rc = tool.shell.run(tool_link, tool); });
+    std::thread tcab([this] { cable_rc = cable.shell.run(cable_link, cable); });
+    tb.join();
+    tt.join();
+    tcab.join();
+    bus.close();
+  }
+};
+
+void expect_bits(const tc::Vec3& a, const tc::Vec3& b, const char* what, std::int64_t k) {
+  for (int i = 0; i < 3; ++i) ASSERT_EQ(a[i], b[i]) << what << "[" << i << "] at step " << k;
+}
+
+/// The 3-D shells' run of n steps equals run_in_process3d's first n records bit for bit (states, cable forces and
+/// nodes, the tool's and the dynamic base's telemetry).
+void expect_equals_in_process(const std::string& name, std::int64_t n, double loss) {
+  SCOPED_TRACE(name);
+  const tc::Scenario sc = scenario3d(name);
+  ASSERT_EQ(sc.dimension, 3);
+  ASSERT_LE(n, sc.steps());
+  std::vector<tc::StepRecord3> ref;
+  tandem::sim::run_in_process3d(sc, sc.tool.controller, [&](const tc::StepRecord3& r) {
+    if (static_cast<std::int64_t>(ref.size()) < n) ref.push_back(r);
+  });
+  ASSERT_EQ(static_cast<std::int64_t>(ref.size()), n);
+
+  Team3 team(sc, n, loss);
+  team.run();
+  ASSERT_EQ(team.base_rc, 0) << team.base_link.finished_message;
+  ASSERT_EQ(team.tool_rc, 0) << team.tool_link.finished_message;
+  ASSERT_EQ(team.cable_rc, 0) << team.cable_link.finished_message;
+  ASSERT_GE(team.tool.states.size(), static_cast<std::size_t>(n));
+  ASSERT_GE(team.base.states.size(), static_cast<std::size_t>(n));
+  ASSERT_EQ(team.cable.results.size(), static_cast<std::size_t>(n));
+  ASSERT_EQ(team.tool.telemetry.size(), static_cast<std::size_t>(n));
+  ASSERT_EQ(team.base.telemetry.size(), static_cast<std::size_t>(n));
+  const bool dynamic = sc.base.mode == tc::BaseMode::kDynamic;
+  for (std::int64_t k = 0; k < n; ++k) {
+    const tc::StepRecord3& r = ref[k];
+    const tc::VehicleSample3 tool_ref = tc::sample_of(k, r.t_s, tc::VehicleId::kTool, r.tool);
+    const tc::VehicleSample3 base_ref = tc::sample_of(k, r.t_s, tc::VehicleId::kBase, r.base);
+    const tc::VehicleSample3& tool = team.tool.states[k];
+    const tc::VehicleSample3& base = team.base.states[k];
+    ASSERT_EQ(tool.step, k);
+    expect_bits(tool.p_m, tool_ref.p_m, "tool p_m", k);
+    expect_bits(tool.v_mps, tool_ref.v_mps, "tool v_mps", k);
+    expect_bits(tool.omega_radps, tool_ref.omega_radps, "tool omega_radps", k);
+    ASSERT_EQ(tool.q_wb.coeffs(), tool_ref.q_wb.coeffs()) << "tool q_wb at step " << k;
+    expect_bits(base.p_m, base_ref.p_m, "base p_m", k);
+    expect_bits(base.v_mps, base_ref.v_mps, "base v_mps", k);
+    ASSERT_EQ(base.q_wb.coeffs(), base_ref.q_wb.coeffs()) << "base q_wb at step " << k;
+    const tc::CableSample3& c = team.cable.results[k];
+    ASSERT_EQ(c.step, k);
+    expect_bits(c.force_on_tool_n, r.force_on_tool_n, "force_on_tool_n", k);
+    expect_bits(c.force_on_base_n, r.force_on_base_n, "force_on_base_n", k);
+    ASSERT_EQ(c.nodes_m.size(), r.nodes_m.size());
+    for (std::size_t i = 0; i < c.nodes_m.size(); ++i) expect_bits(c.nodes_m[i], r.nodes_m[i], "nodes_m", k);
+    const tc::ToolTelemetry3& t = team.tool.telemetry[k];
+    ASSERT_EQ(t.step, k);
+    expect_bits(t.p_desired_m, r.p_desired_m, "p_desired_m", k);
+    expect_bits(t.sigma_true_mps2, r.sigma_true_mps2, "sigma_true_mps2", k);
+    expect_bits(t.catenary_tension_n, r.catenary_tension_n, "catenary_tension_n", k);
+    ASSERT_EQ(t.actuation.thrust_n, r.control.thrust_n) << k;
+    expect_bits(t.actuation.torque_nm, r.control.torque_nm, "tool torque_nm", k);
+    const tc::BaseTelemetry3& b = team.base.telemetry[k];
+    ASSERT_EQ(b.step, k);
+    ASSERT_EQ(b.t_s, r.t_s) << k;
+    ASSERT_EQ(b.actuation.thrust_n, dynamic ? r.base_control.thrust_n : 0.0) << k;
+    expect_bits(b.actuation.torque_nm, dynamic ? r.base_control.torque_nm : tc::Vec3::Zero(), "base torque_nm", k);
+  }
+  EXPECT_EQ(team.tool_link.finished_stats.dropped, 0u);
+  EXPECT_EQ(team.base_link.finished_stats.dropped, 0u);
+  EXPECT_EQ(team.cable_link.finished_stats.dropped, 0u);
+  if (loss > 0.0) {
+    EXPECT_GT(team.bus.base_state.lost() + team.bus.tool_state.lost() + team.bus.cable_state.lost(), 0u);
+  }
+}
+
+TEST(SteppingShell3d, KinematicBaseLockstepThroughTheWireEqualsTheInProcessRunBitForBit) {
+  expect_equals_in_process("paper3d.yaml", 3000, 0.0);
+}
+
+TEST(SteppingShell3d, DynamicBaseLockstepThroughTheWireEqualsTheInProcessRunBitForBit) {
+  expect_equals_in_process("dynamic_base3d.yaml", 3000, 0.0);
+}
+
+TEST(SteppingShell3d, LockstepUnderLossRecoversByResendsAndStaysExact) {
+  expect_equals_in_process("dynamic_base3d.yaml", 1000, 0.05);
+}
+
+TEST(SteppingShell3d, AVehicleState3IsCheckedByItsWireIdAgainstItsStream) {
+  const td::SampleLimits lim = td::sample_limits(scenario3d("paper3d.yaml"));
+  tc::VehicleSample3 s;
+  s.vehicle = tc::VehicleId::kTool;
+  tandem::msg::VehicleState3 m;
+  td::to_msg(s, m);
+  std::string why;
+  EXPECT_EQ(td::check_received(m, td::from_msg(m), tc::VehicleId::kTool, lim, &why), td::Verdict::kOk) << why;
+  // from_msg reads any non-zero id as the tool's: the wire id itself is what the stream checks.
+  m.vehicle_id(7);
+  EXPECT_EQ(td::check_received(m, td::from_msg(m), tc::VehicleId::kTool, lim, &why), td::Verdict::kBadId);
+  EXPECT_EQ(why, "VehicleState3.vehicle_id = 7: this stream is 1");
+  m.vehicle_id(1);
+  EXPECT_EQ(td::check_received(m, td::from_msg(m), tc::VehicleId::kBase, lim, &why), td::Verdict::kBadId);
+  // A bad field is named.
+  m.vehicle_id(0);
+  tandem::msg::Vec3 p;
+  p.x(std::nan(""));
+  m.p_m(p);
+  EXPECT_EQ(td::check_received(m, td::from_msg(m), tc::VehicleId::kBase, lim, &why), td::Verdict::kNonFinite);
+  EXPECT_NE(why.find("VehicleState3.p_m.x"), std::string::npos) << why;
+}
+
+TEST(SteppingShell3d, AFailedCableStepEndsTheRunOfTheVehiclesThatUseIt) {
+  tc::CableSample3 c;
+  EXPECT_EQ(td::use_error(c), "");
+  c.status = tc::CableStatus::kTaut;
+  EXPECT_EQ(td::use_error(c), "cable: taut");
 }
 
 }  // namespace
