@@ -12,6 +12,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <random>
 #include <thread>
 #include <vector>
@@ -624,8 +625,8 @@ void publish(Topic<M>& topic, const T& s) {
 class Tool3 final : public td::StepProcess {
  public:
   Tool3(const td::ShellConfig& cfg, td::NodeSync& sync, spdlog::logger& log, const tc::Scenario& sc,
-        Topic<tandem::msg::VehicleState3>& out_topic)
-      : shell(cfg, sync, log), step_(tc::space_run_params(sc), sc.tool.controller, cfg.steps),
+        tc::ControllerKind kind, Topic<tandem::msg::VehicleState3>& out_topic)
+      : shell(cfg, sync, log), step_(tc::space_run_params(sc), kind, cfg.steps),
         cable(shell.add_input<tc::CableSample3>({.name = "CableState3", .from = td::Role::kCable})),
         base(shell.add_input<tc::VehicleSample3>({.name = "VehicleState3 of the base", .from = td::Role::kBase})),
         out_topic_(out_topic), out_(shell.mutex()) {}
@@ -753,10 +754,10 @@ struct Team3 {
   MemoryLink base_link{1 << 30, &finishers}, tool_link{1 << 30, &finishers}, cable_link{1 << 30, &finishers};
   int base_rc{-1}, tool_rc{-1}, cable_rc{-1};
 
-  Team3(const tc::Scenario& sc, std::int64_t n, double loss)
+  Team3(const tc::Scenario& sc, tc::ControllerKind kind, std::int64_t n, double loss)
       : limits(td::sample_limits(sc)),
         base(config(td::Role::kBase, sc, n), base_sync, *log, sc, bus.base_state),
-        tool(config(td::Role::kTool, sc, n), tool_sync, *log, sc, bus.tool_state),
+        tool(config(td::Role::kTool, sc, n), tool_sync, *log, sc, kind, bus.tool_state),
         cable(config(td::Role::kCable, sc, n), cable_sync, *log, sc, bus.cable_state) {
     using tandem::msg::CableState3;
     using tandem::msg::VehicleState3;
@@ -791,18 +792,20 @@ void expect_bits(const tc::Vec3& a, const tc::Vec3& b, const char* what, std::in
 
 /// The 3-D shells' run of n steps equals run_in_process3d's first n records bit for bit (states, cable forces and
 /// nodes, the tool's and the dynamic base's telemetry).
-void expect_equals_in_process(const std::string& name, std::int64_t n, double loss) {
+void expect_equals_in_process(const std::string& name, std::int64_t n, double loss,
+                              std::optional<tc::ControllerKind> controller = std::nullopt) {
   SCOPED_TRACE(name);
   const tc::Scenario sc = scenario3d(name);
+  const tc::ControllerKind kind = controller.value_or(sc.tool.controller);
   ASSERT_EQ(sc.dimension, 3);
   ASSERT_LE(n, sc.steps());
   std::vector<tc::StepRecord3> ref;
-  tandem::sim::run_in_process3d(sc, sc.tool.controller, [&](const tc::StepRecord3& r) {
+  tandem::sim::run_in_process3d(sc, kind, [&](const tc::StepRecord3& r) {
     if (static_cast<std::int64_t>(ref.size()) < n) ref.push_back(r);
   });
   ASSERT_EQ(static_cast<std::int64_t>(ref.size()), n);
 
-  Team3 team(sc, n, loss);
+  Team3 team(sc, kind, n, loss);
   team.run();
   ASSERT_EQ(team.base_rc, 0) << team.base_link.finished_message;
   ASSERT_EQ(team.tool_rc, 0) << team.tool_link.finished_message;
@@ -856,6 +859,13 @@ void expect_equals_in_process(const std::string& name, std::int64_t n, double lo
 
 TEST(SteppingShell3d, KinematicBaseLockstepThroughTheWireEqualsTheInProcessRunBitForBit) {
   expect_equals_in_process("paper3d.yaml", 3000, 0.0);
+}
+
+TEST(SteppingShell3d, TheScenariosOtherControllerEqualsTheInProcessRunToo) {
+  const tc::Scenario sc = scenario3d("paper3d.yaml");
+  const tc::ControllerKind other =
+      sc.tool.controller == tc::ControllerKind::kEhgo ? tc::ControllerKind::kStateFeedback : tc::ControllerKind::kEhgo;
+  expect_equals_in_process("paper3d.yaml", 2000, 0.0, other);
 }
 
 TEST(SteppingShell3d, DynamicBaseLockstepThroughTheWireEqualsTheInProcessRunBitForBit) {
