@@ -105,7 +105,10 @@ RecordingVerdict check_recording(const StepAssembler& assembly, std::int64_t ste
   }
   if (!obs.realtime) {
     for (const PeerView& p : obs.peers) {
-      if (p.lost) return {true, false, "lost " + p.name + ": " + p.lost_detail};
+      if (p.lost && !p.left) return {true, false, "lost " + p.name + ": " + p.lost_detail};
+    }
+    for (const PeerView& p : obs.peers) {
+      if (p.lost && p.lost_for_s >= obs.left_grace_s) return {true, false, "lost " + p.name + ": " + p.lost_detail};
     }
   } else if (peers_finished(obs.peers) && next < steps && !assembly.holding()) {
     // Real time: a lost peer raises its streams' alarms and the run goes on, unless nobody is left to step it.

@@ -32,7 +32,8 @@ StationNode::StationNode(const app::NodeOptions& opts, const core::Scenario& sce
   cfg.security_role = td::security_role(td::Role::kGroundStation);
   participant_ = std::make_unique<td::Participant>(cfg);
   log_.info("DDS participant '{}' on domain {}; QoS: {}", cfg.name, cfg.domain, participant_->qos_origin());
-  session_ = std::make_unique<td::Session>(*participant_, td::Role::kGroundStation, sync_.mu, sync_.cv, log_);
+  session_ = std::make_unique<td::Session>(*participant_, td::Role::kGroundStation, sync_.mu, sync_.cv, log_,
+                                           opts.lease_s);
   session_->set_identity(hash_, opts.mode, "");
   trajectory_writer_ = std::make_unique<td::Writer<msg::TrajectoryCommandPubSubType>>(
       *participant_, td::kTrajectoryCommandTopic, td::command_writer_qos());

@@ -61,6 +61,8 @@ Peers StationNode::peers_locked() const {
     v.discovered = p.discovered;
     v.lost = p.lost;
     v.lost_detail = p.lost_detail;
+    v.left = p.left;
+    if (p.lost) v.lost_for_s = std::chrono::duration<double>(Clock::now() - p.lost_at).count();
     if (const auto& m = p.last) {
       v.last = PeerAnnouncement{state_of(m->state()), m->scenario_hash().to_string(), m->mode().to_string(),
                                 m->run_id().to_string(), m->message().to_string(), m->start_time_ns()};
@@ -130,6 +132,7 @@ std::string StationNode::record(std::unique_lock<std::mutex>& lk, bool* operator
     RecordingObservation obs;
     obs.realtime = realtime;
     obs.peer_timeout_s = opts_.peer_timeout_s;
+    obs.left_grace_s = opts_.lease_s;
     if (realtime) obs.peers = peers_locked();
     // The peers that may still send: once none is left (each lost or done), what is held is all there will be.
     const bool finished = realtime && peers_finished(obs.peers);

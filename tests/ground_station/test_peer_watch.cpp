@@ -281,6 +281,46 @@ TEST(CheckRecording, ALostPeerEndsALockstepRunButOnlyRaisesAlarmsInRealTime) {
   EXPECT_FALSE(peers_finished(q));
 }
 
+TEST(CheckRecording, APeerThatLeftWaitsOneGraceBehindTheCauseOfItsEnd) {
+  // The tool crashed; the cable, which lost it, reported and left before the station's own lease on the tool
+  // expired, and its report is not in yet. The cable is not the cause: within the grace nothing is decided.
+  StepAssembler a({100, false, 1});
+  Peers p = peers(PeerRunState::kStart);
+  p[kCablePeer].lost = true;
+  p[kCablePeer].left = true;
+  p[kCablePeer].lost_detail = "left the domain";
+  p[kCablePeer].lost_for_s = 0.4;
+  RecordingObservation o = recording(p, false);
+  o.left_grace_s = 1.0;
+  EXPECT_FALSE(check_recording(a, 100, o).over);
+  // The cause's lease expires within the grace: it is named.
+  o.peers[kToolPeer].lost = true;
+  o.peers[kToolPeer].lost_detail = "lease expired (no announcement)";
+  RecordingVerdict v = check_recording(a, 100, o);
+  EXPECT_TRUE(v.over);
+  EXPECT_EQ(v.error, "lost tandem-tool-uav: lease expired (no announcement)");
+  // Or the cable's report arrives: its reason is the run's.
+  o.peers[kToolPeer].lost = false;
+  o.peers[kCablePeer].last->state = PeerRunState::kAbort;
+  o.peers[kCablePeer].last->message = "tandem-tool-uav: lease expired (no announcement)";
+  EXPECT_EQ(check_recording(a, 100, o).error, "tandem-cable-sim stopped: tandem-tool-uav: lease expired (no announcement)");
+  // Neither within the grace: the peer that left is named.
+  o.peers[kCablePeer].last->state = PeerRunState::kStart;
+  o.peers[kCablePeer].lost_for_s = 1.0;
+  v = check_recording(a, 100, o);
+  EXPECT_TRUE(v.over);
+  EXPECT_EQ(v.error, "lost tandem-cable-sim: left the domain");
+  // A lease expiry is named before a peer that left, whatever their order and however long ago it left.
+  Peers q = peers(PeerRunState::kStart);
+  q[kBasePeer].lost = true;
+  q[kBasePeer].left = true;
+  q[kBasePeer].lost_detail = "left the domain";
+  q[kBasePeer].lost_for_s = 5.0;
+  q[kCablePeer].lost = true;
+  q[kCablePeer].lost_detail = "lease expired (no announcement)";
+  EXPECT_EQ(check_recording(a, 100, recording(q, false)).error, "lost tandem-cable-sim: lease expired (no announcement)");
+}
+
 TEST(CheckRecording, RealTimeEndsOnceNobodyIsLeftToStepIt) {
   StepAssembler a({100, true, 2});
   Peers p = peers(PeerRunState::kDone, "realtime");

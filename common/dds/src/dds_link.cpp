@@ -18,7 +18,7 @@ DdsLink::DdsLink(Role role, const NodeConfig& opts, NodeSync& sync, spdlog::logg
   cfg.security_role = security_role(role);
   participant_ = std::make_unique<Participant>(cfg);
   log_.info("DDS participant '{}' on domain {}; QoS: {}", cfg.name, cfg.domain, participant_->qos_origin());
-  session_ = std::make_unique<Session>(*participant_, role, sync_.mu, sync_.cv, log_);
+  session_ = std::make_unique<Session>(*participant_, role, sync_.mu, sync_.cv, log_, opts.lease_s);
   session_->set_identity(opts.scenario_hash, opts.mode, controller);
 }
 

@@ -39,8 +39,9 @@ const char* to_string(Mode m) { return m == Mode::kLockstep ? "lockstep" : "real
 
 // ---------------------------------------------------------------------------------------------------------
 
-Session::Session(Participant& p, Role self, std::mutex& mu, std::condition_variable& cv, spdlog::logger& log)
-    : p_(p), self_(self), mu_(mu), cv_(cv), log_(log) {
+Session::Session(Participant& p, Role self, std::mutex& mu, std::condition_variable& cv, spdlog::logger& log,
+                 double left_grace_s)
+    : p_(p), self_(self), mu_(mu), cv_(cv), log_(log), left_grace_s_(left_grace_s) {
   out_.role(static_cast<msg::RunRole>(self));
   out_.ok(true);
   own_guid_ = p.guid_prefix();
@@ -188,6 +189,7 @@ void Session::on_sample(const msg::RunControl& m, Role topic_role, const std::st
         // A (re)started participant of this role: from now on it is the one whose loss counts.
         peer.discovered = true;
         peer.lost = false;
+        peer.left = false;
         peer.lost_detail.clear();
       }
       peer.guid = writer_guid;
@@ -231,6 +233,7 @@ void Session::accept_locked(Role r, const std::string& guid) {
   if (p.proven && p.guid != guid) return;  // another participant with that name: its run control decides
   p.discovered = true;
   p.lost = false;
+  p.left = false;
   p.guid = guid;
 }
 
@@ -262,7 +265,8 @@ void Session::on_peer(const std::string& name, const std::string& guid, PeerEven
     return;
   }
   const auto role = role_from_name(name);
-  if (role && *role == self_ && e == PeerEvent::kLost) {  // another participant of this role went away
+  const bool gone = e == PeerEvent::kLost || e == PeerEvent::kLeft;
+  if (role && *role == self_ && gone) {  // another participant of this role went away
     {
       std::lock_guard<std::mutex> lk(mu_);
       same_role_.erase(guid);
@@ -283,12 +287,14 @@ void Session::on_peer(const std::string& name, const std::string& guid, PeerEven
     } else if (p.discovered && p.guid == guid) {
       p.lost = true;
       p.lost_detail = detail;
+      p.left = e == PeerEvent::kLeft;
+      p.lost_at = std::chrono::steady_clock::now();
     } else {
       pending_.erase(guid);
       counted = false;  // not the participant we accepted under this name (an intruder, a stale one)
     }
   }
-  if (e == PeerEvent::kLost) {
+  if (gone) {
     if (!counted) log_.info("participant '{}' ({}) that was never accepted left: {}", name, guid, detail);
     else if (ending_.load()) log_.info("peer {} gone: {}", name, detail);  // the run is over: expected
     else log_.warn("peer {} lost: {}", name, detail);
@@ -297,9 +303,21 @@ void Session::on_peer(const std::string& name, const std::string& guid, PeerEven
 }
 
 std::string Session::lost_peer(const std::vector<Role>& roles) const {
+  // A peer that left ended on purpose, usually because it lost another: the cause first.
   for (Role r : roles) {
     const auto& p = peers_[static_cast<int>(r)];
-    if (p.lost) return std::string(participant_name(r)) + ": " + p.lost_detail;
+    if (p.lost && !p.left) return std::string(participant_name(r)) + ": " + p.lost_detail;
+  }
+  for (Role r : roles) {
+    const auto& p = peers_[static_cast<int>(r)];
+    if (p.lost && p.in_state(msg::RUN_ABORT))
+      return std::string(participant_name(r)) + " stopped: " + p.last->message().to_string();
+  }
+  const auto now = std::chrono::steady_clock::now();
+  for (Role r : roles) {
+    const auto& p = peers_[static_cast<int>(r)];
+    if (p.lost && std::chrono::duration<double>(now - p.lost_at).count() >= left_grace_s_)
+      return std::string(participant_name(r)) + ": " + p.lost_detail;
   }
   return "";
 }
@@ -400,7 +418,11 @@ void finish_run(Session& session, NodeSync& sync, std::unique_lock<std::mutex>& 
   auto every = std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(resend_interval_s));
   auto next_resend = clock::now() + every;
   for (;;) {
-    if (session.stop() || gs.lost || sync.interrupted.load()) break;
+    if (session.stop() || sync.interrupted.load()) break;
+    if (gs.lost) {
+      log.warn("the ground station is gone ({}); leaving", gs.lost_detail);
+      break;
+    }
     const auto now = clock::now();
     if (now >= give_up) {
       if (linger_s > 0) log.warn("no stop from the ground station within {} s; leaving", linger_s);

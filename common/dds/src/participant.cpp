@@ -25,7 +25,7 @@ class Participant::Listener : public fdds::DomainParticipantListener {
     const std::string guid = g.str();
     switch (info.status) {
       case Status::DISCOVERED_PARTICIPANT: cb_(name, guid, PeerEvent::kDiscovered, "discovered"); break;
-      case Status::REMOVED_PARTICIPANT: cb_(name, guid, PeerEvent::kLost, "left the domain"); break;
+      case Status::REMOVED_PARTICIPANT: cb_(name, guid, PeerEvent::kLeft, "left the domain"); break;
       case Status::DROPPED_PARTICIPANT: cb_(name, guid, PeerEvent::kLost, "lease expired (no announcement)"); break;
       default: break;
     }

@@ -37,6 +37,8 @@ struct PeerView {
   bool lost{false};          ///< the participant accepted under its role is gone
   std::string lost_detail;   ///< how ("lease expired")
   std::optional<PeerAnnouncement> last;  ///< absent: it has not announced itself
+  bool left{false};          ///< lost by leaving (it ended, after its final report), not by its lease expiring
+  double lost_for_s{0.0};    ///< since the loss was seen
   bool announced() const { return last.has_value(); }
   bool in_state(PeerRunState s) const { return last && last->state == s; }
 };
@@ -123,6 +125,8 @@ struct RecordingObservation {
   Peers peers;
   double since_progress_s{0.0};  ///< since the last record was written (or the recording began)
   double peer_timeout_s{2.0};    ///< the peers' stall timeout: the station's own backstop is 1 s more
+  /// How long a peer that left without a report waits behind a possible cause (the participants' lease).
+  double left_grace_s{1.0};
 };
 
 struct RecordingVerdict {
@@ -132,7 +136,9 @@ struct RecordingVerdict {
 };
 
 /// Whether the recording ends, in this order: the operator's stop; an interruption; a peer that aborted
-/// ("tandem-cable-sim stopped: ..."); lockstep, a lost peer ("lost tandem-tool-uav: lease expired"); real time,
+/// ("tandem-cable-sim stopped: ..."); lockstep, a lost peer ("lost tandem-tool-uav: lease expired"), one whose
+/// lease expired first, one that left (it ended: its report, or the lease expiry of the peer it lost, may still
+/// be on the way) only left_grace_s after it left; real time,
 /// nobody left to step the run (a lost peer alone only raises its streams' alarms); no record for
 /// peer_timeout_s + 1 s ("no progress for ... s at step K: missing ...").
 RecordingVerdict check_recording(const StepAssembler& assembly, std::int64_t steps, const RecordingObservation& obs);

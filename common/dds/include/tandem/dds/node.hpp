@@ -52,6 +52,9 @@ struct PeerState {
   bool proven{false};  ///< guid comes from the run-control topic (not only from a name)
   bool lost{false};
   std::string lost_detail;
+  /// Lost by leaving (it deleted its participant, after its final report) rather than by its lease expiring.
+  bool left{false};
+  std::chrono::steady_clock::time_point lost_at{};  ///< when the loss was seen
   std::optional<msg::RunControl> last;  ///< latest RunControl sample from it
   bool announced() const { return last.has_value(); }
   bool in_state(msg::RunState s) const { return last && last->state() == s; }
@@ -62,7 +65,10 @@ struct PeerState {
 /// single wait sees samples, run control and peer loss. Callbacks run on DDS threads and only record.
 class Session {
  public:
-  Session(Participant& p, Role self, std::mutex& mu, std::condition_variable& cv, spdlog::logger& log);
+  /// left_grace_s: how long a peer that left without a report waits behind a possible cause (lost_peer(); the
+  /// participants' lease).
+  Session(Participant& p, Role self, std::mutex& mu, std::condition_variable& cv, spdlog::logger& log,
+          double left_grace_s = 1.0);
   ~Session();
   Session(const Session&) = delete;
   Session& operator=(const Session&) = delete;
@@ -78,7 +84,10 @@ class Session {
 
   // Guarded by the node's mutex:
   const PeerState& peer(Role r) const { return peers_[static_cast<int>(r)]; }
-  /// "tandem-base-uav: lease expired (no announcement)" for the first of `roles` that was lost, else "".
+  /// Why the run has lost one of `roles`, "" while none is lost, in the order of cause: a peer whose lease
+  /// expired ("tandem-base-uav: lease expired (no announcement)"); a peer that left after its RUN_ABORT
+  /// ("tandem-cable-sim stopped: <its reason>"); a peer that left without one, once left_grace_s have passed
+  /// since (a peer ends when it loses another: that one's lease expiry, or the report, may still be on the way).
   std::string lost_peer(const std::vector<Role>& roles) const;
   /// The ground station's RUN_START or RUN_STOP once seen (first one wins).
   const std::optional<msg::RunControl>& start() const { return start_; }
@@ -111,6 +120,7 @@ class Session {
   Role self_;
   std::mutex& mu_;
   std::condition_variable& cv_;
+  double left_grace_s_;
   spdlog::logger& log_;
   PeerState peers_[4];
   std::optional<msg::RunControl> start_, stop_;

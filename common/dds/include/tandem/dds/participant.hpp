@@ -48,7 +48,8 @@ inline constexpr const char* kBaseTelemetry3Topic = "tandem/base_telemetry3";
 /// Base of the per-role run-control topics: "tandem/run_control/<role>" (role as in security_role()).
 inline constexpr const char* kRunControlTopicBase = "tandem/run_control";
 
-enum class PeerEvent { kDiscovered, kLost, kAuthorized, kUnauthorized };
+/// kLost: its lease expired (it crashed, or its network is gone); kLeft: it deleted its participant (it ended).
+enum class PeerEvent { kDiscovered, kLost, kLeft, kAuthorized, kUnauthorized };
 /// Called on a Fast DDS thread with the remote participant's name and GUID prefix. kAuthorized / kUnauthorized:
 /// DDS-Security's authentication outcome (name empty: DDS reports only the GUID there).
 using PeerCallback =
