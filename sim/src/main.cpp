@@ -125,7 +125,7 @@ int main(int argc, char** argv) {
         r = timed(rec, [&] {
           return sim::run_in_process3d(scenario, kind, [&](const core::StepRecord3& s) {
             rec.record(s);
-            if (s.step % every == 0 || s.step + 1 == scenario.steps()) cable_snapshots.push_back(s.nodes_m);
+            if (s.step % every == 0 || s.step + 1 == scenario.steps()) cable_snapshots.push_back(s.cable.nodes_m);
           });
         });
         const auto counts = [](const io::SaturationCounts& sat) {

@@ -114,6 +114,7 @@ TEST(Convert3d, TelemetryRoundTripIsBitExact) {
   in.actuation.saturation.torque = true;
   in.sigma_true_mps2 = core::Vec3(0.1, 0.2, 0.3);
   in.sigma_hat_mps2 = core::Vec3(-0.1, 1.0 / 9.0, 0.0);
+  in.velocity_error_hat_mps = core::Vec3(1.0 / 7.0, -0.0, 2e-300);
   in.catenary_tension_n = core::Vec3(-9.6, 0.0, 8.9);
   in.catenary_status = core::CatenaryStatus::kTaut;
   tandem::msg::ToolTelemetry3 m;
@@ -130,6 +131,7 @@ TEST(Convert3d, TelemetryRoundTripIsBitExact) {
   EXPECT_TRUE(out.actuation.saturation.torque);
   EXPECT_TRUE(same_bits(out.sigma_true_mps2, in.sigma_true_mps2));
   EXPECT_TRUE(same_bits(out.sigma_hat_mps2, in.sigma_hat_mps2));
+  EXPECT_TRUE(same_bits(out.velocity_error_hat_mps, in.velocity_error_hat_mps));
   EXPECT_TRUE(same_bits(out.catenary_tension_n, in.catenary_tension_n));
   EXPECT_EQ(out.catenary_status, core::CatenaryStatus::kTaut);
 

@@ -306,10 +306,10 @@ TEST(Sim3d, UndisturbedDynamicBaseHoldsItsHoverEquilibrium) {
     bool saturated = false;
     const sim::RunResult r = sim::run_in_process3d(scenario, kind, [&](const core::StepRecord3& s) {
       if (s.step == 0)
-        df = s.force_on_base_n - core::solve_catenary(s.base.p_m, s.tool.p_m, p.catenary()).force_on_base_n;
+        df = s.cable.force_on_base_n - core::solve_catenary(s.base.p_m, s.tool.p_m, p.catenary()).force_on_base_n;
       worst = std::max(worst, (s.base.p_m - p.hover_position_m).norm());
       worst_tool = std::max(worst_tool, (s.tool.p_m - p.initial_tool_position_m).norm());
-      saturated = saturated || s.base_saturation.any() || s.base_control.tilt_clamped;
+      saturated = saturated || s.base_telemetry.actuation.saturation.any() || s.base_telemetry.actuation.tilt_clamped;
       last = s.base.p_m - p.hover_position_m;
       last_v = s.base.v_mps;
     });

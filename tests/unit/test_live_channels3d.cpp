@@ -22,31 +22,35 @@ core::Mat3 rotation(double angle_rad, const core::Vec3& axis) {
   return Eigen::AngleAxisd(angle_rad, axis.normalized()).toRotationMatrix();
 }
 
+// The attitudes of full_record()'s vehicles, R_WB.
+core::Mat3 tool_rotation() { return rotation(0.4, {0.3, -0.5, 1.0}); }
+core::Mat3 base_rotation() { return rotation(-0.1, {1.0, 0.0, 0.0}); }
+
 core::StepRecord3 full_record() {
   core::StepRecord3 r;
   r.step = 2345;
   r.t_s = 2.345;
   r.tool.p_m = {6.1, 0.7, 1.0 / 3.0};
   r.tool.v_mps = {0.2, -0.1, 1e-17};
-  r.tool.r_wb = rotation(0.4, {0.3, -0.5, 1.0});
+  r.tool.q_wb = core::quaternion_of(tool_rotation());
   r.tool.omega_radps = {0.01, -0.02, 0.03};
   r.base.p_m = {0.1, -0.05, 0.02};
   r.base.v_mps = {0.3, 0.0, -2.5e-300};
-  r.base.r_wb = rotation(-0.1, {1.0, 0.0, 0.0});
+  r.base.q_wb = core::quaternion_of(base_rotation());
   r.base.omega_radps = {-0.5, 0.0, 0.25};
-  r.p_desired_m = {6.0, 0.75, 0.5};
-  r.yaw_reference_rad = 0.125;
-  r.control.thrust_n = 21.5;
-  r.control.torque_nm = {0.1, -0.2, 1.0 / 7.0};
-  r.control.sigma_hat_mps2 = {0.11, 0.19, -0.3};
-  r.control.velocity_error_hat_mps = {0.01, 0.02, 0.03};
-  r.control.tilt_clamped = true;
-  r.saturation.torque = true;
-  r.sigma_true_mps2 = {0.1, 0.2, -0.31};
-  r.catenary_tension_n = {1.5, 2.5, -3.5};
-  r.force_on_base_n = {3.0, 0.0, -4.0};
-  r.force_on_tool_n = {-3.0, 0.5, 1.0 / 9.0};
-  r.nodes_m = {{0.1, -0.05, 0.02}, {3.0, 0.3, -1.0}, {6.1, 0.7, 1.0 / 3.0}};
+  r.telemetry.p_desired_m = {6.0, 0.75, 0.5};
+  r.telemetry.yaw_reference_rad = 0.125;
+  r.telemetry.actuation.thrust_n = 21.5;
+  r.telemetry.actuation.torque_nm = {0.1, -0.2, 1.0 / 7.0};
+  r.telemetry.sigma_hat_mps2 = {0.11, 0.19, -0.3};
+  r.telemetry.velocity_error_hat_mps = {0.01, 0.02, 0.03};
+  r.telemetry.actuation.tilt_clamped = true;
+  r.telemetry.actuation.saturation.torque = true;
+  r.telemetry.sigma_true_mps2 = {0.1, 0.2, -0.31};
+  r.telemetry.catenary_tension_n = {1.5, 2.5, -3.5};
+  r.cable.force_on_base_n = {3.0, 0.0, -4.0};
+  r.cable.force_on_tool_n = {-3.0, 0.5, 1.0 / 9.0};
+  r.cable.nodes_m = {{0.1, -0.05, 0.02}, {3.0, 0.3, -1.0}, {6.1, 0.7, 1.0 / 3.0}};
   return r;
 }
 
@@ -101,7 +105,7 @@ TEST(LiveChannels3d, ValuesReadBackExactly) {
   EXPECT_EQ(num(tool["omega_radps"]["z"]), 0.03);
   EXPECT_EQ(num(tool["p_desired_m"]["y"]), 0.75);
   EXPECT_EQ(num(tool["yaw_reference_rad"]), 0.125);
-  const core::Vec3 e = r.p_desired_m - r.tool.p_m;
+  const core::Vec3 e = r.telemetry.p_desired_m - r.tool.p_m;
   EXPECT_EQ(num(tel["error_m"]["z"]), e.z());
   EXPECT_EQ(num(tel["error_norm_m"]), e.norm());
   EXPECT_EQ(num(tel["thrust_n"]), 21.5);
@@ -128,7 +132,7 @@ TEST(LiveChannels3d, TheAttitudeIsTheUnitQuaternionOfRwbWithWNonNegative) {
   core::StepRecord3 r = full_record();
   for (const double angle : {0.0, 0.4, 2.5, 3.1, -2.0}) {
     const core::Vec3 n = core::Vec3(0.3, -0.5, 1.0).normalized();
-    r.tool.r_wb = rotation(angle, n);
+    r.tool.q_wb = core::quaternion_of(rotation(angle, n));
     const json a = encode(r)[0]["attitude"];
     const double s = angle < 0 ? -1.0 : 1.0;  // w >= 0: the quaternion of -|a| about n is that of |a| about -n
     EXPECT_NEAR(num(a["w"]), std::cos(std::abs(angle) / 2), 1e-15) << angle;
@@ -145,6 +149,7 @@ TEST(LiveScene3d, BodiesAndFramesTurnAsRwbTurnsTheBodyAxes) {
   const json& scene = m[4];
   for (const auto& [body, state, frame, topic] :
        {std::tuple{0, &r.base, &m[5], "base"}, std::tuple{1, &r.tool, &m[6], "tool"}}) {
+    const core::Mat3 r_wb = body == 0 ? base_rotation() : tool_rotation();
     const json& pose = scene["entities"][body]["cubes"][0]["pose"];
     EXPECT_EQ(scene["entities"][body]["id"], topic);
     const live::Vec3d p = vec(pose["position"]), t = vec((*frame)["translation"]);
@@ -171,9 +176,9 @@ TEST(LiveScene3d, BodiesAndFramesTurnAsRwbTurnsTheBodyAxes) {
     for (int axis = 0; axis < 3; ++axis) {
       const core::Vec3 e = core::Vec3::Unit(axis);
       const live::Vec3d turned = test_support::rotate(q, {e.x(), e.y(), e.z()});
-      EXPECT_NEAR(turned.x, state->r_wb(0, axis), 1e-15) << topic << axis;
-      EXPECT_NEAR(turned.y, state->r_wb(1, axis), 1e-15) << topic << axis;
-      EXPECT_NEAR(turned.z, state->r_wb(2, axis), 1e-15) << topic << axis;
+      EXPECT_NEAR(turned.x, r_wb(0, axis), 1e-15) << topic << axis;
+      EXPECT_NEAR(turned.y, r_wb(1, axis), 1e-15) << topic << axis;
+      EXPECT_NEAR(turned.z, r_wb(2, axis), 1e-15) << topic << axis;
     }
   }
   EXPECT_EQ(m[5]["timestamp"]["sec"], 2);
@@ -189,12 +194,12 @@ TEST(LiveScene3d, CableDesiredPointAndPathInTheRunsOwnAxes) {
   EXPECT_EQ(ids, (std::vector<std::string>{"base", "tool", "cable", "desired", "desired_path"}));
   const json& cable = scene["entities"][2]["lines"][0];
   EXPECT_EQ(cable["type"], 0);  // LINE_STRIP
-  ASSERT_EQ(cable["points"].size(), r.nodes_m.size());
-  for (std::size_t i = 0; i < r.nodes_m.size(); ++i) {
+  ASSERT_EQ(cable["points"].size(), r.cable.nodes_m.size());
+  for (std::size_t i = 0; i < r.cable.nodes_m.size(); ++i) {
     const live::Vec3d p = vec(cable["points"][i]);
-    EXPECT_EQ(p.x, r.nodes_m[i].x());
-    EXPECT_EQ(p.y, r.nodes_m[i].y());
-    EXPECT_EQ(p.z, r.nodes_m[i].z());
+    EXPECT_EQ(p.x, r.cable.nodes_m[i].x());
+    EXPECT_EQ(p.y, r.cable.nodes_m[i].y());
+    EXPECT_EQ(p.z, r.cable.nodes_m[i].z());
   }
   const live::Vec3d d = vec(scene["entities"][3]["spheres"][0]["pose"]["position"]);
   EXPECT_EQ(d.y, 0.75);

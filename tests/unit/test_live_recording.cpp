@@ -96,7 +96,7 @@ TEST(LiveRecording, ASpaceRunRecorderWritesRunMcapOnThe3dChannels) {
       core::StepRecord3 r;
       r.step = k;
       r.t_s = 0.001 * k;
-      r.nodes_m = {{0.0, 0.0, 0.0}, {2.5, 0.5, -1.0}, {5.0, 1.0, 0.0}};
+      r.cable.nodes_m = {{0.0, 0.0, 0.0}, {2.5, 0.5, -1.0}, {5.0, 1.0, 0.0}};
       rec.record(r);
     }
     rec.close();

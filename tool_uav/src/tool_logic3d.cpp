@@ -58,6 +58,7 @@ core::ToolTelemetry3 ToolUav3dLogic::advance(const core::Vec3& base_position_m, 
   tel.actuation.torque_nm = last_.torque_nm;
   tel.actuation.tilt_clamped = last_.tilt_clamped;
   tel.sigma_hat_mps2 = last_.sigma_hat_mps2;
+  tel.velocity_error_hat_mps = last_.velocity_error_hat_mps;
   // sigma: the believed model's acceleration for this thrust and attitude minus the plant's, under the true
   // cable force (docs/MODEL.md, "Model error", in 3-D).
   const core::Vec3 thrust_w = last_.thrust_n * (state_.r_wb * core::Vec3::UnitZ());

@@ -258,6 +258,7 @@ void to_msg(const core::ToolTelemetry3& in, msg::ToolTelemetry3& out) {
   out.actuation(actuation(in.actuation));
   out.sigma_true_mps2(v(in.sigma_true_mps2));
   out.sigma_hat_mps2(v(in.sigma_hat_mps2));
+  out.velocity_error_hat_mps(v(in.velocity_error_hat_mps));
   out.catenary_tension_n(v(in.catenary_tension_n));
   out.catenary_status(static_cast<msg::CatenaryStatusCode>(in.catenary_status));
 }
@@ -271,6 +272,7 @@ core::ToolTelemetry3 from_msg(const msg::ToolTelemetry3& in) {
   t.actuation = actuation(in.actuation());
   t.sigma_true_mps2 = v(in.sigma_true_mps2());
   t.sigma_hat_mps2 = v(in.sigma_hat_mps2());
+  t.velocity_error_hat_mps = v(in.velocity_error_hat_mps());
   t.catenary_tension_n = v(in.catenary_tension_n());
   t.catenary_status = catenary_status(in.catenary_status());
   return t;

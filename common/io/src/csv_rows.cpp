@@ -132,36 +132,40 @@ std::string base_header3(bool dynamic) { return base_header_of("xyz", dynamic ? 
 std::string cable_header3(int segments) { return cable_header_of(segments, "xyz"); }
 
 void tool_row3(std::string& b, const core::StepRecord3& r) {
-  const core::Vec3 e = r.p_desired_m - r.tool.p_m;
-  const core::Mat3& R = r.tool.r_wb;
-  const Eigen::Quaterniond q = core::quaternion_of(R);
-  // Z-Y-X (yaw, pitch, roll) angles of R_WB.
+  const core::VehicleSample3& x = r.tool;
+  const core::ToolTelemetry3& tl = r.telemetry;
+  const core::Actuation3& u = tl.actuation;
+  const core::Vec3 e = tl.p_desired_m - x.p_m;
+  const Eigen::Quaterniond& q = x.q_wb;
+  // Z-Y-X (yaw, pitch, roll) angles of R_WB, from the quaternion the tool's sample carries.
+  const core::Mat3 R = q.toRotationMatrix();
   const double roll = std::atan2(R(2, 1), R(2, 2));
   const double pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
   const double yaw = std::atan2(R(1, 0), R(0, 0));
-  begin_row(b, r.step, r.t_s, r.p_desired_m, r.tool.p_m, e, e.norm(), q.w(), q.x(), q.y(), q.z(), roll, pitch, yaw,
-            r.yaw_reference_rad, r.control.thrust_n, r.control.torque_nm, r.sigma_true_mps2, r.control.sigma_hat_mps2,
-            r.catenary_tension_n, r.force_on_tool_n, r.base.p_m, flag(r.saturation.thrust),
-            flag(r.saturation.torque), flag(r.control.tilt_clamped), core::to_string(r.catenary_status));
+  begin_row(b, r.step, r.t_s, tl.p_desired_m, x.p_m, e, e.norm(), q.w(), q.x(), q.y(), q.z(), roll, pitch, yaw,
+            tl.yaw_reference_rad, u.thrust_n, u.torque_nm, tl.sigma_true_mps2, tl.sigma_hat_mps2,
+            tl.catenary_tension_n, r.cable.force_on_tool_n, r.base.p_m, flag(u.saturation.thrust),
+            flag(u.saturation.torque), flag(u.tilt_clamped), core::to_string(tl.catenary_status));
   end_row(b);
 }
 
 void base_row3(std::string& b, const core::StepRecord3& r, bool dynamic) {
+  const core::VehicleSample3& x = r.base;
   if (dynamic) {
-    const Eigen::Quaterniond q = core::quaternion_of(r.base.r_wb);
-    const core::ControlOutput3& u = r.base_control;
-    begin_row(b, r.step, r.t_s, r.base.p_m, r.base.v_mps, q.w(), q.x(), q.y(), q.z(), r.base.omega_radps, u.thrust_n,
-              u.torque_nm, flag(r.base_saturation.thrust), flag(r.base_saturation.torque), flag(u.tilt_clamped),
-              r.force_on_base_n);
+    const Eigen::Quaterniond& q = x.q_wb;
+    const core::Actuation3& u = r.base_telemetry.actuation;
+    begin_row(b, r.step, r.t_s, x.p_m, x.v_mps, q.w(), q.x(), q.y(), q.z(), x.omega_radps, u.thrust_n, u.torque_nm,
+              flag(u.saturation.thrust), flag(u.saturation.torque), flag(u.tilt_clamped), r.cable.force_on_base_n);
   } else {
-    begin_row(b, r.step, r.t_s, r.base.p_m, r.base.v_mps, r.force_on_base_n);
+    begin_row(b, r.step, r.t_s, x.p_m, x.v_mps, r.cable.force_on_base_n);
   }
   end_row(b);
 }
 
 void cable_row3(std::string& b, const core::StepRecord3& r, int segments) {
-  begin_row(b, r.step, r.t_s, r.force_on_base_n, r.force_on_tool_n, core::to_string(r.cable_status));
-  put_nodes(b, r.nodes_m, segments);
+  const core::CableSample3& c = r.cable;
+  begin_row(b, r.step, r.t_s, c.force_on_base_n, c.force_on_tool_n, core::to_string(c.status));
+  put_nodes(b, c.nodes_m, segments);
   end_row(b);
 }
 

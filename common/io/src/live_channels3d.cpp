@@ -2,22 +2,20 @@
 // and frames (live_scene.cpp), and the desired path.
 #include "live_json.hpp"
 #include "live_scene.hpp"
-#include "tandem/core/attitude.hpp"
 
 namespace tandem::io::live {
 
 namespace {
 
-/// The attitude as tool.csv writes it: {w, x, y, z} of core::quaternion_of(r_wb).
-void attitude(detail::Json& j, const core::Mat3& r_wb) {
-  const Eigen::Quaterniond q = core::quaternion_of(r_wb);
+/// The attitude as tool.csv writes it: {w, x, y, z} of the sample's quaternion.
+void attitude(detail::Json& j, const Eigen::Quaterniond& q) {
   j.key("attitude").begin().field("w", q.w()).field("x", q.x()).field("y", q.y()).field("z", q.z()).end();
 }
 
 /// step, t_s and the state of a body: the members ToolState3 and BaseState3 share, in their order.
-void body_state(detail::Json& j, const core::StepRecord3& r, const core::RigidBodyState& b) {
+void body_state(detail::Json& j, const core::StepRecord3& r, const core::VehicleSample3& b) {
   j.field("step", r.step).field("t_s", r.t_s).field("p_m", b.p_m).field("v_mps", b.v_mps);
-  attitude(j, b.r_wb);
+  attitude(j, b.q_wb);
   j.field("omega_radps", b.omega_radps);
 }
 
@@ -26,21 +24,22 @@ std::string tool_state_json(const core::StepRecord3& r) {
   detail::Json j(out);
   j.begin();
   body_state(j, r, r.tool);
-  j.field("p_desired_m", r.p_desired_m).field("yaw_reference_rad", r.yaw_reference_rad).end();
+  j.field("p_desired_m", r.telemetry.p_desired_m).field("yaw_reference_rad", r.telemetry.yaw_reference_rad).end();
   return out;
 }
 
 std::string tool_telemetry_json(const core::StepRecord3& r) {
-  const core::Vec3 e = r.p_desired_m - r.tool.p_m;  // as tool.csv computes it: the same doubles
-  const core::ControlOutput3& u = r.control;
+  const core::ToolTelemetry3& tl = r.telemetry;
+  const core::Actuation3& u = tl.actuation;
+  const core::Vec3 e = tl.p_desired_m - r.tool.p_m;  // as tool.csv computes it: the same doubles
   std::string out;
   detail::Json j(out);
   j.begin().field("step", r.step).field("t_s", r.t_s).field("error_m", e).field("error_norm_m", e.norm());
   j.field("thrust_n", u.thrust_n).field("torque_nm", u.torque_nm);
-  j.field("sigma_true_mps2", r.sigma_true_mps2).field("sigma_hat_mps2", u.sigma_hat_mps2);
-  j.field("velocity_error_hat_mps", u.velocity_error_hat_mps).field("catenary_tension_n", r.catenary_tension_n);
-  j.field("catenary_status", core::to_string(r.catenary_status)).field("thrust_saturated", r.saturation.thrust);
-  j.field("torque_saturated", r.saturation.torque).field("tilt_clamped", u.tilt_clamped).end();
+  j.field("sigma_true_mps2", tl.sigma_true_mps2).field("sigma_hat_mps2", tl.sigma_hat_mps2);
+  j.field("velocity_error_hat_mps", tl.velocity_error_hat_mps).field("catenary_tension_n", tl.catenary_tension_n);
+  j.field("catenary_status", core::to_string(tl.catenary_status)).field("thrust_saturated", u.saturation.thrust);
+  j.field("torque_saturated", u.saturation.torque).field("tilt_clamped", u.tilt_clamped).end();
   return out;
 }
 
@@ -67,8 +66,8 @@ void encode_step(const core::StepRecord3& r, std::vector<Message>& out, const Pa
   out.push_back({kToolTelemetry, t_ns, tool_telemetry_json(r)});
   out.push_back({kBaseState, t_ns, base_state_json(r)});
   out.push_back({kCable, t_ns,
-                  detail::cable_json(r.step, r.t_s, r.force_on_base_n, r.force_on_tool_n,
-                                     core::to_string(r.cable_status), r.nodes_m)});
+                  detail::cable_json(r.step, r.t_s, r.cable.force_on_base_n, r.cable.force_on_tool_n,
+                                     core::to_string(r.cable.status), r.cable.nodes_m)});
   out.push_back({kScene, t_ns, detail::scene_json(r, desired_path, t_ns)});
   out.push_back({kBaseFrame, t_ns, detail::frame_json(r.base, "base", t_ns)});
   out.push_back({kToolFrame, t_ns, detail::frame_json(r.tool, "tool", t_ns)});

@@ -19,10 +19,7 @@ Quat scene_rotation(double beta_rad) {
 
 namespace detail {
 
-Quat scene_attitude(const core::Mat3& r_wb) {
-  const Eigen::Quaterniond q = core::quaternion_of(r_wb);
-  return {q.x(), q.y(), q.z(), q.w()};
-}
+Quat scene_attitude(const Eigen::Quaterniond& q_wb) { return {q_wb.x(), q_wb.y(), q_wb.z(), q_wb.w()}; }
 
 namespace {
 
@@ -36,7 +33,7 @@ struct Pose {
   Quat q;
 };
 Pose pose_of(const core::VehicleSample& v) { return {scene_point(v.p_m), scene_rotation(v.beta_rad)}; }
-Pose pose_of(const core::RigidBodyState& v) { return {scene_of(v.p_m), scene_attitude(v.r_wb)}; }
+Pose pose_of(const core::VehicleSample3& v) { return {scene_of(v.p_m), scene_attitude(v.q_wb)}; }
 
 // Drawing sizes, m: the paper gives masses and inertias, not shapes; a box this size reads well beside a 10 m cable.
 constexpr double kBodyWidthM = 0.6;
@@ -209,10 +206,10 @@ std::string frame_json(const core::VehicleSample& v, const char* child, std::uin
 
 std::string scene_json(const core::StepRecord3& r, const Path3* desired_path, std::uint64_t t_ns) {
   const Pose base = pose_of(r.base), tool = pose_of(r.tool);
-  return scene<core::Vec3>({&base, &tool, &r.nodes_m, &r.p_desired_m, desired_path}, t_ns);
+  return scene<core::Vec3>({&base, &tool, &r.cable.nodes_m, &r.telemetry.p_desired_m, desired_path}, t_ns);
 }
 
-std::string frame_json(const core::RigidBodyState& v, const char* child, std::uint64_t t_ns) {
+std::string frame_json(const core::VehicleSample3& v, const char* child, std::uint64_t t_ns) {
   return frame(pose_of(v), child, t_ns);
 }
 

@@ -31,8 +31,8 @@ std::string frame_json(const core::VehicleSample& v, const char* child, std::uin
 
 /// The same for a step of a dimension: 3 run, in its own x, y, z, the bodies turned by their attitudes.
 std::string scene_json(const core::StepRecord3& r, const Path3* desired_path, std::uint64_t t_ns);
-std::string frame_json(const core::RigidBodyState& v, const char* child, std::uint64_t t_ns);
-/// The scene's quaternion of an attitude R_WB: core::quaternion_of(r_wb), (x, y, z, w).
-Quat scene_attitude(const core::Mat3& r_wb);
+std::string frame_json(const core::VehicleSample3& v, const char* child, std::uint64_t t_ns);
+/// The scene's quaternion of an attitude q_WB (a VehicleSample3's), (x, y, z, w).
+Quat scene_attitude(const Eigen::Quaterniond& q_wb);
 
 }  // namespace tandem::io::live::detail

@@ -18,10 +18,10 @@ void MetricsAccumulator::add(const core::VehicleSample& tool, const core::ToolTe
 }
 
 void MetricsAccumulator::add(const core::StepRecord3& r) {
-  const double e = (r.p_desired_m - r.tool.p_m).norm();
+  const double e = (r.telemetry.p_desired_m - r.tool.p_m).norm();
   add_error(r.t_s, e,
-            std::isfinite(e) && r.control.sigma_hat_mps2.allFinite() && std::isfinite(r.control.thrust_n) &&
-                r.force_on_tool_n.allFinite() && r.base.p_m.allFinite());
+            std::isfinite(e) && r.telemetry.sigma_hat_mps2.allFinite() && std::isfinite(r.telemetry.actuation.thrust_n) &&
+                r.cable.force_on_tool_n.allFinite() && r.base.p_m.allFinite());
 }
 
 void MetricsAccumulator::add_error(double t_s, double e, bool finite) {

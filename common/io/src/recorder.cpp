@@ -124,9 +124,9 @@ void RunRecorder::close() {
 // ---- dimension: 3 ----
 
 namespace {
-void count(SaturationCounts& c, const core::ActuatorSaturation& sat, const core::ControlOutput3& u) {
-  c.thrust_steps += sat.thrust;
-  c.torque_steps += sat.torque;
+void count(SaturationCounts& c, const core::Actuation3& u) {
+  c.thrust_steps += u.saturation.thrust;
+  c.torque_steps += u.saturation.torque;
   c.tilt_clamped_steps += u.tilt_clamped;
 }
 }  // namespace
@@ -157,8 +157,8 @@ void SpaceRunRecorder::record(const core::StepRecord3& r) {
   cable_.write(buf_);
   mcap_->record(r);
   metrics_.add(r);
-  count(saturation_, r.saturation, r.control);
-  count(base_saturation_, r.base_saturation, r.base_control);
+  count(saturation_, r.telemetry.actuation);
+  count(base_saturation_, r.base_telemetry.actuation);
   if (++since_flush_ >= kFlushEvery) {
     since_flush_ = 0;
     for (OutFile* f : {&tool_, &base_, &cable_}) f->flush();

@@ -16,26 +16,6 @@
 
 namespace tandem::core {
 
-struct StepRecord3 {
-  std::int64_t step{0};
-  double t_s{0.0};
-  RigidBodyState tool{};           ///< at t_s, before the step's control acts
-  RigidBodyState base{};           ///< at t_s
-  ControlOutput3 base_control{};         ///< dynamic base: what its hover law computed at t_s (else zero)
-  ActuatorSaturation base_saturation{};  ///< dynamic base: its bounds clamped thrust or torque over the period
-  Vec3 p_desired_m{Vec3::Zero()};  ///< q1^d(t_s)
-  double yaw_reference_rad{0.0};
-  ControlOutput3 control{};        ///< what the controller computed at t_s
-  ActuatorSaturation saturation{};  ///< the bounds clamped the commanded thrust or torque over the period
-  Vec3 sigma_true_mps2{Vec3::Zero()};     ///< believed minus true acceleration (the residual EHGO estimates)
-  Vec3 catenary_tension_n{Vec3::Zero()};  ///< T^c the controller cancelled
-  CatenaryStatus catenary_status{CatenaryStatus::kOk};
-  Vec3 force_on_tool_n{Vec3::Zero()};
-  Vec3 force_on_base_n{Vec3::Zero()};
-  CableStatus cable_status{CableStatus::kOk};
-  std::vector<Vec3> nodes_m;  ///< N+1 cable nodes after the step (at t_s + period), base first: CableSample3::nodes_m
-};
-
 /// A vehicle's rigid-body state at step k, as its peers receive it (msg::VehicleState3).
 struct VehicleSample3 {
   std::int64_t step{0};
@@ -81,6 +61,7 @@ struct ToolTelemetry3 {
   Actuation3 actuation{};
   Vec3 sigma_true_mps2{Vec3::Zero()};  ///< believed minus true acceleration (the residual EHGO estimates)
   Vec3 sigma_hat_mps2{Vec3::Zero()};   ///< estimate used by the law (0 for SF)
+  Vec3 velocity_error_hat_mps{Vec3::Zero()};  ///< e2 used by the law (true for SF, estimate for EHGO)
   Vec3 catenary_tension_n{Vec3::Zero()};  ///< T^c the controller cancelled
   CatenaryStatus catenary_status{CatenaryStatus::kOk};
 };
@@ -91,5 +72,25 @@ struct BaseTelemetry3 {
   double t_s{0.0};
   Actuation3 actuation{};
 };
+
+/// Everything about step k of a 3-D run, made of what the participants exchange at that step (the msg::*3
+/// topics carry exactly these samples, bit for bit): what the 3-D runner hands its sink and the recorder writes.
+/// tandem-sim and the ground station build it with record_of() from the same samples, so their run folders are
+/// the same bytes.
+struct StepRecord3 {
+  std::int64_t step{0};
+  double t_s{0.0};
+  VehicleSample3 tool{};             ///< at t_s, before the step's control acts
+  VehicleSample3 base{};             ///< at t_s
+  ToolTelemetry3 telemetry{};        ///< what the tool's controller computed at t_s and the bounds that acted
+  BaseTelemetry3 base_telemetry{};   ///< dynamic base: its hover law at t_s (all zero for the kinematic base)
+  CableSample3 cable{};              ///< the forces held over [t_s, t_s + period) and the nodes after the step
+};
+
+/// The record of step k from its samples (all of step k; the cable's nodes move in when it is passed as an
+/// rvalue). A kinematic base's telemetry (dynamic_base false) is recorded as zero whatever it holds. The step and
+/// time are the tool's.
+StepRecord3 record_of(const VehicleSample3& tool, const VehicleSample3& base, CableSample3 cable,
+                      const ToolTelemetry3& telemetry, const BaseTelemetry3& base_telemetry, bool dynamic_base);
 
 }  // namespace tandem::core
