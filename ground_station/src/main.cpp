@@ -9,6 +9,7 @@
 #include "live_options.hpp"
 #include "station_node.hpp"
 #include "tandem/app/process.hpp"
+#include "tandem/io/scenario_yaml.hpp"
 #include "tandem/live/live_server.hpp"
 
 namespace {
@@ -54,6 +55,8 @@ constexpr const char* kUsage =
     "  waypoint X Y DURATION [X Y DURATION ...] | hold\n"
     "  disturb x|y sin AMP FREQ_RADPS PHASE_RAD [START_S] | disturb x|y step AMP [START_S] | disturb x|y off\n"
     "  status | stop | help\n"
+    "dimension: 3 scenarios: lockstep only, without --live-port and --commands; a waypoint, hold or disturb\n"
+    "command is refused (the run continues); status and stop work.\n"
     "real time: started while a run is in progress (this ground station was restarted), it rejoins that run and\n"
     "continues the --out folder its predecessor left (run.json there names the run).\n"
     "exit status: 0 run completed (or stopped by the operator), 1 run failed (real time: also completed with\n"
@@ -95,6 +98,29 @@ std::unique_ptr<tandem::live::LiveServer> start_live_server(const tandem::ground
   }
 }
 
+/// Loads the scenario as app::load_scenario does (logs the defaults used, sets the announced hash), a dimension: 3
+/// one included: the ground station records 3-D runs (lockstep).
+tandem::core::Scenario load_station_scenario(tandem::app::NodeOptions* opts, spdlog::logger& log) {
+  tandem::core::Scenario scenario = tandem::io::load_scenario(opts->scenario_path);
+  if (!scenario.defaults_used.empty())
+    log.info("defaults used for keys the scenario omits: {}", tandem::io::join_keys(scenario.defaults_used));
+  opts->scenario_hash = tandem::io::scenario_hash(scenario);
+  return scenario;
+}
+
+/// What the 3-D path does not do, named by its option ("" when the scenario is planar or nothing is asked).
+std::string check_3d_scope(const tandem::app::NodeOptions& opts, const tandem::ground_station::LiveOptions& live,
+                           const tandem::core::Scenario& scenario) {
+  if (scenario.dimension != 3) return "";
+  const std::string is_3d = opts.scenario_path + " is 3-D (dimension: 3) and ";
+  if (opts.mode != tandem::dds::Mode::kLockstep) return "--mode realtime: " + is_3d + "the distributed 3-D run is lockstep only";
+  if (live.port > 0)
+    return "--live-port: " + is_3d + "the ground station records it without the live server (run.mcap is written)";
+  if (!opts.commands_file.empty())
+    return "--commands: " + is_3d + "the 3-D participants take no operator commands";
+  return "";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -127,9 +153,13 @@ int main(int argc, char** argv) {
   }
   tandem::core::Scenario scenario;
   try {
-    scenario = ta::load_scenario(&*opts, *log);
+    scenario = load_station_scenario(&*opts, *log);
   } catch (const std::exception& e) {
     log->error("{}", e.what());
+    return 2;
+  }
+  if (std::string why = check_3d_scope(*opts, live_opts, scenario); !why.empty()) {
+    log->error("{}", why);
     return 2;
   }
   if (std::string why = gs::check_live_options(&live_opts); !why.empty()) {

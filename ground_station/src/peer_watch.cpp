@@ -96,7 +96,7 @@ bool peers_finished(const Peers& peers) {
   });
 }
 
-RecordingVerdict check_recording(const StepAssembler& assembly, std::int64_t steps, const RecordingObservation& obs) {
+RecordingVerdict check_recording(const StepProgress& assembly, std::int64_t steps, const RecordingObservation& obs) {
   if (obs.stop_requested) return {true, true, ""};
   const std::int64_t next = assembly.next();
   if (obs.interrupted) return {true, false, "interrupted at step " + std::to_string(next)};

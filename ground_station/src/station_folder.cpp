@@ -55,16 +55,19 @@ OpenedFolder open_station_folder(const fs::path& dir, const core::Scenario& scen
       out.refused = true;
       return out;
     }
-    out.recorder = std::make_unique<io::RunRecorder>(dir, scenario);
+    if (scenario.dimension == 3) out.space_recorder = std::make_unique<io::SpaceRunRecorder>(dir, scenario);
+    else out.recorder = std::make_unique<io::RunRecorder>(dir, scenario);
     const nlohmann::json j = {{"run_id", info.run_id}, {"scenario", info.scenario}, {"scenario_hash", info.scenario_hash},
                               {"mode", info.mode}, {"start_time_ns", info.start_time_ns}};
     io::write_file_atomically(run_json, j.dump(2) + "\n");
   } catch (const io::RunFolderRefused& e) {
     out.recorder.reset();
+    out.space_recorder.reset();
     out.error = e.what();
     out.refused = true;
   } catch (const std::exception& e) {
     out.recorder.reset();
+    out.space_recorder.reset();
     out.error = std::string("run folder ") + dir.string() + ": " + e.what();
   }
   return out;
@@ -78,6 +81,21 @@ std::string write_rows(io::RunRecorder& recorder, const std::vector<io::PartialR
       else recorder.record(r);
       if (r.cable && r.cable->status != core::CableStatus::kOk && error.empty())  // as the in-process run: stop there
         error = std::string("cable: ") + core::to_string(r.cable->status) + " at step " + std::to_string(r.cable->step);
+    }
+  } catch (const std::runtime_error& e) {
+    error = e.what();  // a failed write (a full disk): the run stops, the rows written so far stay
+  }
+  return error;
+}
+
+std::string write_rows(io::SpaceRunRecorder& recorder, std::vector<PartialRecord3>&& rows, bool dynamic_base) {
+  std::string error;
+  try {
+    for (PartialRecord3& r : rows) {
+      const core::StepRecord3 rec = record_of(std::move(r), dynamic_base);
+      recorder.record(rec);
+      if (rec.cable.status != core::CableStatus::kOk)  // as run_in_process3d: this step is the last one recorded
+        return std::string("cable: ") + core::to_string(rec.cable.status) + " at step " + std::to_string(rec.step);
     }
   } catch (const std::runtime_error& e) {
     error = e.what();  // a failed write (a full disk): the run stops, the rows written so far stay

@@ -15,11 +15,14 @@ StationNode::StationNode(const app::NodeOptions& opts, const core::Scenario& sce
       sync_(sync),
       log_(log),
       overwrite_(overwrite),
+      space_(scenario.dimension == 3),
       // Real time: a step is recorded once complete, or with what arrived once every stream is 2 x stale-after past it.
       assembly_({scenario.steps(), opts.mode == td::Mode::kRealtime, margin_steps(2.0 * opts.stale_after_s, scenario.control_period_s)}),
+      assembly3_({scenario.steps(), false, 1}),  // lockstep only (main refuses real time for a 3-D scenario)
       alarms_(margin_steps(opts.stale_after_s, scenario.control_period_s)),
       plan_(scenario.tool.initial_position_m) {
   plan_.append(scenario.tool.waypoints, 0.0);  // as the tool's logic loads them
+  progress_ = space_ ? static_cast<StepProgress*>(&assembly3_) : &assembly_;
   limits_ = td::sample_limits(scenario);
   td::ParticipantConfig cfg;
   cfg.name = td::participant_name(td::Role::kGroundStation);
@@ -40,23 +43,46 @@ StationNode::StationNode(const app::NodeOptions& opts, const core::Scenario& sce
       *participant_, td::kDisturbanceCommandTopic, td::command_writer_qos());
   // The recorder reads the step topics RELIABLE: every step reaches the CSV files.
   // One topic per vehicle (security grants are per topic); a sample whose id disagrees with its topic is dropped.
-  vehicle_reader_ = std::make_unique<td::Reader<msg::VehicleStatePubSubType>>(
-      *participant_, td::kVehicleStateBaseTopic, td::step_reader_qos(true),
-      [this](const msg::VehicleState& m) { on_vehicle(m, core::VehicleId::kBase); });
-  tool_vehicle_reader_ = std::make_unique<td::Reader<msg::VehicleStatePubSubType>>(
-      *participant_, td::kVehicleStateToolTopic, td::step_reader_qos(true),
-      [this](const msg::VehicleState& m) { on_vehicle(m, core::VehicleId::kTool); });
-  cable_reader_ = std::make_unique<td::Reader<msg::CableStatePubSubType>>(
-      *participant_, td::kCableStateTopic, td::step_reader_qos(true), [this](const msg::CableState& m) { on_cable(m); });
-  telemetry_reader_ = std::make_unique<td::Reader<msg::ToolTelemetryPubSubType>>(
-      *participant_, td::kToolTelemetryTopic, td::step_reader_qos(true),
-      [this](const msg::ToolTelemetry& m) { on_telemetry(m); });
+  if (space_) {
+    vehicle3_reader_ = std::make_unique<td::Reader<msg::VehicleState3PubSubType>>(
+        *participant_, td::kVehicleState3BaseTopic, td::step_reader_qos(true),
+        [this](const msg::VehicleState3& m) { on_vehicle3(m, core::VehicleId::kBase); });
+    tool_vehicle3_reader_ = std::make_unique<td::Reader<msg::VehicleState3PubSubType>>(
+        *participant_, td::kVehicleState3ToolTopic, td::step_reader_qos(true),
+        [this](const msg::VehicleState3& m) { on_vehicle3(m, core::VehicleId::kTool); });
+    cable3_reader_ = std::make_unique<td::Reader<msg::CableState3PubSubType>>(
+        *participant_, td::kCableState3Topic, td::step_reader_qos(true),
+        [this](const msg::CableState3& m) { on_cable3(m); });
+    telemetry3_reader_ = std::make_unique<td::Reader<msg::ToolTelemetry3PubSubType>>(
+        *participant_, td::kToolTelemetry3Topic, td::step_reader_qos(true),
+        [this](const msg::ToolTelemetry3& m) { on_telemetry3(m); });
+    base_telemetry3_reader_ = std::make_unique<td::Reader<msg::BaseTelemetry3PubSubType>>(
+        *participant_, td::kBaseTelemetry3Topic, td::step_reader_qos(true),
+        [this](const msg::BaseTelemetry3& m) { on_base_telemetry3(m); });
+  } else {
+    vehicle_reader_ = std::make_unique<td::Reader<msg::VehicleStatePubSubType>>(
+        *participant_, td::kVehicleStateBaseTopic, td::step_reader_qos(true),
+        [this](const msg::VehicleState& m) { on_vehicle(m, core::VehicleId::kBase); });
+    tool_vehicle_reader_ = std::make_unique<td::Reader<msg::VehicleStatePubSubType>>(
+        *participant_, td::kVehicleStateToolTopic, td::step_reader_qos(true),
+        [this](const msg::VehicleState& m) { on_vehicle(m, core::VehicleId::kTool); });
+    cable_reader_ = std::make_unique<td::Reader<msg::CableStatePubSubType>>(
+        *participant_, td::kCableStateTopic, td::step_reader_qos(true), [this](const msg::CableState& m) { on_cable(m); });
+    telemetry_reader_ = std::make_unique<td::Reader<msg::ToolTelemetryPubSubType>>(
+        *participant_, td::kToolTelemetryTopic, td::step_reader_qos(true),
+        [this](const msg::ToolTelemetry& m) { on_telemetry(m); });
+  }
   ack_reader_ = std::make_unique<td::Reader<msg::CommandAckPubSubType>>(
       *participant_, td::kCommandAckTopic, td::command_reader_qos(), [this](const msg::CommandAck& m) { on_ack(m); });
 }
 
 StationNode::~StationNode() {
   ack_reader_.reset();
+  base_telemetry3_reader_.reset();
+  telemetry3_reader_.reset();
+  cable3_reader_.reset();
+  tool_vehicle3_reader_.reset();
+  vehicle3_reader_.reset();
   telemetry_reader_.reset();
   cable_reader_.reset();
   tool_vehicle_reader_.reset();
@@ -104,6 +130,29 @@ void StationNode::on_telemetry(const msg::ToolTelemetry& m) {
   take(td::check(t, limits_), [&] { return assembly_.file_telemetry(t); });
 }
 
+void StationNode::on_vehicle3(const msg::VehicleState3& m, core::VehicleId topic_vehicle) {
+  const core::VehicleSample3 s = td::from_msg(m);
+  const td::Verdict v = m.vehicle_id() != static_cast<std::uint8_t>(topic_vehicle) ? td::Verdict::kBadId
+                                                                                     : td::check(s, topic_vehicle, limits_);
+  take(v, [&] { return topic_vehicle == core::VehicleId::kBase ? assembly3_.file_base(s) : assembly3_.file_tool(s); });
+}
+
+void StationNode::on_cable3(const msg::CableState3& m) {
+  core::CableSample3 s;
+  td::from_msg(m, s);
+  take(td::check(s, limits_), [&] { return assembly3_.file_cable(s); });
+}
+
+void StationNode::on_telemetry3(const msg::ToolTelemetry3& m) {
+  const core::ToolTelemetry3 t = td::from_msg(m);
+  take(td::check(t, limits_), [&] { return assembly3_.file_telemetry(t); });
+}
+
+void StationNode::on_base_telemetry3(const msg::BaseTelemetry3& m) {
+  const core::BaseTelemetry3 t = td::from_msg(m);
+  take(td::check(t, limits_), [&] { return assembly3_.file_base_telemetry(t); });
+}
+
 void StationNode::on_ack(const msg::CommandAck& m) {
   const auto role = static_cast<td::Role>(m.responder_role());
   const std::string who = m.responder_role() <= 3 ? td::participant_name(role) : "unknown participant";
@@ -144,7 +193,7 @@ void StationNode::submit(const std::string& line, const Reply& reply) {
   }
   std::unique_lock<std::mutex> lk(sync_.mu);
   if (std::holds_alternative<StatusCommand>(c)) {
-    const std::int64_t next = assembly_.next();
+    const std::int64_t next = progress_->next();
     const Phase ph = phase_;
     lk.unlock();
     reply(std::string(ph == Phase::kWaiting ? "waiting for the participants" : ph == Phase::kRunning ? "running" : "over") +
@@ -161,6 +210,12 @@ void StationNode::submit(const std::string& line, const Reply& reply) {
     lk.unlock();
     sync_.cv.notify_all();
     reply("stopping the run");
+    return;
+  }
+  if (space_) {  // trajectory and disturbance commands: the 3-D participants take none
+    lk.unlock();
+    reply("error: operator commands (waypoint, hold, disturbance) are not available in a dimension: 3 run; "
+          "the run continues");
     return;
   }
   const std::uint64_t id = ++next_command_id_;
@@ -234,8 +289,19 @@ void StationNode::note_event_locked(io::live::Event e) {
 bool StationNode::endpoints_matched() const {
   // The run-control writer too: RUN_START must not go out before every peer's reader has matched it (under
   // loss, discovery of one endpoint can lag the others by a builtin heartbeat period, seconds).
-  return session_->control_readers() >= 3 && vehicle_reader_->matched() >= 1 && tool_vehicle_reader_->matched() >= 1 && cable_reader_->matched() >= 1 && telemetry_reader_->matched() >= 1 &&
+  return session_->control_readers() >= 3 && vehicle_streams_matched() && cable_stream_matched() &&
          ack_reader_->matched() >= 2 && trajectory_writer_->matched() >= 1 && disturbance_writer_->matched() >= 1;
+}
+
+bool StationNode::vehicle_streams_matched() const {
+  if (space_)
+    return vehicle3_reader_->matched() >= 1 && tool_vehicle3_reader_->matched() >= 1 &&
+           telemetry3_reader_->matched() >= 1 && base_telemetry3_reader_->matched() >= 1;
+  return vehicle_reader_->matched() >= 1 && tool_vehicle_reader_->matched() >= 1 && telemetry_reader_->matched() >= 1;
+}
+
+bool StationNode::cable_stream_matched() const {
+  return space_ ? cable3_reader_->matched() >= 1 : cable_reader_->matched() >= 1;
 }
 
 }  // namespace tandem::ground_station

@@ -6,7 +6,9 @@
 /// the stream alarms, takes operator commands and reports their acknowledgements, stops the run and writes
 /// summary.json and tracking.png. What it decides lives in tandem_station_logic (step_assembly.hpp,
 /// stream_alarms.hpp, peer_watch.hpp, run_report.hpp, station_folder.hpp); this class holds the endpoints and
-/// the threads.
+/// the threads. A dimension: 3 scenario (lockstep only) reads the five 3-D step topics instead, files them into
+/// StepAssembler3 and records with io::SpaceRunRecorder, each step as core::record_of() its samples: the run folder
+/// tandem-sim writes.
 #include <chrono>
 #include <functional>
 #include <map>
@@ -77,6 +79,14 @@ class StationNode {
   void on_cable(const msg::CableState& m);
   void on_telemetry(const msg::ToolTelemetry& m);
   void on_ack(const msg::CommandAck& m);
+  void on_vehicle3(const msg::VehicleState3& m, core::VehicleId topic_vehicle);
+  void on_cable3(const msg::CableState3& m);
+  void on_telemetry3(const msg::ToolTelemetry3& m);
+  void on_base_telemetry3(const msg::BaseTelemetry3& m);
+  /// The step readers of the run's dimension (planar or 3-D) have matched their writers: the vehicles' streams and
+  /// the cable's.
+  bool vehicle_streams_matched() const;
+  bool cable_stream_matched() const;
   /// A validated sample (verdict v) filed by `file` under the lock: counts what is dropped or not kept, and
   /// wakes the run thread when the next step is complete.
   void take(dds::Verdict v, const std::function<Filed()>& file);
@@ -90,7 +100,13 @@ class StationNode {
   std::string open_recorder();
   /// Submits each line of --commands FILE, its answers printed with FILE:LINE; false if it cannot be read.
   bool submit_commands_file();
+  /// Records what `assembly` releases, each batch written by `write` (run thread, without the lock; "" or the
+  /// error that stops the run) until the last step, a stop or a failure.
+  template <class Assembler, class Write>
+  std::string record(std::unique_lock<std::mutex>& lk, Assembler& assembly, const Write& write, bool* operator_stop);
   std::string record(std::unique_lock<std::mutex>& lk, bool* operator_stop);
+  /// Closes the run folder's files (checked); throws the first error.
+  void close_recorder();
   /// Real time: raises or clears the stream alarms at step now_step (the newest step of any stream).
   void update_alarms_locked(std::int64_t now_step);
   /// Writes the events taken from events_ into run.mcap (run thread, without the lock); "" or the error.
@@ -120,7 +136,10 @@ class StationNode {
   bool overwrite_{false};
   io::RunFolderLock folder_lock_;  // held for the process's life
   bool folder_refused_{false};
-  std::unique_ptr<io::RunRecorder> recorder_;
+  std::unique_ptr<io::RunRecorder> recorder_;             // a planar run's
+  std::unique_ptr<io::SpaceRunRecorder> space_recorder_;  // a dimension: 3 run's
+  bool space_{false};                                     // scenario.dimension == 3
+  std::vector<std::vector<core::Vec3>> cable_snapshots_;  // 3-D: tracking.png's cable (run thread only)
   double wall_time_s_{0.0};
   /// Rejoining a real-time run already in progress (a restarted ground station): a vehicle's RUN_RUNNING.
   std::optional<RunInProgress> rejoin_;
@@ -131,7 +150,9 @@ class StationNode {
 
   // Guarded by sync_.mu:
   Phase phase_{Phase::kWaiting};
-  StepAssembler assembly_;
+  StepAssembler assembly_;     // a planar run's
+  StepAssembler3 assembly3_;   // a dimension: 3 run's
+  StepProgress* progress_{nullptr};  // the run's assembly of the two
   StreamAlarms alarms_;
   std::int64_t reported_{0};  // progress last published (run thread only)
   bool stop_requested_{false};
@@ -155,6 +176,12 @@ class StationNode {
   std::unique_ptr<dds::Reader<msg::CableStatePubSubType>> cable_reader_;
   std::unique_ptr<dds::Reader<msg::ToolTelemetryPubSubType>> telemetry_reader_;
   std::unique_ptr<dds::Reader<msg::CommandAckPubSubType>> ack_reader_;
+  // dimension: 3: the 3-D step topics instead of the four above.
+  std::unique_ptr<dds::Reader<msg::VehicleState3PubSubType>> vehicle3_reader_;       // tandem/vehicle_state3/base_uav
+  std::unique_ptr<dds::Reader<msg::VehicleState3PubSubType>> tool_vehicle3_reader_;  // tandem/vehicle_state3/tool_uav
+  std::unique_ptr<dds::Reader<msg::CableState3PubSubType>> cable3_reader_;
+  std::unique_ptr<dds::Reader<msg::ToolTelemetry3PubSubType>> telemetry3_reader_;
+  std::unique_ptr<dds::Reader<msg::BaseTelemetry3PubSubType>> base_telemetry3_reader_;
 };
 
 }  // namespace tandem::ground_station

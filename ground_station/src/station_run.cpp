@@ -8,6 +8,7 @@
 
 #include "station_node.hpp"
 #include "tandem/ground_station/station_folder.hpp"
+#include "tandem/io/plot.hpp"
 #include "tandem/io/run_folder.hpp"
 
 namespace tandem::ground_station {
@@ -79,9 +80,8 @@ std::string StationNode::wait_for_peers(std::unique_lock<std::mutex>& lk) {
     obs.interrupted = sync_.interrupted.load();
     obs.role_holder = session_->role_holder();
     obs.peers = peers_locked();
-    obs.vehicle_streams_matched =
-        vehicle_reader_->matched() >= 1 && tool_vehicle_reader_->matched() >= 1 && telemetry_reader_->matched() >= 1;
-    obs.cable_stream_matched = cable_reader_->matched() >= 1;
+    obs.vehicle_streams_matched = vehicle_streams_matched();
+    obs.cable_stream_matched = cable_stream_matched();
     obs.endpoints_matched = endpoints_matched();
     obs.elapsed_s = std::chrono::duration<double>(Clock::now() - began).count();
     const WaitDecision d = wait.look(obs);
@@ -120,33 +120,33 @@ void StationNode::update_alarms_locked(std::int64_t now_step) {
   }
 }
 
-std::string StationNode::record(std::unique_lock<std::mutex>& lk, bool* operator_stop) {
+template <class Assembler, class Write>
+std::string StationNode::record(std::unique_lock<std::mutex>& lk, Assembler& assembly, const Write& write,
+                                bool* operator_stop) {
   const std::int64_t n = scenario_.steps();
   const bool realtime = opts_.mode == td::Mode::kRealtime;
   auto last_progress = Clock::now();
   auto last_report = Clock::now();
-  while (assembly_.next() < n) {
-    const std::int64_t newest = assembly_.newest();
+  while (assembly.next() < n) {
+    const std::int64_t newest = assembly.newest();
     RecordingObservation obs;
     obs.realtime = realtime;
     obs.peer_timeout_s = opts_.peer_timeout_s;
     if (realtime) obs.peers = peers_locked();
     // The peers that may still send: once none is left (each lost or done), what is held is all there will be.
     const bool finished = realtime && peers_finished(obs.peers);
-    const std::vector<io::PartialRecord> ready = assembly_.release(finished);
+    auto ready = assembly.release(finished);
     if (realtime && newest >= 0) update_alarms_locked(newest);
     if (!ready.empty()) {
-      const std::int64_t next = assembly_.next();
-      const double latest_t_s = assembly_.latest_t_s();
+      const std::int64_t next = assembly.next();
+      const double latest_t_s = assembly.latest_t_s();
       std::vector<io::live::Event> events;
       events.swap(events_);
       std::vector<PlanChange> changes;
       changes.swap(plan_changes_);
       lk.unlock();
-      std::string error = write_rows_planned(ready, std::move(changes));
+      std::string error = write(std::move(ready), std::move(changes));
       if (const std::string e = write_events(std::move(events)); error.empty()) error = e;
-      if (live_)  // never blocks: a full hand-off drops the step (counted)
-        for (const io::PartialRecord& r : ready) live_->offer(r);
       if (next / td::kRecorderProgressEvery != reported_ / td::kRecorderProgressEvery) {
         // Progress for the vehicles' flow control.
         reported_ = next;
@@ -172,13 +172,46 @@ std::string StationNode::record(std::unique_lock<std::mutex>& lk, bool* operator
     obs.stop_requested = stop_requested_;
     obs.interrupted = sync_.interrupted.load();
     obs.since_progress_s = std::chrono::duration<double>(Clock::now() - last_progress).count();
-    if (const RecordingVerdict v = check_recording(assembly_, n, obs); v.over) {
+    if (const RecordingVerdict v = check_recording(assembly, n, obs); v.over) {
       *operator_stop = v.operator_stop;
       return v.error;
     }
     sync_.cv.wait_for(lk, std::chrono::milliseconds(realtime ? 10 : 50));
   }
   return "";
+}
+
+std::string StationNode::record(std::unique_lock<std::mutex>& lk, bool* operator_stop) {
+  if (space_) {
+    // Complete steps only (lockstep), each the record tandem-sim makes of the same samples. No plan changes: the
+    // 3-D run takes no trajectory commands.
+    const bool dynamic_base = scenario_.base.mode == core::BaseMode::kDynamic;
+    return record(
+        lk, assembly3_,
+        [&](std::vector<PartialRecord3>&& rows, std::vector<PlanChange>&&) {
+          // The figure's cable at five instants, as tandem-sim draws it.
+          const std::int64_t every = std::max<std::int64_t>(1, scenario_.steps() / 4);
+          for (const PartialRecord3& r : rows)
+            if (r.cable->step % every == 0 || r.cable->step + 1 == scenario_.steps())
+              cable_snapshots_.push_back(r.cable->nodes_m);
+          return write_rows(*space_recorder_, std::move(rows), dynamic_base);
+        },
+        operator_stop);
+  }
+  return record(
+      lk, assembly_,
+      [&](std::vector<io::PartialRecord>&& rows, std::vector<PlanChange>&& changes) {
+        std::string error = write_rows_planned(rows, std::move(changes));
+        if (live_)  // never blocks: a full hand-off drops the step (counted)
+          for (const io::PartialRecord& r : rows) live_->offer(r);
+        return error;
+      },
+      operator_stop);
+}
+
+void StationNode::close_recorder() {
+  if (space_recorder_) space_recorder_->close();
+  else recorder_->close();
 }
 
 std::string StationNode::write_rows_planned(const std::vector<io::PartialRecord>& rows, std::vector<PlanChange> changes) {
@@ -199,6 +232,7 @@ std::string StationNode::write_rows_planned(const std::vector<io::PartialRecord>
 }
 
 std::string StationNode::write_events(std::vector<io::live::Event> events) {
+  if (events.empty() || !recorder_) return "";  // a 3-D run has none (no alarms in lockstep, no commands)
   try {
     for (const io::live::Event& e : events) recorder_->record_event(e);
   } catch (const std::exception& e) {
@@ -223,7 +257,7 @@ ReportInputs StationNode::report_inputs_locked(bool ok, const std::string& error
   in.error = error;
   in.operator_stop = operator_stop;
   in.steps = scenario_.steps();
-  in.steps_recorded = assembly_.next();
+  in.steps_recorded = progress_->next();
   in.wall_time_s = wall_time_s_;
   in.control_period_s = scenario_.control_period_s;
   in.drops = {drops_.dropped(), drops_.duplicate, drops_.non_finite, drops_.out_of_range, drops_.bad_time, drops_.bad_id};
@@ -234,9 +268,9 @@ ReportInputs StationNode::report_inputs_locked(bool ok, const std::string& error
     if (p.lost) rep.lost = p.lost_detail;
     in.peers.push_back(rep);
   }
-  in.steps_missing = assembly_.steps_missing();
+  in.steps_missing = progress_->steps_missing();
   in.row_gaps = recorder_ ? recorder_->gaps() : io::RowGaps{};
-  in.estimated_steps = assembly_.estimated_steps();
+  in.estimated_steps = progress_->estimated_steps();
   if (rejoin_) in.rejoined_at_step = joined_at_step_;
   in.rows_on_disk_before = resumed_rows_;
   return in;
@@ -255,6 +289,7 @@ std::string StationNode::open_recorder() {
   OpenedFolder f = open_station_folder(dir_, scenario_, info, rejoin_.has_value(), overwrite_, &folder_lock_);
   folder_refused_ = f.refused;
   recorder_ = std::move(f.recorder);
+  space_recorder_ = std::move(f.space_recorder);
   resumed_rows_ = f.rows_on_disk;
   return f.error;
 }
@@ -352,7 +387,7 @@ int StationNode::run() {
   session_->set_run_id(run_id_);
   lk.lock();
   phase_ = Phase::kRunning;
-  assembly_.continue_from(resumed_rows_);  // continue after the rows on disk
+  progress_->continue_from(resumed_rows_);  // continue after the rows on disk
   lk.unlock();
   if (rejoin_) {
     log_.info("rejoining run {} (real time) at step {} into {}; {} steps already on disk", run_id_, joined_at_step_,
@@ -382,17 +417,27 @@ int StationNode::run() {
   lk.unlock();
   if (const std::string e = write_events(std::move(events)); error.empty()) error = e;
   try {
-    recorder_->close();  // checked: rows that did not reach the disk fail the run
+    close_recorder();  // checked: rows that did not reach the disk fail the run
   } catch (const std::exception& e) {
     if (error.empty()) error = e.what();
   }
   const bool ok = error.empty();
-  session_->set_progress(assembly_.next(), assembly_.latest_t_s());
+  session_->set_progress(progress_->next(), progress_->latest_t_s());
   session_->publish(msg::RUN_STOP, ok ? (operator_stop ? "stopped by the operator" : "run complete") : error, ok);
   if (!ok) log_.error("run failed: {}", error);
   lk.lock();
   gather_reports(lk);
   nlohmann::json extra = report_extras(report_inputs_locked(ok, error, operator_stop), alarms_, command_log_);
+  if (space_recorder_) {  // as tandem-sim's 3-D summary: the steps at which a bound acted
+    const auto counts = [](const io::SaturationCounts& sat) {
+      return nlohmann::json{{"thrust_steps", sat.thrust_steps},
+                            {"torque_steps", sat.torque_steps},
+                            {"tilt_clamped_steps", sat.tilt_clamped_steps}};
+    };
+    nlohmann::json& run = extra["runs"][controller_.empty() ? "unknown" : controller_];
+    run["saturation"] = counts(space_recorder_->saturation());
+    if (scenario_.base.mode == core::BaseMode::kDynamic) run["base_saturation"] = counts(space_recorder_->base_saturation());
+  }
   if (live_) {
     extra["live"] = live_->stats();
     live_->notice(ok ? 0 : 2, ok ? (operator_stop ? "run stopped by the operator" : "run complete") : "RUN FAILED: " + error);
@@ -402,13 +447,15 @@ int StationNode::run() {
 }
 
 int StationNode::finish(bool ok, const std::string& error, const nlohmann::json& extra) {
-  const io::TrackingMetrics m = recorder_->metrics();
+  const io::TrackingMetrics m = space_recorder_ ? space_recorder_->metrics() : recorder_->metrics();
   const std::string name = controller_.empty() ? "unknown" : controller_;
   std::string output_error;  // summary.json or tracking.gp not written: the run failed too
   try {
     io::write_summary(dir_, scenario_, {{name, m}}, extra);
     std::string why;
-    if (!io::write_tracking_plot(dir_ / "tracking.png", {{name, dir_}}, &why)) log_.warn("no tracking.png: {}", why);
+    const bool drawn = space_ ? io::write_tracking_plot3(dir_ / "tracking.png", {{name, dir_}}, cable_snapshots_, &why)
+                              : io::write_tracking_plot(dir_ / "tracking.png", {{name, dir_}}, &why);
+    if (!drawn) log_.warn("no tracking.png: {}", why);
   } catch (const std::exception& e) {
     output_error = e.what();
     log_.error("{}", output_error);

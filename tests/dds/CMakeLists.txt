@@ -84,10 +84,11 @@ set_tests_properties(dds.full_disk_gs dds.two_launches PROPERTIES LABELS dds TIM
   SKIP_RETURN_CODE 77)
 
 # Pure parts of the DDS layer (conversions, validators, step ring, command parser): no processes.
-add_executable(tandem_dds_unit_tests test_dds_units.cpp test_convert3d.cpp test_validate_fuzz.cpp test_command_log.cpp
-  test_teardown_guard.cpp ${PROJECT_SOURCE_DIR}/ground_station/src/commands.cpp)
+add_executable(tandem_dds_unit_tests test_dds_units.cpp test_convert3d.cpp test_record3_wire.cpp test_validate_fuzz.cpp
+  test_command_log.cpp test_teardown_guard.cpp ${PROJECT_SOURCE_DIR}/ground_station/src/commands.cpp)
 target_include_directories(tandem_dds_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/ground_station/src)
-target_link_libraries(tandem_dds_unit_tests PRIVATE tandem_dds tandem_app GTest::gtest_main)
+target_compile_definitions(tandem_dds_unit_tests PRIVATE TANDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(tandem_dds_unit_tests PRIVATE tandem_dds tandem_app tandem_sim tandem_station_logic GTest::gtest_main)
 gtest_discover_tests(tandem_dds_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dds)
 
 # The ground station's operator input without DDS (parser, bounded line reader, the command port on a socket).

@@ -244,5 +244,108 @@ TEST(StreamAlarms, ARejoinCountsAStreamNeverSeenFromTheJoin) {
   EXPECT_EQ(ch[0].text.rfind("ALARM at step 1051: no CableState from tandem-cable-sim since step -1", 0), 0u);
 }
 
+// ---- dimension: 3: five streams ----
+
+/// The five samples of 3-D step k (exactly representable values; 3 nodes).
+PartialRecord3 step_samples3(std::int64_t k) {
+  const double t = static_cast<double>(k) * 0.001;
+  PartialRecord3 r;
+  r.tool = core::VehicleSample3{k, t, core::VehicleId::kTool, {1.0, 2.0, 3.0}, {0.5, 0.0, -0.25}, Eigen::Quaterniond::Identity(), {0.0, 0.125, 0.0}};
+  r.base = core::VehicleSample3{k, t, core::VehicleId::kBase, {-7.0, 0.5, 1.0}, core::Vec3::Zero(),
+                              Eigen::Quaterniond(0.5, 0.5, 0.5, 0.5), core::Vec3::Zero()};
+  r.cable = core::CableSample3{k, t, {10.5, 0.0, -20.25}, {-11.5, 0.0, 21.75}, core::CableStatus::kOk,
+                               {{-7.0, 0.5, 1.0}, {-3.0, 1.0, -1.0}, {1.0, 2.0, 3.0}}};
+  core::ToolTelemetry3 tel;
+  tel.step = k;
+  tel.t_s = t;
+  tel.p_desired_m = {1.5, 2.0, 3.0};
+  tel.actuation.thrust_n = 39.25;
+  r.telemetry = tel;
+  core::BaseTelemetry3 btel;
+  btel.step = k;
+  btel.t_s = t;
+  btel.actuation.thrust_n = 19.5;
+  btel.actuation.saturation.torque = true;
+  r.base_telemetry = btel;
+  return r;
+}
+
+TEST(StepAssembly3, AStepIsReleasedOnceAllFiveStreamsAreIn) {
+  StepAssembler3 a({10, false, 1});
+  const PartialRecord3 r = step_samples3(0);
+  EXPECT_EQ(a.file_telemetry(*r.telemetry), Filed::kStored);
+  EXPECT_EQ(a.file_cable(*r.cable), Filed::kStored);
+  EXPECT_EQ(a.file_tool(*r.tool), Filed::kStored);
+  EXPECT_EQ(a.file_base(*r.base), Filed::kStored);
+  EXPECT_TRUE(a.release(false).empty());
+  EXPECT_EQ(a.missing_for(0), "BaseTelemetry3 from tandem-base-uav");
+  EXPECT_EQ(a.missing_for(1),
+            "VehicleState3 from tandem-base-uav, VehicleState3 from tandem-tool-uav, CableState3 from tandem-cable-sim, "
+            "ToolTelemetry3 from tandem-tool-uav, BaseTelemetry3 from tandem-base-uav");
+  EXPECT_TRUE(a.holding());
+  EXPECT_EQ(a.file_base_telemetry(*r.base_telemetry), Filed::kCompletesNext);
+  std::vector<PartialRecord3> rows = a.release(false);
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].cable->nodes_m.size(), 3u);
+  EXPECT_EQ(a.next(), 1);
+  EXPECT_FALSE(a.holding());
+  EXPECT_EQ(a.steps_missing(), 0);
+  EXPECT_EQ(a.estimated_steps(), 0);
+}
+
+TEST(StepAssembly3, StepsComeOutInOrderWhateverOrderTheyArriveIn) {
+  StepAssembler3 a({10, false, 1});
+  const auto file_all = [&](std::int64_t k) {
+    const PartialRecord3 r = step_samples3(k);
+    return std::vector<Filed>{a.file_base(*r.base), a.file_tool(*r.tool), a.file_cable(*r.cable),
+                              a.file_telemetry(*r.telemetry), a.file_base_telemetry(*r.base_telemetry)};
+  };
+  file_all(2);
+  file_all(1);
+  EXPECT_TRUE(a.release(false).empty());  // step 0 first
+  EXPECT_EQ(a.newest(), 2);
+  EXPECT_EQ(file_all(0).back(), Filed::kCompletesNext);
+  const std::vector<PartialRecord3> rows = a.release(false);
+  ASSERT_EQ(rows.size(), 3u);
+  for (std::size_t i = 0; i < rows.size(); ++i) EXPECT_EQ(rows[i].tool->step, static_cast<std::int64_t>(i));
+  EXPECT_DOUBLE_EQ(a.latest_t_s(), 0.002);
+  EXPECT_EQ(a.next(), 3);
+}
+
+TEST(StepAssembly3, ResendsAndStepsBeyondTheRunAreNotKept) {
+  StepAssembler3 a({2, false, 1});
+  const PartialRecord3 r = step_samples3(0);
+  EXPECT_EQ(a.file_tool(*r.tool), Filed::kStored);
+  EXPECT_EQ(a.file_tool(*r.tool), Filed::kDuplicate);  // this stream's part is held
+  EXPECT_EQ(a.file_base(*r.base), Filed::kStored);
+  EXPECT_EQ(a.file_cable(*r.cable), Filed::kStored);
+  EXPECT_EQ(a.file_telemetry(*r.telemetry), Filed::kStored);
+  EXPECT_EQ(a.file_base_telemetry(*r.base_telemetry), Filed::kCompletesNext);
+  EXPECT_EQ(a.release(false).size(), 1u);
+  EXPECT_EQ(a.file_cable(*r.cable), Filed::kDuplicate);  // released already: a lockstep resend
+  EXPECT_EQ(a.file_base_telemetry(*step_samples3(2).base_telemetry), Filed::kAhead);
+  EXPECT_EQ(a.last_steps()[kBaseTelemetry3], 2);
+  EXPECT_EQ(a.last_steps()[kToolState3], 0);
+}
+
+TEST(StepAssembly3, TheRecordIsRecordOfItsSamples) {
+  PartialRecord3 r = step_samples3(4);
+  const PartialRecord3 copy = r;
+  const core::StepRecord3 dynamic = record_of(PartialRecord3(r), true);
+  EXPECT_EQ(dynamic.step, 4);
+  EXPECT_EQ(dynamic.t_s, copy.tool->t_s);
+  EXPECT_EQ(dynamic.tool.p_m, copy.tool->p_m);
+  EXPECT_EQ(dynamic.base.q_wb.coeffs(), copy.base->q_wb.coeffs());
+  EXPECT_EQ(dynamic.cable.nodes_m, copy.cable->nodes_m);
+  EXPECT_EQ(dynamic.telemetry.p_desired_m, copy.telemetry->p_desired_m);
+  EXPECT_EQ(dynamic.base_telemetry.actuation.thrust_n, 19.5);
+  EXPECT_TRUE(dynamic.base_telemetry.actuation.saturation.torque);
+  // A kinematic base's telemetry is recorded as zero, whatever it holds.
+  const core::StepRecord3 kinematic = record_of(std::move(r), false);
+  EXPECT_EQ(kinematic.base_telemetry.actuation.thrust_n, 0.0);
+  EXPECT_FALSE(kinematic.base_telemetry.actuation.saturation.any());
+  EXPECT_EQ(kinematic.base_telemetry.step, 4);
+}
+
 }  // namespace
 }  // namespace tandem::ground_station

@@ -25,7 +25,8 @@ add_test(NAME integration.sim_folder
 add_test(NAME integration.launch_folder
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_launch_folder.sh ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/work/launch_folder)
-# The participants refuse a dimension: 3 scenario before joining a run (no DDS traffic).
+# A 3-D scenario before joining a run (no DDS traffic): the vehicles and the cable refuse it, the ground station
+# what its 3-D path does not do (real time, the live server, operator commands).
 add_test(NAME integration.participants_3d
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_participants_3d.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/work/participants_3d)

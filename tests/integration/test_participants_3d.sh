@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
-# The four participants refuse a dimension: 3 scenario at start-up, before they join a run (no DDS traffic: a
-# participant that got as far as joining would wait for its peers and hit the guard timeout below): exit 2
-# with one line saying the scenario is 3-D and the distributed 3-D run is not available yet.
+# A dimension: 3 scenario at start-up, before any participant joins a run (no DDS traffic: a participant that got
+# as far as joining would wait for its peers and hit the guard timeout below), exit 2 with one line naming the
+# option or the scenario:
+#  - tandem-tool-uav, tandem-base-uav and tandem-cable-sim refuse it: "the distributed 3-D run is not available yet";
+#  - tandem-ground-station records it in lockstep only, without the live server and operator commands:
+#    --mode realtime, --live-port and --commands are refused, each named.
 # Usage: test_participants_3d.sh BIN_DIR SOURCE_DIR WORK_DIR
 set -u
 BIN=${1:?bin dir}; SRC=${2:?source dir}; WORK=${3:?work dir}
@@ -9,18 +12,36 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 rm -rf "$WORK"; mkdir -p "$WORK"
 scenario="$SRC/deploy/scenarios/paper3d.yaml"
 want="the scenario is 3-D (dimension: 3) and the distributed 3-D run is not available yet (tandem-sim runs it)"
-for p in tandem-tool-uav tandem-base-uav tandem-cable-sim tandem-ground-station; do
+gs_scope=(
+  "--mode realtime|--mode realtime: $scenario is 3-D (dimension: 3) and the distributed 3-D run is lockstep only"
+  "--live-port 18765|--live-port: $scenario is 3-D (dimension: 3) and the ground station records it without the live server"
+  "--commands $SRC/deploy/scenarios/paper3d.yaml|--commands: $scenario is 3-D (dimension: 3) and the 3-D participants take no operator commands"
+)
+cases=(tandem-tool-uav tandem-base-uav tandem-cable-sim)
+for c in "${gs_scope[@]}"; do cases+=("tandem-ground-station|$c"); done
+i=0
+for c in "${cases[@]}"; do
+  i=$((i + 1))
+  p=${c%%|*}
   [ -x "$BIN/$p" ] || fail "$BIN/$p not built"
   extra=()
-  [ "$p" = tandem-ground-station ] && extra=(--no-stdin --out "$WORK/$p-out")
-  timeout 60 "$BIN/$p" --scenario "$scenario" --domain 231 --log-dir "$WORK/$p-logs" "${extra[@]}" \
-    </dev/null >"$WORK/$p.out" 2>&1
+  case_want=$want
+  if [ "$p" = tandem-ground-station ]; then
+    rest=${c#*|}
+    read -r -a opt <<<"${rest%%|*}"
+    case_want=${rest#*|}
+    extra=(--no-stdin --out "$WORK/$p-$i-out" "${opt[@]}")
+  fi
+  out="$WORK/$p-$i.out"
+  timeout 60 "$BIN/$p" --scenario "$scenario" --domain 231 --log-dir "$WORK/$p-$i-logs" "${extra[@]}" \
+    </dev/null >"$out" 2>&1
   status=$?
-  [ $status -eq 2 ] || fail "$p exited $status on a 3-D scenario, want 2: $(cat "$WORK/$p.out")"
-  n=$(grep -c -F "$want" "$WORK/$p.out")
-  [ "$n" = 1 ] || fail "$p: the refusal line appears $n times, want once: $(cat "$WORK/$p.out")"
-  grep -q -F "$scenario" "$WORK/$p.out" || fail "$p: the refusal does not name the file: $(cat "$WORK/$p.out")"
-  # Refused before joining: nothing of a run was written.
-  [ ! -e "$WORK/$p-out/tool.csv" ] || fail "$p wrote a run folder"
+  [ $status -eq 2 ] || fail "$p ${extra[*]} exited $status on a 3-D scenario, want 2: $(cat "$out")"
+  n=$(grep -c -F -- "$case_want" "$out")
+  [ "$n" = 1 ] || fail "$p: the refusal line appears $n times, want once: $(cat "$out")"
+  grep -q -F "$scenario" "$out" || fail "$p: the refusal does not name the file: $(cat "$out")"
+  # Refused before joining: no participant was created, nothing of a run was written.
+  ! grep -q -F "DDS participant" "$out" || fail "$p created its participant: $(cat "$out")"
+  [ ! -e "$WORK/$p-$i-out/tool.csv" ] || fail "$p wrote a run folder"
 done
-echo "ok: the four participants refuse a 3-D scenario before joining"
+echo "ok: the vehicles and the cable refuse a 3-D scenario, the ground station a 3-D run it does not do, before joining"

@@ -135,7 +135,7 @@ struct RecordingVerdict {
 /// ("tandem-cable-sim stopped: ..."); lockstep, a lost peer ("lost tandem-tool-uav: lease expired"); real time,
 /// nobody left to step the run (a lost peer alone only raises its streams' alarms); no record for
 /// peer_timeout_s + 1 s ("no progress for ... s at step K: missing ...").
-RecordingVerdict check_recording(const StepAssembler& assembly, std::int64_t steps, const RecordingObservation& obs);
+RecordingVerdict check_recording(const StepProgress& assembly, std::int64_t steps, const RecordingObservation& obs);
 
 // ---- after the run ----
 

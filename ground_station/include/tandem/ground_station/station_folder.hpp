@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "tandem/core/scenario.hpp"
+#include "tandem/ground_station/step_assembly.hpp"
 #include "tandem/io/recorder.hpp"
 #include "tandem/io/run_folder.hpp"
 
@@ -35,13 +36,15 @@ struct RunInfo {
 };
 
 struct OpenedFolder : FolderResult {
-  std::unique_ptr<io::RunRecorder> recorder;  ///< null on error
+  std::unique_ptr<io::RunRecorder> recorder;  ///< a planar run's; null on error
+  std::unique_ptr<io::SpaceRunRecorder> space_recorder;  ///< a dimension: 3 run's (never rejoined); null on error
   std::int64_t rows_on_disk{0};  ///< rejoined: steps already in tool.csv (its largest step + 1); the next to record
 };
 
 /// Opens dir for the run, locking it into *lock unless it is held already. Rejoining and dir holds a run.json:
 /// it must name info.run_id (else refused) and the folder is continued; otherwise a new recorder (a folder that
-/// holds a run refused unless overwrite) and run.json are written.
+/// holds a run refused unless overwrite) and run.json are written: io::SpaceRunRecorder for a dimension: 3 scenario
+/// (a 3-D folder is never continued: rejoining is real time, which the 3-D path does not do).
 OpenedFolder open_station_folder(const std::filesystem::path& dir, const core::Scenario& scenario, const RunInfo& info,
                                  bool rejoining, bool overwrite, io::RunFolderLock* lock);
 
@@ -49,5 +52,9 @@ OpenedFolder open_station_folder(const std::filesystem::path& dir, const core::S
 /// stops the run, "" if nothing: a failed write (the rows before it stay), or the first cable status other than
 /// ok ("cable: taut at step 812"), as in the in-process run.
 std::string write_rows(io::RunRecorder& recorder, const std::vector<io::PartialRecord>& rows);
+
+/// The same for a dimension: 3 run's complete steps: each written as record_of() its samples, exactly the record
+/// tandem-sim writes (the nodes move out of rows).
+std::string write_rows(io::SpaceRunRecorder& recorder, std::vector<PartialRecord3>&& rows, bool dynamic_base);
 
 }  // namespace tandem::ground_station

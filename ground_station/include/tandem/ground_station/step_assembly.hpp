@@ -1,11 +1,14 @@
 #pragma once
 /// @file step_assembly.hpp
-/// The ground station's step assembly: the samples of the four step streams (base state, tool state, cable
-/// state, tool telemetry) are filed by step, and each step is released, in step order, as one record for the
-/// run folder. Lockstep: a step is released once complete. Real time (docs/ARCHITECTURE.md, "Faults in real
-/// time"): also with what arrived once every stream is the settle margin (2 x stale-after) past it, the missing
-/// part's columns then empty (io::RowGaps); a step of which nothing arrived is skipped and counted in
-/// steps_missing(). Pure: no DDS, no threads, no clock; the caller serialises the calls.
+/// The ground station's step assembly: the samples of the step streams are filed by step, and each step is
+/// released, in step order, as one record for the run folder. A planar run has four streams (base state, tool
+/// state, cable state, tool telemetry: StepAssembler, io::PartialRecord); a dimension: 3 run five (the 3-D
+/// states, cable state, tool telemetry and base telemetry: StepAssembler3, PartialRecord3). Lockstep: a step is
+/// released once complete. Real time (planar; docs/ARCHITECTURE.md, "Faults in real time"): also with what
+/// arrived once every stream is the settle margin (2 x stale-after) past it, the missing part's columns then
+/// empty (io::RowGaps); a step of which nothing arrived is skipped and counted in steps_missing(). Pure: no DDS,
+/// no threads, no clock; the caller serialises the calls.
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <map>
@@ -14,17 +17,23 @@
 #include <vector>
 
 #include "tandem/core/samples.hpp"
+#include "tandem/core/samples3d.hpp"
 #include "tandem/io/recorder.hpp"
 
 namespace tandem::ground_station {
 
-/// One input stream of the recorder, in the order of the alarms and of missing_for().
+/// One input stream of the planar recorder, in the order of the alarms and of missing_for().
 enum Stream { kBaseState = 0, kToolState, kCableState, kTelemetry, kStreams };
 /// "VehicleState from tandem-base-uav", "VehicleState from tandem-tool-uav", "CableState from tandem-cable-sim",
 /// "ToolTelemetry from tandem-tool-uav".
 const char* stream_name(Stream s);
 /// The participant that writes the stream: "tandem-base-uav", "tandem-tool-uav" or "tandem-cable-sim".
 const char* stream_participant(Stream s);
+
+/// One input stream of the 3-D recorder, in the order of missing_for().
+enum Stream3 { kBaseState3 = 0, kToolState3, kCableState3, kToolTelemetry3, kBaseTelemetry3, kStreams3 };
+/// "VehicleState3 from tandem-base-uav", ..., "BaseTelemetry3 from tandem-base-uav".
+const char* stream_name(Stream3 s);
 
 /// Whole control periods in duration_s, at least 1 (the stale and settle margins, in steps).
 std::int64_t margin_steps(double duration_s, double control_period_s);
@@ -43,63 +52,187 @@ enum class Filed {
   kAhead,          ///< beyond the run's last step
 };
 
-class StepAssembler {
- public:
-  explicit StepAssembler(const AssemblyParams& p) : p_(p) {}
+/// The parts of one step of a dimension: 3 run that arrived so far (the five 3-D step topics).
+struct PartialRecord3 {
+  std::optional<core::VehicleSample3> tool, base;
+  std::optional<core::CableSample3> cable;
+  std::optional<core::ToolTelemetry3> telemetry;
+  std::optional<core::BaseTelemetry3> base_telemetry;
+};
 
+/// The record of a complete 3-D step (core::record_of of its five samples; its cable's nodes move).
+/// Precondition: every part present.
+core::StepRecord3 record_of(PartialRecord3&& r, bool dynamic_base);
+
+/// What the assembly knows of the step records it files: their streams, which parts are held, and what a released
+/// record tells (the tool's time, whether the tool flew on its catenary estimate).
+template <class Record>
+struct RecordStreams;
+
+template <>
+struct RecordStreams<io::PartialRecord> {
+  static constexpr int kCount = kStreams;
+  static std::array<bool, kCount> have(const io::PartialRecord& r) {
+    return {r.base.has_value(), r.tool.has_value(), r.cable.has_value(), r.telemetry.has_value()};
+  }
+  static const char* name(int s) { return stream_name(static_cast<Stream>(s)); }
+  static bool estimated(const io::PartialRecord& r) { return r.telemetry && r.telemetry->cable_estimated; }
+  static const std::optional<core::VehicleSample>& tool(const io::PartialRecord& r) { return r.tool; }
+};
+
+template <>
+struct RecordStreams<PartialRecord3> {
+  static constexpr int kCount = kStreams3;
+  static std::array<bool, kCount> have(const PartialRecord3& r) {
+    return {r.base.has_value(), r.tool.has_value(), r.cable.has_value(), r.telemetry.has_value(),
+            r.base_telemetry.has_value()};
+  }
+  static const char* name(int s) { return stream_name(static_cast<Stream3>(s)); }
+  static bool estimated(const PartialRecord3&) { return false; }  // the 3-D tool has no cable-loss estimate
+  static const std::optional<core::VehicleSample3>& tool(const PartialRecord3& r) { return r.tool; }
+};
+
+/// What the run thread reads of either assembly (the step to release next and the counts of the summary).
+class StepProgress {
+ public:
+  virtual ~StepProgress() = default;
+  std::int64_t next() const { return next_; }  ///< the next step to release = steps released or skipped
+  std::int64_t newest() const { return newest_; }  ///< the newest step of any stream, -1 before any sample
+  std::int64_t steps_missing() const { return missing_; }
+  /// Released steps whose telemetry says the tool flew on its catenary estimate (no CableState).
+  std::int64_t estimated_steps() const { return estimated_; }
+  /// t_s of the newest released tool state (0 before any).
+  double latest_t_s() const { return latest_t_s_; }
+  /// Continue after rows already on disk (a rejoin): the next step released is at least `step`.
+  void continue_from(std::int64_t step) { next_ = std::max(next_, step); }
+  virtual bool holding() const = 0;  ///< parts of unreleased steps are held
+  /// What step `step` still lacks: "VehicleState from tandem-base-uav, CableState from tandem-cable-sim".
+  virtual std::string missing_for(std::int64_t step) const = 0;
+
+ protected:
+  std::int64_t next_{0};
+  std::int64_t newest_{-1};
+  std::int64_t missing_{0};
+  std::int64_t estimated_{0};
+  double latest_t_s_{0.0};
+};
+
+/// The assembly of the step records of type Record (io::PartialRecord or PartialRecord3).
+template <class Record>
+class BasicStepAssembler : public StepProgress {
+ public:
+  using Streams = RecordStreams<Record>;
+  static constexpr int kCount = Streams::kCount;
+
+  explicit BasicStepAssembler(const AssemblyParams& p) : p_(p) { last_.fill(-1); }
+
+  /// The records ready now, in step order (next() advances past them): the next step once complete; in real
+  /// time also every step that every stream is settle_steps past, as far as it arrived — or, once `finished`
+  /// (no peer left that may send), every step up to the last one held. Steps of which nothing arrived are
+  /// skipped and counted in steps_missing().
+  std::vector<Record> release(bool finished);
+
+  /// Newest step seen on each stream (-1: none), ahead samples included.
+  const std::array<std::int64_t, kCount>& last_steps() const { return last_; }
+  bool holding() const override { return !held_.empty(); }
+  std::string missing_for(std::int64_t step) const override;
+
+ protected:
+  /// Files the sample `value` of stream `stream` at `step` as the record's `part`.
+  template <class T>
+  Filed file(int stream, std::int64_t step, std::optional<T> Record::*part, const T& value);
+
+ private:
+  static bool complete(const Record& r) {
+    const auto h = Streams::have(r);
+    return std::all_of(h.begin(), h.end(), [](bool b) { return b; });
+  }
+
+  AssemblyParams p_;
+  std::map<std::int64_t, Record> held_;
+  std::array<std::int64_t, kCount> last_{};
+};
+
+/// The planar run's assembly (four streams).
+class StepAssembler : public BasicStepAssembler<io::PartialRecord> {
+ public:
+  using BasicStepAssembler::BasicStepAssembler;
   Filed file_base(const core::VehicleSample& s) { return file(kBaseState, s.step, &io::PartialRecord::base, s); }
   Filed file_tool(const core::VehicleSample& s) { return file(kToolState, s.step, &io::PartialRecord::tool, s); }
   Filed file_cable(const core::CableSample& s) { return file(kCableState, s.step, &io::PartialRecord::cable, s); }
   Filed file_telemetry(const core::ToolTelemetry& t) {
     return file(kTelemetry, t.step, &io::PartialRecord::telemetry, t);
   }
-
-  /// The records ready now, in step order (next() advances past them): the next step once complete; in real
-  /// time also every step that every stream is settle_steps past, as far as it arrived — or, once `finished`
-  /// (no peer left that may send), every step up to the last one held. Steps of which nothing arrived are
-  /// skipped and counted in steps_missing().
-  std::vector<io::PartialRecord> release(bool finished);
-
-  /// Continue after rows already on disk (a rejoin): the next step released is at least `step`.
-  void continue_from(std::int64_t step) { next_ = std::max(next_, step); }
-
-  std::int64_t next() const { return next_; }  ///< the next step to release = steps released or skipped
-  /// Newest step seen on each stream (-1: none), ahead samples included.
-  const std::array<std::int64_t, kStreams>& last_steps() const { return last_; }
-  std::int64_t newest() const;  ///< the newest step of any stream, -1 before any sample
-  bool holding() const { return !held_.empty(); }  ///< parts of unreleased steps are held
-  std::int64_t steps_missing() const { return missing_; }
-  /// Released steps whose telemetry says the tool flew on its catenary estimate (no CableState).
-  std::int64_t estimated_steps() const { return estimated_; }
-  /// t_s of the newest released tool state (0 before any).
-  double latest_t_s() const { return latest_t_s_; }
-  /// What step `step` still lacks: "VehicleState from tandem-base-uav, CableState from tandem-cable-sim".
-  std::string missing_for(std::int64_t step) const;
-
- private:
-  static bool complete(const io::PartialRecord& r) { return r.tool && r.base && r.cable && r.telemetry; }
-  template <class T>
-  Filed file(Stream stream, std::int64_t step, std::optional<T> io::PartialRecord::*part, const T& value);
-
-  AssemblyParams p_;
-  std::map<std::int64_t, io::PartialRecord> held_;
-  std::array<std::int64_t, kStreams> last_{-1, -1, -1, -1};
-  std::int64_t next_{0};
-  std::int64_t missing_{0};
-  std::int64_t estimated_{0};
-  double latest_t_s_{0.0};
 };
 
+/// A dimension: 3 run's assembly (five streams; lockstep).
+class StepAssembler3 : public BasicStepAssembler<PartialRecord3> {
+ public:
+  using BasicStepAssembler::BasicStepAssembler;
+  Filed file_base(const core::VehicleSample3& s) { return file(kBaseState3, s.step, &PartialRecord3::base, s); }
+  Filed file_tool(const core::VehicleSample3& s) { return file(kToolState3, s.step, &PartialRecord3::tool, s); }
+  Filed file_cable(const core::CableSample3& s) { return file(kCableState3, s.step, &PartialRecord3::cable, s); }
+  Filed file_telemetry(const core::ToolTelemetry3& t) {
+    return file(kToolTelemetry3, t.step, &PartialRecord3::telemetry, t);
+  }
+  Filed file_base_telemetry(const core::BaseTelemetry3& t) {
+    return file(kBaseTelemetry3, t.step, &PartialRecord3::base_telemetry, t);
+  }
+};
+
+template <class Record>
 template <class T>
-Filed StepAssembler::file(Stream stream, std::int64_t step, std::optional<T> io::PartialRecord::*part, const T& value) {
-  if (step > last_[stream]) last_[stream] = step;
+Filed BasicStepAssembler<Record>::file(int stream, std::int64_t step, std::optional<T> Record::*part, const T& value) {
+  auto& last = last_[static_cast<std::size_t>(stream)];
+  if (step > last) last = step;
+  if (step > newest_) newest_ = step;
   if (step < next_) return Filed::kDuplicate;  // already released (a lockstep resend)
   if (step >= p_.steps) return Filed::kAhead;
-  io::PartialRecord& r = held_[step];
+  Record& r = held_[step];
   auto& slot = r.*part;
   if (slot) return Filed::kDuplicate;
   slot = value;
   return step == next_ && complete(r) ? Filed::kCompletesNext : Filed::kStored;
+}
+
+template <class Record>
+std::vector<Record> BasicStepAssembler<Record>::release(bool finished) {
+  const std::int64_t n = p_.steps;
+  // Real time: a step may be released incomplete once every stream has moved this far past it.
+  const std::int64_t settled = finished ? n : newest() - p_.settle_steps;
+  std::vector<Record> ready;
+  while (next_ < n) {
+    auto it = held_.find(next_);
+    const bool whole = it != held_.end() && complete(it->second);
+    if (!whole && !(p_.realtime && next_ < settled)) break;
+    if (it == held_.end()) {
+      // Nothing at all of this step (the ground station was not there): skip to the next step held.
+      const auto later = held_.lower_bound(next_);
+      const std::int64_t to = std::min({later == held_.end() ? settled : later->first, settled, n});
+      if (to <= next_) break;
+      missing_ += to - next_;
+      next_ = to;
+      continue;
+    }
+    ready.push_back(std::move(it->second));
+    held_.erase(it);
+    const Record& r = ready.back();
+    if (Streams::estimated(r)) ++estimated_;
+    if (const auto& tool = Streams::tool(r)) latest_t_s_ = tool->t_s;
+    ++next_;
+  }
+  return ready;
+}
+
+template <class Record>
+std::string BasicStepAssembler<Record>::missing_for(std::int64_t step) const {
+  auto it = held_.find(step);
+  const Record empty;
+  const auto have = Streams::have(it == held_.end() ? empty : it->second);
+  std::string s;
+  for (int st = 0; st < kCount; ++st)
+    if (!have[static_cast<std::size_t>(st)]) s += (s.empty() ? "" : ", ") + std::string(Streams::name(st));
+  return s;
 }
 
 }  // namespace tandem::ground_station
