@@ -9,7 +9,6 @@
 #include "live_options.hpp"
 #include "station_node.hpp"
 #include "tandem/app/process.hpp"
-#include "tandem/io/scenario_yaml.hpp"
 #include "tandem/live/live_server.hpp"
 
 namespace {
@@ -98,22 +97,12 @@ std::unique_ptr<tandem::live::LiveServer> start_live_server(const tandem::ground
   }
 }
 
-/// Loads the scenario as app::load_scenario does (logs the defaults used, sets the announced hash), a dimension: 3
-/// one included: the ground station records 3-D runs (lockstep).
-tandem::core::Scenario load_station_scenario(tandem::app::NodeOptions* opts, spdlog::logger& log) {
-  tandem::core::Scenario scenario = tandem::io::load_scenario(opts->scenario_path);
-  if (!scenario.defaults_used.empty())
-    log.info("defaults used for keys the scenario omits: {}", tandem::io::join_keys(scenario.defaults_used));
-  opts->scenario_hash = tandem::io::scenario_hash(scenario);
-  return scenario;
-}
-
-/// What the 3-D path does not do, named by its option ("" when the scenario is planar or nothing is asked).
-std::string check_3d_scope(const tandem::app::NodeOptions& opts, const tandem::ground_station::LiveOptions& live,
-                           const tandem::core::Scenario& scenario) {
+/// What the station's 3-D path does not do beyond app::check_3d_scope (real time), named by its option ("" when
+/// the scenario is planar or nothing of it is asked).
+std::string check_station_3d_scope(const tandem::app::NodeOptions& opts, const tandem::ground_station::LiveOptions& live,
+                                   const tandem::core::Scenario& scenario) {
   if (scenario.dimension != 3) return "";
   const std::string is_3d = opts.scenario_path + " is 3-D (dimension: 3) and ";
-  if (opts.mode != tandem::dds::Mode::kLockstep) return "--mode realtime: " + is_3d + "the distributed 3-D run is lockstep only";
   if (live.port > 0)
     return "--live-port: " + is_3d + "the ground station records it without the live server (run.mcap is written)";
   if (!opts.commands_file.empty())
@@ -153,12 +142,13 @@ int main(int argc, char** argv) {
   }
   tandem::core::Scenario scenario;
   try {
-    scenario = load_station_scenario(&*opts, *log);
+    scenario = ta::load_scenario(&*opts, *log, ta::Dimensions::kPlanarAnd3d);
+    ta::check_3d_scope(*opts, scenario);
   } catch (const std::exception& e) {
     log->error("{}", e.what());
     return 2;
   }
-  if (std::string why = check_3d_scope(*opts, live_opts, scenario); !why.empty()) {
+  if (std::string why = check_station_3d_scope(*opts, live_opts, scenario); !why.empty()) {
     log->error("{}", why);
     return 2;
   }

@@ -289,8 +289,10 @@ void StationNode::note_event_locked(io::live::Event e) {
 bool StationNode::endpoints_matched() const {
   // The run-control writer too: RUN_START must not go out before every peer's reader has matched it (under
   // loss, discovery of one endpoint can lag the others by a builtin heartbeat period, seconds).
-  return session_->control_readers() >= 3 && vehicle_streams_matched() && cable_stream_matched() &&
-         ack_reader_->matched() >= 2 && trajectory_writer_->matched() >= 1 && disturbance_writer_->matched() >= 1;
+  // A 3-D run: the 3-D nodes take no commands and write no CommandAck (no command endpoint to wait for).
+  const bool commands = space_ || (ack_reader_->matched() >= 2 && trajectory_writer_->matched() >= 1 &&
+                                   disturbance_writer_->matched() >= 1);
+  return session_->control_readers() >= 3 && vehicle_streams_matched() && cable_stream_matched() && commands;
 }
 
 bool StationNode::vehicle_streams_matched() const {
