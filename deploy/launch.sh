@@ -2,7 +2,7 @@
 # Runs a scenario across the four Tandem participants on this host (shared memory transport):
 #   deploy/launch.sh SCENARIO [--mode lockstep|realtime] [--domain N] [--out DIR] [--controller sf|ehgo]
 #                    [--command-port N] [--commands FILE] [--lease-s S] [--peer-timeout-s S] [--join-timeout-s S] [--no-pin] [--overwrite]
-#                    [--live-port N (default 8765, 0 = off)] [--live-bind ADDR] [--live-rate-hz R] [--live-token-file F]
+#                    [--live-port N (default 8765; 0 = off, the default for a dimension: 3 scenario)] [--live-bind ADDR] [--live-rate-hz R] [--live-token-file F]
 # Starts tandem-cable-sim, tandem-base-uav, tandem-tool-uav and tandem-ground-station, waits for the
 # ground station, then stops the others (SIGTERM; SIGKILL after 10 s) and exits with the ground station's status.
 # A participant that fails (exits non-zero) while the ground station runs is reported at once with its name,
@@ -31,7 +31,7 @@ here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 repo=$(cd "$here/.." && pwd)
 bin=${TANDEM_BIN_DIR:-$repo/build/bin}
 
-scenario="" mode=lockstep domain=17 out="" controller="" gs_extra=() common_extra=() pin=1 overwrite=0 live_port=8765
+scenario="" mode=lockstep domain=17 out="" controller="" gs_extra=() common_extra=() pin=1 overwrite=0 live_port=""
 while [ $# -gt 0 ]; do
   case "$1" in
     -h|--help) usage; exit 0 ;;
@@ -50,8 +50,13 @@ while [ $# -gt 0 ]; do
   esac
 done
 [ -n "$scenario" ] || { echo "launch.sh: no scenario given" >&2; usage >&2; exit 2; }
-gs_extra+=(--live-port "$live_port")
 [ -f "$scenario" ] || { echo "launch.sh: scenario '$scenario' not found" >&2; exit 2; }
+# The ground station records a 3-D run without the live server (it refuses --live-port then): off unless asked.
+if [ -z "$live_port" ]; then
+  live_port=8765
+  grep -Eq '^dimension:[[:space:]]*3([[:space:]#]|$)' "$scenario" && live_port=0
+fi
+gs_extra+=(--live-port "$live_port")
 case "$mode" in lockstep|realtime) ;; *) echo "launch.sh: --mode must be lockstep or realtime" >&2; exit 2 ;; esac
 for b in tandem-ground-station tandem-base-uav tandem-tool-uav tandem-cable-sim; do
   [ -x "$bin/$b" ] || { echo "launch.sh: $bin/$b not found (build first, or set TANDEM_BIN_DIR)" >&2; exit 2; }
