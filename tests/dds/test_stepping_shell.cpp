@@ -818,8 +818,8 @@ void expect_equals_in_process(const std::string& name, std::int64_t n, double lo
   const bool dynamic = sc.base.mode == tc::BaseMode::kDynamic;
   for (std::int64_t k = 0; k < n; ++k) {
     const tc::StepRecord3& r = ref[k];
-    const tc::VehicleSample3 tool_ref = tc::sample_of(k, r.t_s, tc::VehicleId::kTool, r.tool);
-    const tc::VehicleSample3 base_ref = tc::sample_of(k, r.t_s, tc::VehicleId::kBase, r.base);
+    const tc::VehicleSample3& tool_ref = r.tool;
+    const tc::VehicleSample3& base_ref = r.base;
     const tc::VehicleSample3& tool = team.tool.states[k];
     const tc::VehicleSample3& base = team.base.states[k];
     ASSERT_EQ(tool.step, k);
@@ -832,22 +832,23 @@ void expect_equals_in_process(const std::string& name, std::int64_t n, double lo
     ASSERT_EQ(base.q_wb.coeffs(), base_ref.q_wb.coeffs()) << "base q_wb at step " << k;
     const tc::CableSample3& c = team.cable.results[k];
     ASSERT_EQ(c.step, k);
-    expect_bits(c.force_on_tool_n, r.force_on_tool_n, "force_on_tool_n", k);
-    expect_bits(c.force_on_base_n, r.force_on_base_n, "force_on_base_n", k);
-    ASSERT_EQ(c.nodes_m.size(), r.nodes_m.size());
-    for (std::size_t i = 0; i < c.nodes_m.size(); ++i) expect_bits(c.nodes_m[i], r.nodes_m[i], "nodes_m", k);
+    expect_bits(c.force_on_tool_n, r.cable.force_on_tool_n, "force_on_tool_n", k);
+    expect_bits(c.force_on_base_n, r.cable.force_on_base_n, "force_on_base_n", k);
+    ASSERT_EQ(c.nodes_m.size(), r.cable.nodes_m.size());
+    for (std::size_t i = 0; i < c.nodes_m.size(); ++i) expect_bits(c.nodes_m[i], r.cable.nodes_m[i], "nodes_m", k);
     const tc::ToolTelemetry3& t = team.tool.telemetry[k];
     ASSERT_EQ(t.step, k);
-    expect_bits(t.p_desired_m, r.p_desired_m, "p_desired_m", k);
-    expect_bits(t.sigma_true_mps2, r.sigma_true_mps2, "sigma_true_mps2", k);
-    expect_bits(t.catenary_tension_n, r.catenary_tension_n, "catenary_tension_n", k);
-    ASSERT_EQ(t.actuation.thrust_n, r.control.thrust_n) << k;
-    expect_bits(t.actuation.torque_nm, r.control.torque_nm, "tool torque_nm", k);
+    expect_bits(t.p_desired_m, r.telemetry.p_desired_m, "p_desired_m", k);
+    expect_bits(t.sigma_true_mps2, r.telemetry.sigma_true_mps2, "sigma_true_mps2", k);
+    expect_bits(t.catenary_tension_n, r.telemetry.catenary_tension_n, "catenary_tension_n", k);
+    expect_bits(t.velocity_error_hat_mps, r.telemetry.velocity_error_hat_mps, "velocity_error_hat_mps", k);
+    ASSERT_EQ(t.actuation.thrust_n, r.telemetry.actuation.thrust_n) << k;
+    expect_bits(t.actuation.torque_nm, r.telemetry.actuation.torque_nm, "tool torque_nm", k);
     const tc::BaseTelemetry3& b = team.base.telemetry[k];
     ASSERT_EQ(b.step, k);
     ASSERT_EQ(b.t_s, r.t_s) << k;
-    ASSERT_EQ(b.actuation.thrust_n, dynamic ? r.base_control.thrust_n : 0.0) << k;
-    expect_bits(b.actuation.torque_nm, dynamic ? r.base_control.torque_nm : tc::Vec3::Zero(), "base torque_nm", k);
+    ASSERT_EQ(b.actuation.thrust_n, dynamic ? r.base_telemetry.actuation.thrust_n : 0.0) << k;
+    expect_bits(b.actuation.torque_nm, dynamic ? r.base_telemetry.actuation.torque_nm : tc::Vec3::Zero(), "base torque_nm", k);
   }
   EXPECT_EQ(team.tool_link.finished_stats.dropped, 0u);
   EXPECT_EQ(team.base_link.finished_stats.dropped, 0u);

@@ -1,35 +1,45 @@
 #!/usr/bin/env bash
 # A dimension: 3 scenario at start-up, before any participant joins a run (no DDS traffic: a participant that got
 # as far as joining would wait for its peers and hit the guard timeout below), exit 2 with one line naming the
-# option or the scenario:
-#  - tandem-ground-station refuses it (its 3-D recorder is not there yet): "the distributed 3-D run is not
-#    available yet";
-#  - tandem-tool-uav, tandem-base-uav and tandem-cable-sim run it in lockstep only: --mode realtime is refused.
+# option and the scenario:
+#  - all four run it in lockstep only: --mode realtime is refused;
+#  - tandem-ground-station records it without the live server and operator commands: --live-port and --commands
+#    are refused too.
 # Usage: test_participants_3d.sh BIN_DIR SOURCE_DIR WORK_DIR
 set -u
 BIN=${1:?bin dir}; SRC=${2:?source dir}; WORK=${3:?work dir}
 fail() { echo "FAIL: $*" >&2; exit 1; }
 rm -rf "$WORK"; mkdir -p "$WORK"
 scenario="$SRC/deploy/scenarios/paper3d.yaml"
-gs_want="the scenario is 3-D (dimension: 3) and the distributed 3-D run is not available yet (tandem-sim runs it)"
 rt_want="--mode realtime: $scenario is 3-D (dimension: 3) and the distributed 3-D run is lockstep only"
-for p in tandem-tool-uav tandem-base-uav tandem-cable-sim tandem-ground-station; do
+# participant|its options|the refusal
+cases=(
+  "tandem-tool-uav|--mode realtime|$rt_want"
+  "tandem-base-uav|--mode realtime|$rt_want"
+  "tandem-cable-sim|--mode realtime|$rt_want"
+  "tandem-ground-station|--mode realtime|$rt_want"
+  "tandem-ground-station|--live-port 18765|--live-port: $scenario is 3-D (dimension: 3) and the ground station records it without the live server"
+  "tandem-ground-station|--commands $scenario|--commands: $scenario is 3-D (dimension: 3) and the 3-D participants take no operator commands"
+)
+i=0
+for c in "${cases[@]}"; do
+  i=$((i + 1))
+  p=${c%%|*}
+  rest=${c#*|}
+  read -r -a extra <<<"${rest%%|*}"
+  want=${rest#*|}
   [ -x "$BIN/$p" ] || fail "$BIN/$p not built"
-  extra=(--mode realtime)
-  want=$rt_want
-  if [ "$p" = tandem-ground-station ]; then
-    extra=(--no-stdin --out "$WORK/$p-out")
-    want=$gs_want
-  fi
-  timeout 60 "$BIN/$p" --scenario "$scenario" --domain 231 --log-dir "$WORK/$p-logs" "${extra[@]}" \
-    </dev/null >"$WORK/$p.out" 2>&1
+  [ "$p" = tandem-ground-station ] && extra+=(--no-stdin --out "$WORK/$p-$i-out")
+  out="$WORK/$p-$i.out"
+  timeout 60 "$BIN/$p" --scenario "$scenario" --domain 231 --log-dir "$WORK/$p-$i-logs" "${extra[@]}" \
+    </dev/null >"$out" 2>&1
   status=$?
-  [ $status -eq 2 ] || fail "$p exited $status on a 3-D scenario, want 2: $(cat "$WORK/$p.out")"
-  n=$(grep -c -F -- "$want" "$WORK/$p.out")
-  [ "$n" = 1 ] || fail "$p: the refusal line appears $n times, want once: $(cat "$WORK/$p.out")"
-  grep -q -F "$scenario" "$WORK/$p.out" || fail "$p: the refusal does not name the file: $(cat "$WORK/$p.out")"
+  [ $status -eq 2 ] || fail "$p ${extra[*]} exited $status on a 3-D scenario, want 2: $(cat "$out")"
+  n=$(grep -c -F -- "$want" "$out")
+  [ "$n" = 1 ] || fail "$p: the refusal line appears $n times, want once: $(cat "$out")"
+  grep -q -F "$scenario" "$out" || fail "$p: the refusal does not name the file: $(cat "$out")"
   # Refused before joining: no participant was created, nothing of a run was written.
-  ! grep -q -F "DDS participant" "$WORK/$p.out" || fail "$p created its participant: $(cat "$WORK/$p.out")"
-  [ ! -e "$WORK/$p-out/tool.csv" ] || fail "$p wrote a run folder"
+  ! grep -q -F "DDS participant" "$out" || fail "$p created its participant: $(cat "$out")"
+  [ ! -e "$WORK/$p-$i-out/tool.csv" ] || fail "$p wrote a run folder"
 done
-echo "ok: the ground station refuses a 3-D scenario, the vehicles and the cable a 3-D real-time run, before joining"
+echo "ok: the four refuse a 3-D real-time run, the ground station also --live-port and --commands, before joining"

@@ -65,8 +65,7 @@ class TeardownGuard {
   std::thread watchdog_;
 };
 
-/// The scenarios a participant runs: the ground station records planar runs only for now; the three stepping
-/// participants also run dimension: 3 scenarios (in lockstep).
+/// The scenarios a participant runs: all four also run dimension: 3 scenarios (in lockstep: check_3d_scope).
 enum class Dimensions { kPlanarOnly, kPlanarAnd3d };
 
 /// Loads opts->scenario_path (io::load_scenario: throws, naming the key, on a bad scenario), logs the keys it
