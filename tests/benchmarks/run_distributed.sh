@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Distributed lockstep throughput beside the bare step barrier, on this host (shared memory):
-#   tests/benchmarks/run_distributed.sh [BIN_DIR] [--repeat N] [--realtime]
+#   tests/benchmarks/run_distributed.sh [BIN_DIR] [--repeat N] [--realtime] [--scenario FILE]
 # 1. tandem-barrier: base + tool + replier + a RELIABLE recorder, same transport, QoS, sample types,
 #    resend protocol and CPU placement as the lockstep run, no physics, 10 000 steps;
 # 2. the paper scenario (10 000 steps at 1 kHz) across the four participants in lockstep (deploy/launch.sh);
+#    --scenario FILE runs another one instead (deploy/scenarios/paper3d.yaml: the 3-D run on the 3-D topics);
 # 3. with --realtime, one real-time run: deadline misses and sample ages per participant.
 # Prints steps/s of each repetition (barrier and run alternating), the medians, the median of the per-pair
 # ratios and the real-time factor at 1 kHz.
@@ -11,12 +12,13 @@
 set -u
 here=$(cd "$(dirname "$0")" && pwd)
 repo=$(cd "$here/../.." && pwd)
-bin="$repo/build/bin" repeat=3 realtime=0
+bin="$repo/build/bin" repeat=3 realtime=0 scenario="$repo/deploy/scenarios/paper.yaml"
 while [ $# -gt 0 ]; do
   case "$1" in
     --repeat) repeat=$2; shift 2 ;;
     --realtime) realtime=1; shift ;;
-    -h|--help) sed -n '2,9p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    --scenario) scenario=$(realpath "$2"); shift 2 ;;
+    -h|--help) sed -n '2,10p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) bin=$1; shift ;;
   esac
 done
@@ -41,7 +43,7 @@ barrier_once() {
 
 run_once() {  # prints "ground-station-steps/s cable-steps/s"
   local out="$work/run$1"
-  TANDEM_BIN_DIR="$bin" timeout 120 "$repo/deploy/launch.sh" "$repo/deploy/scenarios/paper.yaml" --domain $((domain + 1)) \
+  TANDEM_BIN_DIR="$bin" timeout 120 "$repo/deploy/launch.sh" "$scenario" --domain $((domain + 1)) \
     --out "$out" "${@:2}" </dev/null >"$out.log" 2>&1 || { echo "run failed: $(tail -3 "$out.log")" >&2; return 1; }
   python3 -c "
 import json,sys; s=json.load(open('$out/summary.json')); c=s['participants']['tandem-cable-sim']
@@ -51,7 +53,7 @@ print(s['steps_per_s'], c['steps']/c['wall_time_s'] if c['wall_time_s'] else 0)"
 # Barrier and lockstep run alternate (barrier, run, barrier, run, ...), and each run is set against the barrier
 # measured just before it: on a shared VM the load drifts over minutes, and a ratio of two medians taken minutes
 # apart carries that drift. The median of these pair ratios is the figure to quote.
-echo "bare barrier (10000 steps, SHM, recorder attached) and distributed lockstep paper run (10000 steps), alternating:"
+echo "bare barrier (10000 steps, SHM, recorder attached) and distributed lockstep run of $(basename "$scenario") (10000 steps), alternating:"
 : >"$work/barrier"; : >"$work/gs"; : >"$work/cable"; : >"$work/ratio"
 for i in $(seq "$repeat"); do
   b=$(barrier_once)

@@ -1,4 +1,4 @@
-# Multiprocess DDS tests: each on its own DDS domain id (fixed here, 61-65; kill tests 67-70, real-time faults 71-72, dynamic base 73, model error 74; 60-79 reserved; run folders 80-82) so that parallel ctest runs
+# Multiprocess DDS tests: each on its own DDS domain id (fixed here, 61-65; kill tests 67-70, real-time faults 71-72, dynamic base 73, model error 74, 3-D 75, 76, 78; 60-79 reserved; run folders 80-82) so that parallel ctest runs
 # never cross-talk; they share one CPU lock because four participants already fill two cores.
 set(TANDEM_DDS_TEST_BIN ${CMAKE_BINARY_DIR}/bin)
 # tandem_dds_script_tests(TIMEOUT_S [SKIP_RETURN_CODE N] NAME DOMAIN ...): dds.NAME runs test_NAME.sh on its own
@@ -107,6 +107,19 @@ add_executable(tandem_command_input_tests test_command_input.cpp ${PROJECT_SOURC
 target_include_directories(tandem_command_input_tests PRIVATE ${PROJECT_SOURCE_DIR}/ground_station/src)
 target_link_libraries(tandem_command_input_tests PRIVATE tandem_core Boost::headers GTest::gtest_main)
 gtest_discover_tests(tandem_command_input_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+
+# The distributed 3-D lockstep run equals tandem-sim's, SF and EHGO on paper3d, EHGO on the dynamic 3-D base
+# (domains 75, 76, 78).
+foreach(case "paper3d_sf;paper3d.yaml;sf;75" "paper3d_ehgo;paper3d.yaml;ehgo;76" "dynamic_base3d;dynamic_base3d.yaml;ehgo;78")
+  list(GET case 0 name)
+  list(GET case 1 file)
+  list(GET case 2 controller)
+  list(GET case 3 domain)
+  add_test(NAME dds.lockstep_identical_${name}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_lockstep_identical.sh ${TANDEM_DDS_TEST_BIN} ${PROJECT_SOURCE_DIR} ${domain}
+            ${CMAKE_CURRENT_BINARY_DIR}/work/lockstep_identical_${name} ${file} ${controller})
+  set_tests_properties(dds.lockstep_identical_${name} PROPERTIES LABELS dds TIMEOUT 150 RESOURCE_LOCK tandem_dds_cpu)
+endforeach()
 
 # The in-process and distributed runners refuse the same bad scenarios, exit 2, naming the same key (domain 85:
 # used only if a participant wrongly accepted one).
