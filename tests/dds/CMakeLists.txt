@@ -1,4 +1,4 @@
-# Multiprocess DDS tests: each on its own DDS domain id (fixed here, 61-65; kill tests 67-70, real-time faults 71-72, dynamic base 73, model error 74, 3-D 75, 76, 78; 60-79 reserved; run folders 80-82) so that parallel ctest runs
+# Multiprocess DDS tests: each on its own DDS domain id (fixed here, 61-65; kill tests 67-70, real-time faults 71-72, dynamic base 73, model error 74, 3-D 75, 76, 78, 79; 60-79 reserved; run folders 80-82) so that parallel ctest runs
 # never cross-talk; they share one CPU lock because four participants already fill two cores.
 set(TANDEM_DDS_TEST_BIN ${CMAKE_BINARY_DIR}/bin)
 # tandem_dds_script_tests(TIMEOUT_S [SKIP_RETURN_CODE N] NAME DOMAIN ...): dds.NAME runs test_NAME.sh on its own
@@ -120,6 +120,12 @@ foreach(case "paper3d_sf;paper3d.yaml;sf;75" "paper3d_ehgo;paper3d.yaml;ehgo;76"
             ${CMAKE_CURRENT_BINARY_DIR}/work/lockstep_identical_${name} ${file} ${controller})
   set_tests_properties(dds.lockstep_identical_${name} PROPERTIES LABELS dds TIMEOUT 150 RESOURCE_LOCK tandem_dds_cpu)
 endforeach()
+
+# Operator commands during a 3-D run: refused with a reason, the run completing (domain 79).
+add_test(NAME dds.commands3d
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_commands3d.sh ${TANDEM_DDS_TEST_BIN} ${PROJECT_SOURCE_DIR} 79
+          ${CMAKE_CURRENT_BINARY_DIR}/work/commands3d)
+set_tests_properties(dds.commands3d PROPERTIES LABELS dds TIMEOUT 150 RESOURCE_LOCK tandem_dds_cpu)
 
 # The in-process and distributed runners refuse the same bad scenarios, exit 2, naming the same key (domain 85:
 # used only if a participant wrongly accepted one).

@@ -197,7 +197,9 @@ std::string tracking_plot_script3(const std::string& quoted_png, const std::map<
   }
   g << "\nunset logscale y\nset autoscale y\nset format y\n";
   // Two views of the path: from above (x-y) and from the side (x-z), the cable drawn at the instants above.
+  // Their keys beside the frame: inside, it would cover the path wherever the scenario takes it.
   const char* views[][4] = {{"y", "yd_m", "y_m", "2"}, {"z", "zd_m", "z_m", "3"}};
+  g << "set key outside right top vertical\n";
   for (const auto& v : views) {
     g << "set xlabel 'x [m]'\nset ylabel '" << v[0] << " [m]'\nset size ratio -1\nset title '(" << panel++ << ") "
       << (v[0][0] == 'y' ? "top view (x-y)" : "side view (x-z)") << ", cable at "
@@ -209,7 +211,7 @@ std::string tracking_plot_script3(const std::string& quoted_png, const std::map<
         << "'";
     g << "\nset size noratio\n";
   }
-  g << "unset multiplot\n";
+  g << "set key inside\nunset multiplot\n";
   return g.str();
 }
 
