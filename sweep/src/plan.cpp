@@ -153,16 +153,6 @@ nlohmann::json SweepPlan::identity() const {
   return {{"version", version()}, {"sweep", to_json(spec_)}, {"base_parameters", io::scenario_to_json(base_)}};
 }
 
-std::string SweepPlan::sweep_hash() const {
-  const std::string text = identity().dump();
-  std::uint64_t h = 1469598103934665603ULL;
-  for (const unsigned char c : text) {
-    h ^= c;
-    h *= 1099511628211ULL;
-  }
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
-}
+std::string SweepPlan::sweep_hash() const { return io::fnv1a64_hex(identity().dump()); }
 
 }  // namespace tandem::sweep

@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -28,6 +29,9 @@ std::string join_keys(const std::vector<std::string>& keys);
 
 /// Canonical JSON of every parameter (as used; the summary's "parameters").
 nlohmann::json scenario_to_json(const core::Scenario& s);
+
+/// 16 hex digits: FNV-1a 64 of text (the identity of a scenario or a sweep).
+std::string fnv1a64_hex(std::string_view text);
 
 /// 16 hex digits: FNV-1a 64 of the canonical JSON. Equal scenarios give equal hashes on every host.
 std::string scenario_hash(const core::Scenario& s);
