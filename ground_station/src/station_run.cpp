@@ -2,7 +2,6 @@
 // the step assembly releases, stop, gather the reports and write the summary.
 #include <chrono>
 #include <cstdio>
-#include <ctime>
 #include <filesystem>
 #include <fstream>
 
@@ -15,22 +14,10 @@ namespace tandem::ground_station {
 
 namespace td = tandem::dds;
 using Clock = std::chrono::steady_clock;
-/// Lockstep: how long the recorder waits for a step before it reports its progress again.
-constexpr std::chrono::milliseconds kProgressRepeat{250};
 
 namespace {
 
 const td::Role kPeers[] = {td::Role::kBase, td::Role::kTool, td::Role::kCable};
-const td::Role kStreamRole[kStreams] = {td::Role::kBase, td::Role::kTool, td::Role::kCable, td::Role::kTool};
-
-std::string timestamp_run_id() {
-  const std::time_t now = std::time(nullptr);
-  std::tm tm{};
-  localtime_r(&now, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y%m%d-%H%M%S", &tm);
-  return buf;
-}
 
 PeerRunState state_of(msg::RunState s) {
   switch (s) {
@@ -102,114 +89,6 @@ std::string StationNode::wait_for_peers(std::unique_lock<std::mutex>& lk) {
     }
     sync_.cv.wait_for(lk, std::chrono::milliseconds(50));
   }
-}
-
-void StationNode::update_alarms_locked(std::int64_t now_step) {
-  std::array<StreamLoss, kStreams> loss;
-  for (int st = 0; st < kStreams; ++st) {
-    const auto& peer = session_->peer(kStreamRole[st]);
-    loss[st] = {peer.lost, peer.lost_detail};
-  }
-  for (const AlarmChange& c : alarms_.update(now_step, assembly_.last_steps(), loss)) {
-    note_event_locked({c.step, scenario_.clock().t_of(c.step), c.raised ? "alarm" : "alarm_cleared", c.text, 0});
-    if (c.raised) {
-      log_.error("{}", c.text);
-      std::printf("%s\n", c.text.c_str());
-      std::fflush(stdout);
-    } else {
-      log_.info("{}", c.text);
-    }
-  }
-}
-
-template <class Assembler, class Write>
-std::string StationNode::record(std::unique_lock<std::mutex>& lk, Assembler& assembly, const Write& write,
-                                bool* operator_stop) {
-  const std::int64_t n = scenario_.steps();
-  const bool realtime = opts_.mode == td::Mode::kRealtime;
-  auto last_progress = Clock::now();
-  auto last_report = Clock::now();
-  while (assembly.next() < n) {
-    const std::int64_t newest = assembly.newest();
-    RecordingObservation obs;
-    obs.realtime = realtime;
-    obs.peer_timeout_s = opts_.peer_timeout_s;
-    obs.left_grace_s = opts_.lease_s;
-    if (realtime) obs.peers = peers_locked();
-    // The peers that may still send: once none is left (each lost or done), what is held is all there will be.
-    const bool finished = realtime && peers_finished(obs.peers);
-    auto ready = assembly.release(finished);
-    if (realtime && newest >= 0) update_alarms_locked(newest);
-    if (!ready.empty()) {
-      const std::int64_t next = assembly.next();
-      const double latest_t_s = assembly.latest_t_s();
-      std::vector<io::live::Event> events;
-      events.swap(events_);
-      std::vector<PlanChange> changes;
-      changes.swap(plan_changes_);
-      lk.unlock();
-      std::string error = write(std::move(ready), std::move(changes));
-      if (const std::string e = write_events(std::move(events)); error.empty()) error = e;
-      if (next / td::kRecorderProgressEvery != reported_ / td::kRecorderProgressEvery) {
-        // Progress for the vehicles' flow control.
-        reported_ = next;
-        session_->set_progress(reported_, latest_t_s);
-        session_->publish(msg::RUN_START, "recording", true);
-        last_report = Clock::now();
-      }
-      lk.lock();
-      last_progress = Clock::now();
-      if (!error.empty()) return error;
-      continue;
-    }
-    if (!realtime && Clock::now() - last_report > kProgressRepeat) {
-      // Waiting for a step: the progress once more. The run-control writer keeps one sample, and one progress
-      // report that did not arrive (seen under two concurrent sanitized runs) held every vehicle at the
-      // flow-control window until its peer timeout; a newer sample supersedes the missing one.
-      lk.unlock();
-      session_->publish(msg::RUN_START, "recording", true);
-      lk.lock();
-      last_report = Clock::now();
-    }
-    if (!realtime) obs.peers = peers_locked();  // real time: read above, the lock held since
-    obs.stop_requested = stop_requested_;
-    obs.interrupted = sync_.interrupted.load();
-    obs.since_progress_s = std::chrono::duration<double>(Clock::now() - last_progress).count();
-    if (const RecordingVerdict v = check_recording(assembly, n, obs); v.over) {
-      *operator_stop = v.operator_stop;
-      return v.error;
-    }
-    sync_.cv.wait_for(lk, std::chrono::milliseconds(realtime ? 10 : 50));
-  }
-  return "";
-}
-
-std::string StationNode::record(std::unique_lock<std::mutex>& lk, bool* operator_stop) {
-  if (space_) {
-    // Complete steps only (lockstep), each the record tandem-sim makes of the same samples. No plan changes: the
-    // 3-D run takes no trajectory commands.
-    const bool dynamic_base = scenario_.base.mode == core::BaseMode::kDynamic;
-    return record(
-        lk, assembly3_,
-        [&](std::vector<PartialRecord3>&& rows, std::vector<PlanChange>&&) {
-          // The figure's cable at five instants, as tandem-sim draws it.
-          const std::int64_t every = std::max<std::int64_t>(1, scenario_.steps() / 4);
-          for (const PartialRecord3& r : rows)
-            if (r.cable->step % every == 0 || r.cable->step + 1 == scenario_.steps())
-              cable_snapshots_.push_back(r.cable->nodes_m);
-          return write_rows(*space_recorder_, std::move(rows), dynamic_base);
-        },
-        operator_stop);
-  }
-  return record(
-      lk, assembly_,
-      [&](std::vector<io::PartialRecord>&& rows, std::vector<PlanChange>&& changes) {
-        std::string error = write_rows_planned(rows, std::move(changes));
-        if (live_)  // never blocks: a full hand-off drops the step (counted)
-          for (const io::PartialRecord& r : rows) live_->offer(r);
-        return error;
-      },
-      operator_stop);
 }
 
 void StationNode::close_recorder() {
@@ -361,7 +240,7 @@ int StationNode::run() {
   }
   session_->lock_peers();  // the peers accepted now are the run's
   controller_ = session_->peer(td::Role::kTool).last->controller().to_string();
-  run_id_ = rejoin_ ? rejoin_->run_id : timestamp_run_id();
+  run_id_ = rejoin_ ? rejoin_->run_id : io::time_now("%Y%m%d-%H%M%S");
   dir_ = opts_.out_dir;  // without --out: a new folder, unique even for stations started in the same second
   // Real time: step 0 runs at the same instant everywhere, a little after the start reaches everyone.
   start_ns_ = rejoin_ ? rejoin_->start_time_ns

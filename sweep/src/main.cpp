@@ -5,7 +5,6 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
-#include <ctime>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -53,15 +52,6 @@ extern "C" void on_signal(int sig) {
 int usage_error(const std::string& msg) {
   std::cerr << "tandem-sweep: " << msg << "\n\n" << kUsage;
   return 2;
-}
-
-std::string utc_now() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
 }
 
 struct Options {
@@ -123,7 +113,8 @@ int main(int argc, char** argv) {
   if (o.jobs == 0) o.jobs = available_cpus();
 
   const auto t0 = std::chrono::steady_clock::now();
-  const std::string started = utc_now();
+  const char* const iso_utc = "%Y-%m-%dT%H:%M:%SZ";
+  const std::string started = io::time_now(iso_utc, true);
   // 1. The sweep and every run's scenario, before anything is created or run.
   std::optional<SweepPlan> plan;
   try {
@@ -214,8 +205,8 @@ int main(int argc, char** argv) {
     io::write_file_atomically(dir / kResultsFile, results_text(table));
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const bool complete = static_cast<std::int64_t>(table.rows.size()) == in_shard;
-    write_sweep_json(complete, {{"started_utc", started}, {"finished_utc", utc_now()}, {"jobs", o.jobs},
-                                {"prepare_s", prepare_s}, {"run_wall_s", stats.wall_s}, {"wall_s", wall},
+    write_sweep_json(complete, {{"started_utc", started}, {"finished_utc", io::time_now(iso_utc, true)},
+                                {"jobs", o.jobs}, {"prepare_s", prepare_s}, {"run_wall_s", stats.wall_s}, {"wall_s", wall},
                                 {"runs_this_session", stats.done},
                                 {"runs_per_s", stats.wall_s > 0 ? static_cast<double>(stats.done) / stats.wall_s : 0.0}});
     if (!complete) {

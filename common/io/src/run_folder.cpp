@@ -75,18 +75,22 @@ std::filesystem::path make_unique_run_folder(const std::filesystem::path& parent
   std::error_code ec;
   std::filesystem::create_directories(parent, ec);
   if (ec) throw std::runtime_error("cannot create '" + parent.string() + "': " + ec.message());
-  const std::time_t now = std::time(nullptr);
-  std::tm tm{};
-  localtime_r(&now, &tm);
-  char stamp[32];
-  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", &tm);
-  std::string tmpl = (parent / (prefix + stamp + "-XXXXXX")).string();
+  std::string tmpl = (parent / (prefix + time_now("%Y%m%d-%H%M%S") + "-XXXXXX")).string();
   std::vector<char> buf(tmpl.begin(), tmpl.end());
   buf.push_back('\0');
   if (!::mkdtemp(buf.data()))
     throw std::runtime_error("cannot create a run folder in '" + parent.string() + "': " + std::strerror(errno));
   ::chmod(buf.data(), 0755);  // mkdtemp makes it private; a run folder is as readable as one made by mkdir
   return std::filesystem::path(buf.data());
+}
+
+std::string time_now(const char* strftime_format, bool utc) {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  if (utc) gmtime_r(&now, &tm);
+  else localtime_r(&now, &tm);
+  char buf[64];
+  return std::strftime(buf, sizeof buf, strftime_format, &tm) > 0 ? buf : "";
 }
 
 }  // namespace tandem::io

@@ -56,4 +56,8 @@ RunFolderLock claim_run_folder(const std::filesystem::path& dir, bool overwrite)
 /// started in the same second). Creates parent. Throws std::runtime_error with the OS error.
 std::filesystem::path make_unique_run_folder(const std::filesystem::path& parent, const std::string& prefix);
 
+/// The time now as std::strftime formats it, in local time or (utc) in UTC: "%Y%m%d-%H%M%S" is the stamp of a
+/// run folder's name and of a ground station's run id.
+std::string time_now(const char* strftime_format, bool utc = false);
+
 }  // namespace tandem::io
