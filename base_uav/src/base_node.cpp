@@ -16,33 +16,20 @@ BaseNode::BaseNode(const td::NodeConfig& opts, const core::Scenario& scenario, t
       cable_in_(shell_.add_input<core::CableSample>(
           {"CableState from tandem-cable-sim", td::Role::kCable, td::OnStale::kEstimate,
            scenario.base.mode == core::BaseMode::kDynamic ? ": the plant holds the catenary estimate" : ""})),
-      out_(shell_.mutex()), commands_(shell_.mutex()),
+      out_(shell_, "VehicleState"), commands_(shell_.mutex()),
       link_(std::make_unique<td::DdsLink>(td::Role::kBase, opts, sync, log)) {
   td::Participant& p = link_->participant();
-  state_writer_ = std::make_unique<td::Writer<msg::VehicleStatePubSubType>>(p, td::kVehicleStateBaseTopic,
-                                                                            td::step_writer_qos());
+  out_.open(p, td::kVehicleStateBaseTopic);
   acks_ = std::make_unique<td::CommandAcks>(p, td::Role::kBase);
   if (scenario.base.mode == core::BaseMode::kDynamic) {
     // Real time: a new CableState wakes the shell's thread, the tool's state does not.
     tool_in_ = &shell_.add_input<core::VehicleSample>(
         {"VehicleState from tandem-tool-uav", td::Role::kTool, td::OnStale::kKeepLast, "", "", false});
-    vehicle_reader_ = std::make_unique<td::Reader<msg::VehicleStatePubSubType>>(
-        p, td::kVehicleStateToolTopic, td::step_reader_qos(false), [this](const msg::VehicleState& m) {
-          const core::VehicleSample s = td::from_msg(m);
-          // tandem/vehicle_state/tool_uav carries vehicle id 1 only: anything else is dropped as a wrong id.
-          const td::Verdict v = m.vehicle_id() != static_cast<std::uint8_t>(core::VehicleId::kTool)
-                                    ? td::Verdict::kBadId
-                                    : td::check(s, core::VehicleId::kTool, limits_);
-          shell_.accept(*tool_in_, v, s);
-        });
+    // tandem/vehicle_state/tool_uav carries vehicle id 1 only: anything else is dropped as a wrong id.
+    vehicle_reader_ =
+        td::vehicle_reader(p, td::kVehicleStateToolTopic, core::VehicleId::kTool, limits_, shell_, *tool_in_);
   }
-  cable_reader_ = std::make_unique<td::Reader<msg::CableStatePubSubType>>(
-      p, td::kCableStateTopic, td::step_reader_qos(false), [this](const msg::CableState& m) {
-        core::CableSample s;
-        td::from_msg(m, s);
-        const td::Verdict v = td::check(s, limits_);
-        shell_.accept(cable_in_, v, std::move(s));
-      });
+  cable_reader_ = td::cable_reader(p, limits_, shell_, cable_in_);
   command_reader_ = std::make_unique<td::Reader<msg::DisturbanceCommandPubSubType>>(
       p, td::kDisturbanceCommandTopic, td::command_reader_qos(), [this](const msg::DisturbanceCommand& m) {
         td::PendingCommand<core::DisturbanceCommand> c{m.command_id(), core::DisturbanceCommand{}, ""};
@@ -62,21 +49,21 @@ BaseNode::~BaseNode() {
   cable_reader_.reset();
   vehicle_reader_.reset();
   acks_.reset();
-  state_writer_.reset();
+  out_.close();
   link_.reset();
 }
 
 bool BaseNode::endpoints_matched() const {
   // Readers of our state (tandem/vehicle_state/base_uav): tool, cable, ground station; in dynamic mode we
   // also read the tool's topic (one writer).
-  const bool vehicles = state_writer_->matched() >= 3 && (!vehicle_reader_ || vehicle_reader_->matched() >= 1);
+  const bool vehicles = out_.matched() >= 3 && (!vehicle_reader_ || vehicle_reader_->matched() >= 1);
   return vehicles && cable_reader_->matched() >= 1 && command_reader_->matched() >= 1 && acks_->matched() >= 1;
 }
 
 void BaseNode::open_step(std::int64_t) {
   const core::VehicleSample s = logic_.sample();
   out_.keep(s);
-  publish_state(s, out_msg_);
+  out_.publish(s, log_);
 }
 
 std::string BaseNode::step(std::int64_t k) {
@@ -104,15 +91,10 @@ std::string BaseNode::step(std::int64_t k) {
   return "";
 }
 
-void BaseNode::publish_state(const core::VehicleSample& s, msg::VehicleState& m) {
-  td::to_msg(s, m);
-  if (!state_writer_->write(m)) log_.warn("VehicleState {}: write timed out (recorder not keeping up?)", s.step);
-}
-
 void BaseNode::resend_latest() {
   // The latest two (tandem/dds/lockstep.hpp): the kinematic base can be one step ahead of a tool that lost
   // our previous state.
-  for (const auto& s : shell_.resends(out_, {-1, 0})) publish_state(s, resend_msg_);
+  out_.resend({-1, 0}, log_);
 }
 
 }  // namespace tandem::base_uav

@@ -11,6 +11,7 @@
 #include "tandem/base_uav/base_logic.hpp"
 #include "tandem/core/catenary.hpp"
 #include "tandem/dds/dds_link.hpp"
+#include "tandem/dds/step_ports.hpp"
 #include "tandem/dds/stepping_shell.hpp"
 
 namespace tandem::base_uav {
@@ -30,8 +31,6 @@ class BaseNode final : private dds::StepProcess {
   std::string step(std::int64_t k) override;
   void resend_latest() override;
 
-  void publish_state(const core::VehicleSample& s, msg::VehicleState& m);
-
   spdlog::logger& log_;
   dds::SampleLimits limits_;
   core::CatenaryParams catenary_;  // real time: the force on the base while CableState has stopped
@@ -41,13 +40,10 @@ class BaseNode final : private dds::StepProcess {
   /// The dynamic base only (catenary cancellation); the kinematic (paper) base ignores the tool's state and does
   /// not subscribe to it, which takes one delivery per step off the lockstep exchange.
   dds::Input<core::VehicleSample>* tool_in_{nullptr};
-  dds::Output<core::VehicleSample> out_;
+  dds::StepWriter<msg::VehicleStatePubSubType, core::VehicleSample> out_;
   dds::CommandQueue<core::DisturbanceCommand> commands_;
-  msg::VehicleState out_msg_;     // the stepping thread's (one at a time)
-  msg::VehicleState resend_msg_;  // the shell's own thread's (resends)
 
   std::unique_ptr<dds::DdsLink> link_;
-  std::unique_ptr<dds::Writer<msg::VehicleStatePubSubType>> state_writer_;
   std::unique_ptr<dds::CommandAcks> acks_;
   std::unique_ptr<dds::Reader<msg::VehicleStatePubSubType>> vehicle_reader_;
   std::unique_ptr<dds::Reader<msg::CableStatePubSubType>> cable_reader_;

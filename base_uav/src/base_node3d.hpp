@@ -12,6 +12,7 @@
 
 #include "tandem/dds/dds_link.hpp"
 #include "tandem/dds/node3d.hpp"
+#include "tandem/dds/step_ports.hpp"
 #include "tandem/dds/stepping_shell.hpp"
 #include "base_step3d.hpp"
 
@@ -34,8 +35,6 @@ class BaseNode3d final : private dds::StepProcess {
   void close_step(std::int64_t k) override;
   void resend_latest() override;
 
-  void publish_state(const core::VehicleSample3& s, msg::VehicleState3& m);
-
   spdlog::logger& log_;
   dds::SampleLimits limits_;
   dds::SteppingShell shell_;
@@ -44,15 +43,11 @@ class BaseNode3d final : private dds::StepProcess {
   /// The dynamic base only (its hover law cancels the catenary to the tool); the kinematic base ignores the tool's
   /// position and does not subscribe to it, which takes one delivery per step off the lockstep exchange.
   dds::Input<core::VehicleSample3>* tool_in_{nullptr};
-  dds::Output<core::VehicleSample3> out_;
+  dds::StepWriter<msg::VehicleState3PubSubType, core::VehicleSample3> out_;
   dds::FirstRefusal cable_refusal_{"CableState3"}, tool_refusal_{"VehicleState3 of the tool"};
-  // The stepping thread's (one at a time):
-  msg::VehicleState3 out_msg_;
-  msg::BaseTelemetry3 telemetry_msg_;
-  msg::VehicleState3 resend_msg_;  // the shell's own thread's (resends)
+  msg::BaseTelemetry3 telemetry_msg_;  // the stepping thread's (one at a time)
 
   std::unique_ptr<dds::DdsLink> link_;
-  std::unique_ptr<dds::Writer<msg::VehicleState3PubSubType>> state_writer_;
   std::unique_ptr<dds::Writer<msg::BaseTelemetry3PubSubType>> telemetry_writer_;
   std::unique_ptr<dds::Reader<msg::VehicleState3PubSubType>> vehicle_reader_;
   std::unique_ptr<dds::Reader<msg::CableState3PubSubType>> cable_reader_;

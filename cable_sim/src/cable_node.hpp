@@ -10,6 +10,7 @@
 
 #include "tandem/cable_sim/cable_logic.hpp"
 #include "tandem/dds/dds_link.hpp"
+#include "tandem/dds/step_ports.hpp"
 #include "tandem/dds/stepping_shell.hpp"
 
 namespace tandem::cable_sim {
@@ -30,21 +31,16 @@ class CableNode final : private dds::StepProcess {
   void close_step(std::int64_t k) override;
   void resend_latest() override;
 
-  void publish(const core::CableSample& s, msg::CableState& m);
-
   dds::SampleLimits limits_;
   dds::SteppingShell shell_;
   CableSimLogic logic_;
   dds::Input<core::VehicleSample>& base_in_;
   dds::Input<core::VehicleSample>& tool_in_;
-  dds::Output<core::CableSample, 4> out_;
+  dds::StepWriter<msg::CableStatePubSubType, core::CableSample, 4> out_;
   spdlog::logger& log_;
-  core::CableSample result_;   // the stepping thread's: the last step's
-  msg::CableState out_msg_;     // the stepping thread's (one at a time)
-  msg::CableState resend_msg_;  // the shell's own thread's (resends)
+  core::CableSample result_;  // the stepping thread's: the last step's
 
   std::unique_ptr<dds::DdsLink> link_;
-  std::unique_ptr<dds::Writer<msg::CableStatePubSubType>> cable_writer_;
   std::unique_ptr<dds::Reader<msg::VehicleStatePubSubType>> vehicle_reader_;       // tandem/vehicle_state/base_uav
   std::unique_ptr<dds::Reader<msg::VehicleStatePubSubType>> tool_vehicle_reader_;  // tandem/vehicle_state/tool_uav
 };

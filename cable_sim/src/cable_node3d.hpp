@@ -11,6 +11,7 @@
 
 #include "tandem/dds/dds_link.hpp"
 #include "tandem/dds/node3d.hpp"
+#include "tandem/dds/step_ports.hpp"
 #include "tandem/dds/stepping_shell.hpp"
 #include "cable_step3d.hpp"
 
@@ -33,21 +34,16 @@ class CableNode3d final : private dds::StepProcess {
   void close_step(std::int64_t k) override;
   void resend_latest() override;
 
-  void publish(const core::CableSample3& s, msg::CableState3& m);
-
   dds::SampleLimits limits_;
   dds::SteppingShell shell_;
   CableStep3d step_;
   dds::Input<core::VehicleSample3>& base_in_;
   dds::Input<core::VehicleSample3>& tool_in_;
-  dds::Output<core::CableSample3, 4> out_;
+  dds::StepWriter<msg::CableState3PubSubType, core::CableSample3, 4> out_;
   spdlog::logger& log_;
   dds::FirstRefusal base_refusal_{"VehicleState3 of the base"}, tool_refusal_{"VehicleState3 of the tool"};
-  msg::CableState3 out_msg_;     // the stepping thread's (one at a time)
-  msg::CableState3 resend_msg_;  // the shell's own thread's (resends)
 
   std::unique_ptr<dds::DdsLink> link_;
-  std::unique_ptr<dds::Writer<msg::CableState3PubSubType>> cable_writer_;
   std::unique_ptr<dds::Reader<msg::VehicleState3PubSubType>> vehicle_reader_;       // tandem/vehicle_state3/base_uav
   std::unique_ptr<dds::Reader<msg::VehicleState3PubSubType>> tool_vehicle_reader_;  // tandem/vehicle_state3/tool_uav
 };

@@ -21,26 +21,15 @@ ToolNode::ToolNode(const td::NodeConfig& opts, const core::Scenario& scenario, c
       base_in_(shell_.add_input<core::VehicleSample>({"VehicleState from tandem-base-uav", td::Role::kBase,
                                                       td::OnStale::kKeepLast,
                                                       ": the controller keeps the last base position", "", false})),
-      out_(shell_.mutex()), commands_(shell_.mutex()),
+      out_(shell_, "VehicleState"), commands_(shell_.mutex()),
       link_(std::make_unique<td::DdsLink>(td::Role::kTool, opts, sync, log, core::to_string(kind))) {
   td::Participant& p = link_->participant();
-  state_writer_ = std::make_unique<td::Writer<msg::VehicleStatePubSubType>>(p, td::kVehicleStateToolTopic,
-                                                                            td::step_writer_qos());
+  out_.open(p, td::kVehicleStateToolTopic);
   acks_ = std::make_unique<td::CommandAcks>(p, td::Role::kTool);
   telemetry_writer_ = std::make_unique<td::Writer<msg::ToolTelemetryPubSubType>>(p, td::kToolTelemetryTopic,
                                                                                 td::step_writer_qos());
-  vehicle_reader_ = std::make_unique<td::Reader<msg::VehicleStatePubSubType>>(
-      p, td::kVehicleStateBaseTopic, td::step_reader_qos(false), [this](const msg::VehicleState& m) {
-        const core::VehicleSample s = td::from_msg(m);
-        shell_.accept(base_in_, td::check(s, core::VehicleId::kBase, limits_), s);
-      });
-  cable_reader_ = std::make_unique<td::Reader<msg::CableStatePubSubType>>(
-      p, td::kCableStateTopic, td::step_reader_qos(false), [this](const msg::CableState& m) {
-        core::CableSample s;
-        td::from_msg(m, s);
-        const td::Verdict v = td::check(s, limits_);
-        shell_.accept(cable_in_, v, std::move(s));
-      });
+  vehicle_reader_ = td::vehicle_reader(p, td::kVehicleStateBaseTopic, core::VehicleId::kBase, limits_, shell_, base_in_);
+  cable_reader_ = td::cable_reader(p, limits_, shell_, cable_in_);
   command_reader_ = std::make_unique<td::Reader<msg::TrajectoryCommandPubSubType>>(
       p, td::kTrajectoryCommandTopic, td::command_reader_qos(), [this](const msg::TrajectoryCommand& m) {
         td::PendingCommand<core::TrajectoryCommand> c{m.command_id(), td::from_msg(m), ""};
@@ -59,21 +48,21 @@ ToolNode::~ToolNode() {
   vehicle_reader_.reset();
   telemetry_writer_.reset();
   acks_.reset();
-  state_writer_.reset();
+  out_.close();
   link_.reset();
 }
 
 bool ToolNode::endpoints_matched() const {
   // Readers of our state (tandem/vehicle_state/tool_uav): cable, ground station (+ the base in dynamic mode).
   const int readers = dynamic_base_ ? 3 : 2;
-  return state_writer_->matched() >= readers && vehicle_reader_->matched() >= 1 && cable_reader_->matched() >= 1 &&
+  return out_.matched() >= readers && vehicle_reader_->matched() >= 1 && cable_reader_->matched() >= 1 &&
          command_reader_->matched() >= 1 && acks_->matched() >= 1 && telemetry_writer_->matched() >= 1;
 }
 
 void ToolNode::open_step(std::int64_t) {
   const core::VehicleSample s = logic_.sample();
   out_.keep(s);
-  publish_state(s, out_msg_);
+  out_.publish(s, log_);
 }
 
 std::string ToolNode::step(std::int64_t k) {
@@ -101,17 +90,11 @@ std::string ToolNode::step(std::int64_t k) {
 }
 
 void ToolNode::close_step(std::int64_t) {
-  td::to_msg(telemetry_, telemetry_msg_);
-  if (!telemetry_writer_->write(telemetry_msg_)) log_.warn("ToolTelemetry {}: write timed out", telemetry_.step);
-}
-
-void ToolNode::publish_state(const core::VehicleSample& s, msg::VehicleState& m) {
-  td::to_msg(s, m);
-  if (!state_writer_->write(m)) log_.warn("VehicleState {}: write timed out (recorder not keeping up?)", s.step);
+  td::write_step(*telemetry_writer_, telemetry_, telemetry_msg_, log_, "ToolTelemetry");
 }
 
 void ToolNode::resend_latest() {
-  for (const auto& s : shell_.resends(out_, {-1, 0})) publish_state(s, resend_msg_);
+  out_.resend({-1, 0}, log_);
 }
 
 void ToolNode::log_end(spdlog::logger& log, const td::NodeStats& stats) {

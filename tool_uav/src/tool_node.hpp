@@ -10,6 +10,7 @@
 #include <spdlog/logger.h>
 
 #include "tandem/dds/dds_link.hpp"
+#include "tandem/dds/step_ports.hpp"
 #include "tandem/dds/stepping_shell.hpp"
 #include "tandem/tool_uav/tool_logic.hpp"
 
@@ -33,8 +34,6 @@ class ToolNode final : private dds::StepProcess {
   void resend_latest() override;
   void log_end(spdlog::logger& log, const dds::NodeStats& stats) override;
 
-  void publish_state(const core::VehicleSample& s, msg::VehicleState& m);
-
   spdlog::logger& log_;
   dds::SampleLimits limits_;
   bool dynamic_base_;
@@ -42,17 +41,14 @@ class ToolNode final : private dds::StepProcess {
   ToolUavLogic logic_;
   dds::Input<core::CableSample>& cable_in_;
   dds::Input<core::VehicleSample>& base_in_;
-  dds::Output<core::VehicleSample> out_;
+  dds::StepWriter<msg::VehicleStatePubSubType, core::VehicleSample> out_;
   dds::CommandQueue<core::TrajectoryCommand> commands_;
   // The stepping thread's (one at a time):
   core::ToolTelemetry telemetry_;  // of the step that ran last
   std::int64_t estimated_steps_{0};
-  msg::VehicleState out_msg_;
   msg::ToolTelemetry telemetry_msg_;
-  msg::VehicleState resend_msg_;  // the shell's own thread's (resends)
 
   std::unique_ptr<dds::DdsLink> link_;
-  std::unique_ptr<dds::Writer<msg::VehicleStatePubSubType>> state_writer_;
   std::unique_ptr<dds::CommandAcks> acks_;
   std::unique_ptr<dds::Writer<msg::ToolTelemetryPubSubType>> telemetry_writer_;
   std::unique_ptr<dds::Reader<msg::VehicleStatePubSubType>> vehicle_reader_;

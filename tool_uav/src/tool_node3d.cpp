@@ -14,30 +14,15 @@ ToolNode3d::ToolNode3d(const td::NodeConfig& opts, const core::Scenario& scenari
       step_(core::space_run_params(scenario), kind, scenario.steps()),
       cable_in_(shell_.add_input<core::CableSample3>({"CableState3 from tandem-cable-sim", td::Role::kCable})),
       base_in_(shell_.add_input<core::VehicleSample3>({"VehicleState3 from tandem-base-uav", td::Role::kBase})),
-      out_(shell_.mutex()),
+      out_(shell_, "VehicleState3"),
       link_(std::make_unique<td::DdsLink>(td::Role::kTool, opts, sync, log, core::to_string(kind))) {
   td::Participant& p = link_->participant();
-  state_writer_ = std::make_unique<td::Writer<msg::VehicleState3PubSubType>>(p, td::kVehicleState3ToolTopic,
-                                                                             td::step_writer_qos());
+  out_.open(p, td::kVehicleState3ToolTopic);
   telemetry_writer_ = std::make_unique<td::Writer<msg::ToolTelemetry3PubSubType>>(p, td::kToolTelemetry3Topic,
                                                                                  td::step_writer_qos());
-  vehicle_reader_ = std::make_unique<td::Reader<msg::VehicleState3PubSubType>>(
-      p, td::kVehicleState3BaseTopic, td::step_reader_qos(false), [this](const msg::VehicleState3& m) {
-        const core::VehicleSample3 s = td::from_msg(m);
-        std::string why;
-        const td::Verdict v = td::check_received(m, s, core::VehicleId::kBase, limits_, &why);
-        base_refusal_.note(v, why, log_);
-        shell_.accept(base_in_, v, s);
-      });
-  cable_reader_ = std::make_unique<td::Reader<msg::CableState3PubSubType>>(
-      p, td::kCableState3Topic, td::step_reader_qos(false), [this](const msg::CableState3& m) {
-        core::CableSample3 s;
-        td::from_msg(m, s);
-        std::string why;
-        const td::Verdict v = td::check(s, limits_, &why);
-        cable_refusal_.note(v, why, log_);
-        shell_.accept(cable_in_, v, std::move(s));
-      });
+  vehicle_reader_ = td::vehicle3_reader(p, td::kVehicleState3BaseTopic, core::VehicleId::kBase, limits_, shell_,
+                                        base_in_, base_refusal_, log_);
+  cable_reader_ = td::cable3_reader(p, limits_, shell_, cable_in_, cable_refusal_, log_);
   log_.info("3-D run ({} controller): lockstep; trajectory commands are not taken (the 3-D tool flies the "
             "scenario's waypoints)", core::to_string(kind));
 }
@@ -47,7 +32,7 @@ ToolNode3d::~ToolNode3d() {
   cable_reader_.reset();
   vehicle_reader_.reset();
   telemetry_writer_.reset();
-  state_writer_.reset();
+  out_.close();
   link_.reset();
 }
 
@@ -55,14 +40,14 @@ bool ToolNode3d::endpoints_matched() const {
   // Readers of our state (tandem/vehicle_state3/tool_uav): cable, ground station (+ the base in dynamic mode);
   // of our telemetry: the ground station.
   const int readers = dynamic_base_ ? 3 : 2;
-  return state_writer_->matched() >= readers && vehicle_reader_->matched() >= 1 && cable_reader_->matched() >= 1 &&
+  return out_.matched() >= readers && vehicle_reader_->matched() >= 1 && cable_reader_->matched() >= 1 &&
          telemetry_writer_->matched() >= 1;
 }
 
 void ToolNode3d::open_step(std::int64_t) {
   const core::VehicleSample3 s = step_.open();
   out_.keep(s);
-  publish_state(s, out_msg_);
+  out_.publish(s, log_);
 }
 
 std::string ToolNode3d::step(std::int64_t k) {
@@ -70,17 +55,11 @@ std::string ToolNode3d::step(std::int64_t k) {
 }
 
 void ToolNode3d::close_step(std::int64_t) {
-  td::to_msg(step_.telemetry(), telemetry_msg_);
-  if (!telemetry_writer_->write(telemetry_msg_)) log_.warn("ToolTelemetry3 {}: write timed out", step_.telemetry().step);
-}
-
-void ToolNode3d::publish_state(const core::VehicleSample3& s, msg::VehicleState3& m) {
-  td::to_msg(s, m);
-  if (!state_writer_->write(m)) log_.warn("VehicleState3 {}: write timed out (recorder not keeping up?)", s.step);
+  td::write_step(*telemetry_writer_, step_.telemetry(), telemetry_msg_, log_, "ToolTelemetry3");
 }
 
 void ToolNode3d::resend_latest() {
-  for (const auto& s : shell_.resends(out_, {-1, 0})) publish_state(s, resend_msg_);
+  out_.resend({-1, 0}, log_);
 }
 
 }  // namespace tandem::tool_uav

@@ -12,6 +12,7 @@
 
 #include "tandem/dds/dds_link.hpp"
 #include "tandem/dds/node3d.hpp"
+#include "tandem/dds/step_ports.hpp"
 #include "tandem/dds/stepping_shell.hpp"
 #include "tool_step3d.hpp"
 
@@ -35,8 +36,6 @@ class ToolNode3d final : private dds::StepProcess {
   void close_step(std::int64_t k) override;
   void resend_latest() override;
 
-  void publish_state(const core::VehicleSample3& s, msg::VehicleState3& m);
-
   spdlog::logger& log_;
   dds::SampleLimits limits_;
   bool dynamic_base_;
@@ -44,15 +43,11 @@ class ToolNode3d final : private dds::StepProcess {
   ToolStep3d step_;
   dds::Input<core::CableSample3>& cable_in_;
   dds::Input<core::VehicleSample3>& base_in_;
-  dds::Output<core::VehicleSample3> out_;
+  dds::StepWriter<msg::VehicleState3PubSubType, core::VehicleSample3> out_;
   dds::FirstRefusal cable_refusal_{"CableState3"}, base_refusal_{"VehicleState3 of the base"};
-  // The stepping thread's (one at a time):
-  msg::VehicleState3 out_msg_;
-  msg::ToolTelemetry3 telemetry_msg_;
-  msg::VehicleState3 resend_msg_;  // the shell's own thread's (resends)
+  msg::ToolTelemetry3 telemetry_msg_;  // the stepping thread's (one at a time)
 
   std::unique_ptr<dds::DdsLink> link_;
-  std::unique_ptr<dds::Writer<msg::VehicleState3PubSubType>> state_writer_;
   std::unique_ptr<dds::Writer<msg::ToolTelemetry3PubSubType>> telemetry_writer_;
   std::unique_ptr<dds::Reader<msg::VehicleState3PubSubType>> vehicle_reader_;
   std::unique_ptr<dds::Reader<msg::CableState3PubSubType>> cable_reader_;

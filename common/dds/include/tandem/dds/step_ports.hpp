@@ -1,0 +1,88 @@
+#pragma once
+/// @file step_ports.hpp
+/// The DDS ends of a stepping node's ports, shared by the six nodes (tool, base and cable; planar and 3-D): a step
+/// stream it writes and keeps for lockstep resends (StepWriter), and the readers that feed a SteppingShell input
+/// with the vehicles' and the cable's states, each sample validated before the shell accepts it.
+#include <cstddef>
+#include <initializer_list>
+#include <memory>
+
+#include <spdlog/logger.h>
+
+#include "tandem/dds/convert.hpp"
+#include "tandem/dds/node3d.hpp"
+#include "tandem/dds/participant.hpp"
+#include "tandem/dds/qos.hpp"
+#include "tandem/dds/stepping_shell.hpp"
+
+namespace tandem::dds {
+
+/// Converts s into m (a message object of the calling thread) and writes it; a write that timed out is logged as
+/// "WHAT STEP: write timed out" and `hint`.
+template <class PubSubT, class Sample>
+void write_step(Writer<PubSubT>& w, const Sample& s, typename PubSubT::type& m, spdlog::logger& log,
+                const char* what, const char* hint = "") {
+  to_msg(s, m);
+  if (!w.write(m)) log.warn("{} {}: write timed out{}", what, s.step, hint);
+}
+
+/// A step stream the node writes (its VehicleState or CableState, planar or 3-D): the writer, the samples of the
+/// last N steps for lockstep resends, and one message object for each thread that writes (the stepping thread,
+/// the shell's own thread for resends).
+template <class PubSubT, class Sample, std::size_t N = 16>
+class StepWriter {
+ public:
+  /// `what` names the stream in the log (the IDL type: "VehicleState3").
+  StepWriter(SteppingShell& shell, const char* what) : shell_(shell), out_(shell.mutex()), what_(what) {}
+  /// Creates the writer on `topic` (the step QoS).
+  void open(Participant& p, const char* topic) {
+    writer_ = std::make_unique<Writer<PubSubT>>(p, topic, step_writer_qos());
+  }
+  /// Deletes the writer (before the participant).
+  void close() { writer_.reset(); }
+  int matched() const { return writer_->matched(); }
+
+  /// Keeps s for resends (before it is written, so that a resend finds it).
+  void keep(const Sample& s) { out_.keep(s); }
+  /// Writes s (the stepping thread).
+  void publish(const Sample& s, spdlog::logger& log) { write(s, msg_, log); }
+  /// Re-publishes the kept samples of steps k + d, d in offsets, k the step being waited for (the shell's thread).
+  void resend(std::initializer_list<std::int64_t> offsets, spdlog::logger& log) {
+    for (const auto& s : shell_.resends(out_, offsets)) write(s, resend_msg_, log);
+  }
+
+ private:
+  void write(const Sample& s, typename PubSubT::type& m, spdlog::logger& log) {
+    write_step(*writer_, s, m, log, what_, " (recorder not keeping up?)");
+  }
+
+  SteppingShell& shell_;
+  Output<Sample, N> out_;
+  const char* what_;
+  std::unique_ptr<Writer<PubSubT>> writer_;
+  typename PubSubT::type msg_;         // the stepping thread's (one at a time)
+  typename PubSubT::type resend_msg_;  // the shell's own thread's (resends)
+};
+
+/// A reader of VehicleState on `topic`, the stream of `vehicle`, feeding `in`: a sample whose id disagrees with
+/// its topic is dropped as a wrong id (security grants are per topic), the others are checked against `lim`.
+std::unique_ptr<Reader<msg::VehicleStatePubSubType>> vehicle_reader(Participant& p, const char* topic,
+                                                                   core::VehicleId vehicle, const SampleLimits& lim,
+                                                                   SteppingShell& shell,
+                                                                   Input<core::VehicleSample>& in);
+/// A reader of CableState feeding `in`, each sample checked against `lim`.
+std::unique_ptr<Reader<msg::CableStatePubSubType>> cable_reader(Participant& p, const SampleLimits& lim,
+                                                               SteppingShell& shell, Input<core::CableSample>& in);
+
+/// The 3-D forms: VehicleState3 checked by check_received, CableState3 by check(); the first refusal of each
+/// stream is logged through `refusal`.
+std::unique_ptr<Reader<msg::VehicleState3PubSubType>> vehicle3_reader(Participant& p, const char* topic,
+                                                                     core::VehicleId vehicle, const SampleLimits& lim,
+                                                                     SteppingShell& shell,
+                                                                     Input<core::VehicleSample3>& in,
+                                                                     FirstRefusal& refusal, spdlog::logger& log);
+std::unique_ptr<Reader<msg::CableState3PubSubType>> cable3_reader(Participant& p, const SampleLimits& lim,
+                                                                 SteppingShell& shell, Input<core::CableSample3>& in,
+                                                                 FirstRefusal& refusal, spdlog::logger& log);
+
+}  // namespace tandem::dds

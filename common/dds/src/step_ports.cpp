@@ -1,0 +1,62 @@
+#include "tandem/dds/step_ports.hpp"
+
+#include <cstdint>
+#include <string>
+#include <utility>
+
+namespace tandem::dds {
+
+std::unique_ptr<Reader<msg::VehicleStatePubSubType>> vehicle_reader(Participant& p, const char* topic,
+                                                                   core::VehicleId vehicle, const SampleLimits& lim,
+                                                                   SteppingShell& shell,
+                                                                   Input<core::VehicleSample>& in) {
+  return std::make_unique<Reader<msg::VehicleStatePubSubType>>(
+      p, topic, step_reader_qos(false), [vehicle, &lim, &shell, &in](const msg::VehicleState& m) {
+        const core::VehicleSample s = from_msg(m);
+        const Verdict v =
+            m.vehicle_id() != static_cast<std::uint8_t>(vehicle) ? Verdict::kBadId : check(s, vehicle, lim);
+        shell.accept(in, v, s);
+      });
+}
+
+std::unique_ptr<Reader<msg::CableStatePubSubType>> cable_reader(Participant& p, const SampleLimits& lim,
+                                                               SteppingShell& shell, Input<core::CableSample>& in) {
+  return std::make_unique<Reader<msg::CableStatePubSubType>>(
+      p, kCableStateTopic, step_reader_qos(false), [&lim, &shell, &in](const msg::CableState& m) {
+        core::CableSample s;
+        from_msg(m, s);
+        const Verdict v = check(s, lim);
+        shell.accept(in, v, std::move(s));
+      });
+}
+
+std::unique_ptr<Reader<msg::VehicleState3PubSubType>> vehicle3_reader(Participant& p, const char* topic,
+                                                                     core::VehicleId vehicle, const SampleLimits& lim,
+                                                                     SteppingShell& shell,
+                                                                     Input<core::VehicleSample3>& in,
+                                                                     FirstRefusal& refusal, spdlog::logger& log) {
+  return std::make_unique<Reader<msg::VehicleState3PubSubType>>(
+      p, topic, step_reader_qos(false), [vehicle, &lim, &shell, &in, &refusal, &log](const msg::VehicleState3& m) {
+        const core::VehicleSample3 s = from_msg(m);
+        std::string why;
+        const Verdict v = check_received(m, s, vehicle, lim, &why);
+        refusal.note(v, why, log);
+        shell.accept(in, v, s);
+      });
+}
+
+std::unique_ptr<Reader<msg::CableState3PubSubType>> cable3_reader(Participant& p, const SampleLimits& lim,
+                                                                 SteppingShell& shell, Input<core::CableSample3>& in,
+                                                                 FirstRefusal& refusal, spdlog::logger& log) {
+  return std::make_unique<Reader<msg::CableState3PubSubType>>(
+      p, kCableState3Topic, step_reader_qos(false), [&lim, &shell, &in, &refusal, &log](const msg::CableState3& m) {
+        core::CableSample3 s;
+        from_msg(m, s);
+        std::string why;
+        const Verdict v = check(s, lim, &why);
+        refusal.note(v, why, log);
+        shell.accept(in, v, std::move(s));
+      });
+}
+
+}  // namespace tandem::dds
