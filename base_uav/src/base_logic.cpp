@@ -10,15 +10,8 @@ namespace tandem::base_uav {
 
 using core::Vec2;
 
-namespace {
-const core::BaseUavParams& validated(const core::BaseUavParams& p) {
-  p.validate();
-  return p;
-}
-}  // namespace
-
 BaseUavLogic::BaseUavLogic(const core::BaseUavParams& params)
-    : params_(validated(params)),
+    : params_(core::validated(params)),
       body_(params_.uav()),
       catenary_(params_.catenary()),
       limits_(params_.command_limits()),

@@ -4,15 +4,8 @@
 
 namespace tandem::cable_sim {
 
-namespace {
-const core::CableSimParams& validated(const core::CableSimParams& p) {
-  p.validate();
-  return p;
-}
-}  // namespace
-
 CableSimLogic::CableSimLogic(const core::CableSimParams& params)
-    : params_(validated(params)), cable_(params_.model()) {
+    : params_(core::validated(params)), cable_(params_.model()) {
   const core::CableStatus st = cable_.init_static(params_.initial_base_position_m, params_.initial_tool_position_m);
   if (st != core::CableStatus::kOk) {
     throw std::invalid_argument(std::string("cable: no static equilibrium between the initial positions (") +

@@ -12,15 +12,8 @@ namespace tandem::tool_uav {
 
 using core::Vec2;
 
-namespace {
-const core::ToolUavParams& validated(const core::ToolUavParams& p) {
-  p.validate();
-  return p;
-}
-}  // namespace
-
 ToolUavLogic::ToolUavLogic(const core::ToolUavParams& params, core::ControllerKind kind)
-    : params_(validated(params)),
+    : params_(core::validated(params)),
       body_(params_.uav()),
       cparams_(params_.controller()),
       plant_catenary_(params_.catenary()),
