@@ -8,17 +8,15 @@ namespace tandem::base_uav {
 namespace td = tandem::dds;
 
 BaseNode::BaseNode(const td::NodeConfig& opts, const core::Scenario& scenario, td::NodeSync& sync, spdlog::logger& log)
-    : log_(log), limits_(td::sample_limits(scenario)), catenary_(scenario.catenary()),
-      shell_(td::shell_config(td::Role::kBase, opts, scenario.steps(), scenario.control_period_s), sync, log),
+    : td::StepNode(td::Role::kBase, opts, scenario, sync, log), catenary_(scenario.catenary()),
       logic_(core::base_uav_params(scenario)),
       // Without CableState the dynamic base holds the quasi-static catenary force (the kinematic base ignores the
       // cable).
       cable_in_(shell_.add_input<core::CableSample>(
           {"CableState from tandem-cable-sim", td::Role::kCable, td::OnStale::kEstimate,
            scenario.base.mode == core::BaseMode::kDynamic ? ": the plant holds the catenary estimate" : ""})),
-      out_(shell_, "VehicleState"), commands_(shell_.mutex()),
-      link_(std::make_unique<td::DdsLink>(td::Role::kBase, opts, sync, log)) {
-  td::Participant& p = link_->participant();
+      out_(shell_, "VehicleState"), commands_(shell_.mutex()) {
+  td::Participant& p = open_link(opts, sync);
   out_.open(p, td::kVehicleStateBaseTopic);
   acks_ = std::make_unique<td::CommandAcks>(p, td::Role::kBase);
   if (scenario.base.mode == core::BaseMode::kDynamic) {
@@ -50,7 +48,7 @@ BaseNode::~BaseNode() {
   vehicle_reader_.reset();
   acks_.reset();
   out_.close();
-  link_.reset();
+  close_link();
 }
 
 bool BaseNode::endpoints_matched() const {

@@ -16,13 +16,11 @@
 
 namespace tandem::base_uav {
 
-class BaseNode final : private dds::StepProcess {
+class BaseNode final : public dds::StepNode {
  public:
   /// Creates the participant and endpoints. Throws std::runtime_error / std::invalid_argument.
   BaseNode(const dds::NodeConfig& opts, const core::Scenario& scenario, dds::NodeSync& sync, spdlog::logger& log);
   ~BaseNode() override;
-  /// Runs until the end of the run; returns the exit status (0 ok, 1 failed, 2 refused).
-  int run() { return shell_.run(*link_, *this); }
 
  private:
   // StepProcess
@@ -31,10 +29,7 @@ class BaseNode final : private dds::StepProcess {
   std::string step(std::int64_t k) override;
   void resend_latest() override;
 
-  spdlog::logger& log_;
-  dds::SampleLimits limits_;
   core::CatenaryParams catenary_;  // real time: the force on the base while CableState has stopped
-  dds::SteppingShell shell_;
   BaseUavLogic logic_;
   dds::Input<core::CableSample>& cable_in_;
   /// The dynamic base only (catenary cancellation); the kinematic (paper) base ignores the tool's state and does
@@ -43,7 +38,6 @@ class BaseNode final : private dds::StepProcess {
   dds::StepWriter<msg::VehicleStatePubSubType, core::VehicleSample> out_;
   dds::CommandQueue<core::DisturbanceCommand> commands_;
 
-  std::unique_ptr<dds::DdsLink> link_;
   std::unique_ptr<dds::CommandAcks> acks_;
   std::unique_ptr<dds::Reader<msg::VehicleStatePubSubType>> vehicle_reader_;
   std::unique_ptr<dds::Reader<msg::CableStatePubSubType>> cable_reader_;

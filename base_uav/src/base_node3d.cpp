@@ -9,12 +9,11 @@ namespace td = tandem::dds;
 
 BaseNode3d::BaseNode3d(const td::NodeConfig& opts, const core::Scenario& scenario, td::NodeSync& sync,
                        spdlog::logger& log)
-    : log_(log), limits_(td::sample_limits(scenario)),
-      shell_(td::shell_config(td::Role::kBase, opts, scenario.steps(), scenario.control_period_s), sync, log),
+    : td::StepNode(td::Role::kBase, opts, scenario, sync, log),
       step_(core::space_run_params(scenario), scenario.steps()),
       cable_in_(shell_.add_input<core::CableSample3>({"CableState3 from tandem-cable-sim", td::Role::kCable})),
-      out_(shell_, "VehicleState3"), link_(std::make_unique<td::DdsLink>(td::Role::kBase, opts, sync, log)) {
-  td::Participant& p = link_->participant();
+      out_(shell_, "VehicleState3") {
+  td::Participant& p = open_link(opts, sync);
   out_.open(p, td::kVehicleState3BaseTopic);
   telemetry_writer_ = std::make_unique<td::Writer<msg::BaseTelemetry3PubSubType>>(p, td::kBaseTelemetry3Topic,
                                                                                  td::step_writer_qos());
@@ -34,7 +33,7 @@ BaseNode3d::~BaseNode3d() {
   vehicle_reader_.reset();
   telemetry_writer_.reset();
   out_.close();
-  link_.reset();
+  close_link();
 }
 
 bool BaseNode3d::endpoints_matched() const {

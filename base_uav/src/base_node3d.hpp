@@ -18,14 +18,12 @@
 
 namespace tandem::base_uav {
 
-class BaseNode3d final : private dds::StepProcess {
+class BaseNode3d final : public dds::StepNode {
  public:
   /// Creates the participant and endpoints. Throws std::runtime_error / std::invalid_argument (a scenario the
   /// 3-D logic refuses). Precondition: scenario.dimension == 3, lockstep (app::check_3d_scope).
   BaseNode3d(const dds::NodeConfig& opts, const core::Scenario& scenario, dds::NodeSync& sync, spdlog::logger& log);
   ~BaseNode3d() override;
-  /// Runs until the end of the run; returns the exit status (0 ok, 1 failed, 2 refused).
-  int run() { return shell_.run(*link_, *this); }
 
  private:
   // StepProcess
@@ -35,9 +33,6 @@ class BaseNode3d final : private dds::StepProcess {
   void close_step(std::int64_t k) override;
   void resend_latest() override;
 
-  spdlog::logger& log_;
-  dds::SampleLimits limits_;
-  dds::SteppingShell shell_;
   BaseStep3d step_;
   dds::Input<core::CableSample3>& cable_in_;
   /// The dynamic base only (its hover law cancels the catenary to the tool); the kinematic base ignores the tool's
@@ -47,7 +42,6 @@ class BaseNode3d final : private dds::StepProcess {
   dds::FirstRefusal cable_refusal_{"CableState3"}, tool_refusal_{"VehicleState3 of the tool"};
   msg::BaseTelemetry3 telemetry_msg_;  // the stepping thread's (one at a time)
 
-  std::unique_ptr<dds::DdsLink> link_;
   std::unique_ptr<dds::Writer<msg::BaseTelemetry3PubSubType>> telemetry_writer_;
   std::unique_ptr<dds::Reader<msg::VehicleState3PubSubType>> vehicle_reader_;
   std::unique_ptr<dds::Reader<msg::CableState3PubSubType>> cable_reader_;

@@ -8,16 +8,15 @@ namespace tandem::cable_sim {
 namespace td = tandem::dds;
 
 CableNode::CableNode(const td::NodeConfig& opts, const core::Scenario& scenario, td::NodeSync& sync, spdlog::logger& log)
-    : limits_(td::sample_limits(scenario)),
-      shell_(td::shell_config(td::Role::kCable, opts, scenario.steps(), scenario.control_period_s), sync, log),
+    : td::StepNode(td::Role::kCable, opts, scenario, sync, log),
       logic_(core::cable_sim_params(scenario)),
       // A stopped vehicle stream does not end a real-time run: the cable keeps its end where it was last seen.
       base_in_(shell_.add_input<core::VehicleSample>(
           {"VehicleState from tandem-base-uav", td::Role::kBase, td::OnStale::kKeepLast, ": its end stays where it was"})),
       tool_in_(shell_.add_input<core::VehicleSample>(
           {"VehicleState from tandem-tool-uav", td::Role::kTool, td::OnStale::kKeepLast, ": its end stays where it was"})),
-      out_(shell_, "CableState"), log_(log), link_(std::make_unique<td::DdsLink>(td::Role::kCable, opts, sync, log)) {
-  td::Participant& p = link_->participant();
+      out_(shell_, "CableState") {
+  td::Participant& p = open_link(opts, sync);
   out_.open(p, td::kCableStateTopic);
   // One topic per vehicle (security grants are per topic); a sample whose id disagrees with its topic is dropped.
   vehicle_reader_ = td::vehicle_reader(p, td::kVehicleStateBaseTopic, core::VehicleId::kBase, limits_, shell_, base_in_);
@@ -29,7 +28,7 @@ CableNode::~CableNode() {
   tool_vehicle_reader_.reset();
   vehicle_reader_.reset();
   out_.close();
-  link_.reset();
+  close_link();
 }
 
 bool CableNode::endpoints_matched() const {

@@ -15,14 +15,12 @@
 
 namespace tandem::cable_sim {
 
-class CableNode final : private dds::StepProcess {
+class CableNode final : public dds::StepNode {
  public:
   /// Creates the participant and endpoints (the scenario's segments fit CableState: validate(Scenario) checks
   /// them against the IDL's bound). Throws std::runtime_error.
   CableNode(const dds::NodeConfig& opts, const core::Scenario& scenario, dds::NodeSync& sync, spdlog::logger& log);
   ~CableNode() override;
-  /// Runs until the end of the run; returns the exit status (0 ok, 1 failed, 2 refused).
-  int run() { return shell_.run(*link_, *this); }
 
  private:
   // StepProcess
@@ -31,16 +29,12 @@ class CableNode final : private dds::StepProcess {
   void close_step(std::int64_t k) override;
   void resend_latest() override;
 
-  dds::SampleLimits limits_;
-  dds::SteppingShell shell_;
   CableSimLogic logic_;
   dds::Input<core::VehicleSample>& base_in_;
   dds::Input<core::VehicleSample>& tool_in_;
   dds::StepWriter<msg::CableStatePubSubType, core::CableSample, 4> out_;
-  spdlog::logger& log_;
   core::CableSample result_;  // the stepping thread's: the last step's
 
-  std::unique_ptr<dds::DdsLink> link_;
   std::unique_ptr<dds::Reader<msg::VehicleStatePubSubType>> vehicle_reader_;       // tandem/vehicle_state/base_uav
   std::unique_ptr<dds::Reader<msg::VehicleStatePubSubType>> tool_vehicle_reader_;  // tandem/vehicle_state/tool_uav
 };

@@ -9,13 +9,12 @@ namespace td = tandem::dds;
 
 CableNode3d::CableNode3d(const td::NodeConfig& opts, const core::Scenario& scenario, td::NodeSync& sync,
                          spdlog::logger& log)
-    : limits_(td::sample_limits(scenario)),
-      shell_(td::shell_config(td::Role::kCable, opts, scenario.steps(), scenario.control_period_s), sync, log),
+    : td::StepNode(td::Role::kCable, opts, scenario, sync, log),
       step_(core::space_run_params(scenario)),
       base_in_(shell_.add_input<core::VehicleSample3>({"VehicleState3 from tandem-base-uav", td::Role::kBase})),
       tool_in_(shell_.add_input<core::VehicleSample3>({"VehicleState3 from tandem-tool-uav", td::Role::kTool})),
-      out_(shell_, "CableState3"), log_(log), link_(std::make_unique<td::DdsLink>(td::Role::kCable, opts, sync, log)) {
-  td::Participant& p = link_->participant();
+      out_(shell_, "CableState3") {
+  td::Participant& p = open_link(opts, sync);
   out_.open(p, td::kCableState3Topic);
   // One topic per vehicle (security grants are per topic); a sample whose id disagrees with its topic is dropped.
   vehicle_reader_ = td::vehicle3_reader(p, td::kVehicleState3BaseTopic, core::VehicleId::kBase, limits_, shell_,
@@ -29,7 +28,7 @@ CableNode3d::~CableNode3d() {
   tool_vehicle_reader_.reset();
   vehicle_reader_.reset();
   out_.close();
-  link_.reset();
+  close_link();
 }
 
 bool CableNode3d::endpoints_matched() const {

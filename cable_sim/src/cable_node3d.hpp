@@ -17,15 +17,13 @@
 
 namespace tandem::cable_sim {
 
-class CableNode3d final : private dds::StepProcess {
+class CableNode3d final : public dds::StepNode {
  public:
   /// Creates the participant and endpoints (the scenario's segments fit CableState3: validate(Scenario) checks
   /// them against the IDL's bound). Throws std::runtime_error / std::invalid_argument (no static equilibrium).
   /// Precondition: scenario.dimension == 3, lockstep (app::check_3d_scope).
   CableNode3d(const dds::NodeConfig& opts, const core::Scenario& scenario, dds::NodeSync& sync, spdlog::logger& log);
   ~CableNode3d() override;
-  /// Runs until the end of the run; returns the exit status (0 ok, 1 failed, 2 refused).
-  int run() { return shell_.run(*link_, *this); }
 
  private:
   // StepProcess
@@ -34,16 +32,12 @@ class CableNode3d final : private dds::StepProcess {
   void close_step(std::int64_t k) override;
   void resend_latest() override;
 
-  dds::SampleLimits limits_;
-  dds::SteppingShell shell_;
   CableStep3d step_;
   dds::Input<core::VehicleSample3>& base_in_;
   dds::Input<core::VehicleSample3>& tool_in_;
   dds::StepWriter<msg::CableState3PubSubType, core::CableSample3, 4> out_;
-  spdlog::logger& log_;
   dds::FirstRefusal base_refusal_{"VehicleState3 of the base"}, tool_refusal_{"VehicleState3 of the tool"};
 
-  std::unique_ptr<dds::DdsLink> link_;
   std::unique_ptr<dds::Reader<msg::VehicleState3PubSubType>> vehicle_reader_;       // tandem/vehicle_state3/base_uav
   std::unique_ptr<dds::Reader<msg::VehicleState3PubSubType>> tool_vehicle_reader_;  // tandem/vehicle_state3/tool_uav
 };

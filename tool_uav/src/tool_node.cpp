@@ -9,8 +9,8 @@ namespace td = tandem::dds;
 
 ToolNode::ToolNode(const td::NodeConfig& opts, const core::Scenario& scenario, core::ControllerKind kind,
                    td::NodeSync& sync, spdlog::logger& log)
-    : log_(log), limits_(td::sample_limits(scenario)), dynamic_base_(scenario.base.mode == core::BaseMode::kDynamic),
-      shell_(td::shell_config(td::Role::kTool, opts, scenario.steps(), scenario.control_period_s), sync, log),
+    : td::StepNode(td::Role::kTool, opts, scenario, sync, log),
+      dynamic_base_(scenario.base.mode == core::BaseMode::kDynamic),
       logic_(core::tool_uav_params(scenario), kind),
       // Without CableState the plant holds the quasi-static catenary force (the model the controller cancels);
       // without the base's state the controller keeps the last base position it received.
@@ -21,9 +21,8 @@ ToolNode::ToolNode(const td::NodeConfig& opts, const core::Scenario& scenario, c
       base_in_(shell_.add_input<core::VehicleSample>({"VehicleState from tandem-base-uav", td::Role::kBase,
                                                       td::OnStale::kKeepLast,
                                                       ": the controller keeps the last base position", "", false})),
-      out_(shell_, "VehicleState"), commands_(shell_.mutex()),
-      link_(std::make_unique<td::DdsLink>(td::Role::kTool, opts, sync, log, core::to_string(kind))) {
-  td::Participant& p = link_->participant();
+      out_(shell_, "VehicleState"), commands_(shell_.mutex()) {
+  td::Participant& p = open_link(opts, sync, core::to_string(kind));
   out_.open(p, td::kVehicleStateToolTopic);
   acks_ = std::make_unique<td::CommandAcks>(p, td::Role::kTool);
   telemetry_writer_ = std::make_unique<td::Writer<msg::ToolTelemetryPubSubType>>(p, td::kToolTelemetryTopic,
@@ -49,7 +48,7 @@ ToolNode::~ToolNode() {
   telemetry_writer_.reset();
   acks_.reset();
   out_.close();
-  link_.reset();
+  close_link();
 }
 
 bool ToolNode::endpoints_matched() const {

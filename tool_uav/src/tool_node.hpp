@@ -16,14 +16,12 @@
 
 namespace tandem::tool_uav {
 
-class ToolNode final : private dds::StepProcess {
+class ToolNode final : public dds::StepNode {
  public:
   /// Creates the participant and endpoints. Throws std::runtime_error / std::invalid_argument.
   ToolNode(const dds::NodeConfig& opts, const core::Scenario& scenario, core::ControllerKind kind, dds::NodeSync& sync,
            spdlog::logger& log);
   ~ToolNode() override;
-  /// Runs until the end of the run; returns the exit status (0 ok, 1 failed, 2 refused).
-  int run() { return shell_.run(*link_, *this); }
 
  private:
   // StepProcess
@@ -34,10 +32,7 @@ class ToolNode final : private dds::StepProcess {
   void resend_latest() override;
   void log_end(spdlog::logger& log, const dds::NodeStats& stats) override;
 
-  spdlog::logger& log_;
-  dds::SampleLimits limits_;
   bool dynamic_base_;
-  dds::SteppingShell shell_;
   ToolUavLogic logic_;
   dds::Input<core::CableSample>& cable_in_;
   dds::Input<core::VehicleSample>& base_in_;
@@ -48,7 +43,6 @@ class ToolNode final : private dds::StepProcess {
   std::int64_t estimated_steps_{0};
   msg::ToolTelemetry telemetry_msg_;
 
-  std::unique_ptr<dds::DdsLink> link_;
   std::unique_ptr<dds::CommandAcks> acks_;
   std::unique_ptr<dds::Writer<msg::ToolTelemetryPubSubType>> telemetry_writer_;
   std::unique_ptr<dds::Reader<msg::VehicleStatePubSubType>> vehicle_reader_;

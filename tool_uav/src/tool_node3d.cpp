@@ -9,14 +9,13 @@ namespace td = tandem::dds;
 
 ToolNode3d::ToolNode3d(const td::NodeConfig& opts, const core::Scenario& scenario, core::ControllerKind kind,
                        td::NodeSync& sync, spdlog::logger& log)
-    : log_(log), limits_(td::sample_limits(scenario)), dynamic_base_(scenario.base.mode == core::BaseMode::kDynamic),
-      shell_(td::shell_config(td::Role::kTool, opts, scenario.steps(), scenario.control_period_s), sync, log),
+    : td::StepNode(td::Role::kTool, opts, scenario, sync, log),
+      dynamic_base_(scenario.base.mode == core::BaseMode::kDynamic),
       step_(core::space_run_params(scenario), kind, scenario.steps()),
       cable_in_(shell_.add_input<core::CableSample3>({"CableState3 from tandem-cable-sim", td::Role::kCable})),
       base_in_(shell_.add_input<core::VehicleSample3>({"VehicleState3 from tandem-base-uav", td::Role::kBase})),
-      out_(shell_, "VehicleState3"),
-      link_(std::make_unique<td::DdsLink>(td::Role::kTool, opts, sync, log, core::to_string(kind))) {
-  td::Participant& p = link_->participant();
+      out_(shell_, "VehicleState3") {
+  td::Participant& p = open_link(opts, sync, core::to_string(kind));
   out_.open(p, td::kVehicleState3ToolTopic);
   telemetry_writer_ = std::make_unique<td::Writer<msg::ToolTelemetry3PubSubType>>(p, td::kToolTelemetry3Topic,
                                                                                  td::step_writer_qos());
@@ -33,7 +32,7 @@ ToolNode3d::~ToolNode3d() {
   vehicle_reader_.reset();
   telemetry_writer_.reset();
   out_.close();
-  link_.reset();
+  close_link();
 }
 
 bool ToolNode3d::endpoints_matched() const {

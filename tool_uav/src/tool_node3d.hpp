@@ -18,15 +18,13 @@
 
 namespace tandem::tool_uav {
 
-class ToolNode3d final : private dds::StepProcess {
+class ToolNode3d final : public dds::StepNode {
  public:
   /// Creates the participant and endpoints. Throws std::runtime_error / std::invalid_argument (a scenario the
   /// 3-D logic refuses). Precondition: scenario.dimension == 3, lockstep (app::check_3d_scope).
   ToolNode3d(const dds::NodeConfig& opts, const core::Scenario& scenario, core::ControllerKind kind,
              dds::NodeSync& sync, spdlog::logger& log);
   ~ToolNode3d() override;
-  /// Runs until the end of the run; returns the exit status (0 ok, 1 failed, 2 refused).
-  int run() { return shell_.run(*link_, *this); }
 
  private:
   // StepProcess
@@ -36,10 +34,7 @@ class ToolNode3d final : private dds::StepProcess {
   void close_step(std::int64_t k) override;
   void resend_latest() override;
 
-  spdlog::logger& log_;
-  dds::SampleLimits limits_;
   bool dynamic_base_;
-  dds::SteppingShell shell_;
   ToolStep3d step_;
   dds::Input<core::CableSample3>& cable_in_;
   dds::Input<core::VehicleSample3>& base_in_;
@@ -47,7 +42,6 @@ class ToolNode3d final : private dds::StepProcess {
   dds::FirstRefusal cable_refusal_{"CableState3"}, base_refusal_{"VehicleState3 of the base"};
   msg::ToolTelemetry3 telemetry_msg_;  // the stepping thread's (one at a time)
 
-  std::unique_ptr<dds::DdsLink> link_;
   std::unique_ptr<dds::Writer<msg::ToolTelemetry3PubSubType>> telemetry_writer_;
   std::unique_ptr<dds::Reader<msg::VehicleState3PubSubType>> vehicle_reader_;
   std::unique_ptr<dds::Reader<msg::CableState3PubSubType>> cable_reader_;

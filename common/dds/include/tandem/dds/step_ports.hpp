@@ -1,21 +1,54 @@
 #pragma once
 /// @file step_ports.hpp
-/// The DDS ends of a stepping node's ports, shared by the six nodes (tool, base and cable; planar and 3-D): a step
-/// stream it writes and keeps for lockstep resends (StepWriter), and the readers that feed a SteppingShell input
-/// with the vehicles' and the cable's states, each sample validated before the shell accepts it.
+/// What the six stepping nodes (tool, base and cable; planar and 3-D) share around their step: the shell and the
+/// DDS link (StepNode), a step stream written and kept for lockstep resends (StepWriter), and the readers that feed
+/// a SteppingShell input with the vehicles' and the cable's states, each sample validated before the shell
+/// accepts it.
 #include <cstddef>
 #include <initializer_list>
 #include <memory>
+#include <string>
 
 #include <spdlog/logger.h>
 
 #include "tandem/dds/convert.hpp"
+#include "tandem/dds/dds_link.hpp"
 #include "tandem/dds/node3d.hpp"
 #include "tandem/dds/participant.hpp"
 #include "tandem/dds/qos.hpp"
 #include "tandem/dds/stepping_shell.hpp"
 
 namespace tandem::dds {
+
+/// A stepping node of one role: its log, the limits its readers check samples against, its stepping shell and its
+/// DDS link. The node derives from it and is the shell's StepProcess.
+class StepNode : private StepProcess {
+ public:
+  StepNode(const StepNode&) = delete;
+  StepNode& operator=(const StepNode&) = delete;
+  /// Runs until the end of the run; returns the exit status (0 ok, 1 failed, 2 refused).
+  int run() { return shell_.run(*link_, *this); }
+
+ protected:
+  StepNode(Role role, const NodeConfig& opts, const core::Scenario& scenario, NodeSync& sync, spdlog::logger& log)
+      : log_(log), limits_(sample_limits(scenario)),
+        shell_(shell_config(role, opts, scenario.steps(), scenario.control_period_s), sync, log), role_(role) {}
+  /// Creates the participant (once the node's logic has accepted the scenario); returns it for the endpoints.
+  Participant& open_link(const NodeConfig& opts, NodeSync& sync, const std::string& controller = "") {
+    link_ = std::make_unique<DdsLink>(role_, opts, sync, log_, controller);
+    return link_->participant();
+  }
+  /// Deletes the participant: the node's destructor, after its endpoints.
+  void close_link() { link_.reset(); }
+
+  spdlog::logger& log_;
+  SampleLimits limits_;
+  SteppingShell shell_;
+
+ private:
+  Role role_;
+  std::unique_ptr<DdsLink> link_;
+};
 
 /// Converts s into m (a message object of the calling thread) and writes it; a write that timed out is logged as
 /// "WHAT STEP: write timed out" and `hint`.
