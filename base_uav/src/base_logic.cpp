@@ -33,15 +33,7 @@ BaseUavLogic::BaseUavLogic(const core::BaseUavParams& params)
 }
 
 core::VehicleSample BaseUavLogic::sample() const {
-  core::VehicleSample s;
-  s.step = step_;
-  s.t_s = params_.clock.t_of(step_);
-  s.vehicle = core::VehicleId::kBase;
-  s.p_m = state_.p_m;
-  s.v_mps = state_.v_mps;
-  s.beta_rad = state_.beta_rad;
-  s.omega_radps = state_.omega_radps;
-  return s;
+  return core::sample_of(step_, params_.clock.t_of(step_), core::VehicleId::kBase, state_);
 }
 
 core::CommandResult BaseUavLogic::apply(const core::DisturbanceCommand& cmd) {

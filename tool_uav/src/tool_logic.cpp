@@ -39,15 +39,7 @@ ToolUavLogic::ToolUavLogic(const core::ToolUavParams& params, core::ControllerKi
 }
 
 core::VehicleSample ToolUavLogic::sample() const {
-  core::VehicleSample s;
-  s.step = step_;
-  s.t_s = params_.clock.t_of(step_);
-  s.vehicle = core::VehicleId::kTool;
-  s.p_m = state_.p_m;
-  s.v_mps = state_.v_mps;
-  s.beta_rad = state_.beta_rad;
-  s.omega_radps = state_.omega_radps;
-  return s;
+  return core::sample_of(step_, params_.clock.t_of(step_), core::VehicleId::kTool, state_);
 }
 
 core::ControlInput ToolUavLogic::control_input(const Vec2& base_position_m, core::CatenaryStatus* status) {

@@ -12,6 +12,7 @@
 #include "tandem/core/disturbance.hpp"
 #include "tandem/core/trajectory.hpp"
 #include "tandem/core/types.hpp"
+#include "tandem/core/uav.hpp"
 
 namespace tandem::core {
 
@@ -27,6 +28,11 @@ struct VehicleSample {
   double beta_rad{0.0};
   double omega_radps{0.0};
 };
+
+/// The sample of a vehicle in state x at step k, time t_s.
+inline VehicleSample sample_of(std::int64_t step, double t_s, VehicleId vehicle, const PlanarUavState& x) {
+  return VehicleSample{step, t_s, vehicle, x.p_m, x.v_mps, x.beta_rad, x.omega_radps};
+}
 
 /// The cable's forces at step k (held by the vehicles over [t_k, t_k+1)) and its node positions.
 struct CableSample {
