@@ -10,19 +10,18 @@
 #include <spdlog/logger.h>
 
 #include "tandem/dds/dds_link.hpp"
+#include "tandem/dds/step_ports.hpp"
 #include "tandem/dds/stepping_shell.hpp"
 #include "tandem/tool_uav/tool_logic.hpp"
 
 namespace tandem::tool_uav {
 
-class ToolNode final : private dds::StepProcess {
+class ToolNode final : public dds::StepNode {
  public:
   /// Creates the participant and endpoints. Throws std::runtime_error / std::invalid_argument.
   ToolNode(const dds::NodeConfig& opts, const core::Scenario& scenario, core::ControllerKind kind, dds::NodeSync& sync,
            spdlog::logger& log);
   ~ToolNode() override;
-  /// Runs until the end of the run; returns the exit status (0 ok, 1 failed, 2 refused).
-  int run() { return shell_.run(*link_, *this); }
 
  private:
   // StepProcess
@@ -33,26 +32,17 @@ class ToolNode final : private dds::StepProcess {
   void resend_latest() override;
   void log_end(spdlog::logger& log, const dds::NodeStats& stats) override;
 
-  void publish_state(const core::VehicleSample& s, msg::VehicleState& m);
-
-  spdlog::logger& log_;
-  dds::SampleLimits limits_;
   bool dynamic_base_;
-  dds::SteppingShell shell_;
   ToolUavLogic logic_;
   dds::Input<core::CableSample>& cable_in_;
   dds::Input<core::VehicleSample>& base_in_;
-  dds::Output<core::VehicleSample> out_;
+  dds::StepWriter<msg::VehicleStatePubSubType, core::VehicleSample> out_;
   dds::CommandQueue<core::TrajectoryCommand> commands_;
   // The stepping thread's (one at a time):
   core::ToolTelemetry telemetry_;  // of the step that ran last
   std::int64_t estimated_steps_{0};
-  msg::VehicleState out_msg_;
   msg::ToolTelemetry telemetry_msg_;
-  msg::VehicleState resend_msg_;  // the shell's own thread's (resends)
 
-  std::unique_ptr<dds::DdsLink> link_;
-  std::unique_ptr<dds::Writer<msg::VehicleStatePubSubType>> state_writer_;
   std::unique_ptr<dds::CommandAcks> acks_;
   std::unique_ptr<dds::Writer<msg::ToolTelemetryPubSubType>> telemetry_writer_;
   std::unique_ptr<dds::Reader<msg::VehicleStatePubSubType>> vehicle_reader_;
