@@ -1,6 +1,7 @@
 #include "station_node.hpp"
 
 #include "tandem/dds/convert.hpp"
+#include "tandem/dds/reader_checks.hpp"
 #include "tandem/io/scenario_yaml.hpp"
 
 namespace tandem::ground_station {
@@ -114,10 +115,9 @@ void StationNode::take(td::Verdict v, const std::function<Filed()>& file) {
 
 void StationNode::on_vehicle(const msg::VehicleState& m, core::VehicleId topic_vehicle) {
   const core::VehicleSample s = td::from_msg(m);
-  // check() drops a sample whose vehicle id is not its topic's (kBadId).
-  const td::Verdict v = m.vehicle_id() != static_cast<std::uint8_t>(topic_vehicle) ? td::Verdict::kBadId
-                                                                                     : td::check(s, topic_vehicle, limits_);
-  take(v, [&] { return topic_vehicle == core::VehicleId::kBase ? assembly_.file_base(s) : assembly_.file_tool(s); });
+  // A sample whose vehicle id is not its topic's is dropped (kBadId).
+  take(td::check_received(m, s, topic_vehicle, limits_),
+       [&] { return topic_vehicle == core::VehicleId::kBase ? assembly_.file_base(s) : assembly_.file_tool(s); });
 }
 
 void StationNode::on_cable(const msg::CableState& m) {
@@ -133,9 +133,8 @@ void StationNode::on_telemetry(const msg::ToolTelemetry& m) {
 
 void StationNode::on_vehicle3(const msg::VehicleState3& m, core::VehicleId topic_vehicle) {
   const core::VehicleSample3 s = td::from_msg(m);
-  const td::Verdict v = m.vehicle_id() != static_cast<std::uint8_t>(topic_vehicle) ? td::Verdict::kBadId
-                                                                                     : td::check(s, topic_vehicle, limits_);
-  take(v, [&] { return topic_vehicle == core::VehicleId::kBase ? assembly3_.file_base(s) : assembly3_.file_tool(s); });
+  take(td::check_received(m, s, topic_vehicle, limits_, nullptr),
+       [&] { return topic_vehicle == core::VehicleId::kBase ? assembly3_.file_base(s) : assembly3_.file_tool(s); });
 }
 
 void StationNode::on_cable3(const msg::CableState3& m) {

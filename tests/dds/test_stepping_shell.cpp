@@ -23,7 +23,7 @@
 
 #include "base_step3d.hpp"
 #include "cable_step3d.hpp"
-#include "tandem/dds/node3d.hpp"
+#include "tandem/dds/reader_checks.hpp"
 #include "tandem/dds/stepping_shell.hpp"
 #include "tandem/io/scenario_yaml.hpp"
 #include "tandem/sim/run3d.hpp"

@@ -11,7 +11,7 @@
 #include <spdlog/logger.h>
 
 #include "tandem/dds/dds_link.hpp"
-#include "tandem/dds/node3d.hpp"
+#include "tandem/dds/reader_checks.hpp"
 #include "tandem/dds/step_ports.hpp"
 #include "tandem/dds/stepping_shell.hpp"
 #include "tool_step3d.hpp"

@@ -13,9 +13,7 @@ std::unique_ptr<Reader<msg::VehicleStatePubSubType>> vehicle_reader(Participant&
   return std::make_unique<Reader<msg::VehicleStatePubSubType>>(
       p, topic, step_reader_qos(false), [vehicle, &lim, &shell, &in](const msg::VehicleState& m) {
         const core::VehicleSample s = from_msg(m);
-        const Verdict v =
-            m.vehicle_id() != static_cast<std::uint8_t>(vehicle) ? Verdict::kBadId : check(s, vehicle, lim);
-        shell.accept(in, v, s);
+        shell.accept(in, check_received(m, s, vehicle, lim), s);
       });
 }
 

@@ -13,7 +13,7 @@
 
 #include "tandem/dds/convert.hpp"
 #include "tandem/dds/dds_link.hpp"
-#include "tandem/dds/node3d.hpp"
+#include "tandem/dds/reader_checks.hpp"
 #include "tandem/dds/participant.hpp"
 #include "tandem/dds/qos.hpp"
 #include "tandem/dds/stepping_shell.hpp"

@@ -1,8 +1,9 @@
 #pragma once
-/// @file node3d.hpp
-/// What the three 3-D stepping nodes (tool_node3d, base_node3d, cable_node3d) share at their readers: the
-/// verdict on a received 3-D sample (the validators of validate.hpp with the field named) and the log of the
-/// first refusal of a stream. A dimension: 3 run is lockstep only (app::check_3d_scope).
+/// @file reader_checks.hpp
+/// What every reader of a vehicle's state shares (the stepping nodes and the ground station, planar and 3-D): the
+/// verdict on a received VehicleState(3), its wire id checked against the stream before the validators of
+/// validate.hpp; and, for the 3-D nodes, the log of the first refusal of a stream. A dimension: 3 run is lockstep
+/// only (app::check_3d_scope).
 #include <atomic>
 #include <cstdint>
 #include <string>
@@ -26,6 +27,12 @@ inline Verdict check_received(const msg::VehicleState3& m, const core::VehicleSa
     return Verdict::kBadId;
   }
   return check(s, expected, lim, why);
+}
+
+/// The planar form: the id as it came on the wire, then check() (no reason: the planar drops are only counted).
+inline Verdict check_received(const msg::VehicleState& m, const core::VehicleSample& s, core::VehicleId expected,
+                              const SampleLimits& lim) {
+  return m.vehicle_id() != static_cast<std::uint8_t>(expected) ? Verdict::kBadId : check(s, expected, lim);
 }
 
 /// A stream's refusals: the first is logged with its reason (a warning, once: a peer sending bad samples would
