@@ -104,9 +104,12 @@ RecordingVerdict check_recording(const StepProgress& assembly, std::int64_t step
     if (p.in_state(PeerRunState::kAbort)) return {true, false, p.name + " stopped: " + p.last->message};
   }
   if (!obs.realtime) {
+    // Every peer whose lease expired: after a stall of the station a live peer's may expire with a dead one's.
+    std::string expired;
     for (const PeerView& p : obs.peers) {
-      if (p.lost && !p.left) return {true, false, "lost " + p.name + ": " + p.lost_detail};
+      if (p.lost && !p.left) expired += (expired.empty() ? "lost " : "; lost ") + p.name + ": " + p.lost_detail;
     }
+    if (!expired.empty()) return {true, false, expired};
     for (const PeerView& p : obs.peers) {
       if (p.lost && p.lost_for_s >= obs.left_grace_s) return {true, false, "lost " + p.name + ": " + p.lost_detail};
     }

@@ -319,6 +319,11 @@ TEST(CheckRecording, APeerThatLeftWaitsOneGraceBehindTheCauseOfItsEnd) {
   q[kCablePeer].lost = true;
   q[kCablePeer].lost_detail = "lease expired (no announcement)";
   EXPECT_EQ(check_recording(a, 100, recording(q, false)).error, "lost tandem-cable-sim: lease expired (no announcement)");
+  // Two leases expired at once (a stall of the station can expire a live peer's with a dead one's): both named.
+  q[kToolPeer].lost = true;
+  q[kToolPeer].lost_detail = "lease expired (no announcement)";
+  EXPECT_EQ(check_recording(a, 100, recording(q, false)).error,
+            "lost tandem-tool-uav: lease expired (no announcement); lost tandem-cable-sim: lease expired (no announcement)");
 }
 
 TEST(CheckRecording, RealTimeEndsOnceNobodyIsLeftToStepIt) {

@@ -303,11 +303,15 @@ void Session::on_peer(const std::string& name, const std::string& guid, PeerEven
 }
 
 std::string Session::lost_peer(const std::vector<Role>& roles) const {
-  // A peer that left ended on purpose, usually because it lost another: the cause first.
+  // A peer that left ended on purpose, usually because it lost another: the cause first. Every peer whose lease
+  // expired is named: after a stall of this participant a live peer's lease may expire together with a dead
+  // one's, and the first in the list is then not the cause.
+  std::string expired;
   for (Role r : roles) {
     const auto& p = peers_[static_cast<int>(r)];
-    if (p.lost && !p.left) return std::string(participant_name(r)) + ": " + p.lost_detail;
+    if (p.lost && !p.left) expired += (expired.empty() ? "" : "; ") + std::string(participant_name(r)) + ": " + p.lost_detail;
   }
+  if (!expired.empty()) return expired;
   for (Role r : roles) {
     const auto& p = peers_[static_cast<int>(r)];
     if (p.lost && p.in_state(msg::RUN_ABORT))

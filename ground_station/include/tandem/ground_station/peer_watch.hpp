@@ -136,8 +136,8 @@ struct RecordingVerdict {
 };
 
 /// Whether the recording ends, in this order: the operator's stop; an interruption; a peer that aborted
-/// ("tandem-cable-sim stopped: ..."); lockstep, a lost peer ("lost tandem-tool-uav: lease expired"), one whose
-/// lease expired first, one that left (it ended: its report, or the lease expiry of the peer it lost, may still
+/// ("tandem-cable-sim stopped: ..."); lockstep, a lost peer ("lost tandem-tool-uav: lease expired"), every one
+/// whose lease expired first (joined by "; "), one that left (it ended: its report, or the lease expiry of the peer it lost, may still
 /// be on the way) only left_grace_s after it left; real time,
 /// nobody left to step the run (a lost peer alone only raises its streams' alarms); no record for
 /// peer_timeout_s + 1 s ("no progress for ... s at step K: missing ...").

@@ -84,8 +84,8 @@ class Session {
 
   // Guarded by the node's mutex:
   const PeerState& peer(Role r) const { return peers_[static_cast<int>(r)]; }
-  /// Why the run has lost one of `roles`, "" while none is lost, in the order of cause: a peer whose lease
-  /// expired ("tandem-base-uav: lease expired (no announcement)"); a peer that left after its RUN_ABORT
+  /// Why the run has lost one of `roles`, "" while none is lost, in the order of cause: every peer whose lease
+  /// expired ("tandem-base-uav: lease expired (no announcement)", joined by "; "); a peer that left after its RUN_ABORT
   /// ("tandem-cable-sim stopped: <its reason>"); a peer that left without one, once left_grace_s have passed
   /// since (a peer ends when it loses another: that one's lease expiry, or the report, may still be on the way).
   std::string lost_peer(const std::vector<Role>& roles) const;
