@@ -15,10 +15,14 @@ BaseNode::BaseNode(const td::NodeConfig& opts, const core::Scenario& scenario, t
       cable_in_(shell_.add_input<core::CableSample>(
           {"CableState from tandem-cable-sim", td::Role::kCable, td::OnStale::kEstimate,
            scenario.base.mode == core::BaseMode::kDynamic ? ": the plant holds the catenary estimate" : ""})),
-      out_(shell_, "VehicleState"), commands_(shell_.mutex()) {
+      out_(shell_, "VehicleState", td::kVehicleResends), commands_(shell_.mutex()) {
   td::Participant& p = open_link(opts, sync);
   out_.open(p, td::kVehicleStateBaseTopic);
   acks_ = std::make_unique<td::CommandAcks>(p, td::Role::kBase);
+  // Readers of our state: tool, cable, ground station; of our acks: the ground station.
+  need_readers(out_, 3);
+  need_readers(*acks_, 1);
+  resend_while_waiting(out_);
   if (scenario.base.mode == core::BaseMode::kDynamic) {
     // Real time: a new CableState wakes the shell's thread, the tool's state does not.
     tool_in_ = &shell_.add_input<core::VehicleSample>(
@@ -26,8 +30,10 @@ BaseNode::BaseNode(const td::NodeConfig& opts, const core::Scenario& scenario, t
     // tandem/vehicle_state/tool_uav carries vehicle id 1 only: anything else is dropped as a wrong id.
     vehicle_reader_ =
         td::vehicle_reader(p, td::kVehicleStateToolTopic, core::VehicleId::kTool, limits_, shell_, *tool_in_);
+    need_writers(*vehicle_reader_, 1);
   }
   cable_reader_ = td::cable_reader(p, limits_, shell_, cable_in_);
+  need_writers(*cable_reader_, 1);
   command_reader_ = std::make_unique<td::Reader<msg::DisturbanceCommandPubSubType>>(
       p, td::kDisturbanceCommandTopic, td::command_reader_qos(), [this](const msg::DisturbanceCommand& m) {
         td::PendingCommand<core::DisturbanceCommand> c{m.command_id(), core::DisturbanceCommand{}, ""};
@@ -39,6 +45,7 @@ BaseNode::BaseNode(const td::NodeConfig& opts, const core::Scenario& scenario, t
         }
         commands_.push(std::move(c));
       });
+  need_writers(*command_reader_, 1);
 }
 
 BaseNode::~BaseNode() {
@@ -49,13 +56,6 @@ BaseNode::~BaseNode() {
   acks_.reset();
   out_.close();
   close_link();
-}
-
-bool BaseNode::endpoints_matched() const {
-  // Readers of our state (tandem/vehicle_state/base_uav): tool, cable, ground station; in dynamic mode we
-  // also read the tool's topic (one writer).
-  const bool vehicles = out_.matched() >= 3 && (!vehicle_reader_ || vehicle_reader_->matched() >= 1);
-  return vehicles && cable_reader_->matched() >= 1 && command_reader_->matched() >= 1 && acks_->matched() >= 1;
 }
 
 void BaseNode::open_step(std::int64_t) {
@@ -87,12 +87,6 @@ std::string BaseNode::step(std::int64_t k) {
   if (k + 1 < shell_.config().steps && (!next.p_m.allFinite() || !next.v_mps.allFinite()))
     return "non-finite base state at step " + std::to_string(k + 1);
   return "";
-}
-
-void BaseNode::resend_latest() {
-  // The latest two (tandem/dds/lockstep.hpp): the kinematic base can be one step ahead of a tool that lost
-  // our previous state.
-  out_.resend({-1, 0}, log_);
 }
 
 }  // namespace tandem::base_uav

@@ -24,10 +24,8 @@ class BaseNode final : public dds::StepNode {
 
  private:
   // StepProcess
-  bool endpoints_matched() const override;
   void open_step(std::int64_t k) override;
   std::string step(std::int64_t k) override;
-  void resend_latest() override;
 
   core::CatenaryParams catenary_;  // real time: the force on the base while CableState has stopped
   BaseUavLogic logic_;

@@ -27,11 +27,9 @@ class BaseNode3d final : public dds::StepNode {
 
  private:
   // StepProcess
-  bool endpoints_matched() const override;
   void open_step(std::int64_t k) override;
   std::string step(std::int64_t k) override;
   void close_step(std::int64_t k) override;
-  void resend_latest() override;
 
   BaseStep3d step_;
   dds::Input<core::CableSample3>& cable_in_;

@@ -15,13 +15,18 @@ CableNode::CableNode(const td::NodeConfig& opts, const core::Scenario& scenario,
           {"VehicleState from tandem-base-uav", td::Role::kBase, td::OnStale::kKeepLast, ": its end stays where it was"})),
       tool_in_(shell_.add_input<core::VehicleSample>(
           {"VehicleState from tandem-tool-uav", td::Role::kTool, td::OnStale::kKeepLast, ": its end stays where it was"})),
-      out_(shell_, "CableState") {
+      out_(shell_, "CableState", td::kCableResends) {
   td::Participant& p = open_link(opts, sync);
   out_.open(p, td::kCableStateTopic);
   // One topic per vehicle (security grants are per topic); a sample whose id disagrees with its topic is dropped.
   vehicle_reader_ = td::vehicle_reader(p, td::kVehicleStateBaseTopic, core::VehicleId::kBase, limits_, shell_, base_in_);
   tool_vehicle_reader_ =
       td::vehicle_reader(p, td::kVehicleStateToolTopic, core::VehicleId::kTool, limits_, shell_, tool_in_);
+  // Readers of CableState: tool, base, ground station.
+  need_readers(out_, 3);
+  need_writers(*vehicle_reader_, 1);
+  need_writers(*tool_vehicle_reader_, 1);
+  resend_while_waiting(out_);
 }
 
 CableNode::~CableNode() {
@@ -29,10 +34,6 @@ CableNode::~CableNode() {
   vehicle_reader_.reset();
   out_.close();
   close_link();
-}
-
-bool CableNode::endpoints_matched() const {
-  return out_.matched() >= 3 && vehicle_reader_->matched() >= 1 && tool_vehicle_reader_->matched() >= 1;
 }
 
 std::string CableNode::step(std::int64_t k) {
@@ -44,10 +45,5 @@ std::string CableNode::step(std::int64_t k) {
 }
 
 void CableNode::close_step(std::int64_t) { out_.publish(result_, log_); }
-
-void CableNode::resend_latest() {
-  // The latest two (tandem/dds/lockstep.hpp): CableState k - 1 is the newest.
-  out_.resend({-2, -1}, log_);
-}
 
 }  // namespace tandem::cable_sim

@@ -24,10 +24,8 @@ class CableNode final : public dds::StepNode {
 
  private:
   // StepProcess
-  bool endpoints_matched() const override;
   std::string step(std::int64_t k) override;
   void close_step(std::int64_t k) override;
-  void resend_latest() override;
 
   CableSimLogic logic_;
   dds::Input<core::VehicleSample>& base_in_;

@@ -13,7 +13,7 @@ CableNode3d::CableNode3d(const td::NodeConfig& opts, const core::Scenario& scena
       step_(core::space_run_params(scenario)),
       base_in_(shell_.add_input<core::VehicleSample3>({"VehicleState3 from tandem-base-uav", td::Role::kBase})),
       tool_in_(shell_.add_input<core::VehicleSample3>({"VehicleState3 from tandem-tool-uav", td::Role::kTool})),
-      out_(shell_, "CableState3") {
+      out_(shell_, "CableState3", td::kCableResends) {
   td::Participant& p = open_link(opts, sync);
   out_.open(p, td::kCableState3Topic);
   // One topic per vehicle (security grants are per topic); a sample whose id disagrees with its topic is dropped.
@@ -21,6 +21,11 @@ CableNode3d::CableNode3d(const td::NodeConfig& opts, const core::Scenario& scena
                                         base_in_, base_refusal_, log_);
   tool_vehicle_reader_ = td::vehicle3_reader(p, td::kVehicleState3ToolTopic, core::VehicleId::kTool, limits_, shell_,
                                              tool_in_, tool_refusal_, log_);
+  // Readers of CableState3: tool, base, ground station.
+  need_readers(out_, 3);
+  need_writers(*vehicle_reader_, 1);
+  need_writers(*tool_vehicle_reader_, 1);
+  resend_while_waiting(out_);
   log_.info("3-D run: lockstep");
 }
 
@@ -31,11 +36,6 @@ CableNode3d::~CableNode3d() {
   close_link();
 }
 
-bool CableNode3d::endpoints_matched() const {
-  // Readers of CableState3: tool, base, ground station.
-  return out_.matched() >= 3 && vehicle_reader_->matched() >= 1 && tool_vehicle_reader_->matched() >= 1;
-}
-
 std::string CableNode3d::step(std::int64_t k) {
   std::string error = step_.step(k, base_in_.sample(), tool_in_.sample());
   out_.keep(step_.result());
@@ -43,10 +43,5 @@ std::string CableNode3d::step(std::int64_t k) {
 }
 
 void CableNode3d::close_step(std::int64_t) { out_.publish(step_.result(), log_); }
-
-void CableNode3d::resend_latest() {
-  // The latest two (tandem/dds/lockstep.hpp): CableState3 k - 1 is the newest.
-  out_.resend({-2, -1}, log_);
-}
 
 }  // namespace tandem::cable_sim

@@ -27,10 +27,8 @@ class CableNode3d final : public dds::StepNode {
 
  private:
   // StepProcess
-  bool endpoints_matched() const override;
   std::string step(std::int64_t k) override;
   void close_step(std::int64_t k) override;
-  void resend_latest() override;
 
   CableStep3d step_;
   dds::Input<core::VehicleSample3>& base_in_;

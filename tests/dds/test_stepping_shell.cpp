@@ -130,10 +130,10 @@ class MemoryLink final : public td::RunLink {
  public:
   explicit MemoryLink(std::int64_t recorded = 1 << 30, Finishers* finishers = nullptr)
       : recorded_(recorded), finishers_(finishers ? finishers : &own_) {}
-  td::JoinResult join(std::unique_lock<std::mutex>&, const std::function<bool()>& endpoints_matched) override {
+  td::JoinResult join(std::unique_lock<std::mutex>&, const std::function<std::string()>& unmatched) override {
     td::JoinResult r;
-    r.ok = endpoints_matched();
-    r.error = r.ok ? "" : "endpoints not matched";
+    r.error = unmatched();
+    r.ok = r.error.empty();
     r.run_id = "memory";
     r.t0 = std::chrono::steady_clock::now();
     return r;
@@ -229,7 +229,7 @@ class Vehicle final : public td::StepProcess {
     state_.vehicle = id;
     state_.p_m = x0;
   }
-  bool endpoints_matched() const override { return true; }
+  std::string unmatched_endpoints() const override { return ""; }
   void open_step(std::int64_t) override {
     out_.keep(state_);
     out_topic_.publish(state_);
@@ -270,7 +270,7 @@ class Cable final : public td::StepProcess {
       : shell(cfg, sync, log), out_topic_(out_topic),
         base(shell.add_input<tc::VehicleSample>({.name = "VehicleState from the base", .from = td::Role::kBase})),
         tool(shell.add_input<tc::VehicleSample>({.name = "VehicleState from the tool", .from = td::Role::kTool})), out_(shell.mutex()) {}
-  bool endpoints_matched() const override { return true; }
+  std::string unmatched_endpoints() const override { return ""; }
   std::string step(std::int64_t k) override {
     result_ = cable_of(base.sample(), tool.sample(), k);
     if (fail_at == k) result_.status = tc::CableStatus::kTaut;
@@ -434,7 +434,7 @@ struct Single final : td::StepProcess {
   explicit Single(td::ShellConfig cfg, spdlog::logger& log)
       : shell(cfg, sync, log), a(shell.add_input<tc::VehicleSample>({.name = "A from the base", .from = td::Role::kBase})),
         b(shell.add_input<tc::CableSample>({.name = "B from the cable", .from = td::Role::kCable, .on_stale = td::OnStale::kEstimate})) {}
-  bool endpoints_matched() const override { return true; }
+  std::string unmatched_endpoints() const override { return ""; }
   std::string step(std::int64_t k) override {
     std::lock_guard<std::mutex> lk(mu);
     steps_run.push_back(k);
@@ -630,7 +630,7 @@ class Tool3 final : public td::StepProcess {
         cable(shell.add_input<tc::CableSample3>({.name = "CableState3", .from = td::Role::kCable})),
         base(shell.add_input<tc::VehicleSample3>({.name = "VehicleState3 of the base", .from = td::Role::kBase})),
         out_topic_(out_topic), out_(shell.mutex()) {}
-  bool endpoints_matched() const override { return true; }
+  std::string unmatched_endpoints() const override { return ""; }
   void open_step(std::int64_t) override {
     const tc::VehicleSample3 s = step_.open();
     out_.keep(s);
@@ -669,7 +669,7 @@ class Base3 final : public td::StepProcess {
                  ? &shell.add_input<tc::VehicleSample3>({.name = "VehicleState3 of the tool", .from = td::Role::kTool})
                  : nullptr),
         out_topic_(out_topic), out_(shell.mutex()) {}
-  bool endpoints_matched() const override { return true; }
+  std::string unmatched_endpoints() const override { return ""; }
   void open_step(std::int64_t) override {
     const tc::VehicleSample3 s = step_.open();
     out_.keep(s);
@@ -708,7 +708,7 @@ class Cable3 final : public td::StepProcess {
         base(shell.add_input<tc::VehicleSample3>({.name = "VehicleState3 of the base", .from = td::Role::kBase})),
         tool(shell.add_input<tc::VehicleSample3>({.name = "VehicleState3 of the tool", .from = td::Role::kTool})),
         out_topic_(out_topic), out_(shell.mutex()) {}
-  bool endpoints_matched() const override { return true; }
+  std::string unmatched_endpoints() const override { return ""; }
   std::string step(std::int64_t k) override {
     std::string error = step_.step(k, base.sample(), tool.sample());
     out_.keep(step_.result());

@@ -10,7 +10,6 @@ namespace td = tandem::dds;
 ToolNode::ToolNode(const td::NodeConfig& opts, const core::Scenario& scenario, core::ControllerKind kind,
                    td::NodeSync& sync, spdlog::logger& log)
     : td::StepNode(td::Role::kTool, opts, scenario, sync, log),
-      dynamic_base_(scenario.base.mode == core::BaseMode::kDynamic),
       logic_(core::tool_uav_params(scenario), kind),
       // Without CableState the plant holds the quasi-static catenary force (the model the controller cancels);
       // without the base's state the controller keeps the last base position it received.
@@ -21,7 +20,7 @@ ToolNode::ToolNode(const td::NodeConfig& opts, const core::Scenario& scenario, c
       base_in_(shell_.add_input<core::VehicleSample>({"VehicleState from tandem-base-uav", td::Role::kBase,
                                                       td::OnStale::kKeepLast,
                                                       ": the controller keeps the last base position", "", false})),
-      out_(shell_, "VehicleState"), commands_(shell_.mutex()) {
+      out_(shell_, "VehicleState", td::kVehicleResends), commands_(shell_.mutex()) {
   td::Participant& p = open_link(opts, sync, core::to_string(kind));
   out_.open(p, td::kVehicleStateToolTopic);
   acks_ = std::make_unique<td::CommandAcks>(p, td::Role::kTool);
@@ -29,6 +28,14 @@ ToolNode::ToolNode(const td::NodeConfig& opts, const core::Scenario& scenario, c
                                                                                 td::step_writer_qos());
   vehicle_reader_ = td::vehicle_reader(p, td::kVehicleStateBaseTopic, core::VehicleId::kBase, limits_, shell_, base_in_);
   cable_reader_ = td::cable_reader(p, limits_, shell_, cable_in_);
+  // Readers of our state: cable, ground station (+ the base in dynamic mode); of our telemetry and acks: the
+  // ground station.
+  need_readers(out_, scenario.base.mode == core::BaseMode::kDynamic ? 3 : 2);
+  need_readers(*telemetry_writer_, 1);
+  need_readers(*acks_, 1);
+  need_writers(*vehicle_reader_, 1);
+  need_writers(*cable_reader_, 1);
+  resend_while_waiting(out_);
   command_reader_ = std::make_unique<td::Reader<msg::TrajectoryCommandPubSubType>>(
       p, td::kTrajectoryCommandTopic, td::command_reader_qos(), [this](const msg::TrajectoryCommand& m) {
         td::PendingCommand<core::TrajectoryCommand> c{m.command_id(), td::from_msg(m), ""};
@@ -38,6 +45,7 @@ ToolNode::ToolNode(const td::NodeConfig& opts, const core::Scenario& scenario, c
         }
         commands_.push(std::move(c));
       });
+  need_writers(*command_reader_, 1);
 }
 
 ToolNode::~ToolNode() {
@@ -49,13 +57,6 @@ ToolNode::~ToolNode() {
   acks_.reset();
   out_.close();
   close_link();
-}
-
-bool ToolNode::endpoints_matched() const {
-  // Readers of our state (tandem/vehicle_state/tool_uav): cable, ground station (+ the base in dynamic mode).
-  const int readers = dynamic_base_ ? 3 : 2;
-  return out_.matched() >= readers && vehicle_reader_->matched() >= 1 && cable_reader_->matched() >= 1 &&
-         command_reader_->matched() >= 1 && acks_->matched() >= 1 && telemetry_writer_->matched() >= 1;
 }
 
 void ToolNode::open_step(std::int64_t) {
@@ -90,10 +91,6 @@ std::string ToolNode::step(std::int64_t k) {
 
 void ToolNode::close_step(std::int64_t) {
   td::write_step(*telemetry_writer_, telemetry_, telemetry_msg_, log_, "ToolTelemetry");
-}
-
-void ToolNode::resend_latest() {
-  out_.resend({-1, 0}, log_);
 }
 
 void ToolNode::log_end(spdlog::logger& log, const td::NodeStats& stats) {

@@ -25,14 +25,11 @@ class ToolNode final : public dds::StepNode {
 
  private:
   // StepProcess
-  bool endpoints_matched() const override;
   void open_step(std::int64_t k) override;
   std::string step(std::int64_t k) override;
   void close_step(std::int64_t k) override;
-  void resend_latest() override;
   void log_end(spdlog::logger& log, const dds::NodeStats& stats) override;
 
-  bool dynamic_base_;
   ToolUavLogic logic_;
   dds::Input<core::CableSample>& cable_in_;
   dds::Input<core::VehicleSample>& base_in_;

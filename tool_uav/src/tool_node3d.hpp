@@ -28,13 +28,10 @@ class ToolNode3d final : public dds::StepNode {
 
  private:
   // StepProcess
-  bool endpoints_matched() const override;
   void open_step(std::int64_t k) override;
   std::string step(std::int64_t k) override;
   void close_step(std::int64_t k) override;
-  void resend_latest() override;
 
-  bool dynamic_base_;
   ToolStep3d step_;
   dds::Input<core::CableSample3>& cable_in_;
   dds::Input<core::VehicleSample3>& base_in_;

@@ -28,8 +28,8 @@ DdsLink::~DdsLink() {
   participant_.reset();
 }
 
-JoinResult DdsLink::join(std::unique_lock<std::mutex>& lk, const std::function<bool()>& endpoints_matched) {
-  JoinResult join = join_run(*session_, sync_, lk, endpoints_matched, opts_.scenario_hash, opts_.join_timeout_s, log_);
+JoinResult DdsLink::join(std::unique_lock<std::mutex>& lk, const std::function<std::string()>& unmatched) {
+  JoinResult join = join_run(*session_, sync_, lk, unmatched, opts_.scenario_hash, opts_.join_timeout_s, log_);
   if (join.ok) raise_process_priority(opts_.rt_priority, log_);  // our run: from here on at real-time priority
   return join;
 }

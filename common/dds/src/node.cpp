@@ -5,6 +5,8 @@
 #include <chrono>
 #include <string>
 
+#include <spdlog/fmt/fmt.h>
+
 namespace tandem::dds {
 
 const char* participant_name(Role r) {
@@ -331,7 +333,7 @@ std::string Session::lost_peer(const std::vector<Role>& roles) const {
 namespace tandem::dds {
 
 JoinResult join_run(Session& session, NodeSync& sync, std::unique_lock<std::mutex>& lk,
-                    const std::function<bool()>& endpoints_matched, const std::string& scenario_hash,
+                    const std::function<std::string()>& unmatched, const std::string& scenario_hash,
                     double join_timeout_s, spdlog::logger& log) {
   using clock = std::chrono::steady_clock;
   JoinResult r;
@@ -340,6 +342,7 @@ JoinResult join_run(Session& session, NodeSync& sync, std::unique_lock<std::mute
   lk.lock();
   const auto give_up = clock::now() + std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(join_timeout_s));
   bool ready_sent = false;
+  std::string waiting_for;  // the endpoints not yet matched
   const auto& gs = session.peer(Role::kGroundStation);
   for (;;) {
     if (sync.interrupted.load()) {
@@ -359,7 +362,7 @@ JoinResult join_run(Session& session, NodeSync& sync, std::unique_lock<std::mute
       r.error = std::string("lost the ground station (") + participant_name(Role::kGroundStation) + "): " + gs.lost_detail;
       return r;
     }
-    if (!ready_sent && endpoints_matched()) {
+    if (!ready_sent && (waiting_for = unmatched()).empty()) {
       ready_sent = true;
       lk.unlock();
       session.publish(msg::RUN_READY, "endpoints matched", true);
@@ -398,10 +401,10 @@ JoinResult join_run(Session& session, NodeSync& sync, std::unique_lock<std::mute
       return r;
     }
     if (clock::now() >= give_up) {
-      r.error = ready_sent ? std::string("no start from ") + participant_name(Role::kGroundStation) + " within " +
-                                 std::to_string(join_timeout_s) + " s"
-                           : std::string("peers not all matched within ") + std::to_string(join_timeout_s) +
-                                 " s (is every participant running on this domain?)";
+      r.error = ready_sent ? fmt::format("no start from {} within {} s", participant_name(Role::kGroundStation),
+                                         join_timeout_s)
+                           : fmt::format("peers not all matched within {} s (is every participant running on this "
+                                         "domain?): {}", join_timeout_s, waiting_for);
       return r;
     }
     sync.cv.wait_for(lk, std::chrono::milliseconds(50));

@@ -6,6 +6,17 @@
 
 namespace tandem::dds {
 
+std::string StepNode::unmatched_endpoints() const {
+  std::string out;
+  for (const Need& need : needs_) {
+    const int m = need.matched();
+    if (m >= need.n) continue;
+    if (!out.empty()) out += "; ";
+    out += need.topic + ": " + std::to_string(m) + " of " + std::to_string(need.n) + " " + need.peers;
+  }
+  return out;
+}
+
 std::unique_ptr<Reader<msg::VehicleStatePubSubType>> vehicle_reader(Participant& p, const char* topic,
                                                                    core::VehicleId vehicle, const SampleLimits& lim,
                                                                    SteppingShell& shell,

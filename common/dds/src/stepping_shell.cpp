@@ -76,7 +76,7 @@ int SteppingShell::run(RunLink& link, StepProcess& process) {
   link_ = &link;
   process_ = &process;
   std::unique_lock<std::mutex> lk(sync_.mu);
-  const JoinResult join = link.join(lk, [this] { return process_->endpoints_matched(); });
+  const JoinResult join = link.join(lk, [this] { return process_->unmatched_endpoints(); });
   if (!join.ok) {
     log_.error("{}", join.error);
     // Not our run (refused): publish nothing more, no RUN_ABORT into it.

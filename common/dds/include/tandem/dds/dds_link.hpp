@@ -28,7 +28,7 @@ class DdsLink final : public RunLink {
   Participant& participant() { return *participant_; }
 
   /// join_run; once joined, the process's threads take their real-time priority (raise_process_priority).
-  JoinResult join(std::unique_lock<std::mutex>& lk, const std::function<bool()>& endpoints_matched) override;
+  JoinResult join(std::unique_lock<std::mutex>& lk, const std::function<std::string()>& unmatched) override;
   std::optional<RunStop> stop() const override;
   std::string lost_peer(const std::vector<Role>& roles) const override { return session_->lost_peer(roles); }
   std::int64_t recorded_steps() const override { return session_->recorded_steps(); }
@@ -51,6 +51,7 @@ class CommandAcks {
   /// Acknowledges command `id` as applied (or refused, r.reason) at `step`, simulation time t_s.
   void send(std::uint64_t id, std::int64_t step, double t_s, const core::CommandResult& r, spdlog::logger& log);
   int matched() const { return writer_.matched(); }
+  const std::string& topic() const { return writer_.topic(); }
 
  private:
   Writer<msg::CommandAckPubSubType> writer_;

@@ -120,8 +120,8 @@ class Session {
   Role self_;
   std::mutex& mu_;
   std::condition_variable& cv_;
-  double left_grace_s_;
   spdlog::logger& log_;
+  double left_grace_s_;
   PeerState peers_[4];
   std::optional<msg::RunControl> start_, stop_;
   std::atomic<bool> ending_{false};  // stop sent or received: peers leaving is expected
@@ -145,11 +145,12 @@ std::chrono::steady_clock::time_point steady_from_system_ns(std::int64_t system_
 /// Now on the system clock [ns since the epoch].
 std::int64_t system_now_ns();
 
-/// Start-up of a vehicle or cable node: publishes RUN_ANNOUNCE, then RUN_READY once endpoints_matched()
-/// (called with lk held), then waits for the ground station's RUN_START with this scenario hash. Fails after
-/// join_timeout_s (naming the ground station), on RUN_STOP, on a lost ground station, or on interruption.
+/// Start-up of a vehicle or cable node: publishes RUN_ANNOUNCE, then RUN_READY once unmatched() is "" (called
+/// with lk held; else it names the endpoints not yet matched), then waits for the ground station's RUN_START with
+/// this scenario hash. Fails after join_timeout_s (naming the ground station, or the endpoints still unmatched), on
+/// RUN_STOP, on a lost ground station, or on interruption.
 JoinResult join_run(Session& session, NodeSync& sync, std::unique_lock<std::mutex>& lk,
-                    const std::function<bool()>& endpoints_matched, const std::string& scenario_hash,
+                    const std::function<std::string()>& unmatched, const std::string& scenario_hash,
                     double join_timeout_s, spdlog::logger& log);
 
 /// End of a node's run: publishes RUN_DONE (ok) or RUN_ABORT with the statistics, then keeps calling

@@ -108,7 +108,7 @@ template <class PubSubT>
 class Writer : public fdds::DataWriterListener {
  public:
   using Msg = typename PubSubT::type;
-  Writer(Participant& p, const std::string& topic, const fdds::DataWriterQos& qos) : p_(p) {
+  Writer(Participant& p, const std::string& topic, const fdds::DataWriterQos& qos) : p_(p), topic_(topic) {
     writer_ = p.publisher()->create_datawriter(p.topic<PubSubT>(topic), qos, this,
                                                fdds::StatusMask::publication_matched());
     if (!writer_) throw std::runtime_error("cannot create writer on " + topic);
@@ -134,6 +134,7 @@ class Writer : public fdds::DataWriterListener {
   }
   /// Matched readers (including this participant's own readers of the topic).
   int matched() const { return matched_.load(); }
+  const std::string& topic() const { return topic_; }
 
   void on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& s) override {
     matched_.store(s.current_count);
@@ -141,6 +142,7 @@ class Writer : public fdds::DataWriterListener {
 
  private:
   Participant& p_;
+  std::string topic_;
   fdds::DataWriter* writer_{nullptr};
   std::atomic<int> matched_{0};
 };
@@ -159,7 +161,7 @@ class Reader : public fdds::DataReaderListener {
   Reader(Participant& p, const std::string& topic, const fdds::DataReaderQos& qos, Callback on_sample)
       : Reader(p, topic, qos, InfoCallback([cb = std::move(on_sample)](const Msg& m, const fdds::SampleInfo&) { cb(m); })) {}
   Reader(Participant& p, const std::string& topic, const fdds::DataReaderQos& qos, InfoCallback on_sample)
-      : p_(p), cb_(std::move(on_sample)) {
+      : p_(p), topic_(topic), cb_(std::move(on_sample)) {
     reader_ = p.subscriber()->create_datareader(
         p.topic<PubSubT>(topic), qos, this, mask());
     if (!reader_) throw std::runtime_error("cannot create reader on " + topic);
@@ -171,7 +173,9 @@ class Reader : public fdds::DataReaderListener {
   Reader(const Reader&) = delete;
   Reader& operator=(const Reader&) = delete;
 
+  /// Matched writers.
   int matched() const { return matched_.load(); }
+  const std::string& topic() const { return topic_; }
 
   static fdds::StatusMask mask() {
     fdds::StatusMask m = fdds::StatusMask::data_available();
@@ -191,6 +195,7 @@ class Reader : public fdds::DataReaderListener {
 
  private:
   Participant& p_;
+  std::string topic_;
   InfoCallback cb_;
   fdds::DataReader* reader_{nullptr};
   Msg msg_;

@@ -5,9 +5,11 @@
 /// a SteppingShell input with the vehicles' and the cable's states, each sample validated before the shell
 /// accepts it.
 #include <cstddef>
-#include <initializer_list>
+#include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <spdlog/logger.h>
 
@@ -20,8 +22,10 @@
 
 namespace tandem::dds {
 
-/// A stepping node of one role: its log, the limits its readers check samples against, its stepping shell and its
-/// DDS link. The node derives from it and is the shell's StepProcess.
+/// A stepping node of one role: its log, the limits its readers check samples against, its stepping shell, its
+/// DDS link, and what its endpoints need: the peers each must have matched before the node joins a run, and the
+/// step streams it re-publishes while lockstep waits. The node derives from it and supplies its step
+/// (StepProcess's open_step, step, close_step, log_end).
 class StepNode : private StepProcess {
  public:
   StepNode(const StepNode&) = delete;
@@ -41,13 +45,43 @@ class StepNode : private StepProcess {
   /// Deletes the participant: the node's destructor, after its endpoints.
   void close_link() { link_.reset(); }
 
+  /// The node joins a run only once writer `w` (a Writer, a StepWriter, CommandAcks) has `n` readers matched.
+  /// w outlives the join.
+  template <class W>
+  void need_readers(const W& w, int n) {
+    needs_.push_back({w.topic(), "readers", n, [&w] { return w.matched(); }});
+  }
+  /// Likewise for reader `r` and `n` writers.
+  template <class R>
+  void need_writers(const R& r, int n) {
+    needs_.push_back({r.topic(), "writers", n, [&r] { return r.matched(); }});
+  }
+  /// Lockstep: while the shell waits, step stream `w` re-publishes its latest samples (StepWriter::resend).
+  template <class W>
+  void resend_while_waiting(W& w) {
+    resends_.push_back([this, &w] { w.resend(log_); });
+  }
+
   spdlog::logger& log_;
   SampleLimits limits_;
   SteppingShell shell_;
 
  private:
+  struct Need {
+    std::string topic;
+    const char* peers;  ///< "readers" or "writers"
+    int n;
+    std::function<int()> matched;
+  };
+  std::string unmatched_endpoints() const final;
+  void resend_latest() final {
+    for (const auto& resend : resends_) resend();
+  }
+
   Role role_;
   std::unique_ptr<DdsLink> link_;
+  std::vector<Need> needs_;
+  std::vector<std::function<void()>> resends_;
 };
 
 /// Converts s into m (a message object of the calling thread) and writes it; a write that timed out is logged as
@@ -59,6 +93,16 @@ void write_step(Writer<PubSubT>& w, const Sample& s, typename PubSubT::type& m, 
   if (!w.write(m)) log.warn("{} {}: write timed out{}", what, s.step, hint);
 }
 
+/// Which of a step stream's kept samples a lockstep resend re-publishes, as offsets from k, the step being waited
+/// for (tandem/dds/lockstep.hpp): a vehicle its states k - 1 and k (the kinematic base can be one step ahead of a
+/// peer that lost its previous state), the cable its CableState k - 2 and k - 1 (k - 1 is its newest).
+struct ResendOffsets {
+  std::int64_t first;
+  std::int64_t second;
+};
+inline constexpr ResendOffsets kVehicleResends{-1, 0};
+inline constexpr ResendOffsets kCableResends{-2, -1};
+
 /// A step stream the node writes (its VehicleState or CableState, planar or 3-D): the writer, the samples of the
 /// last N steps for lockstep resends, and one message object for each thread that writes (the stepping thread,
 /// the shell's own thread for resends).
@@ -66,7 +110,8 @@ template <class PubSubT, class Sample, std::size_t N = 16>
 class StepWriter {
  public:
   /// `what` names the stream in the log (the IDL type: "VehicleState3").
-  StepWriter(SteppingShell& shell, const char* what) : shell_(shell), out_(shell.mutex()), what_(what) {}
+  StepWriter(SteppingShell& shell, const char* what, ResendOffsets resends)
+      : shell_(shell), out_(shell.mutex()), what_(what), resends_(resends) {}
   /// Creates the writer on `topic` (the step QoS).
   void open(Participant& p, const char* topic) {
     writer_ = std::make_unique<Writer<PubSubT>>(p, topic, step_writer_qos());
@@ -74,14 +119,15 @@ class StepWriter {
   /// Deletes the writer (before the participant).
   void close() { writer_.reset(); }
   int matched() const { return writer_->matched(); }
+  const std::string& topic() const { return writer_->topic(); }
 
   /// Keeps s for resends (before it is written, so that a resend finds it).
   void keep(const Sample& s) { out_.keep(s); }
   /// Writes s (the stepping thread).
   void publish(const Sample& s, spdlog::logger& log) { write(s, msg_, log); }
-  /// Re-publishes the kept samples of steps k + d, d in offsets, k the step being waited for (the shell's thread).
-  void resend(std::initializer_list<std::int64_t> offsets, spdlog::logger& log) {
-    for (const auto& s : shell_.resends(out_, offsets)) write(s, resend_msg_, log);
+  /// Re-publishes the kept samples of the resend offsets (the shell's thread).
+  void resend(spdlog::logger& log) {
+    for (const auto& s : shell_.resends(out_, {resends_.first, resends_.second})) write(s, resend_msg_, log);
   }
 
  private:
@@ -92,6 +138,7 @@ class StepWriter {
   SteppingShell& shell_;
   Output<Sample, N> out_;
   const char* what_;
+  ResendOffsets resends_;
   std::unique_ptr<Writer<PubSubT>> writer_;
   typename PubSubT::type msg_;         // the stepping thread's (one at a time)
   typename PubSubT::type resend_msg_;  // the shell's own thread's (resends)

@@ -242,9 +242,9 @@ struct RunStop {
 class RunLink {
  public:
   virtual ~RunLink() = default;
-  /// Announces the participant, reports it ready once endpoints_matched(), waits for the ground station's start
-  /// (see join_run in tandem/dds/node.hpp).
-  virtual JoinResult join(std::unique_lock<std::mutex>& lk, const std::function<bool()>& endpoints_matched) = 0;
+  /// Announces the participant, reports it ready once unmatched() is "" (every endpoint matched), waits for the
+  /// ground station's start (see join_run in tandem/dds/node.hpp).
+  virtual JoinResult join(std::unique_lock<std::mutex>& lk, const std::function<std::string()>& unmatched) = 0;
   /// The ground station's stop once seen.
   virtual std::optional<RunStop> stop() const = 0;
   /// "tandem-base-uav: lease expired" for the first of roles that was lost, else "".
@@ -257,13 +257,14 @@ class RunLink {
                       double linger_s, const std::function<void()>& resend) = 0;
 };
 
-/// A process's part: its endpoints and its step. Every call but endpoints_matched() without the shell's mutex, on
+/// A process's part: its endpoints and its step. Every call but unmatched_endpoints() without the shell's mutex, on
 /// one thread at a time (lockstep: whichever holds the gate; real time: the shell's loop).
 class StepProcess {
  public:
   virtual ~StepProcess() = default;
-  /// With the shell's mutex held: all of the process's endpoints are matched (the shell joins once they are).
-  virtual bool endpoints_matched() const = 0;
+  /// With the shell's mutex held: "" once all of the process's endpoints are matched (the shell joins then), else
+  /// the endpoints that are not, each with its count ("tandem/cable_state: 0 of 1 writers").
+  virtual std::string unmatched_endpoints() const = 0;
   /// Publishes what opens step k: a vehicle's state k (lockstep: at the start for k = 0, then right after step
   /// k - 1 while the run goes on; real time: at tick k). The cable publishes nothing here.
   virtual void open_step(std::int64_t k) { (void)k; }
