@@ -94,8 +94,7 @@ std::string console_summary(const ConsoleInputs& in, const nlohmann::json& extra
          extras["wall_time_s"].get<double>(), extras["steps_per_s"].get<double>(),
          extras["real_time_factor"].get<double>());
   // The window RMS is labelled with the scenario's window (metrics.window_s), the paper's "rms(5-10 s)" by default.
-  append(out, "  %-4s rms %.5f m  max %.5f m  rms(%g-%g s) %.5f m  final %.5f m\n", in.controller.c_str(),
-         m.rms_error_m, m.max_error_m, m.window_start_s, m.window_end_s, m.rms_error_5_10_m, m.final_error_m);
+  out += io::metrics_line(in.controller, m);
   for (const auto& [name, p] : extras["participants"].items()) {
     append(out,
            "  %-22s dropped %llu  duplicates %llu  stale %llu  resends %llu  deadline misses %llu/%llu (worst %.4f s "

@@ -165,10 +165,7 @@ int main(int argc, char** argv) {
 
   std::printf("scenario %s (%s), %lld steps of %g s\n", scenario.name.c_str(), io::scenario_hash(scenario).c_str(),
               scenario.steps(), scenario.control_period_s);
-  for (const auto& [name, m] : metrics) {
-    std::printf("  %-4s rms %.5f m  max %.5f m  rms(%g-%g s) %.5f m  final %.5f m\n", name.c_str(), m.rms_error_m,
-                m.max_error_m, m.window_start_s, m.window_end_s, m.rms_error_5_10_m, m.final_error_m);
-  }
+  for (const auto& [name, m] : metrics) std::fputs(io::metrics_line(name, m).c_str(), stdout);
   std::printf("results in %s\n", std::filesystem::absolute(out).string().c_str());
   return status;
 }

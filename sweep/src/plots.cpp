@@ -115,14 +115,18 @@ std::string line_figure(const Table& t, const GridAxis& x, const std::vector<std
   const std::string style = points_only ? "with points pt 7 ps 0.5" : "with linespoints pt 7 ps 0.6";
   for (int m = 0; m < 7; ++m) {
     const bool error = m < 4;
-    bool positive = true;
+    bool positive = true, any = false;
     for (const auto& s : ok)
-      for (const auto& v : s) positive = positive && v[1 + m] > 0.0;
+      for (const auto& v : s) positive = positive && v[1 + m] > 0.0, any = any || std::isfinite(v[1 + m]);
     g << "set title " << q(labels[m] ? labels[m] : window == "rms_error_5_10_m" ? "RMS error 5-10 s [m]" : "RMS error in the window [m]")
-      << "\nset ylabel ''\n" << (error && positive ? "set logscale y\n" : "unset logscale y\n") << "plot ";
+      << "\nset ylabel ''\n" << (error && positive ? "set logscale y\n" : "unset logscale y\n");
+    // No run has a value here (every run ended before the metrics window): an empty panel that says so.
+    if (!any) g << "set yrange [0:1]\nset label 1 " << q(labels[m] ? "no value" : "no step in the window") << " at graph 0.5,0.5 center\n";
+    g << "plot ";
     for (std::size_t s = 0; s < series.size(); ++s)
       g << (s ? ", " : "") << "$ok" << s << " using 1:" << (2 + m) << " " << style << " lc " << (s + 1) << " title " << q(series[s]);
     g << "\n";
+    if (!any) g << "unset label 1\nset yrange [*:*]\n";
   }
   g << "unset logscale y\nset title 'failed runs: time of divergence [s] (refused, error: at 0)'\nset yrange [0:*]\nplot ";
   for (std::size_t s = 0; s < series.size(); ++s)

@@ -1,6 +1,7 @@
 #include "tandem/sweep/results.hpp"
 
 #include <charconv>
+#include <utility>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -92,9 +93,13 @@ std::string results_row(std::int64_t run, const std::vector<std::string>& value_
   field(r.event_step ? std::to_string(*r.event_step) : std::string());
   field(std::to_string(r.steps));
   const bool measured = r.status == RunStatus::kOk || r.status == RunStatus::kSaturated;
-  for (const double v : {r.metrics.rms_error_m, r.metrics.max_error_m, r.metrics.rms_error_5_10_m,
-                         r.metrics.final_error_m, r.peak_tension_n, r.peak_thrust_n, r.peak_tilt_rad})
-    field(measured ? format_number(v) : std::string());  // a failed run has no metrics
+  // A failed run has no metrics; a value that means nothing (no step in the window) is empty too.
+  const io::TrackingMetrics& m = r.metrics;
+  for (const auto& [meant, v] : {std::pair{m.tracked(), m.rms_error_m}, std::pair{m.tracked(), m.max_error_m},
+                                 std::pair{m.window_tracked(), m.rms_error_5_10_m}, std::pair{m.tracked(), m.final_error_m},
+                                 std::pair{true, r.peak_tension_n}, std::pair{true, r.peak_thrust_n},
+                                 std::pair{true, r.peak_tilt_rad}})
+    field(measured && meant ? format_number(v) : std::string());
   field(csv_field(r.reason));
   b += '\n';
   return b;

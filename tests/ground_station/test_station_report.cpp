@@ -149,6 +149,8 @@ TEST(RunReport, ConsoleSummaryLines) {
   in.error = "";
   const nlohmann::json extras = report_extras(in, alarms, log);
   ConsoleInputs c{"paper", "0123456789abcdef", 10000, "ehgo", {}, "", "/abs/runs/x"};
+  c.metrics.steps = 10000;
+  c.metrics.window_steps = 5001;
   c.metrics.rms_error_m = 0.5;
   c.metrics.max_error_m = 1.0;
   c.metrics.rms_error_5_10_m = 0.25;
@@ -180,6 +182,8 @@ TEST(RunReport, ConsoleSummaryLines) {
 TEST(RunReport, ConsoleSummaryNamesTheScenariosRmsWindow) {
   const nlohmann::json extras = report_extras(inputs(), StreamAlarms(50), CommandLog());
   ConsoleInputs c{"paper", "0123456789abcdef", 10000, "sf", {}, "", "/abs/runs/x"};
+  c.metrics.steps = 10000;
+  c.metrics.window_steps = 5001;
   c.metrics.rms_error_5_10_m = 0.25;
   c.metrics.window_start_s = 2.0;
   c.metrics.window_end_s = 8.0;
@@ -189,6 +193,22 @@ TEST(RunReport, ConsoleSummaryNamesTheScenariosRmsWindow) {
   const std::string s = console_summary(c, extras);
   EXPECT_NE(s.find("  rms(2.5-4 s) 0.25000 m  "), std::string::npos) << s;
   EXPECT_EQ(s.find("5-10"), std::string::npos) << s;
+}
+
+TEST(RunReport, AnRmsWithoutAStepIsNotANumber) {
+  // Stopped before the window (or shorter than it): the window RMS is n/a, not 0; before any tracked step, every
+  // error is n/a.
+  const nlohmann::json extras = report_extras(inputs(), StreamAlarms(50), CommandLog());
+  ConsoleInputs c{"paper", "0123456789abcdef", 10000, "sf", {}, "", "/abs/runs/x"};
+  c.metrics.steps = 3000;
+  c.metrics.rms_error_m = 0.5;
+  c.metrics.max_error_m = 1.0;
+  c.metrics.final_error_m = 0.125;
+  std::string s = console_summary(c, extras);
+  EXPECT_NE(s.find("\n  sf   rms 0.50000 m  max 1.00000 m  rms(5-10 s) n/a  final 0.12500 m\n"), std::string::npos) << s;
+  c.metrics.non_finite_values = 3000;
+  s = console_summary(c, extras);
+  EXPECT_NE(s.find("\n  sf   rms n/a  max n/a  rms(5-10 s) n/a  final n/a\n"), std::string::npos) << s;
 }
 
 // ---- run folder ----

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # tandem-sim's run folder: a folder holding a run is refused (exit 2, files unchanged) unless --overwrite; a
 # folder another process is writing into is refused even with --overwrite; the default folder is new each time.
-# Its console report labels the window RMS with the scenario's metrics.window_s.
+# Its console report labels the window RMS with the scenario's metrics.window_s, and says n/a for a window without a
+# step.
 # Usage: test_sim_folder.sh BIN_DIR SOURCE_DIR WORK_DIR
 set -u
 BIN=${1:?bin dir}; SRC=${2:?source dir}; WORK=${3:?work dir}
@@ -16,7 +17,11 @@ out="$WORK/run"
 sim --out "$out" >"$WORK/1.out" 2>&1 || fail "first run failed: $(cat "$WORK/1.out")"
 before=$(cat "$out/tool.csv" "$out/summary.json" | md5sum)
 # The console names the RMS window the scenario measures: the paper's 5-10 s, or the one metrics.window_s gives.
-grep -Eq "^  [a-z]+ +rms .*  rms\(5-10 s\) [0-9.]+ m  final " "$WORK/1.out" || fail "paper window label: $(cat "$WORK/1.out")"
+# This 1 s run ends before the paper's window: its RMS is n/a on the console and null in summary.json, not 0.
+grep -Eq "^  [a-z]+ +rms [0-9.]+ m  max [0-9.]+ m  rms\(5-10 s\) n/a  final [0-9.]+ m$" "$WORK/1.out" ||
+  fail "paper window label, or a number for a window without a step: $(cat "$WORK/1.out")"
+python3 -c 'import json, sys; c = json.load(open(sys.argv[1]))["controllers"]["ehgo"]; sys.exit(not (c["rms_error_5_10_m"] is None and c["rms_error_m"] > 0))' \
+  "$out/summary.json" || fail "summary.json: the empty window's RMS is not null: $(cat "$out/summary.json")"
 sed 's/^  window_s: .*/  window_s: [0.25, 0.75]/' "$scenario" >"$WORK/window.yaml"
 grep -q "^  window_s: \[0.25, 0.75\]" "$WORK/window.yaml" || fail "paper.yaml has no metrics.window_s line"
 "$BIN/tandem-sim" "$WORK/window.yaml" --out "$WORK/window" >"$WORK/w.out" 2>&1 || fail "window run failed: $(cat "$WORK/w.out")"

@@ -19,6 +19,8 @@ nlohmann::json axis(const std::string& key, const std::vector<std::string>& valu
 RunOutcome ok(double rms) {
   RunOutcome r;
   r.steps = 100;
+  r.metrics.steps = 100;
+  r.metrics.window_steps = 50;
   r.metrics.rms_error_m = rms;
   r.metrics.max_error_m = 2 * rms;
   r.metrics.rms_error_5_10_m = rms;
@@ -68,6 +70,25 @@ TEST(Plots, OneAxisGivesTheMetricsAgainstItPerController) {
   EXPECT_NE(g.find("$ok1 << EOD\n0.01 0.0094 "), std::string::npos);
   EXPECT_NE(g.find("$failed1 << EOD\n0.001 0.482 1\nEOD"), std::string::npos) << g;  // diverged at 0.482 s
   EXPECT_EQ(count(g, "title 'ehgo'"), 8u);
+}
+
+TEST(Plots, AWindowWithoutAStepInAnyRunIsAnEmptyPanelThatSaysSo) {
+  // Runs shorter than the metrics window: their window RMS is empty, which gnuplot cannot autoscale.
+  const nlohmann::json sweep = {{"name", "short"}, {"grid", {axis("tool.ehgo.epsilon_s", {"0.01", "0.001"}, true), axis("tool.controller", {"sf"})}}};
+  ResultsTable t{results_header({"tool.ehgo.epsilon_s", "tool.controller"}, "rms_error_5_10_m"), {}};
+  RunOutcome a = ok(0.18), b = ok(0.2);
+  a.metrics.window_steps = b.metrics.window_steps = 0;
+  t.rows[0] = results_row(0, {"0.01", "sf"}, a);
+  t.rows[1] = results_row(1, {"0.001", "sf"}, b);
+  const auto f = figures(sweep, t, nullptr);
+  ASSERT_EQ(f.size(), 1u);
+  const std::string& g = f[0].script;
+  EXPECT_NE(g.find("$ok0 << EOD\n0.001 0.2 NaN 0.4 0.1 30 40 0.3\n"), std::string::npos) << g;
+  EXPECT_NE(g.find("set title 'RMS error 5-10 s [m]'\nset ylabel ''\nunset logscale y\nset yrange [0:1]\nset label 1 'no step "
+                   "in the window' at graph 0.5,0.5 center\nplot "),
+            std::string::npos) << g;
+  EXPECT_EQ(count(g, "set label 1 "), 1u);  // the other panels have values
+  EXPECT_NE(g.find("unset label 1\nset yrange [*:*]\n"), std::string::npos);
 }
 
 TEST(Plots, TwoAxesGiveAHeatMapWithFailedCellsMarked) {

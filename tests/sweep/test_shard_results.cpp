@@ -48,10 +48,18 @@ TEST(Shard, Parse) {
 TEST(Results, RowsHoldShortestNumbersAndNoMetricsForFailures) {
   RunOutcome ok;
   ok.steps = 10000;
+  ok.metrics.steps = 10000;
+  ok.metrics.window_steps = 5001;
   ok.metrics.rms_error_m = 0.1;
   ok.metrics.max_error_m = 1.0 / 3.0;
   ok.peak_tension_n = 33.0;
   EXPECT_EQ(results_row(3, {"0.01", "ehgo"}, ok), "3,0.01,ehgo,ok,,10000,0.1,0.3333333333333333,0,0,33,0,0,\n");
+  // No step in the metrics window (a run shorter than it): its RMS is empty, not 0; no tracked step at all: every
+  // error is empty.
+  ok.metrics.window_steps = 0;
+  EXPECT_EQ(results_row(3, {"0.01", "ehgo"}, ok), "3,0.01,ehgo,ok,,10000,0.1,0.3333333333333333,,0,33,0,0,\n");
+  ok.metrics.non_finite_values = 10000;
+  EXPECT_EQ(results_row(3, {"0.01", "ehgo"}, ok), "3,0.01,ehgo,ok,,10000,,,,,33,0,0,\n");
   RunOutcome div;
   div.status = RunStatus::kDiverged;
   div.event_step = 2480;

@@ -21,7 +21,8 @@ rows = {r["tool.controller"]: r for r in csv.DictReader(open(sys.argv[1]))}
 summary = json.load(open(sys.argv[2]))["controllers"]
 for ctl in ("sf", "ehgo"):
     for key in ("rms_error_m", "max_error_m", "rms_error_5_10_m", "final_error_m"):
-        a, b = float(rows[ctl][key]), summary[ctl][key]
+        # A value that means nothing (no step in the metrics window) is empty in results.csv, null in summary.json.
+        a, b = (float(rows[ctl][key]) if rows[ctl][key] != "" else None), summary[ctl][key]
         assert a == b, (ctl, key, a, b)
     assert rows[ctl]["status"] == "ok", rows[ctl]
 PY

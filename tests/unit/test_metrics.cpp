@@ -36,9 +36,11 @@ void expect_metrics(const io::TrackingMetrics& m, std::int64_t steps, std::int64
 
 }  // namespace
 
-TEST(Metrics, EmptyAccumulatorGivesZeros) {
+TEST(Metrics, EmptyAccumulatorTracksNothing) {
   const io::TrackingMetrics m = io::MetricsAccumulator().result();
   expect_metrics(m, 0, 0, 0.0, 0.0, 0.0, 0.0);
+  EXPECT_FALSE(m.tracked());
+  EXPECT_FALSE(m.window_tracked());
   EXPECT_EQ(m.window_start_s, 5.0);
   EXPECT_EQ(m.window_end_s, 10.0);
 }
@@ -57,6 +59,7 @@ TEST(Metrics, RmsMaxAndFinalOfASmallSeriesByHand) {
   // Whole run: 4 + 9 + 16 + 1 + 4 + 36 = 70 over 6 tracked steps; window 5..10 s, both edges in:
   // 9 + 16 + 1 + 4 = 30 over 4 steps; final: the last tracked step (the non-finite one does not count).
   expect_metrics(acc.result(), 7, 1, std::sqrt(70.0 / 6.0), std::sqrt(30.0 / 4.0), 6.0, 6.0);
+  EXPECT_EQ(acc.result().window_steps, 4);
 }
 
 TEST(Metrics, TheWindowIsTheOneGiven) {
@@ -103,4 +106,22 @@ TEST(Metrics, JsonNamesThePaperWindowAndGivesItsBounds) {
   EXPECT_FALSE(k.contains("rms_error_5_10_m"));
   EXPECT_EQ(k.at("rms_error_window_m").get<double>(), 2.0);
   EXPECT_EQ(k.at("rms_window_s"), nlohmann::json::array({0.0, 3.0}));
+}
+
+TEST(Metrics, AValueWithoutAStepIsNull) {
+  // A run that ends before the window: its RMS is null (not 0), the others are numbers.
+  io::MetricsAccumulator early;
+  add(early, 1.0, {0.0, 2.0});
+  const nlohmann::json j = io::to_json(early.result());
+  EXPECT_TRUE(j.at("rms_error_5_10_m").is_null());
+  EXPECT_EQ(j.at("rms_error_m").get<double>(), 2.0);
+  EXPECT_EQ(j.at("final_error_m").get<double>(), 2.0);
+  // Only non-finite steps: nothing is tracked, every error is null.
+  io::MetricsAccumulator none;
+  add(none, 6.0, {0.0, 2.0}, core::Vec2(NAN, 0.0));
+  const nlohmann::json k = io::to_json(none.result());
+  for (const char* key : {"rms_error_m", "max_error_m", "rms_error_5_10_m", "final_error_m"})
+    EXPECT_TRUE(k.at(key).is_null()) << key;
+  EXPECT_EQ(k.at("steps"), 1);
+  EXPECT_EQ(k.at("non_finite_values"), 1);
 }

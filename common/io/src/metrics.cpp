@@ -1,6 +1,7 @@
 #include "tandem/io/metrics.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 namespace tandem::io {
 
@@ -46,6 +47,7 @@ TrackingMetrics MetricsAccumulator::result() const {
   m.non_finite_values = non_finite_;
   m.rms_error_m = n_ ? std::sqrt(sum_sq_ / static_cast<double>(n_)) : 0.0;
   m.rms_error_5_10_m = n_5_10_ ? std::sqrt(sum_sq_5_10_ / static_cast<double>(n_5_10_)) : 0.0;
+  m.window_steps = n_5_10_;
   m.window_start_s = window_start_s_;
   m.window_end_s = window_end_s_;
   m.max_error_m = max_;
@@ -55,13 +57,29 @@ TrackingMetrics MetricsAccumulator::result() const {
 
 nlohmann::json to_json(const TrackingMetrics& m) {
   const bool paper_window = m.window_start_s == 5.0 && m.window_end_s == 10.0;
-  return {{"rms_error_m", m.rms_error_m},
-          {"max_error_m", m.max_error_m},
-          {paper_window ? "rms_error_5_10_m" : "rms_error_window_m", m.rms_error_5_10_m},
+  const auto value = [](bool meant, double v) { return meant ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  return {{"rms_error_m", value(m.tracked(), m.rms_error_m)},
+          {"max_error_m", value(m.tracked(), m.max_error_m)},
+          {paper_window ? "rms_error_5_10_m" : "rms_error_window_m", value(m.window_tracked(), m.rms_error_5_10_m)},
           {"rms_window_s", {m.window_start_s, m.window_end_s}},
-          {"final_error_m", m.final_error_m},
+          {"final_error_m", value(m.tracked(), m.final_error_m)},
           {"steps", m.steps},
           {"non_finite_values", m.non_finite_values}};
+}
+
+std::string metrics_line(const std::string& controller, const TrackingMetrics& m) {
+  const auto value = [](bool meant, double v) {
+    if (!meant) return std::string("n/a");
+    char b[48];
+    std::snprintf(b, sizeof b, "%.5f m", v);
+    return std::string(b);
+  };
+  char b[256];
+  std::snprintf(b, sizeof b, "  %-4s rms %s  max %s  rms(%g-%g s) %s  final %s\n", controller.c_str(),
+                value(m.tracked(), m.rms_error_m).c_str(), value(m.tracked(), m.max_error_m).c_str(), m.window_start_s,
+                m.window_end_s, value(m.window_tracked(), m.rms_error_5_10_m).c_str(),
+                value(m.tracked(), m.final_error_m).c_str());
+  return b;
 }
 
 }  // namespace tandem::io

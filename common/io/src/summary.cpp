@@ -13,7 +13,8 @@ void write_summary(const std::filesystem::path& dir, const core::Scenario& scena
   nlohmann::json ctl = nlohmann::json::object();
   for (const auto& [name, m] : per_controller) ctl[name] = to_json(m);
   j["controllers"] = ctl;
-  if (per_controller.count("sf") && per_controller.count("ehgo") && per_controller.at("ehgo").rms_error_m > 0.0) {
+  if (per_controller.count("sf") && per_controller.count("ehgo") && per_controller.at("sf").tracked() &&
+      per_controller.at("ehgo").tracked() && per_controller.at("ehgo").rms_error_m > 0.0) {
     j["sf_over_ehgo_rms_ratio"] = per_controller.at("sf").rms_error_m / per_controller.at("ehgo").rms_error_m;
   }
   j["parameters"] = scenario_to_json(scenario);

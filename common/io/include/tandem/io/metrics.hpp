@@ -4,6 +4,7 @@
 /// recorder feeds it while it writes rows, its resume from the rows read back.
 #include <cstdint>
 #include <optional>
+#include <string>
 
 #include <nlohmann/json.hpp>
 
@@ -12,6 +13,9 @@
 
 namespace tandem::io {
 
+/// rms, max and final are of the tracked steps (steps - non_finite_values) and mean nothing without one; the
+/// window RMS is of the window_steps among them and means nothing without one (a run shorter than the window, or
+/// stopped before it): there they stay 0 and the JSON and the console say null / n/a.
 struct TrackingMetrics {
   double rms_error_m{0.0};
   double max_error_m{0.0};
@@ -21,10 +25,17 @@ struct TrackingMetrics {
   double final_error_m{0.0};
   std::int64_t steps{0};
   std::int64_t non_finite_values{0};
+  std::int64_t window_steps{0};  ///< tracked steps in the window
+
+  bool tracked() const { return steps > non_finite_values; }
+  bool window_tracked() const { return window_steps > 0; }
 };
 /// The metrics by name; the window RMS is "rms_error_5_10_m" for the paper's window, "rms_error_window_m"
-/// for another, with its bounds beside it in "rms_window_s": [start, end].
+/// for another, with its bounds beside it in "rms_window_s": [start, end]. A value that means nothing is null.
 nlohmann::json to_json(const TrackingMetrics& m);
+/// The console line of a controller's metrics ("  ehgo rms 0.00783 m  max ... rms(5-10 s) ... final ...", each
+/// value that means nothing "n/a"), with its newline: tandem-sim's and the ground station's report.
+std::string metrics_line(const std::string& controller, const TrackingMetrics& m);
 
 /// Accumulates ||q1^d - q1|| over the whole run and over a window start <= t <= end (the paper's 5-10 s by
 /// default; the recorder takes scenario.metrics.window_s). A step whose error, sigma_hat,
