@@ -179,11 +179,17 @@ TEST(RunReport, ConsoleSummaryLines) {
   EXPECT_NE(stopped.find("\nstopped by the operator; results in /abs/runs/x\n"), std::string::npos);
 }
 
+/// The console inputs of an sf run of the paper with `steps` tracked steps, `window_steps` of them in the window.
+ConsoleInputs sf_console(std::int64_t steps, std::int64_t window_steps) {
+  ConsoleInputs c{"paper", "0123456789abcdef", 10000, "sf", {}, "", "/abs/runs/x"};
+  c.metrics.steps = steps;
+  c.metrics.window_steps = window_steps;
+  return c;
+}
+
 TEST(RunReport, ConsoleSummaryNamesTheScenariosRmsWindow) {
   const nlohmann::json extras = report_extras(inputs(), StreamAlarms(50), CommandLog());
-  ConsoleInputs c{"paper", "0123456789abcdef", 10000, "sf", {}, "", "/abs/runs/x"};
-  c.metrics.steps = 10000;
-  c.metrics.window_steps = 5001;
+  ConsoleInputs c = sf_console(10000, 5001);
   c.metrics.rms_error_5_10_m = 0.25;
   c.metrics.window_start_s = 2.0;
   c.metrics.window_end_s = 8.0;
@@ -198,12 +204,11 @@ TEST(RunReport, ConsoleSummaryNamesTheScenariosRmsWindow) {
 TEST(RunReport, AnRmsWithoutAStepIsNotANumber) {
   // Stopped before the window (or shorter than it): the window RMS is n/a, not 0; before any tracked step, every
   // error is n/a.
-  const nlohmann::json extras = report_extras(inputs(), StreamAlarms(50), CommandLog());
-  ConsoleInputs c{"paper", "0123456789abcdef", 10000, "sf", {}, "", "/abs/runs/x"};
-  c.metrics.steps = 3000;
+  ConsoleInputs c = sf_console(3000, 0);
   c.metrics.rms_error_m = 0.5;
   c.metrics.max_error_m = 1.0;
   c.metrics.final_error_m = 0.125;
+  const nlohmann::json extras = report_extras(inputs(), StreamAlarms(50), CommandLog());
   std::string s = console_summary(c, extras);
   EXPECT_NE(s.find("\n  sf   rms 0.50000 m  max 1.00000 m  rms(5-10 s) n/a  final 0.12500 m\n"), std::string::npos) << s;
   c.metrics.non_finite_values = 3000;
