@@ -51,6 +51,7 @@ std::string StationNode::record(std::unique_lock<std::mutex>& lk, Assembler& ass
     obs.realtime = realtime;
     obs.peer_timeout_s = opts_.peer_timeout_s;
     obs.left_grace_s = opts_.lease_s;
+    obs.self_name = td::participant_name(td::Role::kGroundStation);
     if (realtime) obs.peers = peers_locked();
     // The peers that may still send: once none is left (each lost or done), what is held is all there will be.
     const bool finished = realtime && peers_finished(obs.peers);

@@ -12,6 +12,7 @@
 #include "commands.hpp"
 #include "tandem/dds/convert.hpp"
 #include "tandem/dds/lockstep.hpp"
+#include "tandem/dds/node.hpp"
 #include "tandem/dds/qos.hpp"
 #include "tandem/dds/validate.hpp"
 
@@ -36,6 +37,28 @@ core::VehicleSample vehicle(std::int64_t k, core::VehicleId id = core::VehicleId
 }
 
 }  // namespace
+
+TEST(PeerState, APeerThatLeftStaysOneThatLeft) {
+  // Seen after a kill: this participant's event thread stalled, the peer meanwhile ended on its own and left, and the
+  // lease expiry of the participant it had deleted was reported afterwards. It was alive when it left: the late
+  // expiry must not turn it into the crashed one.
+  using clock = std::chrono::steady_clock;
+  const clock::time_point t0 = clock::now(), t1 = t0 + std::chrono::seconds(1);
+  td::PeerState p;
+  p.gone(td::PeerEvent::kLeft, "left the domain", t0);
+  p.gone(td::PeerEvent::kLost, "lease expired (no announcement)", t1);
+  EXPECT_TRUE(p.lost);
+  EXPECT_TRUE(p.left);
+  EXPECT_EQ(p.lost_detail, "left the domain");
+  EXPECT_EQ(p.lost_at, t0);
+  // The other order is a crash that was noticed first, then the departure of a participant that is gone anyway.
+  td::PeerState q;
+  q.gone(td::PeerEvent::kLost, "lease expired (no announcement)", t0);
+  EXPECT_TRUE(q.lost);
+  EXPECT_FALSE(q.left);
+  q.gone(td::PeerEvent::kLeft, "left the domain", t1);
+  EXPECT_TRUE(q.left);
+}
 
 TEST(Convert, VehicleStateRoundTripIsBitExact) {
   const core::VehicleSample in = vehicle(1234, core::VehicleId::kBase);

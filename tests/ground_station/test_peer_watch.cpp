@@ -326,6 +326,41 @@ TEST(CheckRecording, APeerThatLeftWaitsOneGraceBehindTheCauseOfItsEnd) {
             "lost tandem-tool-uav: lease expired (no announcement); lost tandem-cable-sim: lease expired (no announcement)");
 }
 
+TEST(CheckRecording, AReportThatTheStationWasLostIsNotTheCause) {
+  // The cable simulator was killed; sending to its port stalled this station's event thread for a lease, so the
+  // base took the station for lost, stopped and left. Its report says the station went silent, not what ended the
+  // run: the cause, whose lease expiry this station sees once its thread runs again, is named first.
+  StepAssembler a({100, false, 1});
+  Peers p = peers(PeerRunState::kStart);
+  p[kBasePeer].last->state = PeerRunState::kAbort;
+  p[kBasePeer].last->message = "tandem-ground-station: lease expired (no announcement)";
+  RecordingObservation o = recording(p, false);
+  o.left_grace_s = 1.0;
+  EXPECT_FALSE(check_recording(a, 100, o).over);  // not yet: the base has not even left
+  o.peers[kBasePeer].lost = o.peers[kBasePeer].left = true;
+  o.peers[kBasePeer].lost_detail = "left the domain";
+  o.peers[kBasePeer].lost_for_s = 0.3;
+  EXPECT_FALSE(check_recording(a, 100, o).over);  // within the grace
+  o.peers[kCablePeer].lost = true;
+  o.peers[kCablePeer].lost_detail = "lease expired (no announcement)";
+  EXPECT_EQ(check_recording(a, 100, o).error, "lost tandem-cable-sim: lease expired (no announcement)");
+  // Without a cause within the grace, the base's report is the run's.
+  o.peers[kCablePeer].lost = false;
+  o.peers[kBasePeer].lost_for_s = 1.0;
+  EXPECT_EQ(check_recording(a, 100, o).error,
+            "tandem-base-uav stopped: tandem-ground-station: lease expired (no announcement)");
+  // A report that names another peer is named at once, as before.
+  o.peers[kBasePeer].lost_for_s = 0.0;
+  o.peers[kBasePeer].last->message = "tandem-cable-sim: lease expired (no announcement)";
+  EXPECT_EQ(check_recording(a, 100, o).error, "tandem-base-uav stopped: tandem-cable-sim: lease expired (no announcement)");
+  // In real time every report is named at once (a lost peer alone does not end such a run).
+  Peers r = peers(PeerRunState::kRunning, "realtime");
+  r[kToolPeer].last->state = PeerRunState::kAbort;
+  r[kToolPeer].last->message = "tandem-ground-station: lease expired (no announcement)";
+  EXPECT_EQ(check_recording(a, 100, recording(r, true)).error,
+            "tandem-tool-uav stopped: tandem-ground-station: lease expired (no announcement)");
+}
+
 TEST(CheckRecording, RealTimeEndsOnceNobodyIsLeftToStepIt) {
   StepAssembler a({100, true, 2});
   Peers p = peers(PeerRunState::kDone, "realtime");

@@ -284,10 +284,7 @@ void Session::on_peer(const std::string& name, const std::string& guid, PeerEven
       else if (a == auth_.end()) pending_[guid] = *role;  // decided by the authentication event
       counted = false;
     } else if (p.discovered && p.guid == guid) {
-      p.lost = true;
-      p.lost_detail = detail;
-      p.left = e == PeerEvent::kLeft;
-      p.lost_at = std::chrono::steady_clock::now();
+      p.gone(e, detail, std::chrono::steady_clock::now());
     } else {
       pending_.erase(guid);
       counted = false;  // not the participant we accepted under this name (an intruder, a stale one)

@@ -127,6 +127,9 @@ struct RecordingObservation {
   double peer_timeout_s{2.0};    ///< the peers' stall timeout: the station's own backstop is 1 s more
   /// How long a peer that left without a report waits behind a possible cause (the participants' lease).
   double left_grace_s{1.0};
+  /// This station's participant name: a peer's report that it lost this station ("tandem-ground-station: lease
+  /// expired") says this station was silent (stalled), not what ended the run.
+  std::string self_name{"tandem-ground-station"};
 };
 
 struct RecordingVerdict {
@@ -136,9 +139,9 @@ struct RecordingVerdict {
 };
 
 /// Whether the recording ends, in this order: the operator's stop; an interruption; a peer that aborted
-/// ("tandem-cable-sim stopped: ..."); lockstep, a lost peer ("lost tandem-tool-uav: lease expired"), every one
+/// ("tandem-cable-sim stopped: ...") for another reason than losing this station; lockstep, a lost peer ("lost tandem-tool-uav: lease expired"), every one
 /// whose lease expired first (joined by "; "), one that left (it ended: its report, or the lease expiry of the peer it lost, may still
-/// be on the way) only left_grace_s after it left; real time,
+/// be on the way) only left_grace_s after it left, named by its report if it lost this station; real time,
 /// nobody left to step the run (a lost peer alone only raises its streams' alarms); no record for
 /// peer_timeout_s + 1 s ("no progress for ... s at step K: missing ...").
 RecordingVerdict check_recording(const StepProgress& assembly, std::int64_t steps, const RecordingObservation& obs);

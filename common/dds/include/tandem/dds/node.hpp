@@ -58,6 +58,16 @@ struct PeerState {
   std::optional<msg::RunControl> last;  ///< latest RunControl sample from it
   bool announced() const { return last.has_value(); }
   bool in_state(msg::RunState s) const { return last && last->state() == s; }
+  /// Records the loss of this peer (e: kLost or kLeft) seen at `now`. A peer that left stays one that left: it
+  /// deleted its participant, so it was alive then, and a lease expiry reported for it afterwards is a late report
+  /// of this side (seen after a stall of this participant's event thread), not a crash.
+  void gone(PeerEvent e, const std::string& detail, std::chrono::steady_clock::time_point now) {
+    if (lost && left) return;
+    lost = true;
+    lost_detail = detail;
+    left = e == PeerEvent::kLeft;
+    lost_at = now;
+  }
 };
 
 /// RunControl endpoints and peer tracking (it installs itself as the participant's peer callback; destroy it
