@@ -100,11 +100,14 @@ RecordingVerdict check_recording(const StepProgress& assembly, std::int64_t step
   if (obs.stop_requested) return {true, true, ""};
   const std::int64_t next = assembly.next();
   if (obs.interrupted) return {true, false, "interrupted at step " + std::to_string(next)};
-  // A peer that stopped because it lost this station saw the station silent (a stall of its threads: the report
-  // of another peer, or the lease expiry of a dead one, may still be on the way), not the cause.
+  const auto stopped = [](const PeerView& p) {
+    return RecordingVerdict{true, false, p.name + " stopped: " + p.last->message};
+  };
+  // Lockstep: a peer that stopped because it lost this station saw the station silent (a stall of its threads: the
+  // report of another peer, or the lease expiry of a dead one, may still be on the way), not the cause.
   const auto lost_us = [&obs](const PeerView& p) { return p.last->message.rfind(obs.self_name + ":", 0) == 0; };
   for (const PeerView& p : obs.peers) {
-    if (p.in_state(PeerRunState::kAbort) && !lost_us(p)) return {true, false, p.name + " stopped: " + p.last->message};
+    if (p.in_state(PeerRunState::kAbort) && (obs.realtime || !lost_us(p))) return stopped(p);
   }
   if (!obs.realtime) {
     // Every peer whose lease expired: after a stall of the station a live peer's may expire with a dead one's.
@@ -115,16 +118,11 @@ RecordingVerdict check_recording(const StepProgress& assembly, std::int64_t step
     if (!expired.empty()) return {true, false, expired};
     for (const PeerView& p : obs.peers) {
       if (p.lost && p.lost_for_s >= obs.left_grace_s) {
-        if (p.in_state(PeerRunState::kAbort)) return {true, false, p.name + " stopped: " + p.last->message};
+        if (p.in_state(PeerRunState::kAbort)) return stopped(p);
         return {true, false, "lost " + p.name + ": " + p.lost_detail};
       }
     }
-  } else {
-    for (const PeerView& p : obs.peers) {
-      if (p.in_state(PeerRunState::kAbort)) return {true, false, p.name + " stopped: " + p.last->message};
-    }
-  }
-  if (obs.realtime && peers_finished(obs.peers) && next < steps && !assembly.holding()) {
+  } else if (peers_finished(obs.peers) && next < steps && !assembly.holding()) {
     // Real time: a lost peer raises its streams' alarms and the run goes on, unless nobody is left to step it.
     return {true, false,
             "every participant is gone or done at step " + std::to_string(next) + " of " + std::to_string(steps)};

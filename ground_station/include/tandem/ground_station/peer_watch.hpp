@@ -139,11 +139,12 @@ struct RecordingVerdict {
 };
 
 /// Whether the recording ends, in this order: the operator's stop; an interruption; a peer that aborted
-/// ("tandem-cable-sim stopped: ...") for another reason than losing this station; lockstep, a lost peer ("lost tandem-tool-uav: lease expired"), every one
-/// whose lease expired first (joined by "; "), one that left (it ended: its report, or the lease expiry of the peer it lost, may still
-/// be on the way) only left_grace_s after it left, named by its report if it lost this station; real time,
-/// nobody left to step the run (a lost peer alone only raises its streams' alarms); no record for
-/// peer_timeout_s + 1 s ("no progress for ... s at step K: missing ...").
+/// ("tandem-cable-sim stopped: ...") for another reason than losing this station (real time: for any reason);
+/// lockstep, a lost peer ("lost tandem-tool-uav: lease expired"), every one whose lease expired first (joined by
+/// "; "), one that left (it ended: its report, or the lease expiry of the peer it lost, may still be on the way)
+/// only left_grace_s after it left, named by its report if it has one; real time, nobody left to step the run (a
+/// lost peer alone only raises its streams' alarms); no record for peer_timeout_s + 1 s ("no progress for ... s at
+/// step K: missing ...").
 RecordingVerdict check_recording(const StepProgress& assembly, std::int64_t steps, const RecordingObservation& obs);
 
 // ---- after the run ----
