@@ -15,9 +15,9 @@ BaseUavLogic::BaseUavLogic(const core::BaseUavParams& params)
       body_(params_.uav()),
       catenary_(params_.catenary()),
       limits_(params_.command_limits()),
-      disturbance_(params_.disturbance) {
+      axes_{core::SwitchedAxis(params_.disturbance.axis[0]), core::SwitchedAxis(params_.disturbance.axis[1])} {
   state_.p_m = params_.initial_position_m();
-  state_.v_mps = params_.mode == core::BaseMode::kKinematic ? disturbance_.rate(0.0) : Vec2::Zero();
+  state_.v_mps = params_.mode == core::BaseMode::kKinematic ? disturbance_rate(0.0) : Vec2::Zero();
   if (params_.mode == core::BaseMode::kDynamic) {
     const core::ControllerParams cp = params_.hover_controller();
     hover_ = core::make_controller(core::ControllerKind::kStateFeedback, cp);
@@ -32,6 +32,15 @@ BaseUavLogic::BaseUavLogic(const core::BaseUavParams& params)
   }
 }
 
+core::PlanarDisturbance BaseUavLogic::disturbance() const {
+  core::PlanarDisturbance d;
+  for (std::size_t i = 0; i < axes_.size(); ++i) d.axis[i] = axes_[i].latest();
+  return d;
+}
+
+Vec2 BaseUavLogic::disturbance_value(double t_s) const { return {axes_[0].at(t_s).value, axes_[1].at(t_s).value}; }
+Vec2 BaseUavLogic::disturbance_rate(double t_s) const { return {axes_[0].at(t_s).rate, axes_[1].at(t_s).rate}; }
+
 core::VehicleSample BaseUavLogic::sample() const {
   return core::sample_of(step_, params_.clock.t_of(step_), core::VehicleId::kBase, state_);
 }
@@ -40,15 +49,17 @@ core::CommandResult BaseUavLogic::apply(const core::DisturbanceCommand& cmd) {
   // The one check of a disturbance command, the same the node applies to what it receives, and the same
   // limits as for the scenario file and the operator's lines (tandem/core/limits.hpp).
   if (const std::string why = core::check_command(cmd, limits_); !why.empty()) return {false, why};
-  disturbance_.axis[static_cast<std::size_t>(cmd.axis)] = cmd.disturbance;
+  // A kinematic base's position is the disturbance: it is blended over, never jumps. A force switches at once.
+  const double blend_s = params_.mode == core::BaseMode::kKinematic ? core::kDisturbanceBlendS : 0.0;
+  axes_[static_cast<std::size_t>(cmd.axis)].replace(cmd.disturbance, params_.clock.t_of(step_), blend_s);
   return {true, ""};
 }
 
 void BaseUavLogic::advance(const core::CableSample& cable_k, const core::VehicleSample& tool_k) {
   const double t_next = params_.clock.t_of(step_ + 1);
   if (params_.mode == core::BaseMode::kKinematic) {
-    state_.p_m = params_.hover_position_m + disturbance_.value(t_next);
-    state_.v_mps = disturbance_.rate(t_next);
+    state_.p_m = params_.hover_position_m + disturbance_value(t_next);
+    state_.v_mps = disturbance_rate(t_next);
   } else {
     const double t = params_.clock.t_of(step_);
     const auto cat = core::solve_catenary(state_.p_m, tool_k.p_m, catenary_);
@@ -64,7 +75,7 @@ void BaseUavLogic::advance(const core::CableSample& cable_k, const core::Vehicle
     core::PlanarUavInput pin;
     pin.thrust_n = u.thrust_n;
     pin.torque_nm = u.torque_nm;
-    pin.external_force_n = cable_k.force_on_base_n + disturbance_.value(t);
+    pin.external_force_n = cable_k.force_on_base_n + disturbance_value(t);
     state_ = core::step_planar_uav(body_, state_, pin, params_.clock.dt_s);
   }
   ++step_;

@@ -1,7 +1,10 @@
 // The process components on their own: domain guards of the tool, disturbances of the base.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+
+#include <Eigen/Dense>
 
 #include "tandem/base_uav/base_logic.hpp"
 #include "tandem/io/scenario_yaml.hpp"
@@ -64,7 +67,10 @@ TEST(ToolTrim, StartsAtRestWithBetaEqualToBetaC) {
   EXPECT_EQ(t0.v_mps, core::Vec2::Zero());
 }
 
-TEST(BaseDisturbance, KinematicBaseFollowsTheCommandedSinusoidAndStep) {
+TEST(BaseDisturbance, KinematicBaseFollowsTheCommandedStepAfterABlend) {
+  // The scenario's y sinusoid acts until the step's start (t = 2 s), then the base goes over to the step in
+  // core::kDisturbanceBlendS along the quintic whose value, slope and curvature match the sinusoid's at 2 s and
+  // the step's at 2 s + T: here solved as its own 6x6 system, independently of core::SwitchedAxis.
   core::Scenario s = paper();
   base_uav::BaseUavLogic base(core::base_uav_params(s));
   core::DisturbanceCommand step_y;
@@ -72,15 +78,86 @@ TEST(BaseDisturbance, KinematicBaseFollowsTheCommandedSinusoidAndStep) {
   step_y.axis = 1;
   step_y.disturbance = {core::DisturbanceKind::kStep, 0.3, 0.0, 0.0, 2.0};
   ASSERT_TRUE(base.apply(step_y).accepted);
+  const double t0 = 2.0, T = core::kDisturbanceBlendS;
+  Eigen::Matrix<double, 6, 6> M;
+  Eigen::Matrix<double, 6, 1> rhs;
+  for (int j = 0; j < 6; ++j) {
+    M(0, j) = j == 0 ? 1 : 0;                                    // q(0)
+    M(1, j) = j == 1 ? 1 : 0;                                    // q'(0)
+    M(2, j) = j == 2 ? 2 : 0;                                    // q''(0)
+    M(3, j) = std::pow(T, j);                                    // q(T)
+    M(4, j) = j >= 1 ? j * std::pow(T, j - 1) : 0;               // q'(T)
+    M(5, j) = j >= 2 ? j * (j - 1) * std::pow(T, j - 2) : 0;     // q''(T)
+  }
+  rhs << 0.1 * std::sin(t0), 0.1 * std::cos(t0), -0.1 * std::sin(t0), 0.3, 0.0, 0.0;
+  const Eigen::Matrix<double, 6, 1> q = M.fullPivLu().solve(rhs);
   core::CableSample c;
   core::VehicleSample tool;
-  for (int k = 0; k < 3000; ++k) {
+  for (int k = 0; k < 4000; ++k) {
     const core::VehicleSample b = base.sample();
     const double t = k * s.control_period_s;
     ASSERT_NEAR(b.p_m.x(), 0.1 * std::sin(t), 1e-15);
-    ASSERT_NEAR(b.p_m.y(), t >= 2.0 ? 0.3 : 0.0, 1e-15) << t;
+    double want = 0.1 * std::sin(t);
+    if (t >= t0 + T) {
+      want = 0.3;
+    } else if (t >= t0) {
+      want = 0.0;
+      for (int j = 5; j >= 0; --j) want = want * (t - t0) + q[j];
+    }
+    ASSERT_NEAR(b.p_m.y(), want, 1e-12) << t;
     base.advance(c, tool);
   }
+}
+
+TEST(BaseDisturbance, SwitchingOnOrOffNeverMovesTheKinematicBaseAtOnce) {
+  // The page's toggle: a sinusoid at phase 0 from now (t = 3.7 s, where the scenario's x is at -53 mm), then off
+  // again at 6.2 s, then a new one, superseded before its start. Each 1 ms step moves the base by less than
+  // 1 mm (1 m/s) and changes its velocity by less than 5 mm/s (5 m/s^2): without the blend it jumps 53 mm.
+  core::Scenario s = paper();
+  base_uav::BaseUavLogic base(core::base_uav_params(s));
+  core::CableSample c;
+  core::VehicleSample tool;
+  const double dt = s.control_period_s;
+  auto command = [&](int id, core::AxisDisturbance d) {
+    core::DisturbanceCommand cmd;
+    cmd.command_id = id;
+    cmd.axis = 0;
+    cmd.disturbance = d;
+    ASSERT_TRUE(base.apply(cmd).accepted);
+  };
+  core::VehicleSample prev = base.sample();
+  double worst_dp = 0, worst_dv = 0;
+  for (int k = 1; k <= 12000; ++k) {
+    const double t = k * dt;
+    if (k == 3700) command(1, {core::DisturbanceKind::kSinusoid, 0.1, 1.0, 0.0, t});
+    if (k == 6200) command(2, {core::DisturbanceKind::kOff, 0.0, 0.0, 0.0, t});
+    if (k == 8000) command(3, {core::DisturbanceKind::kStep, 0.2, 0.0, 0.0, 9.5});
+    if (k == 9000) command(4, {core::DisturbanceKind::kSinusoid, 0.05, 2.0, 1.0, 9.2});
+    base.advance(c, tool);
+    const core::VehicleSample b = base.sample();
+    worst_dp = std::max(worst_dp, (b.p_m - prev.p_m).norm());
+    worst_dv = std::max(worst_dv, (b.v_mps - prev.v_mps).norm());
+    // Velocity is the derivative of position (trapezoidal rule, O(dt^3) per step).
+    ASSERT_NEAR(b.p_m.x() - prev.p_m.x(), 0.5 * dt * (b.v_mps.x() + prev.v_mps.x()), 1e-8) << t;
+    if (t >= 8.0 && t < 9.2) EXPECT_DOUBLE_EQ(b.p_m.x(), 0.0) << "the step at 9.5 s never acts: superseded";
+    prev = b;
+  }
+  EXPECT_LT(worst_dp, 1e-3);
+  EXPECT_LT(worst_dv, 5e-3);
+  // After the last blend, exactly the last command's sinusoid.
+  EXPECT_NEAR(prev.p_m.x(), 0.05 * std::sin(2.0 * (12.0 - 9.2) + 1.0), 1e-15);
+  EXPECT_EQ(base.disturbance().axis[0].amplitude, 0.05);
+}
+
+TEST(BaseDisturbance, AForceOnTheDynamicBaseSwitchesAtItsStart) {
+  core::Scenario s = paper();
+  s.base.mode = core::BaseMode::kDynamic;
+  core::AxisDisturbance old_d = s.base.disturbance.axis[0];
+  core::AxisDisturbance step{core::DisturbanceKind::kStep, 2.0, 0.0, 0.0, 1.5};
+  core::SwitchedAxis a(old_d);
+  a.replace(step, 1.0, 0.0);
+  for (double t : {0.0, 0.5, 1.0, 1.2, 1.4999}) EXPECT_EQ(a.at(t).value, core::evaluate(old_d, t).value) << t;
+  for (double t : {1.5, 2.0, 7.0}) EXPECT_EQ(a.at(t).value, 2.0) << t;
 }
 
 TEST(BaseDisturbance, RefusesBadCommandsWithTheirName) {
