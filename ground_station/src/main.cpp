@@ -1,6 +1,7 @@
 // tandem-ground-station: starts, records and commands a distributed Tandem run (docs/ARCHITECTURE.md).
 #include <cstdio>
 #include <iostream>
+#include <charconv>
 #include <optional>
 #include <string_view>
 #include <vector>
@@ -65,6 +66,25 @@ constexpr const char* kUsage =
 
 namespace {
 
+/// A scenario's disturbance of one axis as the tail of the operator's line that would set it ("off",
+/// "sin A W PHI T0", "step A T0"): the live page starts its toggle from it.
+std::string disturbance_line(const tandem::core::AxisDisturbance& d) {
+  // Shortest form that reads back as the same double (0.1, not 0.10000000000000001).
+  auto num = [](double v) {
+    char buf[32];
+    const auto r = std::to_chars(buf, buf + sizeof buf, v);
+    return std::string(buf, r.ptr);
+  };
+  switch (d.kind) {
+    case tandem::core::DisturbanceKind::kOff: return "off";
+    case tandem::core::DisturbanceKind::kSinusoid:
+      return "sin " + num(d.amplitude) + ' ' + num(d.angular_frequency_radps) + ' ' + num(d.phase_rad) + ' ' +
+             num(d.start_s);
+    case tandem::core::DisturbanceKind::kStep: return "step " + num(d.amplitude) + ' ' + num(d.start_s);
+  }
+  return "off";
+}
+
 /// The live server, or nullptr when it cannot listen (a port already taken): reported, and the run goes on.
 std::unique_ptr<tandem::live::LiveServer> start_live_server(const tandem::ground_station::LiveOptions& o,
                                                             const tandem::core::Scenario& scenario,
@@ -84,7 +104,10 @@ std::unique_ptr<tandem::live::LiveServer> start_live_server(const tandem::ground
                  {"control_period_s", std::to_string(scenario.control_period_s)},
                  {"duration_s", std::to_string(scenario.duration_s)},
                  {"mode", tandem::dds::to_string(node.mode)},
-                 {"domain", std::to_string(node.domain)}};
+                 {"domain", std::to_string(node.domain)},
+                 {"base_mode", tandem::core::to_string(scenario.base.mode)},
+                 {"disturbance_x", disturbance_line(scenario.base.disturbance.axis[0])},
+                 {"disturbance_y", disturbance_line(scenario.base.disturbance.axis[1])}};
   try {
     auto live = std::make_unique<tandem::live::LiveServer>(lo, submit, log);
     const std::string host = o.bind.find(':') != std::string::npos ? "[" + o.bind + "]" : o.bind;

@@ -1,6 +1,7 @@
 // The live page in headless Chromium (Debian's /usr/bin/chromium, driven by puppeteer-core) during a run:
 // the page loads from the ground station, its plots fill and keep filling, its side view draws the scenario's
-// desired path (paper.yaml: from (5, 0) to (7, 2)), a waypoint sent from its form is acknowledged in its log and
+// desired path (paper.yaml: from (5, 0) to (7, 2)), its disturbance toggle starts from the scenario's disturbance
+// and says when it switches that off, a waypoint sent from its form is acknowledged in its log and
 // then ends the drawn path, a screenshot is written, and its stop button stops the run.
 //
 // usage: node page_check.mjs WEB_DIR URL SCREENSHOT.png
@@ -46,6 +47,18 @@ try {
   await until("the plots keep filling", (n) => window.tandemLive.plotPoints() >= n + 20, 20000, first);
   const second = await page.evaluate(() => window.tandemLive.plotPoints());
   say(`plot points ${first} then ${second}`);
+  // The disturbance toggle starts from the scenario's (paper.yaml: 0.1 sin t on x): checked, and saying so.
+  const toggle = await page.evaluate(() => ({ on: document.getElementById("dist-on").checked,
+    text: document.getElementById("dist-state").textContent, amp: document.getElementById("dist-amp").value }));
+  if (!toggle.on || !/x: 0\.1 m sinusoid at 1 rad\/s \(the scenario's\)/.test(toggle.text) || toggle.amp !== "0.1")
+    throw new Error(`the disturbance toggle does not show the scenario's disturbance: ${JSON.stringify(toggle)}`);
+  say(`disturbance toggle: ${toggle.text}`);
+  // Unchecking it says that the scenario's disturbance is switched off, and the base accepts it.
+  await page.click("#dist-on");
+  await until("the scenario's disturbance switched off, said in the log",
+    () => [...document.querySelectorAll("#log li")].some((li) => /the scenario's disturbance switched off/.test(li.textContent)) &&
+          [...document.querySelectorAll("#log li")].some((li) => /ack \d+: accepted by tandem-base-uav/.test(li.textContent)),
+    20000);
   const planned = [[5, 0], [7, 2]];
   await until("the scenario's desired path drawn", (want) => {
     const p = window.tandemLive.desiredPath();

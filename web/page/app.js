@@ -133,6 +133,7 @@
     if (m.op === "serverInfo") {
       Object.assign(meta, m.metadata || {});
       $("scenario").textContent = meta.scenario ? `${meta.scenario} · ${meta.mode}` : "live";
+      onDisturbanceMeta();
       commandChannel = 1;
       send({ op: "advertise", channels: [{ id: commandChannel, topic: "/command", encoding: "json",
                                            schemaName: "tandem.Command" }] });
@@ -248,15 +249,48 @@
     ev.preventDefault();
     command(`waypoint ${$("wp-x").value} ${$("wp-y").value} ${$("wp-d").value}`);
   });
+  // The disturbance toggle shows what acts on the chosen axis: the scenario's disturbance (serverInfo metadata
+  // disturbance_x / disturbance_y, "off" or "sin A W PHI T0" / "step A T0") until the page switches it. The base
+  // goes over to a switched disturbance smoothly (a kinematic base in 1 s, docs/MODEL.md), so switching it on at
+  // phase 0 or off never jolts the cable.
+  const disturbance = { x: "off", y: "off" };  // per axis: "off" or the line after "disturb AXIS"
+  const fromScenario = { x: true, y: true };
+  function showDisturbance() {
+    const axis = $("dist-axis").value;
+    const d = disturbance[axis];
+    $("dist-on").checked = d !== "off";
+    const w = d.split(" ");
+    if (w[0] === "sin") { $("dist-amp").value = w[1]; $("dist-freq").value = w[2]; }
+    const unit = meta.base_mode === "dynamic" ? "N" : "m";
+    $("dist-unit").textContent = unit;
+    const what = d === "off" ? "off" : w[0] === "sin" ? `${w[1]} ${unit} sinusoid at ${w[2]} rad/s` : `${w[1]} ${unit} step`;
+    $("dist-state").textContent = `${axis}: ${what}${fromScenario[axis] && d !== "off" ? " (the scenario's)" : ""}`;
+  }
+  function onDisturbanceMeta() {
+    for (const axis of ["x", "y"]) {
+      const d = meta[`disturbance_${axis}`];
+      if (d) { disturbance[axis] = d; fromScenario[axis] = true; }
+    }
+    showDisturbance();
+  }
+  $("dist-axis").addEventListener("change", showDisturbance);
   $("dist-on").addEventListener("change", (ev) => {
     const axis = $("dist-axis").value;
-    command(ev.target.checked ? `disturb ${axis} sin ${$("dist-amp").value} ${$("dist-freq").value} 0` : `disturb ${axis} off`);
+    const was = disturbance[axis];
+    const line = ev.target.checked ? `sin ${$("dist-amp").value} ${$("dist-freq").value} 0` : "off";
+    command(`disturb ${axis} ${line}`);
+    if (!ev.target.checked && was !== "off" && fromScenario[axis])
+      log("info", `${axis}: the scenario's disturbance switched off (the base eases out of it); check the box to switch a sinusoid on again`);
+    disturbance[axis] = line;
+    fromScenario[axis] = false;
+    showDisturbance();
   });
   $("stop").addEventListener("click", () => command("stop"));
   window.addEventListener("resize", resize);
 
   // For the page's tests (tests/live/page_check.mjs): what arrived and what the plots hold.
   window.tandemLive = { counts, plotPoints: () => (plots ? plots.x.data[0].length : 0), simTime: () => simTime,
+                        disturbance: () => ({ ...disturbance }),
                         desiredPath: () => desiredPath.map((p) => [p.x, p.y]) };
 
   connect();
