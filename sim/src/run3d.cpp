@@ -6,6 +6,7 @@
 
 #include "tandem/base_uav/base_logic3d.hpp"
 #include "tandem/cable_sim/cable_logic3d.hpp"
+#include "tandem/core/limits.hpp"
 #include "tandem/tool_uav/tool_logic3d.hpp"
 
 namespace tandem::sim {
@@ -19,7 +20,14 @@ RunResult run_in_process3d(const core::Scenario& scenario, core::ControllerKind 
   cable_sim::CableSim3dLogic cable(p);
   tool_uav::ToolUav3dLogic tool(p, kind);
 
+  const core::StateLimits valid;  // the participants' (dds::SampleLimits)
   RunResult result;
+  const auto refuse = [&](std::string why) {  // true when the state was refused (the run stops)
+    if (why.empty()) return false;
+    result.ok = false;
+    result.error = std::move(why);
+    return true;
+  };
   const long long n = scenario.steps();
   for (long long k = 0; k < n; ++k) {
     // What each process receives at step k: the cable both ends' states; the tool the base's position and the
@@ -27,7 +35,13 @@ RunResult run_in_process3d(const core::Scenario& scenario, core::ControllerKind 
     // samples only, as the ground station makes it from the same samples received.
     const core::VehicleSample3 base_k = base.sample();
     const core::VehicleSample3 tool_k = tool.sample();
+    // A state the participants would refuse stops the run at this step, unrecorded, as it stops theirs.
+    if (refuse(refused_state("VehicleState3 from tandem-base-uav", k, "VehicleState3", core::check_state(base_k, valid))) ||
+        refuse(refused_state("VehicleState3 from tandem-tool-uav", k, "VehicleState3", core::check_state(tool_k, valid))))
+      break;
     core::CableSample3 c = cable.step(base_k, tool_k);
+    if (refuse(refused_state("CableState3 from tandem-cable-sim", k, "CableState3", core::check_state(c, valid))))
+      break;
     const core::ToolTelemetry3 tel = tool.advance(base_k.p_m, c.force_on_tool_n);
     const core::BaseTelemetry3 btel = base.advance(c.force_on_base_n, tool_k.p_m);
     const core::CableStatus status = c.status;

@@ -160,3 +160,7 @@ tandem_dds_script_tests(180 SKIP_RETURN_CODE 77
 # add_gaps_for_holes_in_history_ after its run), and the run fell to 30-90 steps/s until its test's timeout
 # (docs/ARCHITECTURE.md, "Tests"). The Release suite runs both.
 set_tests_properties(dds.second_gs dds.launch_twice PROPERTIES LABELS "dds;second_launch")
+# Issue #20's validity items (domains 180-189): state_refusal (181) a state the validator refuses stops the
+# in-process and the distributed run alike.
+tandem_dds_script_tests(180
+  state_refusal 181)

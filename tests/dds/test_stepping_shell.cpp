@@ -483,14 +483,15 @@ TEST(SteppingShell, LockstepCountsDuplicatesStaleAndAheadSeparately) {
   Single p(cfg, *log);
   MemoryLink link;
   std::thread runner([&] { p.shell.run(link, p); });
-  // Step 0 needs A0 and B0; A0 twice is a duplicate; B99 is beyond the ring; after step 0, A0 again is stale.
+  // Step 0 needs A0 and B0; A0 twice is a duplicate; B99 is beyond the ring; after step 0, A0 again is stale, and
+  // a non-finite B0 is counted (a refusal of a step already run does not end the run: LockstepRefusalEndsTheRun).
   p.shell.accept(p.a, td::Verdict::kOk, vs(0));
   p.shell.accept(p.a, td::Verdict::kOk, vs(0));
   p.shell.accept(p.b, td::Verdict::kOk, cs(99));
-  p.shell.accept(p.b, td::Verdict::kNonFinite, cs(0));
   p.shell.accept(p.b, td::Verdict::kOk, cs(0));  // completes step 0 (on this thread once the shell runs)
   ASSERT_TRUE(p.wait_steps(1));
   p.shell.accept(p.a, td::Verdict::kOk, vs(0));
+  p.shell.accept(p.b, td::Verdict::kNonFinite, cs(0));
   for (std::int64_t k = 1; k < 3; ++k) {
     p.shell.accept(p.a, td::Verdict::kOk, vs(k));
     p.shell.accept(p.b, td::Verdict::kOk, cs(k));
@@ -505,6 +506,29 @@ TEST(SteppingShell, LockstepCountsDuplicatesStaleAndAheadSeparately) {
   EXPECT_EQ(link.finished_stats.dropped, 2u);  // the non-finite and the one ahead; duplicates and stale are ignored
   EXPECT_EQ(link.finished_stats.stale, 1u);
   EXPECT_EQ(link.finished_stats.duplicates, 1u);
+}
+
+TEST(SteppingShell, LockstepRefusalEndsTheRunAtItsStepNamingIt) {
+  // A refused sample of a step not yet run ends a lockstep run when the shell reaches that step (its peer resends
+  // it bit for bit: no other will come), naming the input, the step and the validator's reason, not a time-out.
+  auto log = quiet_logger("single");
+  td::ShellConfig cfg = lockstep_config(td::Role::kCable, 10);
+  cfg.peer_timeout_s = 30.0;  // a time-out would fail the test by its message, long after the refusal
+  Single p(cfg, *log);
+  MemoryLink link;
+  std::thread runner([&] { EXPECT_EQ(p.shell.run(link, p), 1); });
+  p.shell.accept(p.b, td::Verdict::kOutOfRange, cs(1), "CableState.force_on_tool_n.x = 2e+07: beyond +-1e+07");
+  p.shell.accept(p.b, td::Verdict::kBadId, cs(0), "not this stream's");  // another vehicle's: counted only
+  p.shell.accept(p.a, td::Verdict::kOk, vs(0));
+  p.shell.accept(p.b, td::Verdict::kOk, cs(0));
+  p.shell.accept(p.a, td::Verdict::kOk, vs(1));
+  runner.join();
+  EXPECT_EQ(p.steps_run, (std::vector<std::int64_t>{0}));
+  EXPECT_FALSE(link.finished_ok);
+  EXPECT_EQ(link.finished_message,
+            "refused B from the cable at step 1: CableState.force_on_tool_n.x = 2e+07: beyond +-1e+07");
+  EXPECT_EQ(p.shell.drops().out_of_range, 1u);
+  EXPECT_EQ(p.shell.drops().bad_id, 1u);
 }
 
 TEST(SteppingShell, LockstepTimeoutNamesEveryMissingInput) {

@@ -1,6 +1,7 @@
 #include "tandem/core/limits.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <sstream>
 #include <string>
@@ -21,6 +22,99 @@ std::string said(const std::string& path, double v, const std::string& rule) {
   return path + " = " + fmt_limited(v) + ": " + rule;
 }
 }  // namespace
+
+// ---- the states' ranges ----
+
+namespace {
+
+// The shortest text that reads back as x (a refused state is shown exactly, as the network validator always has).
+std::string exact(double x) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, x);
+  return std::string(buf, r.ptr);
+}
+
+/// One component of a state's field: its name ("v_mps.x"), value and bound.
+struct StateValue {
+  std::string name;
+  double value;
+  double limit;
+};
+
+constexpr const char* kAxis[] = {"x", "y", "z"};
+
+template <class V>
+void add_vector(std::vector<StateValue>& out, const std::string& name, const V& v, double limit) {
+  for (int i = 0; i < v.size(); ++i) out.push_back({name + "." + kAxis[i], v[i], limit});
+}
+
+// Finite values first, then the ranges (the order the network validator reports them in).
+StateCheck check_values(const std::vector<StateValue>& values) {
+  for (const StateValue& f : values)
+    if (!std::isfinite(f.value)) return {StateCheck::Fault::kNonFinite, f.name + " = " + exact(f.value) + ": not finite"};
+  for (const StateValue& f : values)
+    if (std::abs(f.value) > f.limit)
+      return {StateCheck::Fault::kOutOfRange, f.name + " = " + exact(f.value) + ": beyond +-" + exact(f.limit)};
+  return {};
+}
+
+StateCheck too_many_nodes(std::size_t n, const StateLimits& lim) {
+  return {StateCheck::Fault::kOutOfRange,
+          "nodes_m: " + std::to_string(n) + " nodes: at most " + std::to_string(lim.max_cable_nodes)};
+}
+
+}  // namespace
+
+StateCheck check_state(const VehicleSample& s, const StateLimits& lim) {
+  std::vector<StateValue> v;
+  add_vector(v, "p_m", s.p_m, lim.max_abs_position_m);
+  add_vector(v, "v_mps", s.v_mps, lim.max_abs_velocity_mps);
+  v.push_back({"beta_rad", s.beta_rad, lim.max_abs_angle_rad});
+  v.push_back({"omega_radps", s.omega_radps, lim.max_abs_rate_radps});
+  return check_values(v);
+}
+
+StateCheck check_state(const CableSample& s, const StateLimits& lim) {
+  std::vector<StateValue> v;
+  add_vector(v, "force_on_base_n", s.force_on_base_n, lim.max_abs_force_n);
+  add_vector(v, "force_on_tool_n", s.force_on_tool_n, lim.max_abs_force_n);
+  for (std::size_t i = 0; i < s.nodes_m.size(); ++i)
+    add_vector(v, "nodes_m[" + std::to_string(i) + "]", s.nodes_m[i], lim.max_abs_position_m);
+  StateCheck c = check_values(v);
+  if (c.fault != StateCheck::Fault::kNonFinite && s.nodes_m.size() > lim.max_cable_nodes)
+    return too_many_nodes(s.nodes_m.size(), lim);
+  return c;
+}
+
+StateCheck check_state(const VehicleSample3& s, const StateLimits& lim) {
+  const Eigen::Vector4d q = s.q_wb.coeffs();
+  static constexpr const char* kQ[] = {"x", "y", "z", "w"};  // Eigen's coefficient order
+  for (int i = 0; i < 4; ++i)
+    if (!std::isfinite(q[i]))
+      return {StateCheck::Fault::kNonFinite, std::string("q_wb.") + kQ[i] + " = " + exact(q[i]) + ": not finite"};
+  std::vector<StateValue> v;
+  add_vector(v, "p_m", s.p_m, lim.max_abs_position_m);
+  add_vector(v, "v_mps", s.v_mps, lim.max_abs_velocity_mps);
+  add_vector(v, "omega_radps", s.omega_radps, lim.max_abs_rate_radps);
+  if (StateCheck c = check_values(v); !c.ok()) return c;
+  if (const double norm = q.norm(); !(std::abs(norm - 1.0) <= lim.unit_quaternion_tolerance))
+    return {StateCheck::Fault::kOutOfRange, "q_wb: |q| = " + exact(norm) + ": not a unit quaternion (tolerance " +
+                                                exact(lim.unit_quaternion_tolerance) + ")"};
+  return {};
+}
+
+StateCheck check_state(const CableSample3& s, const StateLimits& lim) {
+  // The node count first: a sequence beyond the IDL's bound is not looked into.
+  if (s.nodes_m.size() > lim.max_cable_nodes) return too_many_nodes(s.nodes_m.size(), lim);
+  std::vector<StateValue> v;
+  add_vector(v, "force_on_base_n", s.force_on_base_n, lim.max_abs_force_n);
+  add_vector(v, "force_on_tool_n", s.force_on_tool_n, lim.max_abs_force_n);
+  for (std::size_t i = 0; i < s.nodes_m.size(); ++i)
+    add_vector(v, "nodes_m[" + std::to_string(i) + "]", s.nodes_m[i], lim.max_abs_position_m);
+  return check_values(v);
+}
+
+// ---- commands ----
 
 std::string check_disturbance(const AxisDisturbance& d, const std::string& prefix, const CommandLimits& lim) {
   const std::string amp = prefix + (lim.dynamic_base ? ".amplitude_n" : ".amplitude_m");

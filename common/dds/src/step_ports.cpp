@@ -24,7 +24,9 @@ std::unique_ptr<Reader<msg::VehicleStatePubSubType>> vehicle_reader(Participant&
   return std::make_unique<Reader<msg::VehicleStatePubSubType>>(
       p, topic, step_reader_qos(false), [vehicle, &lim, &shell, &in](const msg::VehicleState& m) {
         const core::VehicleSample s = from_msg(m);
-        shell.accept(in, check_received(m, s, vehicle, lim), s);
+        std::string why;
+        const Verdict v = check_received(m, s, vehicle, lim, &why);
+        shell.accept(in, v, s, why);
       });
 }
 
@@ -34,8 +36,9 @@ std::unique_ptr<Reader<msg::CableStatePubSubType>> cable_reader(Participant& p, 
       p, kCableStateTopic, step_reader_qos(false), [&lim, &shell, &in](const msg::CableState& m) {
         core::CableSample s;
         from_msg(m, s);
-        const Verdict v = check(s, lim);
-        shell.accept(in, v, std::move(s));
+        std::string why;
+        const Verdict v = check(s, lim, &why);
+        shell.accept(in, v, std::move(s), why);
       });
 }
 
@@ -50,7 +53,7 @@ std::unique_ptr<Reader<msg::VehicleState3PubSubType>> vehicle3_reader(Participan
         std::string why;
         const Verdict v = check_received(m, s, vehicle, lim, &why);
         refusal.note(v, why, log);
-        shell.accept(in, v, s);
+        shell.accept(in, v, s, why);
       });
 }
 
@@ -64,7 +67,7 @@ std::unique_ptr<Reader<msg::CableState3PubSubType>> cable3_reader(Participant& p
         std::string why;
         const Verdict v = check(s, lim, &why);
         refusal.note(v, why, log);
-        shell.accept(in, v, std::move(s));
+        shell.accept(in, v, std::move(s), why);
       });
 }
 

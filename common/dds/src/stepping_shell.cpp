@@ -106,11 +106,11 @@ std::string SteppingShell::run_lockstep(std::unique_lock<std::mutex>& lk) {
   const BarrierTiming timing{std::chrono::duration<double>(cfg_.resend_interval_s),
                              std::chrono::duration<double>(cfg_.peer_timeout_s)};
   const auto st = drive_lockstep(
-      lk, sync_.cv, timing, gate_, [this] { return k_; }, [this] { return k_ >= cfg_.steps || !error_.empty(); },
+      lk, sync_.cv, timing, gate_, [this] { return k_; }, [this] { return k_ >= cfg_.steps || !error_.empty() || refused_locked(); },
       [this] { return may_step_locked(); }, [this](std::unique_lock<std::mutex>& l) { step_locked(l); },
       [this] { return !abort_reason_locked(true).empty(); }, [this] { process_->resend_latest(); });
   if (st == WaitStatus::kStopped) return abort_reason_locked(true);
-  if (st == WaitStatus::kReady) return error_;
+  if (st == WaitStatus::kReady) return error_.empty() && refused_locked() ? refusal_ : error_;
   if (cfg_.flow_controlled && ready_locked()) {
     return "step " + std::to_string(k_) + ": the ground station recorded only " +
            std::to_string(link_->recorded_steps()) + " steps within " + std::to_string(cfg_.peer_timeout_s) + " s";
@@ -125,7 +125,7 @@ bool SteppingShell::ready_locked() const {
 }
 
 bool SteppingShell::may_step_locked() const {
-  return ready_locked() &&
+  return ready_locked() && !refused_locked() &&
          (!cfg_.flow_controlled || k_ + 1 < link_->recorded_steps() + cfg_.recorder_window_steps);
 }
 

@@ -16,6 +16,7 @@
 #include "tandem/core/catenary.hpp"
 #include "tandem/core/disturbance.hpp"
 #include "tandem/core/samples.hpp"
+#include "tandem/core/samples3d.hpp"
 #include "tandem/core/trajectory.hpp"
 // The IDL's bounds (idl/tandem.idl, "const unsigned long MAX_..."), generated into the build tree by
 // common/core/CMakeLists.txt: tandem::core::wire::kMaxCableNodes, kMaxWaypoints, kMaxReasonChars, ...
@@ -43,8 +44,45 @@ inline constexpr double kMaxPhaseRad = 6.283185307179586;
 inline constexpr double kMaxDisturbanceForceWeights = 1.0;
 /// Waypoints in one command or scenario: the IDL's TrajectoryCommand sequence bound (the same constant).
 using wire::kMaxWaypoints;
+/// |v| of a vehicle's state, each component [m/s]: no multirotor flies at a third of the speed of sound.
+inline constexpr double kMaxAbsVelocityMps = 1e3;
+/// |beta| of a planar vehicle's attitude [rad] (a vehicle that has turned over 150 times has lost control).
+inline constexpr double kMaxAbsAngleRad = 1e3;
+/// |omega| of a vehicle's body rate, each component [rad/s] (about 1 600 turns per second).
+inline constexpr double kMaxAbsRateRadps = 1e4;
+/// |F| of the cable's force on either end, each component [N] (a thousand tonnes-force).
+inline constexpr double kMaxAbsForceN = 1e7;
+/// | |q| - 1 | of a 3-D vehicle's attitude quaternion.
+inline constexpr double kUnitQuaternionTolerance = 1e-9;
 
 }  // namespace limits
+
+/// The ranges every vehicle's and the cable's state stays in, in every run: the one rule of which states are valid,
+/// applied by the in-process runners to each step's samples and by the network validator (dds::check) to each
+/// sample received, so that a run that leaves them stops at the same step with the same reason in process and
+/// distributed. Beyond them a state is not a flight any longer (docs/MODEL.md, "Input limits").
+struct StateLimits {
+  double max_abs_position_m{limits::kMaxAbsPositionM};
+  double max_abs_velocity_mps{limits::kMaxAbsVelocityMps};
+  double max_abs_angle_rad{limits::kMaxAbsAngleRad};
+  double max_abs_rate_radps{limits::kMaxAbsRateRadps};
+  double max_abs_force_n{limits::kMaxAbsForceN};
+  std::size_t max_cable_nodes{limits::kMaxCableSegments + 1};
+  double unit_quaternion_tolerance{limits::kUnitQuaternionTolerance};  ///< 3-D attitude: | |q| - 1 | at most this
+};
+
+/// A state's verdict under StateLimits: the first field that is not finite, else the first out of its range.
+struct StateCheck {
+  enum class Fault { kNone, kNonFinite, kOutOfRange };
+  Fault fault{Fault::kNone};
+  /// The field as the sample (and the IDL) names it, its value and the rule: "v_mps.x = 3001: beyond +-1000".
+  std::string why;
+  bool ok() const { return fault == Fault::kNone; }
+};
+StateCheck check_state(const VehicleSample& s, const StateLimits& lim);
+StateCheck check_state(const CableSample& s, const StateLimits& lim);
+StateCheck check_state(const VehicleSample3& s, const StateLimits& lim);
+StateCheck check_state(const CableSample3& s, const StateLimits& lim);
 
 /// What a command is checked against: the parts of the scenario the rules depend on.
 struct CommandLimits {

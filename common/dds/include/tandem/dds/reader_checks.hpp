@@ -29,10 +29,16 @@ inline Verdict check_received(const msg::VehicleState3& m, const core::VehicleSa
   return check(s, expected, lim, why);
 }
 
-/// The planar form: the id as it came on the wire, then check() (no reason: the planar drops are only counted).
+/// The planar form: the id as it came on the wire, then check().
 inline Verdict check_received(const msg::VehicleState& m, const core::VehicleSample& s, core::VehicleId expected,
-                              const SampleLimits& lim) {
-  return m.vehicle_id() != static_cast<std::uint8_t>(expected) ? Verdict::kBadId : check(s, expected, lim);
+                              const SampleLimits& lim, std::string* why = nullptr) {
+  if (m.vehicle_id() != static_cast<std::uint8_t>(expected)) {
+    if (why)
+      *why = "VehicleState.vehicle_id = " + std::to_string(static_cast<int>(m.vehicle_id())) + ": this stream is " +
+             std::to_string(static_cast<int>(expected));
+    return Verdict::kBadId;
+  }
+  return check(s, expected, lim, why);
 }
 
 /// A stream's refusals: the first is logged with its reason (a warning, once: a peer sending bad samples would

@@ -318,15 +318,26 @@ class SteppingShell {
     return ref;
   }
 
-  /// A reader callback's sample s with its validation verdict v: a bad one is counted and dropped; real time, the
-  /// newest is kept; lockstep, s is filed in its ring, and a new one steps what it made ready, on this thread.
+  /// A reader callback's sample s with its validation verdict v (and why, the validator's reason): a bad one is
+  /// counted and dropped; real time, the newest is kept; lockstep, s is filed in its ring, and a new one steps what it
+  /// made ready, on this thread. Lockstep, a refused sample of a step not yet run (not finite, out of range, or a bad
+  /// time stamp: not one of another vehicle's) ends the run when the shell reaches that step: the peer sends step k
+  /// once and resends it bit for bit, so no other sample of it will come. The run fails with "refused <input> at
+  /// step k: <why>", as the in-process run stops at the same step (core::check_state), not with a time-out.
   template <class T, std::size_t N>
-  void accept(Input<T, N>& in, Verdict v, T s) {
+  void accept(Input<T, N>& in, Verdict v, T s, const std::string& why = "") {
     bool wake = false;
     {
       std::unique_lock<std::mutex> lk(sync_.mu);
       if (v != Verdict::kOk) {
         drops_.count(v);
+        if (cfg_.mode == Mode::kLockstep && v != Verdict::kBadId && s.step >= k_ &&
+            (!refusal_step_ || s.step < *refusal_step_)) {
+          refusal_step_ = s.step;
+          refusal_ = "refused " + in.spec().name + " at step " + std::to_string(s.step) + ": " +
+                     (why.empty() ? std::string(to_string(v)) : why);
+          wake = true;
+        }
       } else if (cfg_.mode == Mode::kRealtime) {
         if (!in.latest_ || s.step > in.latest_->step) {
           in.latest_ = std::move(s);
@@ -380,6 +391,8 @@ class SteppingShell {
   std::string abort_reason_locked(bool lost_peers_end_the_run) const;
   bool ready_locked() const;
   bool may_step_locked() const;
+  /// Lockstep: the step being waited for is one whose input was refused.
+  bool refused_locked() const { return refusal_step_ && k_ >= *refusal_step_; }
   std::string missing_inputs_locked() const;
   void step_ready_locked(std::unique_lock<std::mutex>& lk) {
     gate_.run_ready(lk, sync_.cv, [this] { return may_step_locked(); },
@@ -405,6 +418,8 @@ class SteppingShell {
   std::int64_t k_{0};   // step being waited for
   StepGate gate_;       // lockstep: open while the run steps
   std::string error_;   // lockstep: why a step ended the run
+  std::optional<std::int64_t> refusal_step_;  // lockstep: the earliest step whose input was refused
+  std::string refusal_;                       // and why ("refused <input> at step k: <why>")
   DropCounts drops_;
   NodeStats stats_;
   std::chrono::steady_clock::time_point last_step_end_{};  // lockstep stall detector

@@ -22,27 +22,26 @@ enum class Verdict {
 };
 const char* to_string(Verdict v);
 
-struct SampleLimits {
+/// What received samples are checked against: the states' ranges are core's (core::StateLimits, the rule the
+/// in-process runners apply to every step too), the time stamps the run's period, the commands the scenario's.
+struct SampleLimits : core::StateLimits {
   double period_s{0.001};
-  double max_abs_position_m{core::limits::kMaxAbsPositionM};
-  double max_abs_velocity_mps{1.0e3};
-  double max_abs_angle_rad{1.0e3};
-  double max_abs_rate_radps{1.0e4};
-  double max_abs_force_n{1.0e7};
-  std::size_t max_cable_nodes{core::limits::kMaxCableSegments + 1};
-  double unit_quaternion_tolerance{1.0e-9};  ///< 3-D attitude: | |q| - 1 | at most this
   core::CommandLimits commands{};  ///< what received commands are checked against (the scenario's)
 };
 
 /// The limits of a run of scenario `s` (its control period, its command limits).
 SampleLimits sample_limits(const core::Scenario& s);
 
-Verdict check(const core::VehicleSample& s, core::VehicleId expected, const SampleLimits& lim);
-Verdict check(const core::CableSample& s, const SampleLimits& lim);
+/// Planar samples: the id, then core::check_state's finiteness, the time stamp, core::check_state's ranges. A refusal
+/// writes to `why` (when not null) the field as the IDL names it and its value ("VehicleState.v_mps.x = 3001: beyond
+/// +-1000").
+Verdict check(const core::VehicleSample& s, core::VehicleId expected, const SampleLimits& lim,
+              std::string* why = nullptr);
+Verdict check(const core::CableSample& s, const SampleLimits& lim, std::string* why = nullptr);
 Verdict check(const core::ToolTelemetry& s, const SampleLimits& lim);
 
 /// 3-D samples, by the planar rules (finite, time stamp, ranges; the cable's node count within the IDL's bound)
-/// and the attitude a unit quaternion within lim.unit_quaternion_tolerance. A refusal writes to `why` (when not
+/// and the attitude a unit quaternion within lim.unit_quaternion_tolerance (core::check_state). A refusal writes to `why` (when not
 /// null) the field as the IDL names it and its value ("VehicleState3.p_m.z = nan: not finite").
 Verdict check(const core::VehicleSample3& s, core::VehicleId expected, const SampleLimits& lim,
               std::string* why = nullptr);
