@@ -44,6 +44,15 @@ add_subdirectory(sim)
 add_subdirectory(sweep)
 add_subdirectory(tools)
 
+# What `deploy/bootstrap.sh run` builds: the programs a run starts and the live page they serve, no test, benchmark
+# or tool (a first result on a fresh machine without compiling the tests; `bootstrap.sh test` builds all).
+add_custom_target(tandem_run_programs)
+foreach(t tandem-sim tandem-base-uav tandem-tool-uav tandem-cable-sim tandem-ground-station tandem_live_page)
+  if(TARGET ${t})
+    add_dependencies(tandem_run_programs ${t})
+  endif()
+endforeach()
+
 # The core must stay free of middleware: fail the configure step if anything but Eigen reaches its link closure.
 include(cmake/TandemGuards.cmake)
 tandem_require_links_only(tandem_core "Eigen3::Eigen")

@@ -52,7 +52,13 @@ fi
 
 jobs=$(nproc)
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build build -j"$jobs"
+if [ "$what" = run ]; then
+  # Only what the run starts (target tandem_run_programs: tandem-sim, the four participants, the live page): the
+  # tests are compiled by `test`, in this same build folder.
+  cmake --build build -j"$jobs" --target tandem_run_programs
+else
+  cmake --build build -j"$jobs"
+fi
 
 if [ "$what" = test ]; then
   cd build

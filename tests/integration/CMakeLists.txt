@@ -30,6 +30,10 @@ add_test(NAME integration.launch_folder
 add_test(NAME integration.participants_3d
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_participants_3d.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/work/participants_3d)
+# deploy/bootstrap.sh run builds only the programs a run starts (its commands are stand-ins: nothing is built).
+add_test(NAME integration.bootstrap_run
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_bootstrap_run.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/work/bootstrap_run)
 set_tests_properties(integration.full_disk_sim integration.plot_paths integration.sim_folder integration.launch_folder
-  integration.participants_3d
+  integration.participants_3d integration.bootstrap_run
   PROPERTIES LABELS integration TIMEOUT 120 SKIP_RETURN_CODE 77)
