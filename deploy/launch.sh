@@ -3,6 +3,8 @@
 #   deploy/launch.sh SCENARIO [--mode lockstep|realtime] [--domain N] [--out DIR] [--controller sf|ehgo]
 #                    [--command-port N] [--commands FILE] [--lease-s S] [--peer-timeout-s S] [--join-timeout-s S] [--no-pin] [--overwrite]
 #                    [--live-port N (default 8765; 0 = off, the default for a dimension: 3 scenario)] [--live-bind ADDR] [--live-rate-hz R] [--live-token-file F]
+# The scenario and the options are checked once first (tandem-ground-station --check-config): a problem is printed
+# once, exit 2, and nothing is started or made. --controller goes to all four (a parameter of the run they agree on).
 # Starts tandem-cable-sim, tandem-base-uav, tandem-tool-uav and tandem-ground-station, waits for the
 # ground station, then stops the others (SIGTERM; SIGKILL after 10 s) and exits with the ground station's status.
 # A participant that fails (exits non-zero) while the ground station runs is reported at once with its name,
@@ -25,7 +27,7 @@ set -u
 trap '' PIPE
 say() { { echo "$@"; } 2>/dev/null; }
 
-usage() { sed -n '2,17p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,19p' "$0" | sed 's/^# \{0,1\}//'; }
 
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 repo=$(cd "$here/.." && pwd)
@@ -51,16 +53,28 @@ while [ $# -gt 0 ]; do
 done
 [ -n "$scenario" ] || { echo "launch.sh: no scenario given" >&2; usage >&2; exit 2; }
 [ -f "$scenario" ] || { echo "launch.sh: scenario '$scenario' not found" >&2; exit 2; }
-# The ground station records a 3-D run without the live server (it refuses --live-port then): off unless asked.
-if [ -z "$live_port" ]; then
-  live_port=8765
-  grep -Eq '^dimension:[[:space:]]*3([[:space:]#]|$)' "$scenario" && live_port=0
-fi
-gs_extra+=(--live-port "$live_port")
 case "$mode" in lockstep|realtime) ;; *) echo "launch.sh: --mode must be lockstep or realtime" >&2; exit 2 ;; esac
 for b in tandem-ground-station tandem-base-uav tandem-tool-uav tandem-cable-sim; do
   [ -x "$bin/$b" ] || { echo "launch.sh: $bin/$b not found (build first, or set TANDEM_BIN_DIR)" >&2; exit 2; }
 done
+# The controller is a parameter of the run, which all four agree on at the start (their run hash): each is given it.
+run_args=()
+[ -n "$controller" ] && run_args=(--controller "$controller")
+# The scenario and the options, checked once by the ground station's own parser before any folder is made or any
+# participant starts: a problem is printed once, and the scenario's dimension is the one the programs read.
+check=(--scenario "$scenario" --domain "$domain" --mode "$mode" "${common_extra[@]}" "${run_args[@]}" "${gs_extra[@]}")
+[ -z "$live_port" ] || check+=(--live-port "$live_port")
+checked=$("$bin/tandem-ground-station" "${check[@]}" --check-config 2>&1 </dev/null); st=$?
+dimension=$(sed -n 's/^dimension: //p' <<<"$checked")
+if [ "$st" -ne 0 ] || [ -z "$dimension" ]; then
+  why=$(grep -v '^[[:space:]]*$' <<<"$checked" | head -n 1)
+  [ -n "$why" ] || why="tandem-ground-station --check-config exited with status $st, naming no dimension"
+  echo "launch.sh: ${why#tandem-ground-station: }" >&2
+  exit 2
+fi
+# The ground station records a 3-D run without the live server (it refuses --live-port then): off unless asked.
+[ -n "$live_port" ] || { live_port=8765; [ "$dimension" = 3 ] && live_port=0; }
+gs_extra+=(--live-port "$live_port")
 # The run folder, settled before any participant starts or any log is opened: by default a new one, unique
 # even for launches in the same second; a given one is locked for the whole launch (on the folder itself; the
 # ground station locks DIR/.tandem.lock), so two launches cannot both write into it, and refused when it holds
@@ -86,9 +100,7 @@ for b in "${names[@]}"; do
   : 2>/dev/null >"$logs/$b.out" || { echo "launch.sh: cannot write '$logs/$b.out': $( (: >"$logs/$b.out") 2>&1 | sed 's/.*: //')" >&2; exit 2; }
 done
 
-common=(--scenario "$scenario" --domain "$domain" --mode "$mode" --log-dir "$logs" "${common_extra[@]}")
-tool_args=()
-[ -n "$controller" ] && tool_args=(--controller "$controller")
+common=(--scenario "$scenario" --domain "$domain" --mode "$mode" --log-dir "$logs" "${common_extra[@]}" "${run_args[@]}")
 
 node_cpus=() gs_cpus=()
 ncpu=$(nproc 2>/dev/null || echo 1)
@@ -171,7 +183,7 @@ start() {  # start NAME CMD...: in the background, console output in $logs/NAME.
 # Console output of each process also goes to its own file (the spdlog file log has the same lines).
 start tandem-cable-sim "${node_cpus[@]}" "$bin/tandem-cable-sim" "${common[@]}"
 start tandem-base-uav "${node_cpus[@]}" "$bin/tandem-base-uav" "${common[@]}"
-start tandem-tool-uav "${node_cpus[@]}" "$bin/tandem-tool-uav" "${common[@]}" "${tool_args[@]}"
+start tandem-tool-uav "${node_cpus[@]}" "$bin/tandem-tool-uav" "${common[@]}"
 
 stdin_flag=()
 [ -t 0 ] || stdin_flag=(--no-stdin)

@@ -30,11 +30,16 @@ constexpr const char* kUsage =
     "  --overwrite             write over the run a folder already holds\n"
     "  --domain N              DDS domain id (default 17)\n"
     "  --mode lockstep|realtime  must match the other participants' (default lockstep)\n"
+    "  --controller sf|ehgo    the run's tracking controller (default: the scenario's tool.controller); a run\n"
+    "                          parameter: the four participants must be given the same\n"
     "  --command-port N        line-based command port on 127.0.0.1:N (0 = off, the default)\n"
     "  --commands FILE         commands (one per line, as typed) published just before the start\n"
     "  --no-stdin              do not read commands from the terminal\n"
     "  --log-dir DIR           also log to DIR/tandem-ground-station.log\n"
     "  --dds-profile FILE      Fast DDS XML profile for the participant (else $TANDEM_DDS_PROFILE)\n"
+    "  --security-dir DIR      DDS-Security material of this role, DIR/ground_station/ and the shared files\n"
+    "                          (deploy/security/make_security.sh DIR; else $TANDEM_SECURITY_DIR; none: no\n"
+    "                          DDS-Security unless the profile sets it)\n"
     "  --lease-s S             the built-in QoS's lease: a peer silent for S seconds is lost (default 1;\n"
     "                          a profile sets its own)\n"
     "  --join-timeout-s S      give up when a participant is not ready after S seconds (default 30);\n"
@@ -49,6 +54,9 @@ constexpr const char* kUsage =
     "  --live-token-file FILE  commands from a client that is not on loopback need this token\n"
     "                          (ws://HOST:PORT/?token=TOKEN, or the page at http://HOST:PORT/?token=TOKEN)\n"
     "  --live-web-dir DIR      the live page's files (default: share/tandem/web beside bin/)\n"
+    "  --check-config          check the command line and the scenario only: print 'dimension: N' (the\n"
+    "                          scenario's) and exit 0, or the first problem and exit 2; joins no run, opens\n"
+    "                          no folder (deploy/launch.sh asks this before it starts anything)\n"
     "  --help                  this text\n"
     "\n"
     "commands (terminal / command port / commands file):\n"
@@ -141,10 +149,11 @@ int main(int argc, char** argv) {
   namespace gs = tandem::ground_station;
   int code = 0;
   // --overwrite is the ground station's own; the options every node shares are parsed by parse_node_options.
-  bool overwrite = false;
+  bool overwrite = false, check_only = false;
   std::vector<char*> args;
   for (int i = 0; i < argc; ++i) {
     if (i > 0 && std::string_view(argv[i]) == "--overwrite") overwrite = true;
+    else if (i > 0 && std::string_view(argv[i]) == "--check-config") check_only = true;
     else args.push_back(argv[i]);
   }
   gs::LiveOptions live_opts;
@@ -163,6 +172,11 @@ int main(int argc, char** argv) {
     std::cerr << "tandem-ground-station: " << e.what() << "\n";
     return 2;
   }
+  // --check-config: the first problem on one line, as the parser's own errors read ("tandem-ground-station: ...").
+  if (check_only) {
+    log->set_pattern("tandem-ground-station: %v");
+    log->set_level(spdlog::level::err);
+  }
   tandem::core::Scenario scenario;
   try {
     scenario = ta::load_scenario(&*opts, *log, ta::Dimensions::kPlanarAnd3d);
@@ -178,6 +192,10 @@ int main(int argc, char** argv) {
   if (std::string why = gs::check_live_options(&live_opts); !why.empty()) {
     log->error("{}", why);
     return 2;
+  }
+  if (check_only) {
+    std::printf("dimension: %d\n", scenario.dimension);
+    return 0;
   }
   td::NodeSync sync;
   ta::SignalWatcher signals([&](int) {

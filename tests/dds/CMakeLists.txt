@@ -147,6 +147,9 @@ set_tests_properties(dds.command_limits PROPERTIES LABELS dds TIMEOUT 150 RESOUR
 #   launch_shm_kill     a participant SIGKILLed: launch.sh removes its run's /dev/shm files, nobody else's
 #   launch_pipe         launch.sh | head -1: the run completes, status 0, /dev/shm clean
 #   launch_startup_fail a participant exiting at start-up: reported at once with its status and last line
+# Launcher checks without DDS traffic (domains 173-179): the configuration checked once before anything starts.
+tandem_dds_script_tests(120
+  launch_config 173)
 tandem_dds_script_tests(180 SKIP_RETURN_CODE 77
   second_gs 90
   launch_twice 91

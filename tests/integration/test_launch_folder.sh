@@ -11,12 +11,17 @@ launch="$SRC/deploy/launch.sh"
 scenario="$SRC/deploy/scenarios/paper.yaml"
 
 # Stand-ins: each notes its start in started.txt. The ground station writes tool.csv into its --out, and, when
-# GS_HOLD names a file, waits (bounded) for that file before it exits: a launch in progress.
+# GS_HOLD names a file, waits (bounded) for that file before it exits: a launch in progress. Asked to check the
+# configuration first (--check-config), it names the dimension of the scenario (tests/dds/test_launch_config.sh
+# checks launch.sh with the real check).
 for n in tandem-base-uav tandem-tool-uav tandem-cable-sim; do
   printf '#!/usr/bin/env bash\necho "%s $*" >>"%s/started.txt"\n' "$n" "$WORK" >"$WORK/bin/$n"
 done
 cat >"$WORK/bin/tandem-ground-station" <<GS
 #!/usr/bin/env bash
+case " \$* " in *" --check-config "*)
+  case " \$* " in *paper3d.yaml*) echo "dimension: 3" ;; *) echo "dimension: 2" ;; esac; exit 0 ;;
+esac
 echo "tandem-ground-station \$*" >>"$WORK/started.txt"
 out=""; while [ \$# -gt 0 ]; do [ "\$1" = --out ] && out=\$2; shift; done
 echo "step" >"\$out/tool.csv"

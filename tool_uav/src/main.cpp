@@ -13,7 +13,6 @@ int main(int argc, char** argv) {
                "The scenario's waypoints are loaded from the scenario itself.\n"
                "A 3-D scenario (dimension: 3) runs in lockstep on the 3-D topics (VehicleState3, CableState3,\n"
                "ToolTelemetry3), without TrajectoryCommands.\n",
-      .own_options = "  --controller sf|ehgo    tracking controller (default: the scenario's tool.controller)\n",
       .stale_after = "a stream older than S s has stopped; without CableState the plant\n"
                      "                          holds the catenary force the controller cancels (0.05)\n"};
   return ta::stepping_main(argc, argv, tandem::dds::Role::kTool, usage,

@@ -56,7 +56,7 @@ std::optional<NodeOptions> parse_node_options(int argc, char** argv, dds::Role r
     }
     const bool known = a == "--scenario" || a == "--domain" || a == "--mode" || a == "--log-dir" ||
                        a == "--dds-profile" || a == "--security-dir" || a == "--lease-s" || a == "--peer-timeout-s" || a == "--join-timeout-s" ||
-                       a == "--resend-interval-s" || a == "--stale-after-s" || (a == "--rt-priority" && !gs) || (a == "--controller" && role == dds::Role::kTool) ||
+                       a == "--resend-interval-s" || a == "--stale-after-s" || (a == "--rt-priority" && !gs) || a == "--controller" ||
                        (gs && (a == "--out" || a == "--command-port" || a == "--commands"));
     if (!known) return fail("unknown option '" + a + "'");
     if (!value(&v)) return fail(a + " needs a value");
@@ -110,10 +110,16 @@ std::string stepping_usage(dds::Role role, const SteppingUsage& u) {
          "  --domain N              DDS domain id (default 17)\n"
          "  --mode lockstep|realtime  lockstep (default): step k+1 waits for the cable's forces of step k;\n"
          "                          realtime: paced at the control period, latest samples used\n" +
+         "  --controller sf|ehgo    the run's tracking controller (default: the scenario's tool.controller); a\n"
+         "                          run parameter: the four participants must be given the same\n" +
          u.own_options +
          "  --log-dir DIR           also log to DIR/" + name + ".log\n" +
          "  --dds-profile FILE      Fast DDS XML profile for the participant (else $TANDEM_DDS_PROFILE, else\n"
          "                          shared memory only with a 1 s lease)\n"
+         "  --security-dir DIR      DDS-Security material of this role, DIR/" + std::string(dds::security_role(role)) +
+         "/ and the shared files\n"
+         "                          (deploy/security/make_security.sh DIR; else $TANDEM_SECURITY_DIR; none: no\n"
+         "                          DDS-Security unless the profile sets it)\n"
          "  --lease-s S             the built-in QoS's lease: a peer silent for S seconds is lost (default 1;\n"
          "                          a profile sets its own)\n"
          "  --peer-timeout-s S      lockstep: a peer silent for S seconds stops the run with an error (default 2)\n"
