@@ -128,7 +128,10 @@ std::string line_figure(const Table& t, const GridAxis& x, const std::vector<std
     g << "\n";
     if (!any) g << "unset label 1\nset yrange [*:*]\n";
   }
-  g << "unset logscale y\nset title 'failed runs: time of divergence [s] (refused, error: at 0)'\nset yrange [0:*]\nplot ";
+  // No run failed: an empty panel that says so (gnuplot cannot autoscale a plot without a point).
+  const bool none_failed = std::all_of(failed.begin(), failed.end(), [](const auto& f) { return f.empty(); });
+  g << "unset logscale y\nset title 'failed runs: time of divergence [s] (refused, error: at 0)'\n"
+    << (none_failed ? "set yrange [0:1]\nset label 1 'no failed run' at graph 0.5,0.5 center\n" : "set yrange [0:*]\n") << "plot ";
   for (std::size_t s = 0; s < series.size(); ++s)
     g << (s ? ", " : "") << "$failed" << s << " using 1:2 with points pt 2 ps 1.2 lc " << (s + 1) << " title " << q(series[s]);
   g << "\nunset multiplot\n";

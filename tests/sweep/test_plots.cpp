@@ -87,7 +87,8 @@ TEST(Plots, AWindowWithoutAStepInAnyRunIsAnEmptyPanelThatSaysSo) {
   EXPECT_NE(g.find("set title 'RMS error 5-10 s [m]'\nset ylabel ''\nunset logscale y\nset yrange [0:1]\nset label 1 'no step "
                    "in the window' at graph 0.5,0.5 center\nplot "),
             std::string::npos) << g;
-  EXPECT_EQ(count(g, "set label 1 "), 1u);  // the other panels have values
+  EXPECT_EQ(count(g, "set label 1 'no step in the window'"), 1u);
+  EXPECT_EQ(count(g, "set label 1 'no value'"), 0u);  // the other panels have values
   EXPECT_NE(g.find("unset label 1\nset yrange [*:*]\n"), std::string::npos);
 }
 
@@ -157,5 +158,28 @@ TEST(Plots, GnuplotDrawsEachFigure) {
         ADD_FAILURE() << f.png << ": " << why << "\n" << f.script;
       }
     }
+  }
+}
+
+// A sweep of one axis in which no run failed: the panel of the failed runs has no point, which gnuplot cannot
+// autoscale ("all points y value undefined"); it is an empty panel that says so.
+TEST(Plots, OneAxisWithoutAFailedRunIsDrawn) {
+  SweepDir d;
+  const nlohmann::json sweep = {{"name", "mass"}, {"grid", {axis("tool.mass_kg", {"1.4", "1.6"}), axis("tool.controller", {"sf"})}}};
+  ResultsTable t{results_header({"tool.mass_kg", "tool.controller"}, "rms_error_5_10_m"), {}};
+  t.rows[0] = results_row(0, {"1.4", "sf"}, ok(0.18));
+  t.rows[1] = results_row(1, {"1.6", "sf"}, ok(0.2));
+  const auto f = figure_scripts(sweep, t, 0.001, [&](const std::string& png) {
+    std::string q;
+    io::gnuplot_quoted(d.path() / png, &q, nullptr);
+    return q;
+  }, nullptr);
+  ASSERT_EQ(f.size(), 1u);
+  EXPECT_NE(f[0].script.find("set label 1 'no failed run' at graph 0.5,0.5 center\n"), std::string::npos) << f[0].script;
+  sweep_test::write_file(d.path() / "f.gp", f[0].script);
+  std::string why;
+  if (!io::run_gnuplot(d.path() / "f.gp", d.path() / f[0].png, &why)) {
+    if (why.find("cannot start gnuplot") != std::string::npos) GTEST_SKIP() << why;
+    ADD_FAILURE() << why << "\n" << f[0].script;
   }
 }
