@@ -3,7 +3,9 @@
 #include "commands.hpp"
 
 #include <array>
+#include <cctype>
 #include <cstdio>
+#include <string_view>
 #include <deque>
 #include <iostream>
 #include <mutex>
@@ -20,13 +22,34 @@ using asio::ip::tcp;
 
 namespace {
 
+/// An HTTP request line, "METHOD SP target SP HTTP/x[.y]": what a web page's fetch() or WebSocket sends first.
+bool is_http_request_line(std::string_view line) {
+  const auto sp1 = line.find(' ');
+  const auto sp2 = sp1 == std::string_view::npos ? sp1 : line.find(' ', sp1 + 1);
+  if (sp1 == 0 || sp2 == std::string_view::npos || sp2 == sp1 + 1) return false;
+  for (char c : line.substr(0, sp1))  // a method is a token (RFC 9110)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && std::string_view("!#$%&'*+-.^_`|~").find(c) == std::string_view::npos)
+      return false;
+  const std::string_view version = line.substr(sp2 + 1);
+  return version.size() >= 6 && version.substr(0, 5) == "HTTP/" && std::isdigit(static_cast<unsigned char>(version[5]));
+}
+
+/// A line for the log: bounded, control bytes as '?'.
+std::string shown(std::string_view line) {
+  std::string out(line.substr(0, 80));
+  for (char& c : out)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
+  return "'" + out + (line.size() > 80 ? "...'" : "'");
+}
+
 /// One client connection: reads lines (bounded: an over-long line is refused and skipped, never buffered
 /// whole), writes replies in order (replies may come from any thread).
 class Connection : public std::enable_shared_from_this<Connection> {
  public:
-  Connection(tcp::socket s, Submit& submit)
+  Connection(tcp::socket s, Submit& submit, Refused& refused)
       : socket_(std::move(s)),
         submit_(submit),
+        refused_(refused),
         lines_([this](const std::string& line) { on_line(line); },
                [this](const std::string& error) { send("error: " + error); }) {}
   void start() {
@@ -44,6 +67,13 @@ class Connection : public std::enable_shared_from_this<Connection> {
 
  private:
   void on_line(const std::string& line) {
+    if (closed_) return;  // the rest of a refused connection's chunk
+    const bool first = first_line_;
+    first_line_ = false;
+    if (first && is_http_request_line(line)) {
+      refuse("an HTTP request " + shown(line) + " (a web page's fetch or WebSocket?)");
+      return;
+    }
     std::weak_ptr<Connection> weak = shared_from_this();
     submit_(line, [weak](const std::string& reply) {
       if (auto c = weak.lock()) c->send(reply);
@@ -52,10 +82,31 @@ class Connection : public std::enable_shared_from_this<Connection> {
   void read() {
     auto self = shared_from_this();
     socket_.async_read_some(asio::buffer(chunk_), [self](const boost::system::error_code& ec, std::size_t n) {
-      if (ec) return;  // closed
+      if (ec || self->closed_) return;  // closed
+      // Text starts with a printable byte or white space; a TLS ClientHello (0x16) or any other binary
+      // protocol does not, and none of it is read as lines.
+      const auto b0 = static_cast<unsigned char>(self->chunk_[0]);
+      if (self->first_line_ && self->lines_.buffered() == 0 && n > 0 && b0 < 0x20 && b0 != '\t' && b0 != '\r' &&
+          b0 != '\n') {
+        char hex[8];
+        std::snprintf(hex, sizeof hex, "0x%02x", b0);
+        self->refuse(std::string("bytes that are not text (the first is ") + hex + ": TLS or another binary protocol)");
+        return;
+      }
       self->lines_.feed(self->chunk_.data(), n);
-      self->read();
+      if (!self->closed_) self->read();
     });
+  }
+  /// Closes the connection before anything in it runs; the station's log says why.
+  void refuse(const std::string& what) {
+    closed_ = true;
+    boost::system::error_code ec;
+    const auto remote = socket_.remote_endpoint(ec);
+    const std::string peer = ec ? "unknown peer" : remote.address().to_string() + ":" + std::to_string(remote.port());
+    if (refused_)
+      refused_("command port: connection from " + peer + " closed, nothing in it run: it opened with " + what);
+    socket_.shutdown(tcp::socket::shutdown_both, ec);
+    socket_.close(ec);
   }
   void write() {
     auto self = shared_from_this();
@@ -68,6 +119,9 @@ class Connection : public std::enable_shared_from_this<Connection> {
 
   tcp::socket socket_;
   Submit& submit_;
+  Refused& refused_;
+  bool first_line_{true};
+  bool closed_{false};
   std::array<char, 4096> chunk_{};
   LineReader lines_;
   std::deque<std::string> out_;
@@ -75,8 +129,9 @@ class Connection : public std::enable_shared_from_this<Connection> {
 
 }  // namespace
 
-CommandPort::CommandPort(int port, Submit submit)
+CommandPort::CommandPort(int port, Submit submit, Refused refused)
     : submit_(std::move(submit)),
+      refused_(std::move(refused)),
       acceptor_(io_, tcp::endpoint(asio::ip::make_address("127.0.0.1"), static_cast<unsigned short>(port))) {
   port_ = acceptor_.local_endpoint().port();
   accept();
@@ -90,7 +145,7 @@ CommandPort::~CommandPort() {
 
 void CommandPort::accept() {
   acceptor_.async_accept([this](const boost::system::error_code& ec, tcp::socket s) {
-    if (!ec) std::make_shared<Connection>(std::move(s), submit_)->start();
+    if (!ec) std::make_shared<Connection>(std::move(s), submit_, refused_)->start();
     accept();
   });
 }

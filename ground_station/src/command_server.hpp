@@ -17,10 +17,15 @@ namespace tandem::ground_station {
 
 using Submit = std::function<void(const std::string& line, const std::function<void(const std::string&)>& reply)>;
 
+/// Why the command port closed a connection without running anything in it (for the station's log).
+using Refused = std::function<void(const std::string& why)>;
+
 class CommandPort {
  public:
-  /// Listens on 127.0.0.1:port. Throws boost::system::system_error if the port cannot be bound.
-  CommandPort(int port, Submit submit);
+  /// Listens on 127.0.0.1:port. Throws boost::system::system_error if the port cannot be bound. A connection
+  /// that opens with an HTTP request line (a web page's fetch() or WebSocket) or with bytes that are not text
+  /// (a TLS ClientHello) is closed before any of its lines runs, and `refused` is told why (any thread).
+  CommandPort(int port, Submit submit, Refused refused = {});
   ~CommandPort();
   CommandPort(const CommandPort&) = delete;
   CommandPort& operator=(const CommandPort&) = delete;
@@ -29,6 +34,7 @@ class CommandPort {
  private:
   void accept();
   Submit submit_;
+  Refused refused_;
   boost::asio::io_context io_;
   boost::asio::ip::tcp::acceptor acceptor_;
   int port_{0};

@@ -212,7 +212,8 @@ int main(int argc, char** argv) {
     std::unique_ptr<gs::CommandPort> port;
     if (opts->command_port > 0) {
       try {
-        port = std::make_unique<gs::CommandPort>(opts->command_port, submit);
+        port = std::make_unique<gs::CommandPort>(opts->command_port, submit,
+                                                 [&log](const std::string& why) { log->warn("{}", why); });
       } catch (const std::exception& e) {
         log->error("command port 127.0.0.1:{}: {}", opts->command_port, e.what());
         return 2;

@@ -102,7 +102,7 @@ target_link_libraries(tandem_stepping_shell_tests PRIVATE tandem_dds tandem_sim 
 target_compile_definitions(tandem_stepping_shell_tests PRIVATE TANDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(tandem_stepping_shell_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS shell)
 
-add_executable(tandem_command_input_tests test_command_input.cpp ${PROJECT_SOURCE_DIR}/ground_station/src/commands.cpp
+add_executable(tandem_command_input_tests test_command_input.cpp test_command_port_http.cpp ${PROJECT_SOURCE_DIR}/ground_station/src/commands.cpp
                ${PROJECT_SOURCE_DIR}/ground_station/src/command_server.cpp)
 target_include_directories(tandem_command_input_tests PRIVATE ${PROJECT_SOURCE_DIR}/ground_station/src)
 target_link_libraries(tandem_command_input_tests PRIVATE tandem_core Boost::headers GTest::gtest_main)
