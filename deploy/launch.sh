@@ -2,7 +2,7 @@
 # Runs a scenario across the four Tandem participants on this host (shared memory transport):
 #   deploy/launch.sh SCENARIO [--mode lockstep|realtime] [--domain N] [--out DIR] [--controller sf|ehgo]
 #                    [--command-port N] [--commands FILE] [--lease-s S] [--peer-timeout-s S] [--join-timeout-s S] [--no-pin] [--overwrite]
-#                    [--live-port N (default 8765; 0 = off, the default for a dimension: 3 scenario)] [--live-bind ADDR] [--live-rate-hz R] [--live-token-file F]
+#                    [--live-port N (default 8765; 0 = off, the default for a dimension: 3 scenario)] [--live-bind ADDR] [--live-rate-hz R] [--live-token-file F] [--live-allow-origin O]
 # The scenario and the options are checked once first (tandem-ground-station --check-config): a problem is printed
 # once, exit 2, and nothing is started or made. --controller goes to all four (a parameter of the run they agree on).
 # Starts tandem-cable-sim, tandem-base-uav, tandem-tool-uav and tandem-ground-station, waits for the
@@ -43,7 +43,7 @@ while [ $# -gt 0 ]; do
     --controller) controller=${2:?--controller needs a value}; shift 2 ;;
     --command-port|--commands) gs_extra+=("$1" "${2:?$1 needs a value}"); shift 2 ;;
     --live-port) live_port=${2:?--live-port needs a value}; shift 2 ;;
-    --live-bind|--live-rate-hz|--live-token-file) gs_extra+=("$1" "${2:?$1 needs a value}"); shift 2 ;;
+    --live-bind|--live-rate-hz|--live-token-file|--live-allow-origin) gs_extra+=("$1" "${2:?$1 needs a value}"); shift 2 ;;
     --lease-s|--peer-timeout-s|--join-timeout-s) common_extra+=("$1" "${2:?$1 needs a value}"); shift 2 ;;
     --no-pin) pin=0; shift ;;
     --overwrite) overwrite=1; gs_extra+=(--overwrite); shift ;;

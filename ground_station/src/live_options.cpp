@@ -7,6 +7,9 @@
 
 #include <boost/asio/ip/address.hpp>
 
+#include "tandem/live/live_server.hpp"
+#include "tandem/live/protocol.hpp"
+
 namespace tandem::ground_station {
 
 namespace {
@@ -19,7 +22,7 @@ std::string take_live_options(std::vector<char*>& args, LiveOptions* out) {
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string a = args[i] ? args[i] : "";
     const bool ours = a == "--live-port" || a == "--live-bind" || a == "--live-rate-hz" || a == "--live-token-file" ||
-                      a == "--live-web-dir";
+                      a == "--live-web-dir" || a == "--live-allow-origin";
     if (i == 0 || !ours) {
       rest.push_back(args[i]);
       continue;
@@ -33,13 +36,17 @@ std::string take_live_options(std::vector<char*>& args, LiveOptions* out) {
       out->port = static_cast<int>(p);
     } else if (a == "--live-rate-hz") {
       const double r = std::strtod(v.c_str(), &end);
-      if (v.empty() || *end != '\0' || !std::isfinite(r) || r <= 0 || r > 1000)
-        return "--live-rate-hz = '" + v + "': must be a number in (0, 1000]";
+      if (v.empty() || *end != '\0' || !std::isfinite(r) || r < live::kMinRateHz || r > live::kMaxRateHz)
+        return "--live-rate-hz = '" + v + "': must be a number in [1, 1000] (messages a second on each channel)";
       out->rate_hz = r;
     } else if (a == "--live-bind") {
       out->bind = v;
     } else if (a == "--live-token-file") {
       out->token_file = v;
+    } else if (a == "--live-allow-origin") {
+      if (std::string why = live::check_allowed_origin(v); !why.empty())
+        return "--live-allow-origin = '" + v + "': " + why;
+      out->allowed_origins.push_back(v);
     } else {
       out->web_dir = v;
     }

@@ -11,9 +11,10 @@ namespace tandem::ground_station {
 struct LiveOptions {
   int port{0};                  ///< --live-port: 0 = no live server
   std::string bind{"127.0.0.1"};  ///< --live-bind
-  double rate_hz{50.0};         ///< --live-rate-hz: at most this many messages a second per channel
+  double rate_hz{50.0};         ///< --live-rate-hz: at most this many messages a second per channel, 1..1000
   std::string token_file;       ///< --live-token-file
   std::string web_dir;          ///< --live-web-dir ("" = the build's or install's share/tandem/web)
+  std::vector<std::string> allowed_origins;  ///< --live-allow-origin ORIGIN (repeatable): pages that may watch
   std::string token;            ///< read from token_file by check_live_options
 };
 

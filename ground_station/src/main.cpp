@@ -50,9 +50,12 @@ constexpr const char* kUsage =
     "                          (0 = off, the default; deploy/launch.sh: 8765). A port already taken is\n"
     "                          reported and the run goes on without it\n"
     "  --live-bind ADDR        its address (default 127.0.0.1); an address that is not loopback needs a token\n"
-    "  --live-rate-hz R        at most R messages a second on each channel (default 50)\n"
-    "  --live-token-file FILE  commands from a client that is not on loopback need this token\n"
-    "                          (ws://HOST:PORT/?token=TOKEN, or the page at http://HOST:PORT/?token=TOKEN)\n"
+    "  --live-rate-hz R        at most R messages a second on each channel, 1..1000 (default 50)\n"
+    "  --live-token-file FILE  commands from every client, loopback too, need this token (without one: from\n"
+    "                          loopback only) (ws://HOST:PORT/?token=TOKEN, or the page at\n"
+    "                          http://HOST:PORT/?token=TOKEN)\n"
+    "  --live-allow-origin O   a web page of origin O (e.g. https://app.foxglove.dev) may connect and watch;\n"
+    "                          repeatable. Others than the server's own page are refused (403)\n"
     "  --live-web-dir DIR      the live page's files (default: share/tandem/web beside bin/)\n"
     "  --check-config          check the command line and the scenario only: print 'dimension: N' (the\n"
     "                          scenario's) and exit 0, or the first problem and exit 2; joins no run, opens\n"
@@ -105,6 +108,7 @@ std::unique_ptr<tandem::live::LiveServer> start_live_server(const tandem::ground
   lo.rate_hz = o.rate_hz;
   lo.control_period_s = scenario.control_period_s;
   lo.token = o.token;
+  lo.allowed_origins = o.allowed_origins;
   lo.desired_path = tandem::io::live::planned_path(scenario);
   lo.web_dir = o.web_dir.empty() ? tandem::ground_station::default_web_dir() : std::filesystem::path(o.web_dir);
   lo.metadata = {{"scenario", scenario.name},

@@ -113,15 +113,62 @@ TEST(LiveProtocol, QuerySubprotocolAndAdmission) {
   EXPECT_TRUE(tl::same_secret("0123456789abcdef", "0123456789abcdef"));
   EXPECT_FALSE(tl::same_secret("0123456789abcdef", "0123456789abcdeg"));
   EXPECT_FALSE(tl::same_secret("0123456789abcdef", "0123456789abcde"));
-  // Loopback commands without a token; elsewhere only with the right one; a wrong token is refused outright.
-  EXPECT_TRUE(tl::admit(true, "", "").command);
-  EXPECT_TRUE(tl::admit(false, "", "").connect);
-  EXPECT_FALSE(tl::admit(false, "", "").command);
-  EXPECT_FALSE(tl::admit(false, "secret-token-123", "").command);
-  EXPECT_TRUE(tl::admit(false, "secret-token-123", "secret-token-123").command);
-  EXPECT_FALSE(tl::admit(false, "secret-token-123", "secret-token-124").connect);
-  EXPECT_FALSE(tl::admit(true, "secret-token-123", "wrong").connect);
-  EXPECT_FALSE(tl::admit(true, "", "a-token-for-a-server-without-one").connect);
+  // A wrong token is refused outright; the right one commands. With a token no one else commands, loopback or not;
+  // without one, loopback clients whose Origin is absent or the server's own do.
+  using O = tl::Origin;
+  EXPECT_TRUE(tl::admit(true, O::kNone, "", "").command);
+  EXPECT_TRUE(tl::admit(true, O::kOwn, "", "").command);
+  EXPECT_TRUE(tl::admit(false, O::kNone, "", "").connect);
+  EXPECT_FALSE(tl::admit(false, O::kNone, "", "").command);
+  EXPECT_EQ(tl::admit(false, O::kNone, "", "").watch_only.rfind("watch only: ", 0), 0u);
+  const tl::Admission allowed = tl::admit(true, O::kAllowed, "", "");
+  EXPECT_TRUE(allowed.connect);
+  EXPECT_FALSE(allowed.command);
+  EXPECT_NE(allowed.watch_only.find("--live-allow-origin"), std::string::npos) << allowed.watch_only;
+  EXPECT_FALSE(tl::admit(true, O::kForeign, "", "").connect);
+  for (bool loopback : {true, false}) {
+    const tl::Admission a = tl::admit(loopback, O::kNone, "secret-token-123", "");
+    EXPECT_TRUE(a.connect);
+    EXPECT_FALSE(a.command) << loopback;
+    EXPECT_NE(a.watch_only.find("?token="), std::string::npos) << a.watch_only;
+  }
+  EXPECT_TRUE(tl::admit(false, O::kNone, "secret-token-123", "secret-token-123").command);
+  EXPECT_TRUE(tl::admit(true, O::kAllowed, "secret-token-123", "secret-token-123").command);
+  EXPECT_FALSE(tl::admit(false, O::kNone, "secret-token-123", "secret-token-124").connect);
+  EXPECT_FALSE(tl::admit(true, O::kNone, "secret-token-123", "wrong").connect);
+  EXPECT_FALSE(tl::admit(true, O::kNone, "", "a-token-for-a-server-without-one").connect);
+}
+
+TEST(LiveProtocol, HostAndOriginNameThisServerOrNot) {
+  EXPECT_TRUE(tl::host_names_this_server("127.0.0.1:8765", "127.0.0.1"));
+  EXPECT_TRUE(tl::host_names_this_server("localhost:8765", "127.0.0.1"));
+  EXPECT_TRUE(tl::host_names_this_server("LOCALHOST", "127.0.0.1"));
+  EXPECT_TRUE(tl::host_names_this_server("[::1]:8765", "127.0.0.1"));
+  EXPECT_TRUE(tl::host_names_this_server("127.0.0.1:9000", "127.0.0.1"));   // a tunnel's own port
+  EXPECT_TRUE(tl::host_names_this_server("192.168.1.5:8765", "192.168.1.5"));  // the bind address
+  EXPECT_TRUE(tl::host_names_this_server("192.168.1.5:8765", "::ffff:192.168.1.5"));
+  EXPECT_FALSE(tl::host_names_this_server("192.168.1.6:8765", "192.168.1.5"));
+  EXPECT_FALSE(tl::host_names_this_server("evil.example:8765", "127.0.0.1"));  // DNS rebinding
+  EXPECT_FALSE(tl::host_names_this_server("localhost.evil.example", "127.0.0.1"));
+  EXPECT_FALSE(tl::host_names_this_server("", "127.0.0.1"));
+  EXPECT_FALSE(tl::host_names_this_server("[::1", "127.0.0.1"));
+  EXPECT_FALSE(tl::host_names_this_server("[::1]x", "127.0.0.1"));
+  const std::vector<std::string> allowed{"https://app.foxglove.dev"};
+  using O = tl::Origin;
+  EXPECT_EQ(tl::classify_origin(false, "", "127.0.0.1:8765", allowed), O::kNone);
+  EXPECT_EQ(tl::classify_origin(true, "http://127.0.0.1:8765", "127.0.0.1:8765", allowed), O::kOwn);
+  EXPECT_EQ(tl::classify_origin(true, "HTTP://LocalHost:8765", "localhost:8765", allowed), O::kOwn);
+  EXPECT_EQ(tl::classify_origin(true, "https://app.foxglove.dev", "127.0.0.1:8765", allowed), O::kAllowed);
+  EXPECT_EQ(tl::classify_origin(true, "http://localhost:8765", "127.0.0.1:8765", allowed), O::kForeign);
+  EXPECT_EQ(tl::classify_origin(true, "http://127.0.0.1:3000", "127.0.0.1:8765", allowed), O::kForeign);
+  EXPECT_EQ(tl::classify_origin(true, "null", "127.0.0.1:8765", allowed), O::kForeign);
+  EXPECT_EQ(tl::classify_origin(true, "", "127.0.0.1:8765", allowed), O::kForeign);
+  EXPECT_EQ(tl::check_allowed_origin("https://app.foxglove.dev"), "");
+  EXPECT_EQ(tl::check_allowed_origin("http://10.0.0.2:3000"), "");
+  EXPECT_NE(tl::check_allowed_origin("https://app.foxglove.dev/"), "");
+  EXPECT_NE(tl::check_allowed_origin("app.foxglove.dev"), "");
+  EXPECT_NE(tl::check_allowed_origin("ftp://x"), "");
+  EXPECT_NE(tl::check_allowed_origin("https://"), "");
 }
 
 TEST(LiveRate, OfferStrideKeepsOffersAtMostTheRateApartInSimulationTime) {

@@ -66,15 +66,17 @@ io::PartialRecord record(std::int64_t k, double dt, int nodes) {
 struct Client {
   asio::io_context io;
   websocket::stream<tcp::socket> ws{io};
-  explicit Client(int port, const std::string& target = "/", int rcvbuf = 0) {
+  explicit Client(int port, const std::string& target = "/", int rcvbuf = 0, const std::string& origin = "") {
     tcp::resolver r(io);
     if (rcvbuf > 0) {
       ws.next_layer().open(tcp::v4());
       ws.next_layer().set_option(asio::socket_base::receive_buffer_size(rcvbuf));
     }
     asio::connect(ws.next_layer(), r.resolve("127.0.0.1", std::to_string(port)));
-    ws.set_option(websocket::stream_base::decorator(
-        [](websocket::request_type& req) { req.set(http::field::sec_websocket_protocol, "foxglove.websocket.v1"); }));
+    ws.set_option(websocket::stream_base::decorator([origin](websocket::request_type& req) {
+      req.set(http::field::sec_websocket_protocol, "foxglove.websocket.v1");
+      if (!origin.empty()) req.set(http::field::origin, origin);
+    }));
     ws.read_message_max(16 * 1024 * 1024);
     ws.handshake("127.0.0.1:" + std::to_string(port), target);
   }
@@ -485,3 +487,188 @@ TEST(LiveServer, AStuckClientLosesFramesWhileAReadingOneGetsAllOfItsOwn) {
 }
 
 }  // namespace
+
+// ---- Who may watch and who may command (docs/ARCHITECTURE.md, "Live server", "Security") ----
+
+namespace {
+
+struct Answer {
+  int status{0};  // 0: the connection closed without an answer
+  std::string body;
+};
+
+/// One request written by hand (any Host, any Origin, an upgrade or not); its answer, read for at most 10 s.
+Answer raw_request(int port, const std::string& target, const std::string& host, const std::string& origin,
+                   bool upgrade, const std::string& token_header = "") {
+  asio::io_context io;
+  beast::tcp_stream s(io);
+  tcp::resolver r(io);
+  s.connect(r.resolve("127.0.0.1", std::to_string(port)));
+  http::request<http::empty_body> req{http::verb::get, target, 11};
+  if (!host.empty()) req.set(http::field::host, host);
+  if (!origin.empty()) req.set(http::field::origin, origin);
+  if (!token_header.empty()) req.set(http::field::authorization, "Bearer " + token_header);
+  if (upgrade) {
+    req.set(http::field::connection, "Upgrade");
+    req.set(http::field::upgrade, "websocket");
+    req.set(http::field::sec_websocket_version, "13");
+    req.set(http::field::sec_websocket_key, "dGhlIHNhbXBsZSBub25jZQ==");
+    req.set(http::field::sec_websocket_protocol, "foxglove.websocket.v1");
+  }
+  s.expires_after(std::chrono::seconds(10));
+  http::write(s, req);
+  beast::flat_buffer b;
+  http::response_parser<http::string_body> res;
+  beast::error_code ec;
+  http::read_header(s, b, res, ec);
+  if (ec) return {};
+  Answer a{static_cast<int>(res.get().result_int()), ""};
+  if (a.status != 101 && !res.is_done()) {
+    http::read(s, b, res, ec);
+    a.body = res.get().body();
+  }
+  return a;
+}
+
+/// A client whose handshake carries an Origin (as a browser's page does).
+struct PageClient : Client {
+  PageClient(int port, const std::string& origin, const std::string& target = "/") : Client(port, target, 0, origin) {}
+};
+
+}  // namespace
+
+TEST(LiveServer, AForeignHostIsRefusedWith403ForThePageAndTheWebSocket) {
+  Commands cmds;
+  tl::LiveServer server(options(), cmds.submit(), quiet_log());
+  const int port = server.port();
+  const std::string p = ":" + std::to_string(port);
+  // DNS rebinding: a name of the attacker's that now resolves to 127.0.0.1.
+  Answer a = raw_request(port, "/", "evil.example" + p, "", true);
+  EXPECT_EQ(a.status, 403);
+  EXPECT_NE(a.body.find("Host 'evil.example" + p + "'"), std::string::npos) << a.body;
+  EXPECT_EQ(raw_request(port, "/", "evil.example" + p, "", false).status, 403);  // GET / too
+  EXPECT_EQ(raw_request(port, "/app.js", "evil.example", "", false).status, 403);
+  EXPECT_EQ(raw_request(port, "/", "", "", true).status, 403);  // no Host at all
+  // This server's own names.
+  for (const std::string& host : {"127.0.0.1" + p, "localhost" + p, "LocalHost" + p, "[::1]" + p})
+    EXPECT_EQ(raw_request(port, "/", host, "", true).status, 101) << host;
+  EXPECT_EQ(server.stats()["http_host_refused"], 4);
+  {
+    std::lock_guard<std::mutex> lk(cmds.mu);
+    EXPECT_TRUE(cmds.lines.empty());
+  }
+}
+
+TEST(LiveServer, AForeignOriginIsRefusedWith403AndTheServersOwnIsTaken) {
+  Commands cmds;
+  tl::LiveServer server(options(), cmds.submit(), quiet_log());
+  const int port = server.port();
+  const std::string host = "127.0.0.1:" + std::to_string(port);
+  Answer a = raw_request(port, "/", host, "http://evil.example", true);
+  EXPECT_EQ(a.status, 403);
+  EXPECT_NE(a.body.find("Origin 'http://evil.example'"), std::string::npos) << a.body;
+  EXPECT_EQ(raw_request(port, "/", host, "http://evil.example", false).status, 403);
+  EXPECT_EQ(raw_request(port, "/", host, "null", true).status, 403);  // a sandboxed frame, a file:// page
+  // Another page on this machine (another port) is not this server's.
+  EXPECT_EQ(raw_request(port, "/", host, "http://127.0.0.1:1", true).status, 403);
+  EXPECT_EQ(raw_request(port, "/", host, "http://" + host, true).status, 101);  // the page this server served
+  EXPECT_EQ(raw_request(port, "/", host, "", true).status, 101);                // a native client (no Origin)
+  EXPECT_EQ(server.stats()["http_origin_refused"], 4);
+}
+
+TEST(LiveServer, AForeignPageCannotCommandEvenWhenItsHandshakeGetsThrough) {
+  // The four lines a page's console could run: its commands must never reach the station.
+  Commands cmds;
+  tl::LiveServer server(options(), cmds.submit(), quiet_log());
+  Answer a = raw_request(server.port(), "/", "127.0.0.1:" + std::to_string(server.port()), "http://evil.example", true);
+  ASSERT_NE(a.status, 101);
+  std::lock_guard<std::mutex> lk(cmds.mu);
+  EXPECT_TRUE(cmds.lines.empty());
+}
+
+TEST(LiveServer, WithATokenEveryClientNeedsItToCommandLoopbackToo) {
+  Commands cmds;
+  tl::LiveServerOptions o = options();
+  o.token = "0123456789abcdef";
+  tl::LiveServer server(o, cmds.submit(), quiet_log());
+  Client watcher(server.port());  // on loopback, no token
+  watcher.publish_command(R"({"command": "stop"})");
+  const json s = watcher.next("status");
+  EXPECT_EQ(s["level"], 2);
+  const std::string m = s["message"];
+  EXPECT_EQ(m.rfind("watch only: ", 0), 0u) << m;
+  EXPECT_NE(m.find("?token="), std::string::npos) << m;
+  EXPECT_NE(m.find("--live-token-file"), std::string::npos) << m;
+  Client commander(server.port(), "/?token=0123456789abcdef");
+  commander.publish_command(R"({"command": "fly"})");
+  EXPECT_EQ(commander.next("status")["message"], "error: fly: unknown command (try 'help')");
+  {
+    std::lock_guard<std::mutex> lk(cmds.mu);
+    EXPECT_EQ(cmds.lines, std::vector<std::string>{"fly"});
+  }
+  EXPECT_EQ(server.stats()["commands_unauthorized"], 1);
+}
+
+TEST(LiveServer, SlowHeadersDoNotLockOutNewViewers) {
+  Commands cmds;
+  tl::LiveServer server(options(), cmds.submit(), quiet_log());
+  const int port = server.port();
+  // 64 connections that each send part of a request header and then nothing (slowloris).
+  asio::io_context io;
+  std::vector<std::unique_ptr<tcp::socket>> slow;
+  tcp::resolver r(io);
+  const auto where = r.resolve("127.0.0.1", std::to_string(port));
+  for (int i = 0; i < 64; ++i) {
+    auto s = std::make_unique<tcp::socket>(io);
+    asio::connect(*s, where);
+    asio::write(*s, asio::buffer(std::string("GET / HTTP/1.1\r\nHost: 127.0.0.1\r\nX-Slow: ")));
+    slow.push_back(std::move(s));
+  }
+  // New requests are served while they are held open: 28 plain GETs and a WebSocket viewer.
+  const std::string host = "127.0.0.1:" + std::to_string(port);
+  int served = 0;
+  for (int i = 0; i < 28; ++i) served += raw_request(port, "/style.css", host, "", false).status == 404;
+  EXPECT_EQ(served, 28);
+  Client viewer(port);
+  EXPECT_EQ(viewer.next("serverInfo")["op"], "serverInfo");
+}
+
+TEST(LiveServer, ARateBelowOneHertzIsRefusedAndAnswersNeverWaitForTheRate) {
+  Commands cmds;
+  tl::LiveServerOptions o = options();
+  o.rate_hz = 0.5;
+  try {
+    tl::LiveServer server(o, cmds.submit(), quiet_log());
+    ADD_FAILURE() << "--live-rate-hz 0.5 was taken";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("--live-rate-hz"), std::string::npos) << e.what();
+  }
+  // At the lowest rate the tick, which delivers answers, events and notices, still comes every 10 ms at most
+  // (it came every 1 / (2 rate): 500 s at 0.001 Hz).
+  o.rate_hz = 1.0;
+  tl::LiveServer server(o, cmds.submit(), quiet_log());
+  EXPECT_LE(server.stats()["tick_period_ms"].get<double>(), 10.0);
+  Client c(server.port());
+  c.publish_command(R"({"command": "fly"})");
+  EXPECT_EQ(c.next("status")["message"], "error: fly: unknown command (try 'help')");
+}
+
+TEST(LiveServer, AnAllowedOriginWatchesAndOnlyTheServersOwnPageCommandsWithoutAToken) {
+  Commands cmds;
+  tl::LiveServerOptions o = options();
+  o.allowed_origins = {"https://app.foxglove.dev"};
+  tl::LiveServer server(o, cmds.submit(), quiet_log());
+  const std::string own = "http://127.0.0.1:" + std::to_string(server.port());
+  PageClient foxglove(server.port(), "https://app.foxglove.dev");
+  EXPECT_EQ(foxglove.next("serverInfo")["op"], "serverInfo");  // it may watch
+  foxglove.publish_command(R"({"command": "stop"})");
+  const json s = foxglove.next("status");
+  EXPECT_EQ(s["level"], 2);
+  EXPECT_NE(s["message"].get<std::string>().find("watch only: "), std::string::npos) << s.dump();
+  EXPECT_NE(s["message"].get<std::string>().find("--live-token-file"), std::string::npos) << s.dump();
+  PageClient page(server.port(), own);  // the page this server served
+  page.publish_command(R"({"command": "fly"})");
+  EXPECT_EQ(page.next("status")["message"], "error: fly: unknown command (try 'help')");
+  std::lock_guard<std::mutex> lk(cmds.mu);
+  EXPECT_EQ(cmds.lines, std::vector<std::string>{"fly"});
+}

@@ -3,7 +3,8 @@
 // uPlot, draws the side view on a canvas (with the desired path that the /scene channel draws: the plan as the
 // tool's acknowledgements left it), and publishes operator commands on /command as
 // {"command": "LINE"} — the lines of the ground station's terminal. With ?token=TOKEN in the page's address
-// the token goes with the WebSocket (needed for commands from a client that is not on loopback).
+// the token goes with the WebSocket (needed for commands whenever the ground station has a --live-token-file;
+// without it the page watches only, and the answer to a command says so).
 "use strict";
 
 (() => {

@@ -22,6 +22,20 @@ namespace {
 std::string_view sv(beast::string_view s) { return {s.data(), s.size()}; }
 
 constexpr std::uintmax_t kMaxFileBytes = 4 * 1024 * 1024;
+/// A request's header must be in within this time of the connection's opening (or of the previous answer on a
+/// kept-alive connection): a slow sender holds no slot for long.
+constexpr auto kHeaderTimeout = std::chrono::seconds(5);
+/// An answer must be taken by the client within this time.
+constexpr auto kWriteTimeout = std::chrono::seconds(10);
+constexpr std::size_t kMaxQuotedHeader = 80;
+
+/// A header's value in a log line or an answer: bounded, control bytes shown as '?'.
+std::string shown(std::string_view v) {
+  std::string out(v.substr(0, kMaxQuotedHeader));
+  for (char& c : out)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
+  return "'" + out + (v.size() > kMaxQuotedHeader ? "...'" : "'");
+}
 
 struct Known {
   const char* path;
@@ -81,20 +95,79 @@ HttpSession::HttpSession(tcp::socket socket, Hub& hub, const WebFiles& files)
   } else {
     peer_ = "unknown peer";
   }
+  const tcp::endpoint local = stream_.socket().local_endpoint(ec);
+  if (!ec) local_address_ = local.address().to_string();
   ++hub_.http_open;
 }
 
-HttpSession::~HttpSession() { --hub_.http_open; }
+HttpSession::~HttpSession() {
+  stop_waiting();
+  --hub_.http_open;
+}
 
 void HttpSession::read() {
   parser_.emplace();
   parser_->header_limit(8 * 1024);  // an over-long request fails the read: the connection is closed
   parser_->body_limit(4 * 1024);
-  stream_.expires_after(std::chrono::seconds(30));
+  stream_.expires_after(kHeaderTimeout);
+  stop_waiting();
+  waiting_ = hub_.waiting.insert(hub_.waiting.end(), weak_from_this());
   http::async_read(stream_, buffer_, *parser_, beast::bind_front_handler(&HttpSession::on_read, shared_from_this()));
 }
 
+void HttpSession::stop_waiting() {
+  if (!waiting_) return;
+  hub_.waiting.erase(*waiting_);
+  waiting_.reset();
+}
+
+void HttpSession::close_slow() {
+  stop_waiting();
+  evicted_ = true;
+  ++hub_.counters.http_slow_closed;
+  log_refusal("connection from " + peer_ + " closed: " + std::to_string(Hub::kMaxWaitingHttp) +
+              " connections were still sending their request headers and a new one came");
+  beast::error_code ec;
+  stream_.socket().close(ec);  // the read in flight ends (operation aborted) and the session with it
+}
+
+void HttpSession::log_refusal(const std::string& what) {
+  if (!hub_.refusal_log.take(now_s())) return;
+  const Counters& c = hub_.counters;
+  hub_.log.warn("live server: {} (refused so far: {} for their Host, {} for their Origin, {} slow; logged at most "
+                "every 10 s)",
+                what, c.http_host_refused.load(), c.http_origin_refused.load(), c.http_slow_closed.load());
+}
+
+std::string HttpSession::refusal(const Request& req) {
+  const auto host = req.find(http::field::host);
+  const std::string_view host_v = host == req.end() ? std::string_view{} : sv(host->value());
+  if (!host_names_this_server(host_v, local_address_)) {
+    ++hub_.counters.http_host_refused;
+    return "Host " + (host == req.end() ? std::string("(none)") : shown(host_v)) +
+           " is not this server: a request must be sent to localhost, a loopback address or the address the "
+           "server listens on (a DNS name pointed at it is refused: DNS rebinding)";
+  }
+  const auto origin = req.find(http::field::origin);
+  const Origin o = classify_origin(origin != req.end(), origin == req.end() ? "" : sv(origin->value()), host_v,
+                                   hub_.opts.allowed_origins);
+  if (o == Origin::kForeign) {
+    ++hub_.counters.http_origin_refused;
+    return "Origin " + shown(sv(origin->value())) +
+           " may not use this server: only its own page (http://" + std::string(host_v.substr(0, kMaxQuotedHeader)) +
+           ") and the origins of --live-allow-origin may";
+  }
+  return "";
+}
+
 void HttpSession::on_read(beast::error_code ec, std::size_t) {
+  stop_waiting();
+  if (evicted_) return;
+  if (ec == beast::error::timeout) {
+    ++hub_.counters.http_slow_closed;
+    log_refusal("connection from " + peer_ + " closed: no complete request header within 5 s");
+    return;
+  }
   if (ec == http::error::end_of_stream) {
     stream_.socket().shutdown(tcp::socket::shutdown_send, ec);
     return;
@@ -110,6 +183,11 @@ void HttpSession::on_read(beast::error_code ec, std::size_t) {
   }
   ++hub_.counters.http_requests;
   Request req = parser_->release();
+  if (std::string why = refusal(req); !why.empty()) {
+    log_refusal("request from " + peer_ + " refused (403): " + why);
+    respond(403, "text/plain; charset=utf-8", std::make_shared<const std::string>(why + "\n"), false, false);
+    return;
+  }
   if (websocket::is_upgrade(req)) {
     upgrade(std::move(req));
     return;
@@ -148,13 +226,17 @@ void HttpSession::upgrade(Request req) {
     return refuse(400, std::string("this server speaks the subprotocol ") + kSubprotocol + ": offer it");
   if (hub_.open_sessions() >= hub_.opts.max_clients)
     return refuse(503, "already " + std::to_string(hub_.opts.max_clients) + " live clients");
-  // A token (query ?token=... or "Authorization: Bearer ...") lets a client that is not on loopback command.
+  // The token (query ?token=... or "Authorization: Bearer ...") lets a client command; the Host and Origin have
+  // been checked (refusal()).
   std::string given = query_value(sv(req.target()), "token");
   const std::string_view auth = sv(req[http::field::authorization]);
   if (given.empty() && auth.substr(0, 7) == "Bearer ") given = std::string(auth.substr(7));
-  const Admission a = admit(loopback_, hub_.opts.token, given);
+  const auto origin = req.find(http::field::origin);
+  const Origin o = classify_origin(origin != req.end(), origin == req.end() ? "" : sv(origin->value()),
+                                   sv(req[http::field::host]), hub_.opts.allowed_origins);
+  const Admission a = admit(loopback_, o, hub_.opts.token, given);
   if (!a.connect) return refuse(401, "wrong token");
-  auto record = hub_.new_record(peer_, a.command);
+  auto record = hub_.new_record(peer_, a.command, a.watch_only);
   std::make_shared<WsSession>(std::move(stream_), hub_, std::move(record))->run(std::move(req));
 }
 
@@ -171,6 +253,7 @@ void HttpSession::respond(unsigned status, const std::string& content_type, std:
     res->body() = *body;
     res->prepare_payload();
   }
+  stream_.expires_after(kWriteTimeout);
   http::async_write(stream_, *res, [self = shared_from_this(), res](beast::error_code ec, std::size_t) {
     if (ec) return;
     if (!res->keep_alive()) {

@@ -39,10 +39,16 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   HttpSession(boost::asio::ip::tcp::socket socket, Hub& hub, const WebFiles& files);
   ~HttpSession();
   void run() { read(); }
+  /// Closes a connection still sending its request header, to make room for a new one (slowloris).
+  void close_slow();
 
  private:
   using Request = boost::beast::http::request<boost::beast::http::string_body>;
   void read();
+  void stop_waiting();
+  /// "" when the request's Host names this server and its Origin may connect; else why not (answered 403).
+  std::string refusal(const Request& req);
+  void log_refusal(const std::string& what);
   void on_read(boost::beast::error_code ec, std::size_t n);
   void serve(const Request& req);
   void upgrade(Request req);
@@ -55,7 +61,10 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   Hub& hub_;
   const WebFiles& files_;
   std::string peer_;
+  std::string local_address_;  // where the connection came in (a Host may name it)
   bool loopback_{false};
+  bool evicted_{false};
+  std::optional<std::list<std::weak_ptr<HttpSession>>::iterator> waiting_;  // in hub_.waiting while reading
 };
 
 }  // namespace tandem::live::detail

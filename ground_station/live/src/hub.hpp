@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cstdint>
 #include <deque>
+#include <list>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -14,6 +15,7 @@
 
 #include "tandem/live/live_server.hpp"
 #include "tandem/live/protocol.hpp"
+#include "tandem/live/rate.hpp"
 
 namespace tandem::live::detail {
 
@@ -24,6 +26,7 @@ struct Counters {
   std::atomic<std::uint64_t> malformed{0}, unknown_ops{0}, oversized{0}, rate_limited{0};
   std::atomic<std::uint64_t> commands_received{0}, commands_unauthorized{0}, commands_rate_limited{0};
   std::atomic<std::uint64_t> http_requests{0}, http_not_found{0}, outbox_dropped{0};
+  std::atomic<std::uint64_t> http_host_refused{0}, http_origin_refused{0}, http_slow_closed{0};
   std::atomic<std::uint64_t> events_sent{0};
 };
 
@@ -32,6 +35,7 @@ struct ClientRecord {
   std::uint64_t id{0};
   std::string peer;
   bool authorized{false};
+  std::string watch_only;  ///< why it may not command ("watch only: ..."), when it may not
   std::atomic<std::uint64_t> frames_sent{0}, frames_dropped{0}, commands{0};
   std::atomic<bool> open{true};
 };
@@ -81,6 +85,7 @@ class Outbox {
 };
 
 class WsSession;
+class HttpSession;
 
 struct Hub {
   Hub(LiveServerOptions o, Submit s, spdlog::logger& l)
@@ -96,6 +101,13 @@ struct Hub {
   bool stopping{false};
   std::size_t http_open{0};  // HTTP connections not upgraded (server thread)
   std::vector<std::weak_ptr<WsSession>> sessions;  // open WebSocket sessions (server thread)
+  /// HTTP connections still sending a request's header, oldest first (server thread): at most
+  /// kMaxWaitingHttp; a new connection beyond that closes the oldest (slowloris).
+  std::list<std::weak_ptr<HttpSession>> waiting;
+  static constexpr std::size_t kMaxWaitingHttp = 64;
+  /// Refusals of requests (Host, Origin, slow headers) are logged at most every 10 s (burst 3), with a count:
+  /// an attack is not one log line per request (server thread).
+  TokenBucket refusal_log{0.1, 3.0};
 
   std::size_t open_sessions() {
     std::erase_if(sessions, [](const std::weak_ptr<WsSession>& w) { return w.expired(); });
@@ -103,11 +115,12 @@ struct Hub {
   }
 
   /// A new client's record (kept for summary.json: the last kMaxRecords).
-  std::shared_ptr<ClientRecord> new_record(const std::string& peer, bool authorized) {
+  std::shared_ptr<ClientRecord> new_record(const std::string& peer, bool authorized, std::string watch_only) {
     auto r = std::make_shared<ClientRecord>();
     r->id = ++next_client_id;
     r->peer = peer;
     r->authorized = authorized;
+    r->watch_only = std::move(watch_only);
     std::lock_guard<std::mutex> lk(records_mu);
     records.push_back(r);
     if (records.size() > kMaxRecords) records.pop_front();

@@ -2,6 +2,7 @@
 // counters. The sessions are in http_session.cpp and ws_session.cpp.
 #include "tandem/live/live_server.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -27,6 +28,11 @@ namespace {
 
 /// Steps the hand-off holds: about a quarter of a second of offers in a fast lockstep run.
 constexpr std::size_t kHandoffSteps = 64;
+/// HTTP connections at once (upgraded ones not counted): at most Hub::kMaxWaitingHttp still sending their
+/// header, the rest answering; beyond this a new connection is closed unanswered.
+constexpr std::size_t kMaxHttp = 128;
+/// The tick's longest period: answers, events and notices wait for a tick, never for the rate.
+constexpr long long kMaxTickUs = 10'000;
 /// Sessions still closing this long after the end are cut.
 constexpr auto kCloseGrace = std::chrono::milliseconds(1000);
 
@@ -38,8 +44,11 @@ double time_of(const io::PartialRecord& r) {
 }
 
 void check(const LiveServerOptions& o) {
-  if (!(o.rate_hz > 0.0 && o.rate_hz <= 1000.0))
-    throw std::invalid_argument("--live-rate-hz = " + std::to_string(o.rate_hz) + ": must be in (0, 1000]");
+  if (!(o.rate_hz >= kMinRateHz && o.rate_hz <= kMaxRateHz))
+    throw std::invalid_argument("--live-rate-hz = " + std::to_string(o.rate_hz) + ": must be in [1, 1000]");
+  for (const std::string& origin : o.allowed_origins)
+    if (std::string why = check_allowed_origin(origin); !why.empty())
+      throw std::invalid_argument("--live-allow-origin = '" + origin + "': " + why);
   if (!(o.control_period_s > 0.0 && std::isfinite(o.control_period_s)))
     throw std::invalid_argument("live server: control period must be > 0");
   if (o.port < 0 || o.port > 65535) throw std::invalid_argument("--live-port = " + std::to_string(o.port) + ": must be 0..65535");
@@ -53,9 +62,10 @@ struct LiveServer::Impl {
         files(hub.opts.web_dir),
         ring(kHandoffSteps),
         stride(offer_stride(hub.opts.rate_hz, hub.opts.control_period_s)),
-        // Two ticks per message period: a step offered at the rate finds a tick before the next one comes.
-        tick_period(std::chrono::microseconds(std::max<long long>(
-            1000, std::llround(0.5e6 / hub.opts.rate_hz)))),
+        // Two ticks per message period (a step offered at the rate finds a tick before the next one comes), and
+        // at least one every 10 ms: a command's answer waits for a tick, and must not wait for a slow rate.
+        tick_period(std::chrono::microseconds(
+            std::clamp<long long>(std::llround(0.5e6 / hub.opts.rate_hz), 1000, kMaxTickUs))),
         acceptor(io),
         tick(io) {
     for (std::size_t i = 0; i <= io::live::channels().size(); ++i) buckets.emplace_back(hub.opts.rate_hz, 2.0);
@@ -65,7 +75,13 @@ struct LiveServer::Impl {
     acceptor.async_accept([this](boost::system::error_code ec, tcp::socket s) {
       if (hub.stopping) return;
       if (!ec) {
-        if (hub.http_open >= 64) {
+        // Slowloris: the oldest connection still sending its header makes room for the new one, so that a fresh
+        // request is served while many slow ones are held open (each of them is cut after 5 s anyway).
+        while (hub.waiting.size() >= detail::Hub::kMaxWaitingHttp) {
+          if (auto oldest = hub.waiting.front().lock()) oldest->close_slow();
+          else hub.waiting.pop_front();
+        }
+        if (hub.http_open >= kMaxHttp) {
           ++hub.counters.clients_refused;  // too many connections at once: closed unanswered
         } else {
           std::make_shared<detail::HttpSession>(std::move(s), hub, files)->run();
@@ -286,7 +302,8 @@ nlohmann::json LiveServer::stats() const {
                          {"frames_sent", r->frames_sent.load()}, {"frames_dropped", r->frames_dropped.load()},
                          {"commands", r->commands.load()}});
   }
-  return {{"bind", h.opts.bind}, {"port", port()}, {"rate_hz", h.opts.rate_hz}, {"offer_stride_steps", impl_->stride},
+  return {{"bind", h.opts.bind}, {"port", port()}, {"rate_hz", h.opts.rate_hz},
+          {"allowed_origins", h.opts.allowed_origins}, {"token", !h.opts.token.empty()}, {"offer_stride_steps", impl_->stride},
           {"clients_connected", c.clients_connected.load()}, {"clients_refused", c.clients_refused.load()},
           {"steps_offered", c.steps_offered.load()}, {"steps_dropped_handoff", c.steps_dropped_handoff.load()},
           {"steps_streamed", c.steps_streamed.load()}, {"steps_decimated", c.steps_decimated.load()},
@@ -297,7 +314,10 @@ nlohmann::json LiveServer::stats() const {
           {"oversized_messages", c.oversized.load()}, {"rate_limited_messages", c.rate_limited.load()},
           {"commands_received", c.commands_received.load()}, {"commands_unauthorized", c.commands_unauthorized.load()},
           {"commands_rate_limited", c.commands_rate_limited.load()}, {"http_requests", c.http_requests.load()},
-          {"http_not_found", c.http_not_found.load()}, {"outbox_dropped", h.outbox->dropped()},
+          {"http_not_found", c.http_not_found.load()}, {"http_host_refused", c.http_host_refused.load()},
+          {"http_origin_refused", c.http_origin_refused.load()}, {"http_slow_closed", c.http_slow_closed.load()},
+          {"tick_period_ms", std::chrono::duration<double, std::milli>(impl_->tick_period).count()},
+          {"outbox_dropped", h.outbox->dropped()},
           {"clients", clients}};
 }
 

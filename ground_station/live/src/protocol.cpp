@@ -3,6 +3,7 @@
 #include <cctype>
 #include <limits>
 
+#include <boost/asio/ip/address.hpp>
 #include <nlohmann/json.hpp>
 
 namespace tandem::live {
@@ -262,12 +263,84 @@ bool same_secret(std::string_view a, std::string_view b) {
   return diff == 0;
 }
 
-Admission admit(bool loopback, std::string_view server_token, std::string_view given_token) {
+namespace {
+std::string lower(std::string_view s) {
+  std::string out(s);
+  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return out;
+}
+}  // namespace
+
+bool host_names_this_server(std::string_view host, std::string_view local_address) {
+  std::string_view name = host;
+  if (!name.empty() && name.front() == '[') {  // [v6]:port
+    const auto close = name.find(']');
+    if (close == std::string_view::npos) return false;
+    const std::string_view after = name.substr(close + 1);
+    if (!after.empty() && after.front() != ':') return false;
+    name = name.substr(1, close - 1);
+  } else if (const auto colon = name.find(':'); colon != std::string_view::npos) {
+    name = name.substr(0, colon);
+  }
+  if (name.empty()) return false;
+  const std::string n = lower(name);
+  if (n == "localhost") return true;
+  boost::system::error_code ec;
+  const auto a = boost::asio::ip::make_address(n, ec);
+  if (ec) return false;  // a DNS name: what a rebinding attack sends
+  if (a.is_loopback()) return true;
+  const auto local = boost::asio::ip::make_address(std::string(local_address), ec);
+  if (ec) return false;
+  auto plain = [](const boost::asio::ip::address& x) {  // ::ffff:1.2.3.4 is 1.2.3.4
+    if (x.is_v6() && x.to_v6().is_v4_mapped())
+      return boost::asio::ip::address(boost::asio::ip::make_address_v4(boost::asio::ip::v4_mapped, x.to_v6()));
+    return x;
+  };
+  return plain(a) == plain(local);
+}
+
+Origin classify_origin(bool present, std::string_view origin, std::string_view host,
+                       const std::vector<std::string>& allowed) {
+  if (!present) return Origin::kNone;
+  const std::string o = lower(origin);
+  if (!host.empty() && o == "http://" + lower(host)) return Origin::kOwn;
+  for (const std::string& a : allowed)
+    if (o == lower(a)) return Origin::kAllowed;
+  return Origin::kForeign;
+}
+
+std::string check_allowed_origin(std::string_view origin) {
+  const auto sep = origin.find("://");
+  const std::string_view scheme = origin.substr(0, sep);
+  if (sep == std::string_view::npos || (scheme != "http" && scheme != "https"))
+    return "an origin is http://HOST[:PORT] or https://HOST[:PORT], as a browser sends it";
+  const std::string_view rest = origin.substr(sep + 3);
+  if (rest.empty() || rest.find_first_of("/?#@ ") != std::string_view::npos)
+    return "an origin has no path, query or trailing '/' (e.g. https://app.foxglove.dev)";
+  for (unsigned char c : rest)
+    if (c <= 0x20 || c >= 0x7f) return "an origin is printable ASCII";
+  return "";
+}
+
+Admission admit(bool loopback, Origin origin, std::string_view server_token, std::string_view given_token) {
+  if (origin == Origin::kForeign) return {false, false, ""};  // refused before (403); never admitted
   if (!given_token.empty()) {
     const bool right = !server_token.empty() && same_secret(given_token, server_token);
-    return {right, right};
+    return {right, right, ""};
   }
-  return {true, loopback};
+  if (!server_token.empty())
+    return {true, false,
+            "watch only: this ground station takes commands only with its token (--live-token-file), from every "
+            "client: connect to ws://HOST:PORT/?token=TOKEN, or open the page as http://HOST:PORT/?token=TOKEN"};
+  if (!loopback)
+    return {true, false,
+            "watch only: this client is not on loopback and the ground station has no token; start it with "
+            "--live-token-file FILE and connect to ws://HOST:PORT/?token=TOKEN"};
+  if (origin == Origin::kAllowed)
+    return {true, false,
+            "watch only: a page of an origin listed by --live-allow-origin may watch; it commands only with the "
+            "token of --live-token-file (ws://HOST:PORT/?token=TOKEN)"};
+  return {true, origin == Origin::kNone || origin == Origin::kOwn, ""};
 }
 
 }  // namespace tandem::live

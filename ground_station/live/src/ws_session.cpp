@@ -62,8 +62,8 @@ void WsSession::on_accept(beast::error_code ec) {
   open_ = true;
   hub_.sessions.push_back(weak_from_this());
   ++hub_.counters.clients_connected;
-  hub_.log.info("live client {} ({}) connected; commands {}", id(), record_->peer,
-                record_->authorized ? "accepted" : "refused (not on loopback and no token)");
+  hub_.log.info("live client {} ({}) connected; {}", id(), record_->peer,
+                record_->authorized ? "commands accepted" : record_->watch_only);
   enqueue(Frame{true, {}, 0, std::make_shared<const std::string>(hub_.server_info)}, false);
   enqueue(Frame{true, {}, 0, std::make_shared<const std::string>(hub_.advertise)}, false);
   read();
@@ -186,11 +186,9 @@ void WsSession::on_command(const std::string& line) {
   ++record_->commands;
   if (!record_->authorized) {
     ++hub_.counters.commands_unauthorized;
-    hub_.log.warn("live client {} ({}): command refused, not on loopback and no token: {}", id(), record_->peer,
-                  quoted(line));
-    send_status(Level::kError,
-                "command refused: this client is not on loopback and gave no token (ws://HOST:PORT/?token=...; the "
-                "ground station's --live-token-file)");
+    hub_.log.warn("live client {} ({}): command {} refused ({})", id(), record_->peer, quoted(line),
+                  record_->watch_only);
+    send_status(Level::kError, record_->watch_only);
     return;
   }
   if (!commands_.take(now_s())) {

@@ -26,13 +26,20 @@
 
 namespace tandem::live {
 
+/// --live-rate-hz bounds: below 1 Hz the plots say nothing; above 1 kHz is faster than a step.
+inline constexpr double kMinRateHz = 1.0;
+inline constexpr double kMaxRateHz = 1000.0;
+
 struct LiveServerOptions {
   std::string bind{"127.0.0.1"};  ///< address to listen on
   int port{0};                     ///< 0: the system picks one (port() tells)
-  double rate_hz{50.0};            ///< at most this many messages a second on each channel
+  double rate_hz{50.0};            ///< at most this many messages a second on each channel, kMinRateHz..kMaxRateHz
   double control_period_s{0.001};  ///< the run's step [s]: the hand-off's stride
-  /// Commands from a client that is not on loopback need this token ("" = none: loopback clients only).
+  /// With a token every client needs it to command, loopback or not; "" = none: clients on loopback whose Origin
+  /// is absent or this server's own may command (docs/ARCHITECTURE.md, "Live server", "Security").
   std::string token;
+  /// Origins of pages besides this server's own that may connect (watch), e.g. "https://app.foxglove.dev".
+  std::vector<std::string> allowed_origins;
   std::filesystem::path web_dir;   ///< the page's files; empty or missing: the page answers 404 with why
   std::map<std::string, std::string> metadata;  ///< serverInfo metadata (scenario, steps, ...)
   io::live::Path desired_path;     ///< drawn in the scene (io::live::planned_path) until set_desired_path()

@@ -101,13 +101,34 @@ bool offers_subprotocol(std::string_view offered);
 /// Equal strings, compared in time independent of where they differ (the token).
 bool same_secret(std::string_view a, std::string_view b);
 
-/// Who may connect and who may command: a client that gives a token must give the right one (else it is
-/// refused, so that a typo is seen at once); a client on loopback, or with the right token, may command; any
-/// other client may watch only.
+// ---- who may watch, who may command (docs/ARCHITECTURE.md, "Live server", "Security") ----
+
+/// Whether a request's Host header names this server: "localhost", a loopback address ("127.0.0.1", "[::1]"),
+/// or `local_address`, the address the connection came in on (the bind address; for a wildcard bind, the
+/// interface's). Any port: DNS rebinding forges the name, and an SSH tunnel or a proxy may forward another port.
+/// Anything else, an empty or missing Host included, is not this server.
+bool host_names_this_server(std::string_view host, std::string_view local_address);
+
+/// A request's Origin header against this server: absent (a native client: Foxglove desktop, a script), this
+/// server's own ("http://" + the Host the request was sent to: the page it served), one listed by
+/// --live-allow-origin, or foreign (any other page, "null" included). Compared without regard to case.
+enum class Origin { kNone, kOwn, kAllowed, kForeign };
+Origin classify_origin(bool present, std::string_view origin, std::string_view host,
+                       const std::vector<std::string>& allowed);
+
+/// "" when `origin` is a valid --live-allow-origin value (scheme://host[:port], no path: what a browser sends),
+/// else why not.
+std::string check_allowed_origin(std::string_view origin);
+
+/// Who may connect and who may command. A client that gives a token must give the right one (else it is refused,
+/// so that a typo is seen at once), and it may command. With a token configured no other client may command,
+/// loopback or not. Without one, a client on loopback whose Origin is absent or this server's own may command.
+/// Any other client may watch only: `watch_only` says why and how to command, starting "watch only: ".
 struct Admission {
   bool connect{false};
   bool command{false};
+  std::string watch_only;
 };
-Admission admit(bool loopback, std::string_view server_token, std::string_view given_token);
+Admission admit(bool loopback, Origin origin, std::string_view server_token, std::string_view given_token);
 
 }  // namespace tandem::live
