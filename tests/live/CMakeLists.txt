@@ -24,3 +24,4 @@ tandem_live_script_test(lockstep_clients_1 lockstep_clients 113 150 1)  # 1 and 
 tandem_live_script_test(lockstep_clients_3 lockstep_clients 114 150 3)
 tandem_live_script_test(page page 115 600)                          # the page in headless Chromium; screenshot
 tandem_live_script_test(port_taken port_taken 116 120)              # a port in use: reported, the run goes on
+tandem_live_script_test(refusals refusals 160 150)                  # a foreign page's requests refused, end to end
