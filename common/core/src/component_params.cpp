@@ -36,18 +36,31 @@ void require_point3(const std::string& path, const Vec3& p) {
       fail(key, p[i], "|x| must be <= " + detail::fmt_value(limits::kMaxAbsPositionM) + " m");
   }
 }
+// A vehicle's mass (> 0 checked first): within what a multirotor weighs.
+void require_mass(const char* prefix, double mass_kg) {
+  if (!(mass_kg >= limits::kMinVehicleMassKg && mass_kg <= limits::kMaxVehicleMassKg))
+    fail(detail::join(prefix, "mass_kg"), mass_kg,
+         "must be in [" + detail::fmt_value(limits::kMinVehicleMassKg) + ", " +
+             detail::fmt_value(limits::kMaxVehicleMassKg) + "] kg");
+}
+// A yaw reference: finite, and within the states' angle bound (the yaw reference turns the tool that many times).
+void require_yaw(const std::string& key, double yaw_rad) {
+  if (!std::isfinite(yaw_rad)) fail(key, yaw_rad, "must be finite");
+  if (!(std::abs(yaw_rad) <= limits::kMaxAbsAngleRad))
+    fail(key, yaw_rad, "|yaw| must be <= " + detail::fmt_value(limits::kMaxAbsAngleRad) + " rad");
+}
 void require(const std::string& why) {
   if (!why.empty()) throw std::invalid_argument(why);
 }
-// A 3-D vehicle's plant: mass, principal moments, actuator bounds (the tool's and the dynamic base's).
+// A 3-D vehicle's plant: mass, principal moments (the triangle inequality of a rigid body's), actuator bounds (the
+// tool's and the dynamic base's): the rigid body's own rules, named by the scenario's keys.
 void require_rigid_body(const char* prefix, const RigidBodyParams& b) {
-  detail::require_positive(prefix, "mass_kg", b.mass_kg);
-  detail::require_positive_components(prefix, "inertia_kgm2", b.inertia_kgm2.data(), 3);
-  detail::require_positive(prefix, "max_thrust_n", b.max_thrust_n);
-  detail::require_positive(prefix, "max_torque_nm", b.max_torque_nm);
+  core::validate(b, prefix);
+  require_mass(prefix, b.mass_kg);
 }
 void require_body(const char* prefix, const BodyParams& b) {
   detail::require_positive(prefix, "mass_kg", b.mass_kg);
+  require_mass(prefix, b.mass_kg);
   detail::require_positive(prefix, "inertia_kgm2", b.inertia_kgm2);
 }
 void require_tilt_margin(double margin_rad) {
@@ -114,7 +127,11 @@ void validate(const SimClock& clock) {
   if (clock.dt_s > 0.1) fail("scenario.control_period_s", clock.dt_s, "must be <= 0.1");
 }
 
-void validate_gravity(double g_mps2) { detail::require_positive("scenario", "g_mps2", g_mps2); }
+void validate_gravity(double g_mps2) {
+  detail::require_positive("scenario", "g_mps2", g_mps2);
+  if (!(g_mps2 <= limits::kMaxGravityMps2))
+    fail("scenario.g_mps2", g_mps2, "must be <= " + detail::fmt_value(limits::kMaxGravityMps2) + " m/s^2");
+}
 
 CatenaryParams ControllerModel::catenary(double g_mps2) const {
   return CatenaryParams{cable_length_m, cable_lambda_kgpm, g_mps2};
@@ -122,6 +139,7 @@ CatenaryParams ControllerModel::catenary(double g_mps2) const {
 
 void validate(const ControllerModel& m, const char* prefix) {
   detail::require_positive(prefix, "mass_kg", m.mass_kg);
+  require_mass(prefix, m.mass_kg);
   detail::require_positive(prefix, "inertia_kgm2", m.inertia_kgm2);
   detail::require_positive(prefix, "cable_lambda_kgpm", m.cable_lambda_kgpm);
   detail::require_positive(prefix, "cable_length_m", m.cable_length_m);
@@ -254,7 +272,7 @@ void SpaceRunParams::validate() const {
   core::validate(gains, "scenario.tool.gains");
   core::validate(ehgo, "scenario.tool.ehgo");
   require_point3("scenario.tool.initial_position_m", initial_tool_position_m);
-  detail::require_finite("scenario.tool", "initial_yaw_rad", initial_yaw_rad);
+  require_yaw("scenario.tool.initial_yaw_rad", initial_yaw_rad);
   // The base: its hover point; the dynamic base's plant and hover gains (checked whatever the mode, as the
   // planar base's); its per-axis disturbance, with the limits of its mode (a displacement or a force).
   require_point3("scenario.base.hover_position_m", hover_position_m);
@@ -282,7 +300,7 @@ void SpaceRunParams::validate() const {
     const Waypoint3& w = waypoints[i].waypoint;
     require_point3(key + ".position_m", w.p_m);
     require(check_waypoint(Waypoint{Vec2(w.p_m.x(), w.p_m.z()), w.duration_s}, key, clock.dt_s));
-    detail::require_finite(key.c_str(), "yaw_rad", waypoints[i].yaw_rad);
+    require_yaw(key + ".yaw_rad", waypoints[i].yaw_rad);
     const double d = (w.p_m - base0).norm();
     if (!(d < guard.max_distance_m))
       fail(key + ".position_m", d,

@@ -39,7 +39,8 @@ enum class BaseMode {
 };
 const char* to_string(BaseMode m);  ///< "kinematic" / "dynamic"
 
-/// Mass properties of one vehicle (scenario.tool.*, scenario.base.*); its gravity is the run's.
+/// Mass properties of one vehicle (scenario.tool.*, scenario.base.*); its gravity is the run's. The mass within
+/// [limits::kMinVehicleMassKg, limits::kMaxVehicleMassKg].
 struct BodyParams {
   double mass_kg{1.5};
   double inertia_kgm2{0.03};
@@ -83,7 +84,7 @@ double max_tilt_rad(double tilt_margin_rad);
 
 /// Throws "scenario.control_period_s = <v>: ..." unless 0 < dt_s <= 0.1 s.
 void validate(const SimClock& clock);
-/// Throws "scenario.g_mps2 = <v>: must be > 0 and finite".
+/// Throws "scenario.g_mps2 = <v>: must be > 0 and finite", or beyond limits::kMaxGravityMps2.
 void validate_gravity(double g_mps2);
 
 /// The base UAV (BaseUavLogic): kinematic or dynamic, with its scheduled disturbances.

@@ -44,6 +44,13 @@ inline constexpr double kMaxPhaseRad = 6.283185307179586;
 inline constexpr double kMaxDisturbanceForceWeights = 1.0;
 /// Waypoints in one command or scenario: the IDL's TrajectoryCommand sequence bound (the same constant).
 using wire::kMaxWaypoints;
+/// g_mps2 [m/s^2]: about 10 g. No body a multirotor could fly on comes near (Jupiter's cloud tops: 24.8); beyond,
+/// a file's gravity is a typo (1e300 left the cable without a static equilibrium).
+inline constexpr double kMaxGravityMps2 = 100.0;
+/// A vehicle's mass, tool or base, true or believed [kg]: from 10 g (the lightest multirotors, a Crazyflie, weigh
+/// 27 g) to 10 t (cargo multirotors lift a few hundred kilograms). 1e-300 kg started and left the states' ranges.
+inline constexpr double kMinVehicleMassKg = 0.01;
+inline constexpr double kMaxVehicleMassKg = 1e4;
 /// |v| of a vehicle's state, each component [m/s]: no multirotor flies at a third of the speed of sound.
 inline constexpr double kMaxAbsVelocityMps = 1e3;
 /// |beta| of a planar vehicle's attitude [rad] (a vehicle that has turned over 150 times has lost control).
