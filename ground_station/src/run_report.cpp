@@ -52,6 +52,9 @@ nlohmann::json peer_json(const PeerReport& p) {
 nlohmann::json report_extras(const ReportInputs& in, const StreamAlarms& alarms, const CommandLog& commands) {
   nlohmann::json parts = nlohmann::json::object();
   for (const auto& p : in.peers) parts[p.name] = peer_json(p);
+  // Released steps are recorded or skipped (nothing of them arrived: steps_missing, the gap a rejoin leaves
+  // included); only the recorded ones are steps_recorded.
+  const std::int64_t recorded = in.steps_recorded - in.steps_missing;
   const double sps = in.wall_time_s > 0 ? static_cast<double>(in.steps_recorded) / in.wall_time_s : 0.0;
   const StationDrops& d = in.drops;
   return {{"runner", "tandem-ground-station"},
@@ -63,7 +66,8 @@ nlohmann::json report_extras(const ReportInputs& in, const StreamAlarms& alarms,
           {"error", in.error},
           {"completed", in.steps_recorded == in.steps},
           {"stopped_by_operator", in.operator_stop},
-          {"steps_recorded", in.steps_recorded},
+          {"steps_recorded", recorded},
+          {"steps_released", in.steps_recorded},
           {"wall_time_s", in.wall_time_s},
           {"steps_per_s", sps},
           {"real_time_factor", sps * in.control_period_s},
@@ -96,6 +100,11 @@ std::string console_summary(const ConsoleInputs& in, const nlohmann::json& extra
   // The window RMS is labelled with the scenario's window (metrics.window_s), the paper's "rms(5-10 s)" by default.
   out += io::metrics_line(in.controller, m);
   for (const auto& [name, p] : extras["participants"].items()) {
+    if (!p.contains("steps")) {  // never heard from: no counters to show (0/0 would read as a perfect run)
+      const std::string lost = p.contains("lost") ? " (lost: " + p["lost"].get<std::string>() + ")" : "";
+      append(out, "  %-22s no report%s\n", name.c_str(), lost.c_str());
+      continue;
+    }
     append(out,
            "  %-22s dropped %llu  duplicates %llu  stale %llu  resends %llu  deadline misses %llu/%llu (worst %.4f s "
            "late)  max age %.4f s\n",

@@ -47,9 +47,14 @@ nlohmann::json StreamAlarms::to_json(double control_period_s) const {
 
 std::string StreamAlarms::completion_error() const {
   if (alarms_.empty()) return "";
+  // The first few, then a count: the error is printed (log, RUN FAILED, stderr) and sent in RUN_STOP; every alarm
+  // is in summary.json. 32 alarms written out made one 3 KB line.
+  constexpr std::size_t kNamed = 3;
   std::string error = "completed with " + std::to_string(alarms_.size()) + " alarm(s): ";
-  for (std::size_t i = 0; i < alarms_.size(); ++i)
+  for (std::size_t i = 0; i < alarms_.size() && i < kNamed; ++i)
     error += (i ? "; " : "") + std::string("step ") + std::to_string(alarms_[i].raised_at_step) + ": " + alarms_[i].detail;
+  if (alarms_.size() > kNamed)
+    error += "; and " + std::to_string(alarms_.size() - kNamed) + " more (summary.json \"alarms\")";
   return error;
 }
 

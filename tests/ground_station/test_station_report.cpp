@@ -102,7 +102,8 @@ TEST(RunReport, SummaryExtrasCarryEveryField) {
   EXPECT_EQ(j["error"], in.error);
   EXPECT_EQ(j["completed"], true);
   EXPECT_EQ(j["stopped_by_operator"], false);
-  EXPECT_EQ(j["steps_recorded"], 10000);
+  EXPECT_EQ(j["steps_recorded"], 10000 - 12);  // released, but the 12 missing
+  EXPECT_EQ(j["steps_released"], 10000);
   EXPECT_DOUBLE_EQ(j["steps_per_s"].get<double>(), 2500.0);
   EXPECT_DOUBLE_EQ(j["real_time_factor"].get<double>(), 2.5);
   EXPECT_EQ(j["ground_station"],
@@ -156,13 +157,12 @@ TEST(RunReport, ConsoleSummaryLines) {
   c.metrics.rms_error_5_10_m = 0.25;
   c.metrics.final_error_m = 0.125;
   EXPECT_EQ(console_summary(c, extras),
-            "scenario paper (0123456789abcdef), realtime, 10000 of 10000 steps in 4.000 s (2500 steps/s, 2.5x real "
+            "scenario paper (0123456789abcdef), realtime, 9988 of 10000 steps in 4.000 s (2500 steps/s, 2.5x real "
             "time)\n"
             "  ehgo rms 0.50000 m  max 1.00000 m  rms(5-10 s) 0.25000 m  final 0.12500 m\n"
             "  tandem-base-uav        dropped 4  duplicates 5  stale 9  resends 6  deadline misses 2/8 (worst 0.5000 s "
             "late)  max age 0.2500 s\n"
-            "  tandem-cable-sim       dropped 0  duplicates 0  stale 0  resends 0  deadline misses 0/0 (worst 0.0000 s "
-            "late)  max age 0.0000 s\n"
+            "  tandem-cable-sim       no report (lost: lease expired)\n"
             "  tandem-tool-uav        dropped 4  duplicates 5  stale 9  resends 6  deadline misses 2/8 (worst 0.5000 s "
             "late)  max age 0.2500 s\n"
             "  ground station: dropped 3, duplicates 7\n"
@@ -177,6 +177,54 @@ TEST(RunReport, ConsoleSummaryLines) {
   c.failure = "";
   const std::string stopped = console_summary(c, report_extras(in, alarms, log));
   EXPECT_NE(stopped.find("\nstopped by the operator; results in /abs/runs/x\n"), std::string::npos);
+}
+
+TEST(RunReport, AParticipantThatNeverReportedShowsNoCounters) {
+  // "deadline misses 0/0" read as a perfect run for a participant that never said anything.
+  const nlohmann::json extras = report_extras(inputs(), StreamAlarms(50), CommandLog());
+  const ConsoleInputs c{"paper", "0123456789abcdef", 10000, "ehgo", {}, "", "/abs/runs/x"};
+  const std::string s = console_summary(c, extras);
+  EXPECT_NE(s.find("\n  tandem-cable-sim       no report (lost: lease expired)\n"), std::string::npos) << s;
+  EXPECT_EQ(s.find("deadline misses 0/0"), std::string::npos) << s;
+}
+
+TEST(RunReport, StepsRecordedLeaveOutTheStepsNeverRecorded) {
+  // A rejoined real-time run: 20 000 steps released, 1 153 of them skipped (never recorded).
+  ReportInputs in = inputs();
+  in.steps = 20000;
+  in.steps_recorded = 20000;  // released: recorded or skipped
+  in.steps_missing = 1153;
+  in.rejoined_at_step = 9000;
+  in.rows_on_disk_before = 7847;
+  const nlohmann::json j = report_extras(in, StreamAlarms(50), CommandLog());
+  EXPECT_EQ(j["steps_recorded"], 20000 - 1153);
+  EXPECT_EQ(j["steps_released"], 20000);
+  EXPECT_EQ(j["completed"], true);  // the run reached its end
+  const ConsoleInputs c{"paper", "0123456789abcdef", 20000, "ehgo", {}, "", "/abs/runs/x"};
+  const std::string s = console_summary(c, j);
+  EXPECT_EQ(s.rfind("scenario paper (0123456789abcdef), realtime, 18847 of 20000 steps in ", 0), 0u) << s;
+}
+
+TEST(RunReport, ManyAlarmsMakeAShortError) {
+  // 32 alarms were one 3 KB line, printed three times (log, RUN FAILED, stderr).
+  StreamAlarms alarms(5);
+  std::array<std::int64_t, kStreams> last{0, 0, 0, 0};
+  for (std::int64_t k = 1; k <= 16; ++k) {  // the cable stops and comes back 32 times
+    last = {100 * k, 100 * k, 100 * k - 50, 100 * k};
+    alarms.update(100 * k, last, {});
+    last[2] = 100 * k;
+    alarms.update(100 * k, last, {});
+    last = {100 * k + 50, 100 * k + 50, 100 * k - 10, 100 * k + 50};
+    alarms.update(100 * k + 50, last, {});
+    last[2] = 100 * k + 50;
+    alarms.update(100 * k + 50, last, {});
+  }
+  ASSERT_EQ(alarms.alarms().size(), 32u);
+  const std::string e = alarms.completion_error();
+  EXPECT_LT(e.size(), 400u) << e;
+  EXPECT_EQ(e.rfind("completed with 32 alarm(s): step 100: no CableState from tandem-cable-sim since step 50", 0), 0u) << e;
+  EXPECT_NE(e.find("; and 29 more (summary.json \"alarms\")"), std::string::npos) << e;
+  EXPECT_EQ(alarms.to_json(0.001).size(), 32u);  // every one is kept there
 }
 
 /// The console inputs of an sf run of the paper with `steps` tracked steps, `window_steps` of them in the window.

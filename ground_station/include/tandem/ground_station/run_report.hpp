@@ -49,7 +49,7 @@ struct ReportInputs {
   std::string error;       ///< why the run failed ("" when ok)
   bool operator_stop{false};
   std::int64_t steps{0};           ///< the scenario's
-  std::int64_t steps_recorded{0};  ///< steps released (recorded or skipped as missing)
+  std::int64_t steps_recorded{0};  ///< steps released (recorded or skipped as missing: summary.json's steps_released)
   double wall_time_s{0.0};
   double control_period_s{0.0};
   StationDrops drops;
@@ -63,7 +63,7 @@ struct ReportInputs {
 };
 
 /// summary.json's extras: runner, mode, run_id, domain, controller, ok, error, completed, stopped_by_operator,
-/// steps_recorded, wall_time_s, steps_per_s, real_time_factor, ground_station (drops), participants (by name),
+/// steps_recorded (released minus missing), steps_released, wall_time_s, steps_per_s, real_time_factor, ground_station (drops), participants (by name),
 /// commands, alarms, steps_missing, row_gaps, tool_on_catenary_estimate_steps, rejoined (null unless rejoined).
 nlohmann::json report_extras(const ReportInputs& in, const StreamAlarms& alarms, const CommandLog& commands);
 

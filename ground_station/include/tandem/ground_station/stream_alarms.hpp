@@ -56,7 +56,8 @@ class StreamAlarms {
   /// summary.json "alarms": [{"stream", "participant", "raised_at_step", "raised_at_s", "detail",
   /// "cleared_at_step" (null while raised)}]; control_period_s gives raised_at_s.
   nlohmann::json to_json(double control_period_s) const;
-  /// The run's error when it completed with alarms ("" without): "completed with 1 alarm(s): step K: detail".
+  /// The run's error when it completed with alarms ("" without): "completed with 1 alarm(s): step K: detail"; the
+  /// first three named, then "; and N more (summary.json "alarms")".
   std::string completion_error() const;
 
  private:
