@@ -34,6 +34,10 @@ std::string shown(const std::string& text) { return "'" + (text.size() > 40 ? te
 core::Scenario SweepPlan::load(const YAML::Node& tree) const {
   // The one scenario loader: exactly what a scenario file with these values would meet.
   core::Scenario s = io::parse_scenario_node(tree);
+  // The runner is the planar one (spec.cpp refuses a `dimension` key; this keeps any other way out).
+  if (s.dimension != 2)
+    throw std::invalid_argument("scenario.dimension = " + std::to_string(s.dimension) +
+                                ": tandem-sweep runs planar scenarios only: 3-D studies are not supported yet");
   s.defaults_used.clear();  // a record of the file, not a parameter; runs are kept in memory by the thousand
   return s;
 }
@@ -44,7 +48,8 @@ SweepPlan::SweepPlan(SweepSpec spec) : spec_(std::move(spec)) {
   try {
     if (io::load_scenario(spec_.scenario_path).dimension == 3)
       throw std::invalid_argument(spec_.scenario_path.string() +
-                                  ": the scenario is 3-D (dimension: 3): tandem-sweep runs planar scenarios for now");
+                                  ": the scenario is 3-D (dimension: 3): tandem-sweep runs planar scenarios only: "
+                                  "3-D studies are not supported yet");
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(file + ": scenario: " + e.what());
   }

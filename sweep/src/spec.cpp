@@ -7,9 +7,14 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <map>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 #include <system_error>
+
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/parser.h>
 
 #include "tandem/sweep/draws.hpp"
 
@@ -50,9 +55,75 @@ std::string line_of(const YAML::Node& n) {
   return m.line >= 0 ? " (line " + std::to_string(m.line + 1) + ")" : "";
 }
 
+// Counts the nodes of a YAML text as a walk of its tree meets them, an alias as the nodes of its anchor's node,
+// and throws TooManyNodes at `budget`. yaml-cpp shares an anchored node among its aliases, so the tree of a few
+// hundred bytes of nested aliases is small, but every walk of it (the duplicate check, a clone, the emitter)
+// visits each alias's nodes again. Linear in the text: the parser's events, no tree.
+struct TooManyNodes {
+  YAML::Mark mark;
+};
+class NodeCounter : public YAML::EventHandler {
+ public:
+  explicit NodeCounter(std::uint64_t budget) : budget_(budget) {}
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& m, YAML::anchor_t a) override { leaf(m, a); }
+  void OnAlias(const YAML::Mark& m, YAML::anchor_t a) override {
+    const auto it = size_.find(a);
+    add(m, it == size_.end() ? 1 : it->second);  // an alias of a node still open (recursive): its own node
+  }
+  void OnScalar(const YAML::Mark& m, const std::string&, YAML::anchor_t a, const std::string&) override { leaf(m, a); }
+  void OnSequenceStart(const YAML::Mark& m, const std::string&, YAML::anchor_t a, YAML::EmitterStyle::value) override {
+    open(m, a);
+  }
+  void OnSequenceEnd() override { close(); }
+  void OnMapStart(const YAML::Mark& m, const std::string&, YAML::anchor_t a, YAML::EmitterStyle::value) override { open(m, a); }
+  void OnMapEnd() override { close(); }
+
+ private:
+  void add(const YAML::Mark& m, std::uint64_t n) {
+    count_ += n;  // n <= budget_ and count_ <= budget_ before: no overflow
+    if (count_ > budget_) throw TooManyNodes{m};
+  }
+  void leaf(const YAML::Mark& m, YAML::anchor_t a) {
+    add(m, 1);
+    if (a != YAML::NullAnchor) size_[a] = 1;
+  }
+  void open(const YAML::Mark& m, YAML::anchor_t a) {
+    open_.emplace_back(count_, a);
+    add(m, 1);
+  }
+  void close() {
+    const auto [start, a] = open_.back();
+    open_.pop_back();
+    if (a != YAML::NullAnchor) size_[a] = count_ - start;
+  }
+
+  std::uint64_t budget_, count_{0};
+  std::vector<std::pair<std::uint64_t, YAML::anchor_t>> open_;
+  std::map<YAML::anchor_t, std::uint64_t> size_;
+};
+
 class Parser {
  public:
   explicit Parser(std::filesystem::path file) : file_(std::move(file)) {}
+
+  // The runs so far times n, each at most kMaxRuns (no overflow in 64 bits): refused past kMaxRuns, before the
+  // entry's values are made.
+  void count_runs(std::int64_t n, const std::string& entry, const std::string& what) {
+    const std::int64_t total = runs_ * n;
+    if (total > kMaxRuns)
+      fail(entry, what + " make " + std::to_string(total) + " runs: at most " + std::to_string(kMaxRuns));
+    runs_ = total;
+  }
+  std::int64_t runs() const { return runs_; }
+
+  // 3-D studies come later (the planar runner would run a 3-D scenario's keys as planar ones).
+  void refuse_dimension(const std::string& key, const std::string& entry) const {
+    if (key == "dimension")
+      fail(entry, "tandem-sweep runs planar scenarios only: 3-D studies are not supported yet (the key 'dimension' "
+                  "cannot be set or swept)");
+  }
 
   [[noreturn]] void fail(const std::string& entry, const std::string& why) const {
     throw std::invalid_argument(file_.string() + ": " + entry + ": " + why);
@@ -119,7 +190,7 @@ class Parser {
     return out;
   }
 
-  Axis axis(const std::string& key, const YAML::Node& n, const std::string& entry) const {
+  Axis axis(const std::string& key, const YAML::Node& n, const std::string& entry) {
     Axis a;
     a.entry = entry;
     a.key = key;
@@ -133,8 +204,15 @@ class Parser {
     } else {
       a.keys = {key};
     }
-    for (const auto& k : a.keys) a.paths.push_back(key_path(k, entry));
+    for (const auto& k : a.keys) {
+      refuse_dimension(k, entry);
+      a.paths.push_back(key_path(k, entry));
+    }
+    const auto count_values = [&](const YAML::Node& list) {
+      if (list.IsSequence() && list.size() > 0) count_runs(static_cast<std::int64_t>(list.size()), entry, std::to_string(list.size()) + " values");
+    };
     if (n.IsSequence()) {
+      count_values(n);
       a.values = value_list(n, entry, true);
       return a;
     }
@@ -146,6 +224,7 @@ class Parser {
     }
     if (n["values"]) {
       only_keys(n, entry, {"keys", "values", "scale"});
+      count_values(n["values"]);
       a.values = value_list(n["values"], entry, true);
       if (a.scale == Scale::kLog)
         for (const auto& v : a.values)
@@ -160,6 +239,7 @@ class Parser {
     const std::int64_t steps = integer(n["steps"], entry, "steps", 2, kMaxRuns);
     if (from == to) fail(entry, "from = to = " + number_value(from).text + ": an empty range (write one value as a list)");
     if (a.scale == Scale::kLog && !(from > 0.0 && to > 0.0)) fail(entry, "a log range needs from and to > 0");
+    count_runs(steps, entry, std::to_string(steps) + " values");
     for (std::int64_t i = 0; i < steps; ++i) {
       const double f = static_cast<double>(i) / static_cast<double>(steps - 1);
       // Log steps in decades: 10^(log10 from + f (log10 to - log10 from)) lands exactly on the powers of ten.
@@ -221,6 +301,7 @@ class Parser {
 
  private:
   std::filesystem::path file_;
+  std::int64_t runs_{1};  // the product of the sizes of the axes read so far
 };
 
 }  // namespace
@@ -258,7 +339,7 @@ std::int64_t SweepSpec::grid_points() const {
 std::int64_t SweepSpec::draws_per_point() const { return monte_carlo ? monte_carlo->runs : 1; }
 
 SweepSpec parse_sweep(const std::string& text, const std::filesystem::path& file) {
-  const Parser p(file);
+  Parser p(file);
   if (text.size() > kMaxSweepFileBytes)
     p.fail("sweep", std::to_string(text.size()) + " bytes: at most " + std::to_string(kMaxSweepFileBytes) + " (1 MiB)");
   std::vector<YAML::Node> docs;
@@ -269,6 +350,17 @@ SweepSpec parse_sweep(const std::string& text, const std::filesystem::path& file
   }
   if (docs.size() > 1) p.fail("sweep", std::to_string(docs.size()) + " YAML documents: a sweep file holds one");
   if (docs.empty() || !docs[0].IsMap()) p.fail("sweep", "must be a mapping (scenario, grid, monte_carlo, ...)");
+  try {
+    std::istringstream in(text);
+    YAML::Parser events(in);
+    NodeCounter counter(kMaxSweepNodes);
+    while (events.HandleNextDocument(counter)) {
+    }
+  } catch (const TooManyNodes& e) {
+    p.fail("sweep", "YAML aliases expand the file to more than " + std::to_string(kMaxSweepNodes) + " nodes" +
+                        (e.mark.line >= 0 ? " (line " + std::to_string(e.mark.line + 1) + ")" : std::string()) +
+                        ": write the values out, or alias less");
+  }
   const YAML::Node root = docs[0];
   p.check_duplicates(root, "");
   p.only_keys(root, "sweep", {"scenario", "name", "set", "grid", "controllers", "monte_carlo", "limits"});
@@ -289,6 +381,7 @@ SweepSpec parse_sweep(const std::string& text, const std::filesystem::path& file
     if (!root["set"].IsMap()) p.fail("set", "must be a mapping of key paths to values");
     for (const auto& kv : root["set"]) {
       const std::string key = kv.first.Scalar(), entry_name = "set '" + key + "'";
+      p.refuse_dimension(key, entry_name);
       if (kv.second.IsNull()) p.fail(entry_name, "has no value");
       s.set.push_back({entry_name, key, p.key_path(key, entry_name), value_of(kv.second)});
     }
@@ -306,7 +399,10 @@ SweepSpec parse_sweep(const std::string& text, const std::filesystem::path& file
     a.key = "tool.controller";
     a.keys = {a.key};
     a.paths = {parse_key_path(a.key)};
-    a.values = p.value_list(root["controllers"], "controllers", true);
+    const YAML::Node list = root["controllers"];
+    if (list.IsSequence() && list.size() > 0)
+      p.count_runs(static_cast<std::int64_t>(list.size()), "controllers", std::to_string(list.size()) + " values");
+    a.values = p.value_list(list, "controllers", true);
     s.grid.push_back(std::move(a));
   }
   if (root["monte_carlo"]) {
@@ -316,6 +412,8 @@ SweepSpec parse_sweep(const std::string& text, const std::filesystem::path& file
     MonteCarlo m;
     if (!mc["runs"]) p.fail("monte_carlo", "runs is missing");
     m.runs = p.integer(mc["runs"], "monte_carlo", "runs", 1, kMaxRuns);
+    const std::int64_t points = p.runs();
+    p.count_runs(m.runs, "monte_carlo", std::to_string(m.runs) + " runs at each of " + std::to_string(points) + " grid points");
     if (!mc["seed"]) p.fail("monte_carlo", "seed is missing: every draw comes from an explicit seed");
     const YAML::Node seed = mc["seed"];
     const std::string st = seed.IsScalar() ? seed.Scalar() : node_text(seed);
@@ -326,6 +424,7 @@ SweepSpec parse_sweep(const std::string& text, const std::filesystem::path& file
       p.fail("monte_carlo.vary", "must be a mapping of key paths to distributions (at least one)");
     for (const auto& kv : mc["vary"]) {
       const std::string key = kv.first.Scalar(), entry_name = "monte_carlo.vary '" + key + "'";
+      p.refuse_dimension(key, entry_name);
       m.vary.push_back({entry_name, key, p.key_path(key, entry_name), p.distribution(kv.second, entry_name)});
     }
     s.monte_carlo = std::move(m);
@@ -362,12 +461,6 @@ SweepSpec parse_sweep(const std::string& text, const std::filesystem::path& file
   if (s.monte_carlo)
     for (const auto& v : s.monte_carlo->vary)
       if (!names.insert(v.key).second) p.fail(v.entry, "the name is taken by another column");
-
-  // Counted without overflow: each factor is at most kMaxRuns.
-  double total = static_cast<double>(s.draws_per_point());
-  for (const auto& a : s.grid) total *= static_cast<double>(a.values.size());
-  if (total > static_cast<double>(kMaxRuns))
-    p.fail("sweep", std::to_string(static_cast<long long>(total)) + " runs: at most " + std::to_string(kMaxRuns));
   return s;
 }
 

@@ -141,7 +141,9 @@ TEST(SweepSpec, RefusalsNameTheEntry) {
        "dir/s.yaml: sweep: 'gird': unknown key (expected controllers, grid, limits, monte_carlo, name, scenario, set)"},
       {"name: x\n", "dir/s.yaml: sweep: nothing to sweep: give a grid, controllers or monte_carlo"},
       {"grid:\n  a: {from: 0, to: 1, steps: 1000}\n  b: {from: 0, to: 1, steps: 1001}\n",
-       "dir/s.yaml: sweep: 1001000 runs: at most 1000000"},
+       "dir/s.yaml: grid axis 'b': 1001 values make 1001000 runs: at most 1000000"},
+      {"grid:\n  a: {from: 0, to: 1, steps: 1000}\nmonte_carlo: {runs: 1001, seed: 1, vary: {tool.mass_kg: {uniform: [1, 2]}}}\n",
+       "dir/s.yaml: monte_carlo: 1001 runs at each of 1000 grid points make 1001000 runs: at most 1000000"},
       {"limits: {max_error_m: 0}\ngrid:\n  cable.length_m: [6]\n", "dir/s.yaml: limits: max_error_m must be > 0"},
       {"grid: [\n", "dir/s.yaml: sweep: YAML syntax error"},
       {"grid:\n  d: {keys: [], values: [1]}\n", "dir/s.yaml: grid axis 'd': keys must be a list of key paths (at least one)"},
@@ -171,4 +173,36 @@ TEST(SweepSpec, CanonicalJsonHoldsTheValuesAsWritten) {
   EXPECT_EQ(j["grid"][0]["values"], nlohmann::json::array({"6", "8.0"}));
   EXPECT_EQ(j["monte_carlo"]["seed"], 9);
   EXPECT_EQ(j["monte_carlo"]["vary"][0]["uniform"], nlohmann::json::array({1.0, 2.0}));
+}
+
+// The size of the plan is bounded before it is allocated: the axis that takes the runs past the limit is refused
+// before its values are made (three axes of a million steps each made 3 million values, 2 GB, before the total
+// was checked), and a list axis before its values are read.
+TEST(SweepSpec, TheRunCountIsBoundedAsEachAxisIsRead) {
+  EXPECT_EQ(refusal("grid:\n  a: {from: 0, to: 1, steps: 1000}\n  b: {from: 0, to: 1, steps: 1000}\n"
+                    "  c: {from: 0, to: 1, steps: 1000}\n"),
+            "dir/s.yaml: grid axis 'c': 1000 values make 1000000000 runs: at most 1000000");
+  EXPECT_EQ(refusal("grid:\n  a: {from: 0, to: 1, steps: 2}\n  b: {from: 0, to: 1, steps: 1000000}\n"
+                    "  c: {from: 0, to: 1, steps: 1000000}\n"),
+            "dir/s.yaml: grid axis 'b': 1000000 values make 2000000 runs: at most 1000000");
+  EXPECT_EQ(refusal("grid:\n  a: {from: 0, to: 1, steps: 1000}\n  b: {from: 0, to: 1, steps: 1000}\ncontrollers: [sf, ehgo]\n"),
+            "dir/s.yaml: controllers: 2 values make 2000000 runs: at most 1000000");
+}
+
+// Nested YAML aliases expand exponentially (each level ten times the last: an 800-byte file spelled 10^7 nodes
+// and took 10 s to walk): a document that expands past the limit is refused before it is walked.
+TEST(SweepSpec, AliasesThatExpandPastTheLimitAreRefused) {
+  std::string bomb = "set:\n  name: {l0: &l0 [x, x, x, x, x, x, x, x, x, x]";
+  for (int i = 1; i < 7; ++i) {
+    bomb += ", l" + std::to_string(i) + ": &l" + std::to_string(i) + " [";
+    for (int j = 0; j < 10; ++j) bomb += (j ? ", *l" : "*l") + std::to_string(i - 1);
+    bomb += "]";
+  }
+  bomb += "}\ngrid:\n  cable.length_m: [6]\n";
+  ASSERT_LT(bomb.size(), 800u);
+  const std::string m = refusal(bomb);
+  EXPECT_EQ(m.rfind("dir/s.yaml: sweep: YAML aliases expand the file to more than 1048576 nodes (line 3)", 0), 0u) << m;
+  // A few aliases that stay within the limit are a sweep file like any other.
+  const SweepSpec s = parse("grid:\n  cable.length_m: &v [6, 8]\n  tool.mass_kg: *v\n");
+  EXPECT_EQ(s.total_runs(), 4);
 }

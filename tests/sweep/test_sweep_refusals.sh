@@ -33,6 +33,22 @@ refused 'controllers: [sf, lqr]' "controllers: value 'lqr': scenario.tool.contro
 refused 'grid: {cable.length_m: {from: 12, to: 14, steps: 0}}' "grid axis 'cable.length_m': steps = '0': must be an integer in 2..1000000"
 refused 'grid: {cable.length_m: [10]}
 grid: {cable.length_m: [11]}' "grid: duplicate key (line 3)"
+# 3-D studies are not supported yet: a key that makes a planar base 3-D is refused, whatever else makes it valid.
+d3='  tool.inertia_kgm2: [0.03, 0.03, 0.05]
+  tool.initial_position_m: [5.0, 0.0, 0.0]
+  tool.waypoints: [{position_m: [7.0, 1.5, 2.0], duration_s: 5.0}]
+  base.hover_position_m: [0.0, 0.0, 0.0]'
+no3d="tandem-sweep runs planar scenarios only: 3-D studies are not supported yet"
+refused "controllers: [sf]
+set:
+  dimension: 3
+$d3" "set 'dimension': $no3d"
+refused "set:
+$d3
+grid: {dimension: [2, 3]}" "grid axis 'dimension': $no3d"
+refused "set:
+$d3
+monte_carlo: {runs: 2, seed: 1, vary: {dimension: {choice: [3]}}}" "monte_carlo.vary 'dimension': $no3d"
 
 # The command line.
 sweep=$(small_sweep)

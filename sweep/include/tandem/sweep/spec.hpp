@@ -40,6 +40,10 @@ namespace tandem::sweep {
 /// Largest sweep file [bytes] and largest number of runs in one sweep.
 inline constexpr std::size_t kMaxSweepFileBytes = 1024 * 1024;
 inline constexpr std::int64_t kMaxRuns = 1'000'000;
+/// Most nodes a sweep file's YAML may expand to, each alias counted as the nodes of its anchor's: about as many
+/// as a file of kMaxSweepFileBytes can spell without aliases. Nested aliases expand exponentially (ten times a
+/// level: 800 bytes spelled 10^7 nodes, which took 10 s to walk); a file past the limit is refused unwalked.
+inline constexpr std::uint64_t kMaxSweepNodes = 1u << 20;
 
 /// One value a key takes: the YAML node written into the scenario, its text in results.csv (the scalar as the
 /// sweep file writes it, a generated number in shortest round-trip form, a list in YAML flow form), and its
@@ -114,8 +118,9 @@ struct SweepSpec {
 };
 
 /// Reads and parses a sweep file. Throws std::invalid_argument naming the file and the entry (syntax, unknown or
-/// duplicate key, empty axis, inverted or empty range, a normal without min and max, more than kMaxRuns runs,
-/// two entries setting one key), std::runtime_error when it cannot be read. Scenario keys are checked later,
+/// duplicate key, empty axis, inverted or empty range, a normal without min and max, more than kMaxRuns runs
+/// (refused at the axis that crosses the limit, before its values are made), aliases expanding past
+/// kMaxSweepNodes, two entries setting one key, a `dimension` key: 3-D studies are not supported yet), std::runtime_error when it cannot be read. Scenario keys are checked later,
 /// against the base scenario (SweepPlan).
 SweepSpec load_sweep(const std::filesystem::path& path);
 /// The same from text; `file` names it in messages and anchors the relative scenario path.
