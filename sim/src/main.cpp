@@ -2,6 +2,7 @@
 // for the distributed run) and writes a run folder.
 #include <algorithm>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -49,6 +50,9 @@ int usage_error(const std::string& msg) {
 
 int main(int argc, char** argv) {
   using namespace tandem;
+  // A write beyond a file-size limit (ulimit -f) must fail with EFBIG, naming the file as a full disk does, instead
+  // of killing the process (SIGXFSZ, exit 153, no message, no summary.json).
+  std::signal(SIGXFSZ, SIG_IGN);
   std::string scenario_path, controller, out_dir;
   bool overwrite = false;
   for (int i = 1; i < argc; ++i) {
@@ -150,7 +154,16 @@ int main(int argc, char** argv) {
     write_summary(out, scenario, metrics, extra);
   } catch (const std::exception& e) {
     std::cerr << "tandem-sim: " << e.what() << "\n";
-    return dynamic_cast<const std::invalid_argument*>(&e) ? 2 : 1;  // the logic refused the scenario: as the participants
+    if (dynamic_cast<const std::invalid_argument*>(&e)) return 2;  // the logic refused the scenario: as the participants
+    // An output could not be written (a full disk, a file-size limit): summary.json says so where it can be written.
+    extra["ok"] = false;
+    extra["error"] = e.what();
+    try {
+      write_summary(out, scenario, metrics, extra);
+    } catch (const std::exception& again) {
+      std::cerr << "tandem-sim: no summary.json: " << again.what() << "\n";
+    }
+    return 1;
   }
   std::string why;
   try {

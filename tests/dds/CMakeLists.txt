@@ -163,9 +163,10 @@ tandem_dds_script_tests(180 SKIP_RETURN_CODE 77
 # add_gaps_for_holes_in_history_ after its run), and the run fell to 30-90 steps/s until its test's timeout
 # (docs/ARCHITECTURE.md, "Tests"). The Release suite runs both.
 set_tests_properties(dds.second_gs dds.launch_twice PROPERTIES LABELS "dds;second_launch")
-# Issue #20's validity items (domains 180-189): state_refusal (181) a state the validator refuses stops the
-# in-process and the distributed run alike; scenario_ranges (182) values the scenario check refuses by their key in
-# every program that loads the scenario.
+# Issue #20's validity items (domains 180-189): file_size_limit_gs (180) a file-size limit stops the distributed run
+# as a full disk does; state_refusal (181) a state the validator refuses stops the in-process and the distributed run
+# alike; scenario_ranges (182) values the scenario check refuses by their key in every program that loads the scenario.
 tandem_dds_script_tests(180
+  file_size_limit_gs 180
   state_refusal 181
   scenario_ranges 182)

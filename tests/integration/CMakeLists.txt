@@ -13,6 +13,11 @@ endif()
 add_test(NAME integration.full_disk_sim
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_full_disk.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/work/full_disk_sim)
+# A file-size limit (ulimit -f): tandem-sim names the file and 'File too large', exits 1, summary.json says why.
+add_test(NAME integration.file_size_limit_sim
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_file_size_limit.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/work/file_size_limit_sim)
+set_tests_properties(integration.file_size_limit_sim PROPERTIES LABELS integration TIMEOUT 120)
 # The output path never reaches a shell or unquoted into the gnuplot script.
 add_test(NAME integration.plot_paths
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_paths.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR}

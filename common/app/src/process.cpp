@@ -56,6 +56,9 @@ SignalWatcher::SignalWatcher(std::function<void(int)> on_signal) : cb_(std::move
   pthread_sigmask(SIG_BLOCK, &set, nullptr);
   // A closed standard output must not end the run: writes to it then fail with EPIPE and are dropped.
   std::signal(SIGPIPE, SIG_IGN);
+  // Nor a file-size limit (ulimit -f): a write beyond it fails with EFBIG and goes the way of a full disk, naming
+  // the file, where SIGXFSZ killed the process without a word (exit 153, no summary.json).
+  std::signal(SIGXFSZ, SIG_IGN);
   thread_ = std::thread([this, set] {
     const timespec tick{0, 50'000'000};
     while (!quit_.load()) {

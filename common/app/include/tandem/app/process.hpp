@@ -31,7 +31,8 @@ std::shared_ptr<spdlog::logger> make_logger(const std::string& name, const std::
 /// SIGINT / SIGTERM handling without globals: blocks both in every thread (construct it before any other
 /// thread, i.e. before the DDS participant) and waits for them on its own thread. It also ignores SIGPIPE: a
 /// closed standard output (`launch.sh ... | head -1`) only makes console writes fail (EPIPE), and the run
-/// goes on, logging to its file and writing every output.
+/// goes on, logging to its file and writing every output; and SIGXFSZ: a write beyond a file-size limit
+/// (`ulimit -f`) fails with EFBIG and is reported as a full disk is.
 class SignalWatcher {
  public:
   explicit SignalWatcher(std::function<void(int)> on_signal);
