@@ -8,7 +8,7 @@
 # Starts tandem-cable-sim, tandem-base-uav, tandem-tool-uav and tandem-ground-station, waits for the
 # ground station, then stops the others (SIGTERM; SIGKILL after 10 s) and exits with the ground station's status.
 # A participant that fails (exits non-zero) while the ground station runs is reported at once with its name,
-# status and the last line of its output; the others are stopped (at start-up at once, during the run after a
+# status and its last error (else the last line of its output); the others are stopped (at start-up at once, during the run after a
 # few seconds in which the ground station reports the loss itself) and launch.sh exits non-zero (2 when that
 # participant refused its configuration or a run in progress that is not this launch's, else 1).
 # However they ended, the shared-memory files (/dev/shm) of this launch's participants are removed once no
@@ -208,7 +208,9 @@ while [ -z "$status" ]; do
     if kill -0 "$p" 2>/dev/null; then left+=("$n"); continue; fi
     wait "$p"; s=$?
     [ "$s" -ne 0 ] || continue
-    last=$(grep -v '^[[:space:]]*$' "$logs/$n.out" 2>/dev/null | tail -n 1)
+    # Its last error (warnings may follow it: the run control of others it ignored on its way out), else its last line.
+    last=$(grep ' \[error\] ' "$logs/$n.out" 2>/dev/null | tail -n 1)
+    [ -n "$last" ] || last=$(grep -v '^[[:space:]]*$' "$logs/$n.out" 2>/dev/null | tail -n 1)
     how="status $s"; [ "$s" -gt 128 ] && how="status $s (signal $((s - 128)))"
     echo "launch.sh: $n exited with $how: ${last:-(no output)}" >&2
     if [ -z "$failed" ]; then

@@ -27,7 +27,7 @@
 #                              are pushed to DIR/runs/<run id> on each host (through the remote shell,
 #                              with tar) and logs and results fetched back the same way
 #   --bin-dir DIR              folder of the executables on every host (overrides the hosts file's bin=)
-#   --controller sf|ehgo       passed to tandem-tool-uav
+#   --controller sf|ehgo       the run's controller, passed to every participant
 #   --args "ARGS"              extra arguments for every process (split on spaces)
 #   --gs-args "ARGS"           extra arguments for the ground station
 #   --gs-stdin                 connect this terminal's input to the ground station (live commands);
@@ -254,7 +254,8 @@ command_of() {  # ROLE -> the shell command run on its host
   args=(--scenario "$rd/scenario.yaml" --domain "$domain" --mode "$mode" --dds-profile "$rd/profiles/$r.xml"
         --log-dir "$rd/logs")
   if [ -n "$security_dir" ] && [ "$security_via" = flag ]; then args+=(--security-dir "$rd/security"); fi
-  [ "$r" = tool_uav ] && [ -n "$controller" ] && args+=(--controller "$controller")
+  # A parameter of the run, which all four agree on at the start (their run hash): each is given it.
+  [ -n "$controller" ] && args+=(--controller "$controller")
   [ "$r" = ground_station ] && args+=(--out "$rd")
   [ "$r" = ground_station ] && [ $gs_stdin = 0 ] && args+=(--no-stdin)
   # shellcheck disable=SC2206  # split on spaces on purpose

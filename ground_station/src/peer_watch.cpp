@@ -32,15 +32,24 @@ WaitDecision PeerWait::look(const WaitObservation& obs) {
   std::vector<std::string> missing, not_ready;
   for (const PeerView& p : obs.peers) {
     if (!p.announced()) {
-      missing.push_back(p.name + (p.discovered ? " (discovered, no announcement)" : " (not seen)"));
+      if (!p.other_run.empty()) missing.push_back(p.name + " (only one of another run seen: " + p.other_run + ")");
+      else missing.push_back(p.name + (p.discovered ? " (discovered, no announcement)" : " (not seen)"));
       continue;
     }
     const PeerAnnouncement& a = *p.last;
-    if (a.scenario_hash != cfg_.scenario_hash) {
-      return give_up(p.name + " runs scenario " + a.scenario_hash + ", the ground station " + cfg_.scenario_hash + " (" +
-                     cfg_.scenario_path + "): every participant must load the same scenario");
-    }
+    // The run hash covers every parameter of the run; the mode and the controller, which two launches most
+    // often differ in, are named by themselves.
     if (a.mode != cfg_.mode) return give_up(p.name + " runs in " + a.mode + " mode, the ground station in " + cfg_.mode);
+    if (!a.controller.empty() && !cfg_.controller.empty() && a.controller != cfg_.controller) {
+      return give_up(p.name + " runs controller " + a.controller + ", the ground station " + cfg_.controller +
+                     ": every participant must be given the same --controller");
+    }
+    if (a.scenario_hash != cfg_.scenario_hash) {
+      return give_up(p.name + " runs other run parameters (run hash " + a.scenario_hash + ", the ground station's " +
+                     cfg_.scenario_hash + " for " + cfg_.scenario_path +
+                     "): every participant must load the same scenario with the same --controller, --mode, "
+                     "--lease-s and --peer-timeout-s");
+    }
     if (a.state == PeerRunState::kAbort) return give_up(p.name + " gave up: " + a.message);
     if (a.state == PeerRunState::kRunning) {
       if (cfg_.mode == "lockstep") {

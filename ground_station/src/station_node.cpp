@@ -1,5 +1,6 @@
 #include "station_node.hpp"
 
+#include "tandem/core/controller_kind.hpp"
 #include "tandem/dds/convert.hpp"
 #include "tandem/dds/reader_checks.hpp"
 #include "tandem/io/scenario_yaml.hpp"
@@ -38,7 +39,8 @@ StationNode::StationNode(const app::NodeOptions& opts, const core::Scenario& sce
   log_.info("DDS participant '{}' on domain {}; QoS: {}", cfg.name, cfg.domain, participant_->qos_origin());
   session_ = std::make_unique<td::Session>(*participant_, td::Role::kGroundStation, sync_.mu, sync_.cv, log_,
                                            opts.lease_s);
-  session_->set_identity(hash_, opts.mode, "");
+  // The run hash every peer compares (app::run_hash), and the run's controller, named when a peer's differs.
+  session_->set_identity(opts.scenario_hash, opts.mode, core::to_string(scenario.tool.controller));
   trajectory_writer_ = std::make_unique<td::Writer<msg::TrajectoryCommandPubSubType>>(
       *participant_, td::kTrajectoryCommandTopic, td::command_writer_qos());
   disturbance_writer_ = std::make_unique<td::Writer<msg::DisturbanceCommandPubSubType>>(

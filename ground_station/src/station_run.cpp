@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "station_node.hpp"
+#include "tandem/core/controller_kind.hpp"
 #include "tandem/ground_station/station_folder.hpp"
 #include "tandem/io/plot.hpp"
 #include "tandem/io/run_folder.hpp"
@@ -50,10 +51,12 @@ Peers StationNode::peers_locked() const {
     v.lost = p.lost;
     v.lost_detail = p.lost_detail;
     v.left = p.left;
+    v.other_run = p.other_run;
     if (p.lost) v.lost_for_s = std::chrono::duration<double>(Clock::now() - p.lost_at).count();
     if (const auto& m = p.last) {
       v.last = PeerAnnouncement{state_of(m->state()), m->scenario_hash().to_string(), m->mode().to_string(),
-                                m->run_id().to_string(), m->message().to_string(), m->start_time_ns()};
+                                m->run_id().to_string(), m->message().to_string(), m->start_time_ns(),
+                                m->controller().to_string()};
     }
   }
   return out;
@@ -63,7 +66,8 @@ std::string StationNode::wait_for_peers(std::unique_lock<std::mutex>& lk) {
   const auto began = Clock::now();
   log_.info("waiting for tandem-base-uav, tandem-tool-uav, tandem-cable-sim on domain {} (scenario {} {})",
             opts_.domain, scenario_.name, hash_);
-  PeerWait wait({hash_, opts_.scenario_path, td::to_string(opts_.mode), opts_.join_timeout_s});
+  PeerWait wait({opts_.scenario_hash, opts_.scenario_path, td::to_string(opts_.mode), opts_.join_timeout_s,
+                 core::to_string(scenario_.tool.controller)});
   for (;;) {
     WaitObservation obs;
     obs.interrupted = sync_.interrupted.load();

@@ -150,6 +150,10 @@ set_tests_properties(dds.command_limits PROPERTIES LABELS dds TIMEOUT 150 RESOUR
 # Launcher checks without DDS traffic (domains 173-179): the configuration checked once before anything starts.
 tandem_dds_script_tests(120
   launch_config 173)
+# Two launches on one domain differing only in --controller, together and one after the other (domain 174).
+tandem_dds_script_tests(400
+  launch_controllers 174)
+set_tests_properties(dds.launch_controllers PROPERTIES LABELS "dds;second_launch")
 tandem_dds_script_tests(180 SKIP_RETURN_CODE 77
   second_gs 90
   launch_twice 91

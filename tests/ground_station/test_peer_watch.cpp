@@ -103,6 +103,17 @@ TEST(PeerWait, StartsOnceEveryPeerIsReadyAndEveryEndpointMatched) {
   EXPECT_EQ(lockstep_wait().look(seen(q, 0.0)).waiting_for, "nobody missing; not ready yet: tandem-cable-sim");
 }
 
+TEST(PeerWait, AParticipantOfAnotherRunIsNamedWhileItsRoleIsMissing) {
+  // The session never takes it for the peer (dds::Session): the wait names it with what it runs.
+  Peers p = peers(PeerRunState::kReady);
+  p[kToolPeer].last.reset();
+  p[kToolPeer].other_run = "run hash fedcba9876543210, controller sf, mode lockstep; this one's 0123456789abcdef";
+  WaitDecision d = lockstep_wait().look(seen(p, 3.0));
+  EXPECT_EQ(d.action, Action::kGiveUp);
+  EXPECT_EQ(d.error, "timed out after 3 s waiting for: tandem-tool-uav (only one of another run seen: run hash "
+                     "fedcba9876543210, controller sf, mode lockstep; this one's 0123456789abcdef)");
+}
+
 TEST(PeerWait, APeerOfAnotherScenarioOrModeIsRefusedByName) {
   Peers p = peers(PeerRunState::kReady);
   p[kCablePeer].last->scenario_hash = "fedcba9876543210";
@@ -110,8 +121,17 @@ TEST(PeerWait, APeerOfAnotherScenarioOrModeIsRefusedByName) {
   EXPECT_EQ(d.action, Action::kGiveUp);
   EXPECT_FALSE(d.foreign);
   EXPECT_EQ(d.error,
-            "tandem-cable-sim runs scenario fedcba9876543210, the ground station 0123456789abcdef "
-            "(deploy/scenarios/paper.yaml): every participant must load the same scenario");
+            "tandem-cable-sim runs other run parameters (run hash fedcba9876543210, the ground station's "
+            "0123456789abcdef for deploy/scenarios/paper.yaml): every participant must load the same scenario with "
+            "the same --controller, --mode, --lease-s and --peer-timeout-s");
+  // Another controller (in the hash too) is named as such.
+  p = peers(PeerRunState::kReady);
+  p[kToolPeer].last->controller = "sf";
+  p[kToolPeer].last->scenario_hash = "fedcba9876543210";
+  d = PeerWait({kHash, "deploy/scenarios/paper.yaml", "lockstep", 3.0, "ehgo"}).look(seen(p, 0.0));
+  EXPECT_EQ(d.action, Action::kGiveUp);
+  EXPECT_EQ(d.error, "tandem-tool-uav runs controller sf, the ground station ehgo: every participant must be given "
+                     "the same --controller");
   p = peers(PeerRunState::kReady);
   p[kToolPeer].last->mode = "realtime";
   d = lockstep_wait().look(seen(p, 0.0));

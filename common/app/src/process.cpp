@@ -17,6 +17,7 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include "tandem/core/controller_kind.hpp"
 #include "tandem/io/scenario_yaml.hpp"
 
 namespace tandem::app {
@@ -102,8 +103,20 @@ core::Scenario load_scenario(NodeOptions* opts, spdlog::logger& log, Dimensions 
                                 ": the scenario is 3-D (dimension: 3) and the distributed 3-D run is not available "
                                 "yet (tandem-sim runs it)");
   if (!scenario.defaults_used.empty()) log.info("defaults used for keys the scenario omits: {}", io::join_keys(scenario.defaults_used));
-  opts->scenario_hash = io::scenario_hash(scenario);
+  // --controller is part of the run as run (parsed and checked by parse_node_options): the scenario every
+  // participant works from, records and hashes is the one with it applied.
+  if (const auto kind = core::parse_controller_kind(opts->controller)) scenario.tool.controller = *kind;
+  opts->scenario_hash = run_hash(scenario, *opts);
   return scenario;
+}
+
+std::string run_hash(const core::Scenario& scenario, const dds::NodeConfig& cfg) {
+  // Every parameter, not the file: two launches that differ in any of them never take each other for their run.
+  const nlohmann::json run = {{"parameters", io::scenario_to_json(scenario)},
+                              {"mode", dds::to_string(cfg.mode)},
+                              {"lease_s", cfg.lease_s},
+                              {"peer_timeout_s", cfg.peer_timeout_s}};
+  return io::fnv1a64_hex(run.dump());
 }
 
 void check_3d_scope(const NodeOptions& opts, const core::Scenario& scenario) {

@@ -44,6 +44,11 @@ Session::Session(Participant& p, Role self, std::mutex& mu, std::condition_varia
   out_.role(static_cast<msg::RunRole>(self));
   out_.ok(true);
   own_guid_ = p.guid_prefix();
+  // Samples are taken only from this participant's peers (the one it accepts under each role: once its run is
+  // locked, the run's): those of another run on the domain never enter this run. Run control itself is not
+  // filtered: it is how the peers are chosen.
+  p.take_members_only();
+  p.set_run_members({own_guid_});
   writer_ = std::make_unique<Writer<msg::RunControlPubSubType>>(p, run_control_topic(self), run_control_writer_qos());
   // This role's own topic: any other writer is another participant claiming the role (a second launch). With
   // DDS-Security the permissions grant each role only its own writer there (deploy/security/policy.conf), so a
@@ -53,14 +58,16 @@ Session::Session(Participant& p, Role self, std::mutex& mu, std::condition_varia
         p, run_control_topic(self), run_control_reader_qos(),
         Reader<msg::RunControlPubSubType>::InfoCallback([this](const msg::RunControl& m, const fdds::SampleInfo& info) {
           on_sample(m, self_, writer_participant(info));
-        }));
+        }),
+        Samples::kAll);
   }
   for (Role r : {Role::kGroundStation, Role::kBase, Role::kTool, Role::kCable}) {
     if (r == self) continue;
     readers_.push_back(std::make_unique<Reader<msg::RunControlPubSubType>>(
         p, run_control_topic(r), run_control_reader_qos(),
         Reader<msg::RunControlPubSubType>::InfoCallback(
-            [this, r](const msg::RunControl& m, const fdds::SampleInfo& info) { on_sample(m, r, writer_participant(info)); })));
+            [this, r](const msg::RunControl& m, const fdds::SampleInfo& info) { on_sample(m, r, writer_participant(info)); }),
+        Samples::kAll));
   }
   p_.set_peer_callback([this](const std::string& n, const std::string& g, PeerEvent e, const std::string& d) {
     on_peer(n, g, e, d);
@@ -75,6 +82,10 @@ Session::~Session() {
 }
 
 void Session::set_identity(const std::string& scenario_hash, Mode mode, const std::string& controller) {
+  {
+    std::lock_guard<std::mutex> lk(mu_);
+    run_hash_ = scenario_hash;
+  }
   std::lock_guard<std::mutex> lk(out_mu_);
   out_.scenario_hash(scenario_hash);
   out_.mode(to_string(mode));
@@ -161,7 +172,16 @@ void Session::on_sample(const msg::RunControl& m, Role topic_role, const std::st
   {
     std::lock_guard<std::mutex> lk(mu_);
     auto& peer = peers_[r];
-    if (peer.proven && peer.guid != writer_guid) {
+    if (const std::string hash = m.scenario_hash().to_string(); !run_hash_.empty() && hash != run_hash_) {
+      // A participant given other run parameters (another scenario, controller, mode or timing: another launch on
+      // this domain, or one started by hand with other options) is never this run's peer. Noted, so that a
+      // participant still waiting for that role can say whom it saw instead.
+      peer.other_run = "run hash " + hash + (m.controller().size() == 0 ? "" : ", controller " + m.controller().to_string()) +
+                       ", mode " + m.mode().to_string() + "; this one's " + run_hash_;
+      if (!other_run_.insert(writer_guid).second) return;
+      ignored = std::string(participant_name(static_cast<Role>(r))) + " " + writer_guid + " (" + peer.other_run +
+                "): it belongs to another run";
+    } else if (peer.proven && peer.guid != writer_guid) {
       // Another participant writing this role's run control. Once the run is locked it is never the run's: the one
       // exception is a ground station replacing a lost one in this very run (real-time rejoin). Unlocked, a live
       // peer already in a run (stepping, started, done) is not displaced either: a second launch on the domain
@@ -194,6 +214,7 @@ void Session::on_sample(const msg::RunControl& m, Role topic_role, const std::st
       peer.guid = writer_guid;
       peer.proven = true;
       peer.last = m;
+      update_members();
       if (r == static_cast<std::uint32_t>(Role::kGroundStation)) {
         if (m.state() == msg::RUN_START && !start_) {
           start_ = m;
@@ -234,6 +255,14 @@ void Session::accept_locked(Role r, const std::string& guid) {
   p.lost = false;
   p.left = false;
   p.guid = guid;
+  update_members();
+}
+
+void Session::update_members() {
+  std::vector<std::string> members{own_guid_};
+  for (const auto& peer : peers_)
+    if (!peer.guid.empty()) members.push_back(peer.guid);
+  p_.set_run_members(members);
 }
 
 void Session::on_peer(const std::string& name, const std::string& guid, PeerEvent e, const std::string& detail) {

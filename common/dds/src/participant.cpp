@@ -1,5 +1,6 @@
 #include "tandem/dds/participant.hpp"
 
+#include <algorithm>
 #include <sstream>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -77,6 +78,37 @@ std::string Participant::guid_prefix() const {
 }
 
 void Participant::set_peer_callback(PeerCallback cb) { listener_->set(std::move(cb)); }
+
+void Participant::take_members_only() { members_only_.store(true); }
+
+void Participant::set_run_members(const std::vector<std::string>& guid_prefixes) {
+  std::lock_guard<std::mutex> lk(members_mu_);
+  const std::set<std::string> next(guid_prefixes.begin(), guid_prefixes.end());
+  if (next == members_) return;
+  members_ = next;
+  admitted_.clear();
+  refused_.clear();
+}
+
+bool Participant::admits(const fdds::InstanceHandle_t& writer) {
+  if (!members_only_.load(std::memory_order_relaxed)) return true;
+  bool ok = false;
+  {
+    std::lock_guard<std::mutex> lk(members_mu_);
+    // A handful of writers: the ones seen since the members changed are remembered, a new one is looked up once.
+    if (std::find(admitted_.begin(), admitted_.end(), writer) != admitted_.end()) return true;
+    if (std::find(refused_.begin(), refused_.end(), writer) == refused_.end()) {
+      eprosima::fastrtps::rtps::GUID_t g;
+      eprosima::fastrtps::rtps::iHandle2GUID(g, writer);
+      std::ostringstream o;
+      o << g.guidPrefix;
+      ok = members_.count(o.str()) > 0;
+      (ok ? admitted_ : refused_).push_back(writer);
+    }
+  }
+  if (!ok) foreign_.fetch_add(1, std::memory_order_relaxed);
+  return ok;
+}
 
 Participant::~Participant() {
   if (!participant_) return;

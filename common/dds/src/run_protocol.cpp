@@ -61,7 +61,9 @@ JoinResult join_run(Session& session, NodeSync& sync, std::unique_lock<std::mute
         return r;
       }
       if (s.scenario_hash().to_string() != scenario_hash) {
-        r.error = "the ground station runs scenario " + s.scenario_hash().to_string() + ", this node " + scenario_hash;
+        r.error = "the ground station runs other run parameters (run hash " + s.scenario_hash().to_string() +
+                  ", this participant's " + scenario_hash + "): every participant must load the same scenario with "
+                  "the same --controller, --mode, --lease-s and --peer-timeout-s";
         return r;
       }
       if (!ready_sent) {

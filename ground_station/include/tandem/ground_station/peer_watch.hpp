@@ -23,11 +23,12 @@ enum class PeerRunState { kAnnounce, kReady, kStart, kStop, kDone, kAbort, kRunn
 /// A peer's latest run-control sample, as far as these decisions read it.
 struct PeerAnnouncement {
   PeerRunState state{PeerRunState::kAnnounce};
-  std::string scenario_hash;  ///< io::scenario_hash of the scenario it loaded
+  std::string scenario_hash;  ///< app::run_hash of the run it was given (scenario, --controller, mode, timing)
   std::string mode;           ///< "lockstep" or "realtime"
   std::string run_id;         ///< the run it steps ("" before a start)
   std::string message;        ///< why it aborted, ...
   std::int64_t start_time_ns{0};  ///< RUN_RUNNING, real time: when step 0 ran, system clock [ns]
+  std::string controller;         ///< the run's controller it was given ("sf", "ehgo"; "" not said)
 };
 
 /// What the ground station knows of one peer (dds::PeerState, in plain types).
@@ -39,6 +40,9 @@ struct PeerView {
   std::optional<PeerAnnouncement> last;  ///< absent: it has not announced itself
   bool left{false};          ///< lost by leaving (it ended, after its final report), not by its lease expiring
   double lost_for_s{0.0};    ///< since the loss was seen
+  /// A participant of this role given other run parameters, never taken for this peer (dds::PeerState::other_run:
+  /// "run hash H, controller sf, mode lockstep; this one's H2"), "" none: named while this peer is missing.
+  std::string other_run;
   bool announced() const { return last.has_value(); }
   bool in_state(PeerRunState s) const { return last && last->state == s; }
 };
@@ -50,10 +54,11 @@ using Peers = std::array<PeerView, kPeerCount>;
 // ---- before the run ----
 
 struct WaitConfig {
-  std::string scenario_hash;   ///< the ground station's
+  std::string scenario_hash;   ///< the ground station's run hash (app::run_hash)
   std::string scenario_path;   ///< named when a peer runs another scenario
   std::string mode;            ///< the ground station's: "lockstep" or "realtime"
   double join_timeout_s{30.0}; ///< give up when not every peer is ready after this long
+  std::string controller;      ///< the ground station's run controller ("" not compared)
 };
 
 /// One look at the peers while waiting.

@@ -70,9 +70,16 @@ class TeardownGuard {
 enum class Dimensions { kPlanarOnly, kPlanarAnd3d };
 
 /// Loads opts->scenario_path (io::load_scenario: throws, naming the key, on a bad scenario), logs the keys it
-/// left at their defaults, and sets opts->scenario_hash, the identity the transport announces. With kPlanarOnly a
-/// dimension: 3 scenario is refused (std::invalid_argument).
+/// left at their defaults, applies --controller (the scenario's tool.controller is then the run's), and sets
+/// opts->scenario_hash to run_hash(), the identity the transport announces. With kPlanarOnly a dimension: 3
+/// scenario is refused (std::invalid_argument).
 core::Scenario load_scenario(NodeOptions* opts, spdlog::logger& log, Dimensions dims = Dimensions::kPlanarOnly);
+
+/// What the four participants agree on at the start (RunControl.scenario_hash), 16 hex digits: FNV-1a 64 of every
+/// parameter of the run as run, the scenario's (io::scenario_to_json, --controller applied: summary.json's
+/// "parameters") and the options that change the run (--mode, --lease-s, --peer-timeout-s). Two launches that
+/// differ in any of them announce different hashes.
+std::string run_hash(const core::Scenario& scenario, const dds::NodeConfig& cfg);
 
 /// The 3-D scope of the stepping participants: a dimension: 3 scenario runs in lockstep only. Throws
 /// std::invalid_argument naming the option and the scenario otherwise.

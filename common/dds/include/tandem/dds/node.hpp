@@ -56,6 +56,9 @@ struct PeerState {
   bool left{false};
   std::chrono::steady_clock::time_point lost_at{};  ///< when the loss was seen
   std::optional<msg::RunControl> last;  ///< latest RunControl sample from it
+  /// The latest run control of this role from a participant given other run parameters, which is never taken
+  /// for this peer ("run hash H, controller sf, mode lockstep; this one's H2"), "" none.
+  std::string other_run;
   bool announced() const { return last.has_value(); }
   bool in_state(msg::RunState s) const { return last && last->state() == s; }
   /// Records the loss of this peer (e: kLost or kLeft) seen at `now`. A peer that left stays one that left: it
@@ -85,7 +88,8 @@ class Session {
 
   /// Publishes this participant's state (call without holding the mutex).
   void publish(msg::RunState state, const std::string& message, bool ok, const NodeStats* stats = nullptr);
-  /// Fields copied into every RunControl sample this participant writes.
+  /// Fields copied into every RunControl sample this participant writes. scenario_hash is the run hash
+  /// (app::run_hash): run control of a participant announcing another is never taken for a peer's.
   void set_identity(const std::string& scenario_hash, Mode mode, const std::string& controller);
   void set_run_id(const std::string& run_id);
   void set_progress(std::int64_t step, double t_s);
@@ -125,6 +129,9 @@ class Session {
   void on_sample(const msg::RunControl& m, Role topic_role, const std::string& writer_guid);
   void on_peer(const std::string& name, const std::string& guid, PeerEvent e, const std::string& detail);
   void accept_locked(Role r, const std::string& guid);
+  /// The participant's run members (Participant::set_run_members): itself and the peer accepted under each role.
+  /// Called with mu_ held whenever a peer's GUID is set.
+  void update_members();
 
   Participant& p_;
   Role self_;
@@ -148,6 +155,8 @@ class Session {
   bool locked_{false};                   // see lock_peers() (guarded by mu_)
   std::string locked_run_id_;            // the run the peers were locked for (guarded by mu_)
   std::set<std::string> ignored_;        // GUIDs whose run control was dropped, logged once (guarded by mu_)
+  std::string run_hash_;                 // this participant's run hash (set_identity; guarded by mu_)
+  std::set<std::string> other_run_;      // GUIDs of participants of another run, logged once (guarded by mu_)
 };
 
 /// Maps a system-clock time [ns since the epoch] onto the steady clock.

@@ -13,6 +13,8 @@
 #include "tandem/dds/safe_type.hpp"
 #include <stdexcept>
 #include <string>
+#include <set>
+#include <vector>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
@@ -91,6 +93,20 @@ class Participant {
   /// This participant's GUID prefix, spelled as writer_participant() and the peer callback spell others'.
   std::string guid_prefix() const;
 
+  // ---- the participants of this one's run (set by the run-control session, tandem/dds/node.hpp) ----
+  /// From now on this participant's readers (all but the run-control ones) take samples only from the members
+  /// set by set_run_members (none until then): a sample written by a participant of another run on the domain
+  /// is never taken for this run's. Without it (a participant with no session: a benchmark) every sample is taken.
+  void take_members_only();
+  /// The GUID prefixes (as guid_prefix() spells them) of the participants whose samples are taken: the session's
+  /// peer of each role and this participant. Thread-safe; replaces the previous set.
+  void set_run_members(const std::vector<std::string>& guid_prefixes);
+  /// Whether a sample of writer `writer` (SampleInfo::publication_handle) may be taken; a sample that may not is
+  /// counted (foreign_samples()). Called on the readers' threads.
+  bool admits(const fdds::InstanceHandle_t& writer);
+  /// Samples refused by admits() so far.
+  std::uint64_t foreign_samples() const { return foreign_.load(); }
+
  private:
   class Listener;
   std::unique_ptr<Listener> listener_;
@@ -101,6 +117,12 @@ class Participant {
   std::map<std::string, fdds::Topic*> topics_;
   std::string qos_origin_;
   bool secure_{false};
+  std::atomic<bool> members_only_{false};
+  std::mutex members_mu_;                           // guards the three below
+  std::set<std::string> members_;                   // GUID prefixes of the run's participants
+  std::vector<fdds::InstanceHandle_t> admitted_;    // writers seen and admitted since the members were set
+  std::vector<fdds::InstanceHandle_t> refused_;     // writers seen and refused since then
+  std::atomic<std::uint64_t> foreign_{0};
 };
 
 /// A typed writer. write() retries while the (KEEP_ALL) history is full, up to `give_up_s`.
@@ -150,6 +172,10 @@ class Writer : public fdds::DataWriterListener {
 /// GUID prefix of the participant that wrote a sample ("xx.xx...", as the peer callback reports it).
 std::string writer_participant(const fdds::SampleInfo& info);
 
+/// Which samples a reader takes: by default only those of the run's participants (Participant::take_members_only);
+/// the run-control readers, which are how the session learns who those are, take every one.
+enum class Samples { kOfRunMembers, kAll };
+
 /// A typed reader calling `on_sample` (on a Fast DDS thread) for every valid sample taken.
 template <class PubSubT>
 class Reader : public fdds::DataReaderListener {
@@ -160,8 +186,9 @@ class Reader : public fdds::DataReaderListener {
   using InfoCallback = std::function<void(const Msg&, const fdds::SampleInfo&)>;
   Reader(Participant& p, const std::string& topic, const fdds::DataReaderQos& qos, Callback on_sample)
       : Reader(p, topic, qos, InfoCallback([cb = std::move(on_sample)](const Msg& m, const fdds::SampleInfo&) { cb(m); })) {}
-  Reader(Participant& p, const std::string& topic, const fdds::DataReaderQos& qos, InfoCallback on_sample)
-      : p_(p), topic_(topic), cb_(std::move(on_sample)) {
+  Reader(Participant& p, const std::string& topic, const fdds::DataReaderQos& qos, InfoCallback on_sample,
+         Samples which = Samples::kOfRunMembers)
+      : p_(p), topic_(topic), cb_(std::move(on_sample)), members_only_(which == Samples::kOfRunMembers) {
     reader_ = p.subscriber()->create_datareader(
         p.topic<PubSubT>(topic), qos, this, mask());
     if (!reader_) throw std::runtime_error("cannot create reader on " + topic);
@@ -186,7 +213,7 @@ class Reader : public fdds::DataReaderListener {
   void on_data_available(fdds::DataReader* r) override {
     // One reused sample object: constructing generated types is not free.
     while (r->take_next_sample(&msg_, &info_) == ReturnCode_t::RETCODE_OK) {
-      if (info_.valid_data) cb_(msg_, info_);
+      if (info_.valid_data && (!members_only_ || p_.admits(info_.publication_handle))) cb_(msg_, info_);
     }
   }
   void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& s) override {
@@ -197,6 +224,7 @@ class Reader : public fdds::DataReaderListener {
   Participant& p_;
   std::string topic_;
   InfoCallback cb_;
+  bool members_only_;
   fdds::DataReader* reader_{nullptr};
   Msg msg_;
   fdds::SampleInfo info_;
