@@ -32,10 +32,10 @@ constexpr const char* kUsage =
     "  results.csv   one row per run: its values, status (ok, saturated, diverged, refused, error), metrics\n"
     "  sweep.json    the sweep, its seed and hash, the version, timings, counts of each status\n"
     "  *.png, *.gp   figures (gnuplot): metrics.png (one axis), heatmap.png (two), mc_rms.png (Monte Carlo)\n"
-    "  runs/<id>/    tool.csv, base.csv, cable.csv, summary.json of each run (only with --keep-runs)\n"
+    "  runs/<id>/    tool.csv, base.csv, cable.csv, run.mcap, summary.json of each run (only with --keep-runs)\n"
     "--shard I/N   only the runs whose id is I-1 modulo N; join the N folders with tandem-sweep merge\n"
     "--resume      continue an interrupted sweep in DIR (same sweep file, base scenario and shard)\n"
-    "--overwrite   replace the sweep DIR holds\n"
+    "--overwrite   replace the sweep DIR holds: remove what it wrote (sweep.json lists it), nothing else\n"
     "Ctrl-C (or SIGTERM) stops it: the runs in flight are dropped, results.csv keeps the finished ones.\n"
     "exit status: 0 every run done (whatever their status), 1 an output could not be written, 2 bad command\n"
     "line, sweep file or folder, 130 / 143 interrupted by SIGINT / SIGTERM (continue with --resume)\n";
@@ -132,13 +132,19 @@ int main(int argc, char** argv) {
   sigaction(SIGTERM, &sa, nullptr);
   const fs::path dir(o.out);
   io::RunFolderLock lock;  // held to the end: no other sweep writes into DIR meanwhile
+  nlohmann::json sj_written;
   ResultsTable table;
   table.header = results_header(plan->value_columns(), plan->window_column());
   try {
     lock = io::lock_run_folder(dir);
     std::string note;
     if (o.resume) table = read_for_resume(dir, *plan, o.shard, &note);
-    else settle_fresh_folder(dir, o.overwrite);
+    else settle_fresh_folder(dir, o.overwrite, true);
+    // What this sweep writes into DIR (and, resumed, what it wrote before): what --overwrite removes.
+    const nlohmann::json before = o.resume ? written_in(dir) : nlohmann::json::object();
+    sj_written = {{"files", before.value("files", nlohmann::json::array())},
+                  {"kept_runs", o.keep_runs || before.value("kept_runs", false)}};
+    add_written(sj_written, {kSweepJsonFile, kResultsFile});
     if (!note.empty()) std::cerr << "tandem-sweep: " << note << "\n";
   } catch (const std::exception& e) {
     std::cerr << "tandem-sweep: " << e.what() << "\n";
@@ -173,7 +179,8 @@ int main(int argc, char** argv) {
                        {"sweep_hash", plan->sweep_hash()}, {"identity", plan->identity()},
                        {"seed", plan->spec().monte_carlo ? nlohmann::json(plan->spec().monte_carlo->seed) : nlohmann::json()},
                        {"columns", plan->value_columns()}, {"window_column", plan->window_column()},
-                       {"runs_total", plan->total_runs()}, {"shard", o.shard.text()}, {"runs_in_shard", in_shard}};
+                       {"runs_total", plan->total_runs()}, {"shard", o.shard.text()}, {"runs_in_shard", in_shard},
+                       {"files", sj_written["files"]}, {"kept_runs", sj_written["kept_runs"]}};
   const auto write_sweep_json = [&](bool complete, const nlohmann::json& timings) {
     sj["complete"] = complete;
     sj["runs_recorded"] = table.rows.size();
@@ -189,7 +196,7 @@ int main(int argc, char** argv) {
     ExecOptions eo;
     eo.jobs = o.jobs;
     eo.limits = plan->spec().limits;
-    if (o.keep_runs) eo.keep_runs_dir = dir / "runs";
+    if (o.keep_runs) eo.keep_runs_dir = dir / kRunsFolder;
     eo.shard_total = in_shard;
     eo.done_before = static_cast<std::int64_t>(table.rows.size());
     eo.failed_before = failed_before;
@@ -214,7 +221,10 @@ int main(int argc, char** argv) {
                 << (dir / kResultsFile).string() << "; continue with --resume\n";
       return 128 + (g_signal.load() ? g_signal.load() : SIGINT);
     }
-    for (const auto& n : write_figures(dir, sj.at("identity"), table)) std::cerr << "tandem-sweep: " << n << "\n";
+    std::vector<std::string> figures;
+    for (const auto& n : write_figures(dir, sj.at("identity"), table, &figures)) std::cerr << "tandem-sweep: " << n << "\n";
+    add_written(sj, figures);
+    io::write_file_atomically(dir / kSweepJsonFile, sj.dump(2) + "\n");
   } catch (const std::exception& e) {
     std::cerr << "tandem-sweep: " << e.what() << "\n";
     return 1;

@@ -1,5 +1,7 @@
 #include "sweep_files.hpp"
 
+#include <algorithm>
+#include <charconv>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -30,21 +32,101 @@ nlohmann::json read_json(const fs::path& p) {
 
 }  // namespace
 
-void settle_fresh_folder(const fs::path& dir, bool overwrite) {
-  for (const char* f : {kResultsFile, kSweepJsonFile}) {
-    if (!fs::exists(dir / f)) continue;
-    if (!overwrite)
-      throw io::RunFolderRefused("sweep folder '" + dir.string() + "' already holds a sweep (" + f +
-                                 "); use --resume to continue it, --overwrite or another --out");
+nlohmann::json written_in(const fs::path& dir) {
+  nlohmann::json w = {{"files", nlohmann::json::array()}, {"kept_runs", false}};
+  if (!fs::exists(dir / kSweepJsonFile)) return w;
+  nlohmann::json j;
+  try {
+    j = read_json(dir / kSweepJsonFile);
+  } catch (const std::runtime_error& e) {
+    throw io::RunFolderRefused("sweep folder '" + dir.string() + "': " + e.what());
   }
-  if (!overwrite) return;
+  if (!j.is_object() || j.value("tool", "") != "tandem-sweep")
+    throw io::RunFolderRefused("sweep folder '" + dir.string() + "': '" + (dir / kSweepJsonFile).string() +
+                               "' is not a tandem-sweep's sweep.json");
+  if (!j.contains("files")) {  // an older version's: the files and the run folders it wrote
+    add_written(w, {kResultsFile, kSweepJsonFile});
+    for (const char* f : kFigures) add_written(w, {std::string(f) + ".png", std::string(f) + ".gp"});
+    w["kept_runs"] = true;
+    return w;
+  }
+  if (j["files"].is_array())
+    for (const auto& f : j["files"])
+      if (f.is_string()) add_written(w, {f.get<std::string>()});
+  w["kept_runs"] = j.value("kept_runs", false);
+  return w;
+}
+
+void add_written(nlohmann::json& sweep_json, const std::vector<std::string>& files) {
+  nlohmann::json& list = sweep_json["files"];
+  if (!list.is_array()) list = nlohmann::json::array();
+  for (const auto& f : files)
+    if (std::find(list.begin(), list.end(), f) == list.end()) list.push_back(f);
+}
+
+namespace {
+
+// The run folders runs/<id>/ of the sweep whose sweep.json is j: ids of its shard below its runs_total, as the
+// sweep names them (decimal, no leading zero). Their files the run wrote go, then each folder if it is empty.
+void remove_run_folders(const fs::path& dir, const nlohmann::json& j) {
   std::error_code ec;
-  for (const char* f : {kResultsFile, kSweepJsonFile}) fs::remove(dir / f, ec);
-  for (const char* f : kFigures) {
-    fs::remove(dir / (std::string(f) + ".png"), ec);
-    fs::remove(dir / (std::string(f) + ".gp"), ec);
+  const fs::path runs = dir / kRunsFolder;
+  if (!fs::is_directory(runs, ec)) return;
+  Shard shard;
+  try {
+    shard = parse_shard(j.value("shard", "1/1"));
+  } catch (const std::invalid_argument&) {
+    return;
   }
-  fs::remove_all(dir / "runs", ec);
+  const std::int64_t total = j.value("runs_total", std::int64_t{0});
+  for (const auto& e : fs::directory_iterator(runs, ec)) {
+    const std::string name = e.path().filename().string();
+    std::int64_t id = -1;
+    const auto r = std::from_chars(name.data(), name.data() + name.size(), id);
+    if (r.ec != std::errc() || r.ptr != name.data() + name.size() || std::to_string(id) != name || id >= total ||
+        !shard.owns(id) || !e.is_directory(ec))
+      continue;
+    for (const char* f : kRunFiles) fs::remove(e.path() / f, ec);
+    fs::remove(e.path(), ec);  // only when empty: what a user put there stays
+  }
+  fs::remove(runs, ec);  // likewise
+}
+
+}  // namespace
+
+void settle_fresh_folder(const fs::path& dir, bool overwrite, bool can_resume) {
+  const bool has_json = fs::exists(dir / kSweepJsonFile), has_results = fs::exists(dir / kResultsFile);
+  if (!overwrite) {
+    if (has_results || has_json)
+      throw io::RunFolderRefused("sweep folder '" + dir.string() + "' already holds a sweep (" +
+                                 (has_results ? kResultsFile : kSweepJsonFile) + "); use " +
+                                 (can_resume ? "--resume to continue it, --overwrite" : "--overwrite") +
+                                 " or another --out");
+    return;
+  }
+  if (!has_json) {
+    // Nothing in dir is known to be a sweep's: --overwrite removes nothing, and refuses unless there is nothing.
+    std::error_code ec;
+    bool empty = true;
+    for (const auto& e : fs::directory_iterator(dir, ec))
+      if (e.path().filename() != io::kRunFolderLockName) empty = false;
+    if (empty && !ec) return;
+    throw io::RunFolderRefused("--overwrite: '" + dir.string() + "' holds no sweep (no " + kSweepJsonFile +
+                               "): --overwrite removes only what a sweep wrote; " +
+                               (has_results ? "" : "leave it out to write beside the folder's files, or ") +
+                               "choose another --out");
+  }
+  const nlohmann::json w = written_in(dir);
+  const nlohmann::json j = read_json(dir / kSweepJsonFile);
+  std::error_code ec;
+  if (w.value("kept_runs", false)) remove_run_folders(dir, j);
+  // sweep.json last: a removal cut short leaves a folder --overwrite still knows.
+  for (const auto& f : w["files"]) {
+    const fs::path name(f.get<std::string>());
+    if (name != name.filename() || name == "." || name == ".." || name == kSweepJsonFile) continue;  // a name in dir only
+    if (!fs::is_directory(dir / name, ec)) fs::remove(dir / name, ec);
+  }
+  fs::remove(dir / kSweepJsonFile, ec);
 }
 
 ResultsTable read_for_resume(const fs::path& dir, const SweepPlan& plan, const Shard& shard, std::string* note) {
@@ -88,7 +170,8 @@ nlohmann::json status_counts(const ResultsTable& t) {
   return c;
 }
 
-std::vector<std::string> write_figures(const fs::path& dir, const nlohmann::json& identity, const ResultsTable& t) {
+std::vector<std::string> write_figures(const fs::path& dir, const nlohmann::json& identity, const ResultsTable& t,
+                                       std::vector<std::string>* written) {
   std::vector<std::string> notes;
   std::string why, probe;
   if (!io::gnuplot_quoted(dir / "x.png", &probe, &why)) return {"no figures: " + why};
@@ -100,6 +183,7 @@ std::vector<std::string> write_figures(const fs::path& dir, const nlohmann::json
   const double period = identity.at("base_parameters").at("control_period_s");
   for (const FigureScript& f : figure_scripts(identity.at("sweep"), t, period, quoted, &notes)) {
     const fs::path script = dir / (fs::path(f.png).stem().string() + ".gp");
+    if (written) written->insert(written->end(), {script.filename().string(), f.png});
     io::write_file_atomically(script, f.script);
     if (!io::run_gnuplot(script, dir / f.png, &why)) notes.push_back("no figure " + f.png + ": " + why);
   }
@@ -174,7 +258,7 @@ int merge_main(const std::vector<std::string>& args) {
   io::RunFolderLock lock;
   try {
     lock = io::lock_run_folder(out);
-    settle_fresh_folder(out, overwrite);
+    settle_fresh_folder(out, overwrite, false);
   } catch (const std::exception& e) {
     return merge_error(e.what(), false);
   }
@@ -187,8 +271,15 @@ int merge_main(const std::vector<std::string>& args) {
     j["status_counts"] = status_counts(merged);
     j.erase("timings");
     j["merged_from"] = shards;
+    // What the merge writes into OUT, not what the first shard wrote into its folder.
+    j["files"] = nlohmann::json::array();
+    j["kept_runs"] = false;
+    add_written(j, {kSweepJsonFile, kResultsFile});
     io::write_file_atomically(out / kSweepJsonFile, j.dump(2) + "\n");
-    for (const auto& n : write_figures(out, j.at("identity"), merged)) std::cerr << "tandem-sweep merge: " << n << "\n";
+    std::vector<std::string> figures;
+    for (const auto& n : write_figures(out, j.at("identity"), merged, &figures)) std::cerr << "tandem-sweep merge: " << n << "\n";
+    add_written(j, figures);
+    io::write_file_atomically(out / kSweepJsonFile, j.dump(2) + "\n");
   } catch (const std::exception& e) {
     std::cerr << "tandem-sweep merge: " << e.what() << "\n";
     return 1;

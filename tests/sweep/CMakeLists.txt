@@ -7,7 +7,7 @@ gtest_discover_tests(tandem_sweep_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS u
 
 # The executable: determinism across --jobs and shards, GNU parallel, Ctrl-C and --resume, refusals, and its runs
 # against tandem-sim's. No DDS: they run beside the unit tests.
-foreach(t determinism parallel interrupt refusals reference)
+foreach(t determinism parallel interrupt refusals reference folders)
   add_test(NAME sweep.${t}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_sweep_${t}.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR}
             ${CMAKE_CURRENT_BINARY_DIR}/work/${t})
