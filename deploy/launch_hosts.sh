@@ -128,7 +128,9 @@ while IFS= read -r line || [ -n "$line" ]; do
     esac
   done
   case "$r" in
-    discovery_server) ds_host=$h; ds_addr=$a ;;
+    discovery_server)
+      [ -z "$ds_host" ] || die "$hosts_file:$lineno: a second discovery_server line: this launcher starts one server (for two, start them yourself and pass the participants' profile as a file: docs/DEPLOY.md, section 4)"
+      ds_host=$h; ds_addr=$a ;;
     base_uav|tool_uav|cable_sim|ground_station)
       [ -z "${role_host[$r]:-}" ] || die "$hosts_file:$lineno: $r listed twice"
       role_host[$r]=$h ;;

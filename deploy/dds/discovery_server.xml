@@ -10,8 +10,11 @@
      - UDPv4 only (builtin transports off).
      - Lease 1.0 s, announcement every 0.25 s (a lost peer is noticed within 2 s), the client pings the
        server every 0.4 s until it answers.
-     The server locator between the SERVER markers is a template: deploy/dds/make_profiles.sh
-     discovery_server writes the address and port of the hosts file's discovery_server line.
+     The servers between the SERVERS markers are a template: deploy/dds/make_profiles.sh
+     discovery_server writes one RemoteServer per discovery_server line of the hosts file (the Nth line is
+     server id N, GUID prefix 44.53.0N.5f...). With two servers or more a client stays served when one of them
+     dies: a server that dies during discovery leaves endpoints unmatched even once it is restarted
+     (docs/DEPLOY.md, section 4).
      As is, it expects the server on this host (127.0.0.1:11811). -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
@@ -30,13 +33,13 @@
           <discovery_config>
             <discoveryProtocol>CLIENT</discoveryProtocol>
             <discoveryServersList>
+              <!-- SERVERS begin -->
               <RemoteServer prefix="44.53.00.5f.45.50.52.4f.53.49.4d.41">
                 <metatrafficUnicastLocatorList>
-                  <!-- SERVER begin -->
                   <locator><udpv4><address>127.0.0.1</address><port>11811</port></udpv4></locator>
-                  <!-- SERVER end -->
                 </metatrafficUnicastLocatorList>
               </RemoteServer>
+              <!-- SERVERS end -->
             </discoveryServersList>
             <clientAnnouncementPeriod><sec>0</sec><nanosec>400000000</nanosec></clientAnnouncementPeriod>
             <leaseDuration><sec>1</sec><nanosec>0</nanosec></leaseDuration>

@@ -1,7 +1,9 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- Tandem Fast DDS profile of the DISCOVERY SERVER process itself (not of a Tandem participant):
          fast-discovery-server -x FILE
-     - Server id 0: GUID prefix 44.53.00.5f.45.50.52.4f.53.49.4d.41, as discovery_server.xml expects.
+     - Server id 0: GUID prefix 44.53.00.5f.45.50.52.4f.53.49.4d.41, as discovery_server.xml expects
+       (make_profiles.sh server with id N: server N, prefix 44.53.0N.5f..., a client of servers 0 .. N-1 so that
+       every server learns what the others know; between the PREFIX and PEERS markers).
      - Listens on the locator between the SERVER markers (make_profiles.sh server with the hosts file
        writes the address and port of its discovery_server line; as is: 127.0.0.1:11811).
      - UDPv4 only; lease 1.0 s, announcement every 0.25 s, so that clients notice a dead server within 2 s
@@ -19,10 +21,14 @@
 
     <participant profile_name="tandem_discovery_server" is_default_profile="true">
       <rtps>
+        <!-- PREFIX begin -->
         <prefix>44.53.00.5f.45.50.52.4f.53.49.4d.41</prefix>
+        <!-- PREFIX end -->
         <builtin>
           <discovery_config>
             <discoveryProtocol>SERVER</discoveryProtocol>
+            <!-- PEERS begin -->
+            <!-- PEERS end -->
             <leaseDuration><sec>1</sec><nanosec>0</nanosec></leaseDuration>
             <leaseAnnouncement><sec>0</sec><nanosec>250000000</nanosec></leaseAnnouncement>
           </discovery_config>

@@ -9,9 +9,11 @@
 #   Options:
 #     --hosts FILE        hosts file (deploy/hosts.example): unicast takes one initial peer per distinct
 #                         address of its process lines; discovery_server / server take the address and
-#                         port of its discovery_server line
+#                         port of each discovery_server line (the Nth line is server id N)
 #     --peers "A B .."    initial peers (addresses), instead of or on top of --hosts
-#     --server ADDR[:PORT]  discovery server (default from --hosts, else 127.0.0.1:11811)
+#     --server ADDR[:PORT]  a discovery server (repeatable: server ids 0, 1, ... in order; default from
+#                         --hosts, else 127.0.0.1:11811). Two or more: a client stays served when one dies.
+#     --id N              server: the profile of server id N (default 0); it is a client of servers 0..N-1
 #     --secure DIR --role ROLE
 #                         the secure variant (<variant>_secure.xml): DDS-Security with the material of
 #                         ROLE in DIR (made by deploy/security/make_security.sh); paths made absolute
@@ -97,16 +99,16 @@ check() {
 hosts_addresses() {
   awk '{ sub(/#.*/, "") } NF >= 3 && $1 != "discovery_server" { print $3 }' "$1" | awk '!seen[$0]++'
 }
-hosts_server() {
+hosts_servers() {  # every discovery_server line's ADDRESS:PORT, in order (server ids 0, 1, ...)
   awk '{ sub(/#.*/, "") } NF >= 3 && $1 == "discovery_server" {
          port = 11811
          for (i = 4; i <= NF; i++) if ($i ~ /^port=/) port = substr($i, 6)
-         print $3 ":" port; exit }' "$1"
+         print $3 ":" port }' "$1"
 }
 
 valid_ipv4() { [[ "$1" =~ ^[0-9]{1,3}(\.[0-9]{1,3}){3}$ ]]; }
 
-variant=""; hosts=""; peers=""; server=""; secure_dir=""; role=""; out=""
+variant=""; hosts=""; peers=""; servers=(); server_id=0; secure_dir=""; role=""; out=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --check) check; exit $? ;;
@@ -115,7 +117,8 @@ while [ $# -gt 0 ]; do
       echo "make_profiles: wrote shm_secure.xml unicast_secure.xml"; exit 0 ;;
     --hosts) hosts=${2:?--hosts FILE}; shift 2 ;;
     --peers) peers="$peers ${2:?--peers LIST}"; shift 2 ;;
-    --server) server=${2:?--server ADDR[:PORT]}; shift 2 ;;
+    --server) servers+=("${2:?--server ADDR[:PORT]}"); shift 2 ;;
+    --id) server_id=${2:?--id N}; shift 2 ;;
     --secure) secure_dir=${2:?--secure DIR}; shift 2 ;;
     --role) role=${2:?--role ROLE}; shift 2 ;;
     -o) out=${2:?-o FILE}; shift 2 ;;
@@ -157,6 +160,23 @@ replace_block() {  # NAME TEXT  (stdin -> stdout)
   '
 }
 
+# Fast DDS's GUID prefix of discovery server N (what fast-discovery-server -i N takes).
+server_prefix() { printf '44.53.%02x.5f.45.50.52.4f.53.49.4d.41' "$1"; }
+
+# remote_servers INDENT COUNT: RemoteServer elements for servers 0..COUNT-1 of addrs / ports (generate()).
+remote_servers() {
+  local pad i
+  pad=$(printf '%*s' "$1" '')
+  for ((i = 0; i < $2; i++)); do
+    printf '%s<RemoteServer prefix="%s">\n' "$pad" "$(server_prefix "$i")"
+    printf '%s  <metatrafficUnicastLocatorList>\n' "$pad"
+    printf '%s    <locator><udpv4><address>%s</address><port>%s</port></udpv4></locator>\n' "$pad" "${addrs[$i]}" "${ports[$i]}"
+    printf '%s  </metatrafficUnicastLocatorList>\n' "$pad"
+    printf '%s</RemoteServer>' "$pad"
+    [ "$i" -eq $(( $2 - 1 )) ] || printf '\n'
+  done
+}
+
 generate() {
   local text="" a addr port list=""
   case "$variant" in
@@ -170,18 +190,28 @@ generate() {
       done
       replace_block PEERS "${text%$'\n'}" <"$template" ;;
     discovery_server|server)
-      [ -n "$server" ] || [ -z "$hosts" ] || server=$(hosts_server "$hosts")
-      [ -n "$server" ] || server="127.0.0.1:11811"
-      addr=${server%%:*}; port=11811
-      [ "$addr" = "$server" ] || port=${server#*:}
-      valid_ipv4 "$addr" || die "discovery server: '$addr' is not an IPv4 address"
-      [[ "$port" =~ ^[0-9]+$ ]] && [ "$port" -gt 0 ] && [ "$port" -lt 65536 ] || die "discovery server: bad port '$port'"
+      [ ${#servers[@]} -gt 0 ] || [ -z "$hosts" ] || mapfile -t servers < <(hosts_servers "$hosts")
+      [ ${#servers[@]} -gt 0 ] || servers=("127.0.0.1:11811")
+      [ ${#servers[@]} -le 256 ] || die "discovery server: at most 256 servers (ids 0..255)"
+      local -a addrs=() ports=()
+      for a in "${servers[@]}"; do
+        addr=${a%%:*}; port=11811
+        [ "$addr" = "$a" ] || port=${a#*:}
+        valid_ipv4 "$addr" || die "discovery server: '$addr' is not an IPv4 address"
+        [[ "$port" =~ ^[0-9]+$ ]] && [ "$port" -gt 0 ] && [ "$port" -lt 65536 ] || die "discovery server: bad port '$port'"
+        addrs+=("$addr"); ports+=("$port")
+      done
       if [ "$variant" = discovery_server ]; then
-        text="                  <locator><udpv4><address>$addr</address><port>$port</port></udpv4></locator>"
+        replace_block SERVERS "$(remote_servers 14 "${#addrs[@]}")" <"$template"
       else
-        text="            <locator><udpv4><address>$addr</address><port>$port</port></udpv4></locator>"
-      fi
-      replace_block SERVER "$text" <"$template" ;;
+        [[ "$server_id" =~ ^[0-9]+$ ]] && [ "$server_id" -lt ${#addrs[@]} ] ||
+          die "server: --id '$server_id' must be one of 0..$(( ${#addrs[@]} - 1 )) (one per discovery server)"
+        text="            <locator><udpv4><address>${addrs[$server_id]}</address><port>${ports[$server_id]}</port></udpv4></locator>"
+        list=""
+        [ "$server_id" -eq 0 ] || list="            <discoveryServersList>"$'\n'"$(remote_servers 14 "$server_id")"$'\n'"            </discoveryServersList>"
+        replace_block SERVER "$text" <"$template" | replace_block PREFIX "        <prefix>$(server_prefix "$server_id")</prefix>" |
+          replace_block PEERS "$list"
+      fi ;;
     shm) cat "$template" ;;
   esac
 }

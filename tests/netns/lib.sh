@@ -51,8 +51,8 @@ check() {
   if "$@"; then echo "ok   - $d"; else echo "FAIL - $d"; fails=$((fails + 1)); fi
 }
 
-# netns_hosts_file FILE [DS_INDEX [PORT]]: the hosts file of deploy/launch_hosts.sh for namespaces 1-4 (ground
-# station, cable sim, base, tool), with a discovery server in namespace DS_INDEX when given (on PORT if given).
+# netns_hosts_file FILE ["DS_INDEX ..." [PORT]]: the hosts file of deploy/launch_hosts.sh for namespaces 1-4 (ground
+# station, cable sim, base, tool), with a discovery server in each namespace DS_INDEX given (on PORT if given).
 netns_hosts_file() {
   local f=$1 ds=${2:-} port=${3:-}
   {
@@ -60,7 +60,7 @@ netns_hosts_file() {
     echo "cable_sim         $(netns_host 2)  $(netns_addr 2)"
     echo "base_uav          $(netns_host 3)  $(netns_addr 3)"
     echo "tool_uav          $(netns_host 4)  $(netns_addr 4)"
-    [ -z "$ds" ] || echo "discovery_server  $(netns_host "$ds")  $(netns_addr "$ds")${port:+  port=$port}"
+    for d in $ds; do echo "discovery_server  $(netns_host "$d")  $(netns_addr "$d")${port:+  port=$port}"; done
   } >"$f"
 }
 netns_exec() { local i=$1; shift; ip netns exec "$(netns_host "$i")" "$@"; }

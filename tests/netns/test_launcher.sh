@@ -94,6 +94,17 @@ check "discovery-server run returns 0 (got $s)" [ "$s" = 0 ]
 check "discovery server was started and stopped" grep -q "^discovery_server " "$r5/status.txt"
 check "nothing left running (discovery server)" nothing_left
 
+# 6. two discovery_server lines: refused before anything starts, naming the line (the launcher starts one server)
+hosts2="$work/hosts2"
+netns_hosts_file "$hosts2" "2 3" 11811
+set +e
+"$repo/deploy/launch_hosts.sh" --hosts "$hosts2" --scenario "$repo/deploy/scenarios/paper.yaml" --profile discovery_server \
+  --out "$work/run6" >"$work/l6.log" 2>&1
+s=$?; set -e
+check "two discovery_server lines are refused (got $s)" [ "$s" != 0 ]
+check "the refusal names the second line" grep -q "hosts2:6: a second discovery_server line" "$work/l6.log"
+check "nothing started for it" nothing_left
+
 if [ $fails -gt 0 ]; then
   echo "test_launcher: $fails check(s) failed; launcher output:"
   for f in "$work"/l*.log; do echo "== $f"; cat "$f"; done
