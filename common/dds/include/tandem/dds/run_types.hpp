@@ -43,8 +43,9 @@ struct NodeConfig {
   /// catenary estimate; the ground station raises an alarm).
   double stale_after_s{0.05};
   int rt_priority{20};  ///< SCHED_FIFO priority of the process's threads once it joins its run (0 = normal)
-  /// The loaded scenario's hash (io::scenario_hash), announced on RunControl and compared with the ground
-  /// station's as a string.
+  /// The run hash (app::run_hash: every parameter of the run as run, the scenario with --controller applied and
+  /// the options that change the run), announced on RunControl (its scenario_hash field) and compared with the
+  /// peers' as a string: run control of a participant announcing another is never taken for a peer's.
   std::string scenario_hash;
 };
 
