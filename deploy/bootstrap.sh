@@ -22,9 +22,12 @@ case "${1:-}" in
 esac
 if [ -n "$sanitizer" ] && [ "$what" != test ]; then echo "bootstrap: --sanitize and --tsan go with test; $usage" >&2; exit 2; fi
 
+# What a run needs (build, participants, figures, the launcher's tools); `test` adds what only the tests use
+# (GoogleTest and Google Benchmark, nftables and iproute2 for the namespace tests, GNU parallel, Chromium for the
+# page's test): a first result on a fresh machine does not wait for Chromium.
 packages=(build-essential cmake pkg-config libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libspdlog-dev
-          libboost-dev libgtest-dev libgmock-dev libbenchmark-dev libfastrtps-dev fastddsgen fastdds-tools
-          gnuplot-nox iproute2 nftables openssl procps time parallel chromium)
+          libboost-dev libfastrtps-dev fastddsgen fastdds-tools gnuplot-nox openssl procps)
+[ "$what" = test ] && packages+=(libgtest-dev libgmock-dev libbenchmark-dev iproute2 nftables time parallel chromium)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -51,7 +54,9 @@ if [ -n "$sanitizer" ]; then
 fi
 
 jobs=$(nproc)
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
+# `run` configures without the tests (GoogleTest need not be installed); `test` with them, in the same folder.
+tests=ON; [ "$what" = run ] && tests=OFF
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DTANDEM_BUILD_TESTS=$tests -DTANDEM_BUILD_BENCHMARKS=$tests >/dev/null
 if [ "$what" = run ]; then
   # Only what the run starts (target tandem_run_programs: tandem-sim, the four participants, the live page): the
   # tests are compiled by `test`, in this same build folder.

@@ -75,4 +75,18 @@ if bad:
     print("test targets among them: " + ", ".join(bad))
     sys.exit(1)
 PY
+# On a machine with nothing installed, `run` asks only for what a run needs: no test framework, no Chromium.
+printf '#!/bin/sh\nexit 1\n' >"$WORK/fake/dpkg-query"
+rm -f "$WORK/installed.txt"
+PATH="$WORK/fake:$PATH" bash "$SRC/deploy/bootstrap.sh" run >"$WORK/run-fresh.out" 2>&1 </dev/null
+grep -q "libfastrtps-dev" <<<"$(cat "$WORK/run-fresh.out" "$WORK/installed.txt" 2>/dev/null)" ||
+  fail "bootstrap.sh run on a fresh machine did not ask for libfastrtps-dev: $(cat "$WORK/run-fresh.out")"
+for p in chromium libgtest-dev libgmock-dev libbenchmark-dev nftables parallel; do
+  ! grep -qw -- "$p" "$WORK/run-fresh.out" || fail "bootstrap.sh run installs $p, which only the tests use: $(grep installing "$WORK/run-fresh.out")"
+done
+rm -f "$WORK/installed.txt"
+PATH="$WORK/fake:$PATH" bash "$SRC/deploy/bootstrap.sh" test >"$WORK/test-fresh.out" 2>&1 </dev/null
+for p in chromium libgtest-dev nftables; do
+  grep -qw -- "$p" "$WORK/test-fresh.out" || fail "bootstrap.sh test does not install $p: $(grep installing "$WORK/test-fresh.out")"
+done
 echo "PASS: bootstrap.sh run builds $targets only (no test in their closure); bootstrap.sh test builds everything"
