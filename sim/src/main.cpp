@@ -35,7 +35,7 @@ constexpr const char* kUsage =
     "with x, y, z, the error norm and the path from above and from the side; run.mcap with the same channels in\n"
     "their 3-D form: positions x, y, z, attitudes as quaternions, the scene in the run's own axes, z up).\n"
     "With --controller both, the SF and EHGO runs go into DIR/sf and DIR/ehgo.\n"
-    "Without --controller, the scenario's tool.controller runs.\n"
+    "Without --controller, the scenario's tool.controller runs; summary.json's parameters name the one that ran.\n"
     "DIR is refused when another run is writing into it, or when it already holds a run (tool.csv,\n"
     "summary.json or run.json) unless --overwrite is given.\n"
     "exit status: 0 run completed, 1 run failed (a step failed, or an output could not be written: the\n"
@@ -89,6 +89,8 @@ int main(int argc, char** argv) {
   else if (const auto kind = core::parse_controller_kind(controller)) kinds = {*kind};
   else if (controller == "both") kinds = {core::ControllerKind::kStateFeedback, core::ControllerKind::kEhgo};
   else return usage_error("--controller = '" + controller + "': must be sf, ehgo or both");
+  // One controller: the run's parameters (summary.json) name the one that ran, as the ground station's do.
+  if (kinds.size() == 1) scenario.tool.controller = kinds.front();
 
   std::filesystem::path out;
   io::RunFolderLock claim;  // held to the end: no other run writes into this folder meanwhile

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # tandem-sim's run folder: a folder holding a run is refused (exit 2, files unchanged) unless --overwrite; a
 # folder another process is writing into is refused even with --overwrite; the default folder is new each time.
-# Its console report labels the window RMS with the scenario's metrics.window_s, and says n/a for a window without a
+# --controller's run is the one its summary.json's parameters name. Its console report labels the window RMS with the scenario's metrics.window_s, and says n/a for a window without a
 # step.
 # Usage: test_sim_folder.sh BIN_DIR SOURCE_DIR WORK_DIR
 set -u
@@ -16,6 +16,10 @@ sim() { "$BIN/tandem-sim" "$scenario" "$@"; }
 out="$WORK/run"
 sim --out "$out" >"$WORK/1.out" 2>&1 || fail "first run failed: $(cat "$WORK/1.out")"
 before=$(cat "$out/tool.csv" "$out/summary.json" | md5sum)
+# --controller overrides the scenario's (paper.yaml: ehgo): the summary's parameters name the controller that ran.
+sim --controller sf --out "$WORK/sf" >"$WORK/sf.out" 2>&1 || fail "--controller sf run failed: $(cat "$WORK/sf.out")"
+python3 -c 'import json, sys; c = json.load(open(sys.argv[1]))["parameters"]["tool"]["controller"]; sys.exit(c != "sf")' \
+  "$WORK/sf/summary.json" || fail "summary.json of --controller sf names another controller: $(grep -o '"controller"[^,]*' "$WORK/sf/summary.json")"
 # The console names the RMS window the scenario measures: the paper's 5-10 s, or the one metrics.window_s gives.
 # This 1 s run ends before the paper's window: its RMS is n/a on the console and null in summary.json, not 0.
 grep -Eq "^  [a-z]+ +rms [0-9.]+ m  max [0-9.]+ m  rms\(5-10 s\) n/a  final [0-9.]+ m$" "$WORK/1.out" ||
