@@ -16,8 +16,10 @@ wait_for_line "$WORK/tool.out" "run [0-9-]+ started" 30 || fail "the first run d
 run_id=$(grep -oE "run [0-9-]+ started" "$WORK/tool.out" | head -1 | cut -d' ' -f2)
 
 # The second station: its own log folder (the first one's log files stay the first one's).
-"$BIN/tandem-ground-station" --domain "$DOMAIN" --log-dir "$WORK/logs2" --scenario "$SCENARIO" --out "$WORK/run2" \
-  --no-stdin --join-timeout-s 10 >"$WORK/gs2.out" 2>&1 &
+# The same run parameters as the first run's participants (TOLERANT's lease and peer timeout are part of the run
+# hash): this ground station could have run this run, and must still leave it alone.
+"$BIN/tandem-ground-station" --domain "$DOMAIN" --log-dir "$WORK/logs2" "${TOLERANT[@]}" --scenario "$SCENARIO" \
+  --out "$WORK/run2" --no-stdin --join-timeout-s 10 >"$WORK/gs2.out" 2>&1 &
 gs2=$!
 wait_pid "$gs2" 20; s2=$?
 # The check is only meaningful while the first run still goes on.
