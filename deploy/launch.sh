@@ -67,7 +67,8 @@ check=(--scenario "$scenario" --domain "$domain" --mode "$mode" "${common_extra[
 checked=$("$bin/tandem-ground-station" "${check[@]}" --check-config 2>&1 </dev/null); st=$?
 dimension=$(sed -n 's/^dimension: //p' <<<"$checked")
 if [ "$st" -ne 0 ] || [ -z "$dimension" ]; then
-  why=$(grep -v '^[[:space:]]*$' <<<"$checked" | head -n 1)
+  # (grep -m1, not grep | head: with SIGPIPE ignored, a grep that outlives head says "write error: Broken pipe")
+  why=$(grep -m1 -v '^[[:space:]]*$' <<<"$checked")
   [ -n "$why" ] || why="tandem-ground-station --check-config exited with status $st, naming no dimension"
   echo "launch.sh: ${why#tandem-ground-station: }" >&2
   exit 2
@@ -133,7 +134,8 @@ shm_group() { local b=${1#/dev/shm/}; b=${b#sem.}; b=${b%_mutex}; b=${b%_el}; b=
 note_ports() {
   local n id base=$((7400 + 250 * domain))
   for n in "${names[@]}"; do
-    id=$(grep -m1 -oE "participant id [0-9]+" "$logs/$n.out" "$logs/$n.log" 2>/dev/null | head -n 1 | grep -oE "[0-9]+$")
+    id=$(awk 'match($0, /participant id [0-9]+/) { s = substr($0, RSTART, RLENGTH); sub(/.* /, "", s); print s; exit }' \
+           "$logs/$n.out" "$logs/$n.log" 2>/dev/null)
     [ -n "$id" ] || continue
     shm_files[/dev/shm/fastrtps_port$((base + 10 + 2 * id))]=1
     shm_files[/dev/shm/fastrtps_port$((base + 11 + 2 * id))]=1

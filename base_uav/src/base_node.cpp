@@ -44,7 +44,8 @@ BaseNode::BaseNode(const td::NodeConfig& opts, const core::Scenario& scenario, t
           c.cmd.reset();
         }
         commands_.push(std::move(c));
-      });
+      },
+      td::Samples::kAll);
   need_writers(*command_reader_, 1);
 }
 

@@ -77,7 +77,8 @@ StationNode::StationNode(const app::NodeOptions& opts, const core::Scenario& sce
         [this](const msg::ToolTelemetry& m) { on_telemetry(m); });
   }
   ack_reader_ = std::make_unique<td::Reader<msg::CommandAckPubSubType>>(
-      *participant_, td::kCommandAckTopic, td::command_reader_qos(), [this](const msg::CommandAck& m) { on_ack(m); });
+      *participant_, td::kCommandAckTopic, td::command_reader_qos(), [this](const msg::CommandAck& m) { on_ack(m); },
+      td::Samples::kAll);
 }
 
 StationNode::~StationNode() {

@@ -44,7 +44,8 @@ ToolNode::ToolNode(const td::NodeConfig& opts, const core::Scenario& scenario, c
           c.cmd.reset();
         }
         commands_.push(std::move(c));
-      });
+      },
+      td::Samples::kAll);
   need_writers(*command_reader_, 1);
 }
 

@@ -173,7 +173,10 @@ class Writer : public fdds::DataWriterListener {
 std::string writer_participant(const fdds::SampleInfo& info);
 
 /// Which samples a reader takes: by default only those of the run's participants (Participant::take_members_only);
-/// the run-control readers, which are how the session learns who those are, take every one.
+/// the run-control readers, which are how the session learns who those are, take every one, and so do the command and
+/// acknowledgement readers: a command file's lines go out as soon as the ground station's peers are ready, which can
+/// be before a participant's session has accepted the station (a VOLATILE command dropped then is lost: seen under
+/// load, dds.waypoint_refused); a command is checked by the participant's limits whoever sent it.
 enum class Samples { kOfRunMembers, kAll };
 
 /// A typed reader calling `on_sample` (on a Fast DDS thread) for every valid sample taken.
@@ -184,8 +187,10 @@ class Reader : public fdds::DataReaderListener {
   using Callback = std::function<void(const Msg&)>;
   /// With the sample's SampleInfo (e.g. to learn which participant wrote it).
   using InfoCallback = std::function<void(const Msg&, const fdds::SampleInfo&)>;
-  Reader(Participant& p, const std::string& topic, const fdds::DataReaderQos& qos, Callback on_sample)
-      : Reader(p, topic, qos, InfoCallback([cb = std::move(on_sample)](const Msg& m, const fdds::SampleInfo&) { cb(m); })) {}
+  Reader(Participant& p, const std::string& topic, const fdds::DataReaderQos& qos, Callback on_sample,
+         Samples which = Samples::kOfRunMembers)
+      : Reader(p, topic, qos, InfoCallback([cb = std::move(on_sample)](const Msg& m, const fdds::SampleInfo&) { cb(m); }),
+               which) {}
   Reader(Participant& p, const std::string& topic, const fdds::DataReaderQos& qos, InfoCallback on_sample,
          Samples which = Samples::kOfRunMembers)
       : p_(p), topic_(topic), cb_(std::move(on_sample)), members_only_(which == Samples::kOfRunMembers) {
