@@ -251,6 +251,9 @@ std::string Session::role_holder() const {
 void Session::accept_locked(Role r, const std::string& guid) {
   auto& p = peers_[static_cast<int>(r)];
   if (p.proven && p.guid != guid) return;  // another participant with that name: its run control decides
+  // Two live participants of one name (another launch's on the domain): the one discovered first stays the peer until
+  // run control proves one of them, so that the other's departure is never taken for this peer's.
+  if (!p.guid.empty() && p.guid != guid && p.discovered && !p.lost && !p.left) return;
   p.discovered = true;
   p.lost = false;
   p.left = false;
