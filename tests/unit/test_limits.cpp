@@ -250,3 +250,41 @@ TEST(Limits, MessagesPrintBoundedNumbers) {
   s.duration_s = 1e300;
   EXPECT_LT(validate_error(s).size(), 120u) << validate_error(s);
 }
+
+// The states' one rule (core::check_state): a field is named as the sample and the IDL name it, a non-finite value
+// anywhere is reported before any value out of range, and a value exactly at its bound is valid.
+TEST(Limits, StateRefusalsNameTheFieldFiniteFirst) {
+  const core::StateLimits lim;
+  core::VehicleSample v;
+  v.p_m = {1.0, 2.0};
+  EXPECT_TRUE(core::check_state(v, lim).ok());
+  v.v_mps.y() = lim.max_abs_velocity_mps;
+  EXPECT_TRUE(core::check_state(v, lim).ok());
+  v.v_mps.y() = std::nextafter(lim.max_abs_velocity_mps, 2e3);
+  EXPECT_EQ(core::check_state(v, lim).why, "v_mps.y = 1000.0000000000001: beyond +-1000");
+  v.omega_radps = std::numeric_limits<double>::quiet_NaN();
+  const core::StateCheck nan = core::check_state(v, lim);
+  EXPECT_EQ(nan.fault, core::StateCheck::Fault::kNonFinite);
+  EXPECT_EQ(nan.why, "omega_radps = nan: not finite");
+
+  core::CableSample c;
+  c.nodes_m.assign(5, Eigen::Vector2d::Zero());
+  c.nodes_m[3].y() = -2e4;
+  EXPECT_EQ(core::check_state(c, lim).why, "nodes_m[3].y = -20000: beyond +-10000");
+  c.force_on_tool_n.x() = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(core::check_state(c, lim).why, "force_on_tool_n.x = inf: not finite");
+
+  core::CableSample3 c3;
+  c3.nodes_m.assign(4, Eigen::Vector3d::Zero());
+  c3.nodes_m[2].z() = 1e5;
+  EXPECT_EQ(core::check_state(c3, lim).why, "nodes_m[2].z = 1e+05: beyond +-10000");
+  c3.nodes_m.assign(lim.max_cable_nodes + 1, Eigen::Vector3d::Zero());
+  EXPECT_EQ(core::check_state(c3, lim).why,
+            "nodes_m: " + std::to_string(lim.max_cable_nodes + 1) + " nodes: at most " +
+                std::to_string(lim.max_cable_nodes));
+
+  core::VehicleSample3 v3;
+  EXPECT_TRUE(core::check_state(v3, lim).ok());
+  v3.omega_radps.z() = -2e4;
+  EXPECT_EQ(core::check_state(v3, lim).why, "omega_radps.z = -20000: beyond +-10000");
+}

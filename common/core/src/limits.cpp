@@ -34,28 +34,79 @@ std::string exact(double x) {
   return std::string(buf, r.ptr);
 }
 
-/// One component of a state's field: its name ("v_mps.x"), value and bound.
-struct StateValue {
-  std::string name;
-  double value;
-  double limit;
+/// One component of a state's field, named without building a string (the name is needed only for a refusal):
+/// the field ("nodes_m"), the node's index (-1: none) and the axis (-1: a scalar field).
+struct FieldRef {
+  const char* field;
+  int node;
+  int axis;
 };
 
 constexpr const char* kAxis[] = {"x", "y", "z"};
 
-template <class V>
-void add_vector(std::vector<StateValue>& out, const std::string& name, const V& v, double limit) {
-  for (int i = 0; i < v.size(); ++i) out.push_back({name + "." + kAxis[i], v[i], limit});
+std::string name_of(const FieldRef& f) {
+  std::string n = f.field;
+  if (f.node >= 0) ((n += '[') += std::to_string(f.node)) += ']';
+  if (f.axis >= 0) (n += ".") += kAxis[f.axis];
+  return n;
 }
 
+// Visits every component in the order the network validator reports them in; `visit(field, value, limit)` returns
+// true to stop. Returns true if it stopped.
+template <class V, class Visit>
+bool visit_vector(const char* field, int node, const V& v, double limit, Visit& visit) {
+  for (int i = 0; i < v.size(); ++i)
+    if (visit(FieldRef{field, node, i}, v[i], limit)) return true;
+  return false;
+}
+
+template <class Visit>
+void visit_values(const VehicleSample& s, const StateLimits& lim, Visit& visit) {
+  visit_vector("p_m", -1, s.p_m, lim.max_abs_position_m, visit) ||
+      visit_vector("v_mps", -1, s.v_mps, lim.max_abs_velocity_mps, visit) ||
+      visit(FieldRef{"beta_rad", -1, -1}, s.beta_rad, lim.max_abs_angle_rad) ||
+      visit(FieldRef{"omega_radps", -1, -1}, s.omega_radps, lim.max_abs_rate_radps);
+}
+
+template <class Visit>
+void visit_values(const VehicleSample3& s, const StateLimits& lim, Visit& visit) {
+  visit_vector("p_m", -1, s.p_m, lim.max_abs_position_m, visit) ||
+      visit_vector("v_mps", -1, s.v_mps, lim.max_abs_velocity_mps, visit) ||
+      visit_vector("omega_radps", -1, s.omega_radps, lim.max_abs_rate_radps, visit);
+}
+
+// CableSample and CableSample3.
+template <class Cable, class Visit>
+void visit_cable_values(const Cable& s, const StateLimits& lim, Visit& visit) {
+  if (visit_vector("force_on_base_n", -1, s.force_on_base_n, lim.max_abs_force_n, visit) ||
+      visit_vector("force_on_tool_n", -1, s.force_on_tool_n, lim.max_abs_force_n, visit))
+    return;
+  for (std::size_t i = 0; i < s.nodes_m.size(); ++i)
+    if (visit_vector("nodes_m", static_cast<int>(i), s.nodes_m[i], lim.max_abs_position_m, visit)) return;
+}
+template <class Visit>
+void visit_values(const CableSample& s, const StateLimits& lim, Visit& visit) { visit_cable_values(s, lim, visit); }
+template <class Visit>
+void visit_values(const CableSample3& s, const StateLimits& lim, Visit& visit) { visit_cable_values(s, lim, visit); }
+
 // Finite values first, then the ranges (the order the network validator reports them in).
-StateCheck check_values(const std::vector<StateValue>& values) {
-  for (const StateValue& f : values)
-    if (!std::isfinite(f.value)) return {StateCheck::Fault::kNonFinite, f.name + " = " + exact(f.value) + ": not finite"};
-  for (const StateValue& f : values)
-    if (std::abs(f.value) > f.limit)
-      return {StateCheck::Fault::kOutOfRange, f.name + " = " + exact(f.value) + ": beyond +-" + exact(f.limit)};
-  return {};
+template <class Sample>
+StateCheck check_values(const Sample& s, const StateLimits& lim) {
+  StateCheck out;
+  auto finite = [&out](const FieldRef& f, double x, double) {
+    if (std::isfinite(x)) return false;
+    out = {StateCheck::Fault::kNonFinite, name_of(f) + " = " + exact(x) + ": not finite"};
+    return true;
+  };
+  visit_values(s, lim, finite);
+  if (!out.ok()) return out;
+  auto in_range = [&out](const FieldRef& f, double x, double limit) {
+    if (std::abs(x) <= limit) return false;
+    out = {StateCheck::Fault::kOutOfRange, name_of(f) + " = " + exact(x) + ": beyond +-" + exact(limit)};
+    return true;
+  };
+  visit_values(s, lim, in_range);
+  return out;
 }
 
 StateCheck too_many_nodes(std::size_t n, const StateLimits& lim) {
@@ -65,22 +116,10 @@ StateCheck too_many_nodes(std::size_t n, const StateLimits& lim) {
 
 }  // namespace
 
-StateCheck check_state(const VehicleSample& s, const StateLimits& lim) {
-  std::vector<StateValue> v;
-  add_vector(v, "p_m", s.p_m, lim.max_abs_position_m);
-  add_vector(v, "v_mps", s.v_mps, lim.max_abs_velocity_mps);
-  v.push_back({"beta_rad", s.beta_rad, lim.max_abs_angle_rad});
-  v.push_back({"omega_radps", s.omega_radps, lim.max_abs_rate_radps});
-  return check_values(v);
-}
+StateCheck check_state(const VehicleSample& s, const StateLimits& lim) { return check_values(s, lim); }
 
 StateCheck check_state(const CableSample& s, const StateLimits& lim) {
-  std::vector<StateValue> v;
-  add_vector(v, "force_on_base_n", s.force_on_base_n, lim.max_abs_force_n);
-  add_vector(v, "force_on_tool_n", s.force_on_tool_n, lim.max_abs_force_n);
-  for (std::size_t i = 0; i < s.nodes_m.size(); ++i)
-    add_vector(v, "nodes_m[" + std::to_string(i) + "]", s.nodes_m[i], lim.max_abs_position_m);
-  StateCheck c = check_values(v);
+  StateCheck c = check_values(s, lim);
   if (c.fault != StateCheck::Fault::kNonFinite && s.nodes_m.size() > lim.max_cable_nodes)
     return too_many_nodes(s.nodes_m.size(), lim);
   return c;
@@ -92,11 +131,7 @@ StateCheck check_state(const VehicleSample3& s, const StateLimits& lim) {
   for (int i = 0; i < 4; ++i)
     if (!std::isfinite(q[i]))
       return {StateCheck::Fault::kNonFinite, std::string("q_wb.") + kQ[i] + " = " + exact(q[i]) + ": not finite"};
-  std::vector<StateValue> v;
-  add_vector(v, "p_m", s.p_m, lim.max_abs_position_m);
-  add_vector(v, "v_mps", s.v_mps, lim.max_abs_velocity_mps);
-  add_vector(v, "omega_radps", s.omega_radps, lim.max_abs_rate_radps);
-  if (StateCheck c = check_values(v); !c.ok()) return c;
+  if (StateCheck c = check_values(s, lim); !c.ok()) return c;
   if (const double norm = q.norm(); !(std::abs(norm - 1.0) <= lim.unit_quaternion_tolerance))
     return {StateCheck::Fault::kOutOfRange, "q_wb: |q| = " + exact(norm) + ": not a unit quaternion (tolerance " +
                                                 exact(lim.unit_quaternion_tolerance) + ")"};
@@ -106,12 +141,7 @@ StateCheck check_state(const VehicleSample3& s, const StateLimits& lim) {
 StateCheck check_state(const CableSample3& s, const StateLimits& lim) {
   // The node count first: a sequence beyond the IDL's bound is not looked into.
   if (s.nodes_m.size() > lim.max_cable_nodes) return too_many_nodes(s.nodes_m.size(), lim);
-  std::vector<StateValue> v;
-  add_vector(v, "force_on_base_n", s.force_on_base_n, lim.max_abs_force_n);
-  add_vector(v, "force_on_tool_n", s.force_on_tool_n, lim.max_abs_force_n);
-  for (std::size_t i = 0; i < s.nodes_m.size(); ++i)
-    add_vector(v, "nodes_m[" + std::to_string(i) + "]", s.nodes_m[i], lim.max_abs_position_m);
-  return check_values(v);
+  return check_values(s, lim);
 }
 
 // ---- commands ----
