@@ -73,7 +73,7 @@ if [ "$st" -ne 0 ] || [ -z "$dimension" ]; then
   echo "launch.sh: ${why#tandem-ground-station: }" >&2
   exit 2
 fi
-# The ground station records a 3-D run without the live server (it refuses --live-port then): off unless asked.
+# A 3-D run's live server is off unless asked (an explicit --live-port serves it, drawn in 3-D).
 [ -n "$live_port" ] || { live_port=8765; [ "$dimension" = 3 ] && live_port=0; }
 gs_extra+=(--live-port "$live_port")
 # The run folder, settled before any participant starts or any log is opened: by default a new one, unique

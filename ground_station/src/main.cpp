@@ -66,8 +66,8 @@ constexpr const char* kUsage =
     "  waypoint X Y DURATION [X Y DURATION ...] | hold\n"
     "  disturb x|y sin AMP FREQ_RADPS PHASE_RAD [START_S] | disturb x|y step AMP [START_S] | disturb x|y off\n"
     "  status | stop | help\n"
-    "dimension: 3 scenarios: lockstep only, without --live-port and --commands; a waypoint, hold or disturb\n"
-    "command is refused (the run continues); status and stop work.\n"
+    "dimension: 3 scenarios: lockstep only, without --commands; the live server draws them in 3-D; a waypoint,\n"
+    "hold or disturb command is refused (the run continues); status and stop work.\n"
     "real time: started while a run is in progress (this ground station was restarted), it rejoins that run and\n"
     "continues the --out folder its predecessor left (run.json there names the run).\n"
     "exit status: 0 run completed (or stopped by the operator), 1 run failed (real time: also completed with\n"
@@ -109,7 +109,14 @@ std::unique_ptr<tandem::live::LiveServer> start_live_server(const tandem::ground
   lo.control_period_s = scenario.control_period_s;
   lo.token = o.token;
   lo.allowed_origins = o.allowed_origins;
-  lo.desired_path = tandem::io::live::planned_path(scenario);
+  const bool space = scenario.dimension == 3;  // the run's own channels, path and disturbance
+  lo.dimension = scenario.dimension;
+  if (space) lo.desired_path3 = tandem::io::live::planned_path3(scenario);
+  else lo.desired_path = tandem::io::live::planned_path(scenario);
+  // The base's disturbance of axis i, as the scenario sets it (a 3-D run's: x, y, z).
+  auto axis = [&](int i) {
+    return space ? scenario.space.base_disturbance.axis[i] : scenario.base.disturbance.axis[i];
+  };
   lo.web_dir = o.web_dir.empty() ? tandem::ground_station::default_web_dir() : std::filesystem::path(o.web_dir);
   lo.metadata = {{"scenario", scenario.name},
                  {"steps", std::to_string(scenario.steps())},
@@ -118,8 +125,9 @@ std::unique_ptr<tandem::live::LiveServer> start_live_server(const tandem::ground
                  {"mode", tandem::dds::to_string(node.mode)},
                  {"domain", std::to_string(node.domain)},
                  {"base_mode", tandem::core::to_string(scenario.base.mode)},
-                 {"disturbance_x", disturbance_line(scenario.base.disturbance.axis[0])},
-                 {"disturbance_y", disturbance_line(scenario.base.disturbance.axis[1])}};
+                 {"disturbance_x", disturbance_line(axis(0))},
+                 {"disturbance_y", disturbance_line(axis(1))}};
+  if (space) lo.metadata["disturbance_z"] = disturbance_line(axis(2));
   try {
     auto live = std::make_unique<tandem::live::LiveServer>(lo, submit, log);
     const std::string host = o.bind.find(':') != std::string::npos ? "[" + o.bind + "]" : o.bind;
@@ -133,13 +141,10 @@ std::unique_ptr<tandem::live::LiveServer> start_live_server(const tandem::ground
 }
 
 /// What the station's 3-D path does not do beyond app::check_3d_scope (real time), named by its option ("" when
-/// the scenario is planar or nothing of it is asked).
-std::string check_station_3d_scope(const tandem::app::NodeOptions& opts, const tandem::ground_station::LiveOptions& live,
-                                   const tandem::core::Scenario& scenario) {
+/// the scenario is planar or nothing of it is asked). The live server serves 3-D runs (their own channels).
+std::string check_station_3d_scope(const tandem::app::NodeOptions& opts, const tandem::core::Scenario& scenario) {
   if (scenario.dimension != 3) return "";
   const std::string is_3d = opts.scenario_path + " is 3-D (dimension: 3) and ";
-  if (live.port > 0)
-    return "--live-port: " + is_3d + "the ground station records it without the live server (run.mcap is written)";
   if (!opts.commands_file.empty())
     return "--commands: " + is_3d + "the 3-D participants take no operator commands";
   return "";
@@ -189,7 +194,7 @@ int main(int argc, char** argv) {
     log->error("{}", e.what());
     return 2;
   }
-  if (std::string why = check_station_3d_scope(*opts, live_opts, scenario); !why.empty()) {
+  if (std::string why = check_station_3d_scope(*opts, scenario); !why.empty()) {
     log->error("{}", why);
     return 2;
   }

@@ -88,12 +88,14 @@ std::string write_rows(io::RunRecorder& recorder, const std::vector<io::PartialR
   return error;
 }
 
-std::string write_rows(io::SpaceRunRecorder& recorder, std::vector<PartialRecord3>&& rows, bool dynamic_base) {
+std::string write_rows(io::SpaceRunRecorder& recorder, std::vector<PartialRecord3>&& rows, bool dynamic_base,
+                       const std::function<void(const core::StepRecord3&)>& written) {
   std::string error;
   try {
     for (PartialRecord3& r : rows) {
       const core::StepRecord3 rec = record_of(std::move(r), dynamic_base);
       recorder.record(rec);
+      if (written) written(rec);
       if (rec.cable.status != core::CableStatus::kOk)  // as run_in_process3d: this step is the last one recorded
         return std::string("cable: ") + core::to_string(rec.cable.status) + " at step " + std::to_string(rec.step);
     }

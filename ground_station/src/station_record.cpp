@@ -1,6 +1,6 @@
 // StationNode's recording loop, on the run thread: release what the step assembly holds, write it (the planar
-// rows with their plan changes and the live view, or the 3-D records), report progress for the vehicles' flow
-// control, raise and clear the stream alarms, and decide when the recording is over.
+// rows with their plan changes, or the 3-D records) and hand it to the live view, report progress for the
+// vehicles' flow control, raise and clear the stream alarms, and decide when the recording is over.
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -114,7 +114,10 @@ std::string StationNode::record(std::unique_lock<std::mutex>& lk, bool* operator
           for (const PartialRecord3& r : rows)
             if (r.cable->step % every == 0 || r.cable->step + 1 == scenario_.steps())
               cable_snapshots_.push_back(r.cable->nodes_m);
-          return write_rows(*space_recorder_, std::move(rows), dynamic_base);
+          if (!live_) return write_rows(*space_recorder_, std::move(rows), dynamic_base);
+          // Each record once written, as the planar rows: never blocks (a full hand-off drops the step, counted).
+          return write_rows(*space_recorder_, std::move(rows), dynamic_base,
+                            [this](const core::StepRecord3& r) { live_->offer(r); });
         },
         operator_stop);
   }

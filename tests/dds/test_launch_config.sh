@@ -2,8 +2,8 @@
 # deploy/launch.sh checks the scenario and its options once, with the programs' own parser, before it starts or
 # makes anything (args: BIN SRC DOMAIN WORK; no DDS traffic: the participants are stand-ins, the check is the real
 # tandem-ground-station --check-config):
-# - a 3-D scenario, however its dimension is spelt (3, 3.0, "3", '3'), gets the live server off, as the ground
-#   station requires; a planar one keeps it on;
+# - a 3-D scenario, however its dimension is spelt (3, 3.0, "3", '3'), gets the live server off by default (an
+#   explicit --live-port is passed on: the ground station serves a 3-D run live); a planar one keeps it on;
 # - a bad option value (--controller pid) or a bad scenario is printed once, on one line naming the option or key,
 #   exit 2, no participant started, no run folder made (neither the default one nor --out);
 # - the participants' --help lists --security-dir and --controller.
@@ -39,12 +39,12 @@ done
 : >"$WORK/started.txt"
 launch "$PAPER" --domain "$DOMAIN" --out "$WORK/plane" >"$WORK/plane.out" 2>&1 || fail "planar launch: $(tail -3 "$WORK/plane.out")"
 grep -q "^tandem-ground-station .*--live-port 8765" "$WORK/started.txt" || fail "planar: no --live-port 8765"
-# An explicit port on a 3-D scenario: the ground station's refusal, once, before anything starts.
+# An explicit port on a 3-D scenario: taken by the ground station's check and passed on.
 : >"$WORK/started.txt"
 launch "$WORK/space2.yaml" --domain "$DOMAIN" --out "$WORK/space_live" --live-port 9000 >"$WORK/space_live.out" 2>&1; s=$?
-[ $s -eq 2 ] || fail "3-D with --live-port 9000: exit $s, want 2: $(cat "$WORK/space_live.out")"
-grep -q "^launch.sh: --live-port: .* is 3-D" "$WORK/space_live.out" || fail "3-D --live-port: $(cat "$WORK/space_live.out")"
-[ ! -s "$WORK/started.txt" ] && [ ! -e "$WORK/space_live" ] || fail "3-D --live-port: something was started or made"
+[ $s -eq 0 ] || fail "3-D with --live-port 9000: exit $s, want 0: $(cat "$WORK/space_live.out")"
+grep -q "^tandem-ground-station .*--live-port 9000" "$WORK/started.txt" ||
+  fail "3-D: --live-port 9000 not passed on: $(cat "$WORK/started.txt")"
 
 # --- 14: a configuration error, once, before anything is started or made
 refused() {  # refused NAME WANT_LINE ARGS...: exit 2, WANT_LINE the only line of output, nothing started or made

@@ -3,8 +3,8 @@
 # as far as joining would wait for its peers and hit the guard timeout below), exit 2 with one line naming the
 # option and the scenario:
 #  - all four run it in lockstep only: --mode realtime is refused;
-#  - tandem-ground-station records it without the live server and operator commands: --live-port and --commands
-#    are refused too.
+#  - tandem-ground-station records it without operator commands: --commands is refused too (--live-port is
+#    taken: the live server draws a 3-D run in 3-D, live.foxglove3d, live.page3d).
 # Usage: test_participants_3d.sh BIN_DIR SOURCE_DIR WORK_DIR
 set -u
 BIN=${1:?bin dir}; SRC=${2:?source dir}; WORK=${3:?work dir}
@@ -18,7 +18,6 @@ cases=(
   "tandem-base-uav|--mode realtime|$rt_want"
   "tandem-cable-sim|--mode realtime|$rt_want"
   "tandem-ground-station|--mode realtime|$rt_want"
-  "tandem-ground-station|--live-port 18765|--live-port: $scenario is 3-D (dimension: 3) and the ground station records it without the live server"
   "tandem-ground-station|--commands $scenario|--commands: $scenario is 3-D (dimension: 3) and the 3-D participants take no operator commands"
 )
 i=0
@@ -42,4 +41,4 @@ for c in "${cases[@]}"; do
   ! grep -q -F "DDS participant" "$out" || fail "$p created its participant: $(cat "$out")"
   [ ! -e "$WORK/$p-$i-out/tool.csv" ] || fail "$p wrote a run folder"
 done
-echo "ok: the four refuse a 3-D real-time run, the ground station also --live-port and --commands, before joining"
+echo "ok: the four refuse a 3-D real-time run, the ground station also --commands, before joining"

@@ -2,8 +2,10 @@
 // running ground station's live server. It subscribes to every advertised channel, validates every message
 // against its channel's advertised JSON schema (ajv), counts messages and their time stamps per channel, and,
 // in mode "commands", publishes on /command: a reachable waypoint, a payload that is not JSON, a waypoint out
-// of the cable's reach and an unknown command. When the server closes (the run is over) it writes what it saw
-// to OUT as JSON and exits 0; after TIMEOUT_S it writes it too and exits 1.
+// of the cable's reach and an unknown command. It keeps every 10th /scene message's bodies and cable (at most
+// 20: "scenes", with their time stamps) for the tests to compare with the run's CSV files. When the server
+// closes (the run is over) it writes what it saw to OUT as JSON and exits 0; after TIMEOUT_S it writes it too
+// and exits 1.
 //
 // usage: node foxglove_check.mjs WEB_DIR URL OUT MODE [TIMEOUT_S]
 //   WEB_DIR  the repository's web/ (its node_modules holds the clients)
@@ -26,7 +28,7 @@ const Ajv = require("ajv");
 const ajv = new Ajv({ strict: false });
 const decoder = new TextDecoder();
 const result = { url, mode, serverInfo: null, channels: {}, statuses: [], events: [], timeFrames: 0,
-                 lastTimeNs: null, commandsSent: [], desiredPaths: [], errors: [], closed: false };
+                 lastTimeNs: null, commandsSent: [], desiredPaths: [], scenes: [], errors: [], closed: false };
 const ws = new WebSocket(url, [FoxgloveClient.SUPPORTED_SUBPROTOCOL]);
 const client = new FoxgloveClient({ ws });
 const bySubscription = new Map();
@@ -77,6 +79,14 @@ client.on("message", ({ subscriptionId, timestamp, data }) => {
     const pts = e && e.lines && e.lines.length ? e.lines[0].points.map((p) => [p.x, p.z]) : [];
     const last = result.desiredPaths[result.desiredPaths.length - 1];
     if (!last || JSON.stringify(last[1]) !== JSON.stringify(pts)) result.desiredPaths.push([timestamp, pts]);
+    if (st.count % 10 === 1 && result.scenes.length < 20) {  // the poses drawn: [t_ns, {id: pose or points}]
+      const drawn = {};
+      for (const e of msg.entities || []) {
+        if (e.cubes && e.cubes.length) drawn[e.id] = e.cubes[0].pose;
+        else if (e.lines && e.lines.length) drawn[e.id] = e.lines[0].points;
+      }
+      result.scenes.push([timestamp, drawn]);
+    }
   }
   const t = timestamp;
   if (st.lastNs !== null) {

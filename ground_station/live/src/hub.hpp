@@ -47,16 +47,19 @@ struct Note {
   std::string text;
 };
 
-/// A new desired path for the scene, drawn from step from_step on.
-struct PathUpdate {
-  io::live::Path path;
+/// A new desired path for the scene, drawn from step from_step on (Path: io::live::Path or io::live::Path3).
+template <class Path>
+struct BasicPathUpdate {
+  Path path;
   std::int64_t from_step{0};
 };
+using PathUpdate = BasicPathUpdate<io::live::Path>;
+using PathUpdate3 = BasicPathUpdate<io::live::Path3>;
 
 /// Bounded, from any thread to the server's thread (drained at each tick). A full outbox drops (counted).
 class Outbox {
  public:
-  using Item = std::variant<Note, io::live::Event, PathUpdate>;
+  using Item = std::variant<Note, io::live::Event, PathUpdate, PathUpdate3>;
   explicit Outbox(std::size_t capacity) : capacity_(capacity) {}
   bool push(Item item) {
     std::lock_guard<std::mutex> lk(mu_);

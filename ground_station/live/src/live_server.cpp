@@ -16,7 +16,7 @@
 
 #include "http_session.hpp"
 #include "tandem/live/rate.hpp"
-#include "tandem/live/step_handoff.hpp"
+#include "step_feed.hpp"
 #include "ws_session.hpp"
 
 namespace tandem::live {
@@ -36,13 +36,6 @@ constexpr long long kMaxTickUs = 10'000;
 /// Sessions still closing this long after the end are cut.
 constexpr auto kCloseGrace = std::chrono::milliseconds(1000);
 
-double time_of(const io::PartialRecord& r) {
-  if (r.tool) return r.tool->t_s;
-  if (r.base) return r.base->t_s;
-  if (r.cable) return r.cable->t_s;
-  return r.telemetry ? r.telemetry->t_s : 0.0;
-}
-
 void check(const LiveServerOptions& o) {
   if (!(o.rate_hz >= kMinRateHz && o.rate_hz <= kMaxRateHz))
     throw std::invalid_argument("--live-rate-hz = " + std::to_string(o.rate_hz) + ": must be in [1, 1000]");
@@ -52,6 +45,8 @@ void check(const LiveServerOptions& o) {
   if (!(o.control_period_s > 0.0 && std::isfinite(o.control_period_s)))
     throw std::invalid_argument("live server: control period must be > 0");
   if (o.port < 0 || o.port > 65535) throw std::invalid_argument("--live-port = " + std::to_string(o.port) + ": must be 0..65535");
+  if (o.dimension != 2 && o.dimension != 3)
+    throw std::invalid_argument("live server: dimension = " + std::to_string(o.dimension) + ": must be 2 or 3");
 }
 
 }  // namespace
@@ -60,7 +55,8 @@ struct LiveServer::Impl {
   Impl(LiveServerOptions o, Submit s, spdlog::logger& l)
       : hub(std::move(o), std::move(s), l),
         files(hub.opts.web_dir),
-        ring(kHandoffSteps),
+        plane(kHandoffSteps, hub.opts.desired_path),
+        space(kHandoffSteps, hub.opts.desired_path3),
         stride(offer_stride(hub.opts.rate_hz, hub.opts.control_period_s)),
         // Two ticks per message period (a step offered at the rate finds a tick before the next one comes), and
         // at least one every 10 ms: a command's answer waits for a tick, and must not wait for a slow rate.
@@ -121,7 +117,11 @@ struct LiveServer::Impl {
     hub.outbox->drain(items);
     for (auto& item : items) {
       if (auto* u = std::get_if<detail::PathUpdate>(&item)) {
-        paths.push_back(std::move(*u));
+        plane.paths.push_back(std::move(*u));
+        continue;
+      }
+      if (auto* u = std::get_if<detail::PathUpdate3>(&item)) {
+        space.paths.push_back(std::move(*u));
         continue;
       }
       if (const auto* n = std::get_if<detail::Note>(&item)) {
@@ -145,26 +145,13 @@ struct LiveServer::Impl {
     items.clear();
   }
 
-  void on_tick() {
-    hub.open_sessions();  // forget the closed ones
-    deliver_outbox();
-    // The newest step handed over since the last tick is streamed; the older ones are decimated.
-    bool got = false;
-    while (ring.try_pop(scratch)) {
-      if (got) ++hub.counters.steps_decimated;
-      std::swap(newest, scratch);
-      got = true;
-    }
-    const double now = detail::now_s();
-    if (got) {  // the newest plan that applies to this step
-      while (!paths.empty() && paths.front().from_step <= newest.step()) {
-        path = std::move(paths.front().path);
-        paths.pop_front();
-      }
-    }
+  /// Streams the newest step of `feed` handed over since the last tick (the older ones are decimated).
+  template <class Feed>
+  void stream(Feed& feed, double now) {
+    const bool got = feed.take_newest(hub.counters);
     if (got && !hub.sessions.empty()) {
       msgs.clear();
-      io::live::encode_step(newest, msgs, path.empty() ? nullptr : &path);
+      feed.encode(msgs);
       ++hub.counters.steps_streamed;
       for (const io::live::Message& m : msgs) {
         if (m.channel < buckets.size() && buckets[m.channel].take(now)) broadcast(m);
@@ -173,6 +160,14 @@ struct LiveServer::Impl {
     } else if (got) {
       ++hub.counters.steps_decimated;
     }
+  }
+
+  void on_tick() {
+    hub.open_sessions();  // forget the closed ones
+    deliver_outbox();
+    const double now = detail::now_s();
+    if (hub.opts.dimension == 3) stream(space, now);
+    else stream(plane, now);
     if (have_time.load(std::memory_order_acquire)) {
       const std::uint64_t t = newest_t_ns.load(std::memory_order_relaxed);
       if (t != last_time_sent) {
@@ -203,9 +198,22 @@ struct LiveServer::Impl {
     tick.async_wait([this](boost::system::error_code) { wait_closed(); });
   }
 
+  /// The recorder thread's side of a step's hand-off (stride, the newest time, the ring of the run's dimension).
+  template <class Feed, class Record>
+  void offer(Feed& feed, const Record& r) {
+    const std::int64_t step = detail::step_of(r);
+    if (step < 0) return;
+    newest_t_ns.store(io::live::t_ns_of(detail::time_of(r)), std::memory_order_relaxed);
+    have_time.store(true, std::memory_order_release);
+    if (step % stride != 0) return;
+    ++hub.counters.steps_offered;
+    if (!feed.ring.try_push(r)) ++hub.counters.steps_dropped_handoff;
+  }
+
   detail::Hub hub;
   detail::WebFiles files;
-  SpscRing<io::PartialRecord> ring;
+  detail::StepFeed<io::PartialRecord, io::live::Path> plane;      // a planar run's steps
+  detail::StepFeed<core::StepRecord3, io::live::Path3> space;     // a dimension: 3 run's
   const std::int64_t stride;
   const std::chrono::microseconds tick_period;
   int port{0};
@@ -213,9 +221,6 @@ struct LiveServer::Impl {
   std::atomic<bool> have_time{false};
   // The server's thread only:
   std::vector<TokenBucket> buckets;  // by channel id
-  io::PartialRecord scratch, newest;
-  io::live::Path path{hub.opts.desired_path};  // drawn in the scene
-  std::deque<detail::PathUpdate> paths;         // plans for steps not streamed yet, in step order
   std::vector<io::live::Message> msgs;
   std::deque<detail::Outbox::Item> items;
   std::uint64_t last_time_sent{~std::uint64_t{0}};
@@ -244,10 +249,11 @@ LiveServer::LiveServer(LiveServerOptions opts, Submit submit, spdlog::logger& lo
   m.port = m.acceptor.local_endpoint().port();
   ServerInfo info{"tandem-ground-station", m.hub.opts.metadata, ""};
   info.metadata["rate_hz"] = std::to_string(m.hub.opts.rate_hz);
+  info.metadata["dimension"] = std::to_string(m.hub.opts.dimension);  // the page draws a 3-D run in 3-D
   info.session_id = std::to_string(std::chrono::system_clock::now().time_since_epoch().count()) + "-" +
                     std::to_string(::getpid());
   m.hub.server_info = server_info_json(info);
-  m.hub.advertise = advertise_json(io::live::channels());
+  m.hub.advertise = advertise_json(m.hub.opts.dimension == 3 ? io::live::space_channels() : io::live::channels());
   if (!m.files.missing().empty()) log.warn("live server: {}", m.files.missing());
   m.start_accept();
   m.arm_tick();
@@ -271,14 +277,11 @@ LiveServer::~LiveServer() {
 int LiveServer::port() const { return impl_->port; }
 
 void LiveServer::offer(const io::PartialRecord& r) {
-  Impl& m = *impl_;
-  const std::int64_t step = r.step();
-  if (step < 0) return;
-  m.newest_t_ns.store(io::live::t_ns_of(time_of(r)), std::memory_order_relaxed);
-  m.have_time.store(true, std::memory_order_release);
-  if (step % m.stride != 0) return;
-  ++m.hub.counters.steps_offered;
-  if (!m.ring.try_push(r)) ++m.hub.counters.steps_dropped_handoff;
+  if (impl_->hub.opts.dimension == 2) impl_->offer(impl_->plane, r);
+}
+
+void LiveServer::offer(const core::StepRecord3& r) {
+  if (impl_->hub.opts.dimension == 3) impl_->offer(impl_->space, r);
 }
 
 void LiveServer::event(const io::live::Event& e) { impl_->hub.outbox->push(e); }
@@ -289,6 +292,10 @@ void LiveServer::notice(int level, const std::string& text) {
 
 void LiveServer::set_desired_path(io::live::Path path, std::int64_t from_step) {
   impl_->hub.outbox->push(detail::PathUpdate{std::move(path), from_step});
+}
+
+void LiveServer::set_desired_path(io::live::Path3 path, std::int64_t from_step) {
+  impl_->hub.outbox->push(detail::PathUpdate3{std::move(path), from_step});
 }
 
 nlohmann::json LiveServer::stats() const {

@@ -6,6 +6,7 @@
 /// step assembly releases, written. Files only: no DDS, no threads, no clock.
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -54,7 +55,9 @@ OpenedFolder open_station_folder(const std::filesystem::path& dir, const core::S
 std::string write_rows(io::RunRecorder& recorder, const std::vector<io::PartialRecord>& rows);
 
 /// The same for a dimension: 3 run's complete steps: each written as record_of() its samples, exactly the record
-/// tandem-sim writes (the nodes move out of rows).
-std::string write_rows(io::SpaceRunRecorder& recorder, std::vector<PartialRecord3>&& rows, bool dynamic_base);
+/// tandem-sim writes (the nodes move out of rows). `written` (if set) is given each record once it is written:
+/// the live view's feed.
+std::string write_rows(io::SpaceRunRecorder& recorder, std::vector<PartialRecord3>&& rows, bool dynamic_base,
+                       const std::function<void(const core::StepRecord3&)>& written = {});
 
 }  // namespace tandem::ground_station
