@@ -1,5 +1,7 @@
 #include "cable_node.hpp"
 
+#include <string>
+
 #include "tandem/dds/convert.hpp"
 #include "tandem/dds/qos.hpp"
 
@@ -7,43 +9,50 @@ namespace tandem::cable_sim {
 
 namespace td = tandem::dds;
 
-CableNode::CableNode(const td::NodeConfig& opts, const core::Scenario& scenario, td::NodeSync& sync, spdlog::logger& log)
+template <class D>
+CableNode<D>::CableNode(const td::NodeConfig& opts, const core::Scenario& scenario, td::NodeSync& sync,
+                        spdlog::logger& log)
     : td::StepNode(td::Role::kCable, opts, scenario, sync, log),
-      logic_(core::cable_sim_params(scenario)),
-      // A stopped vehicle stream does not end a real-time run: the cable keeps its end where it was last seen.
-      base_in_(shell_.add_input<core::VehicleSample>(
-          {"VehicleState from tandem-base-uav", td::Role::kBase, td::OnStale::kKeepLast, ": its end stays where it was"})),
-      tool_in_(shell_.add_input<core::VehicleSample>(
-          {"VehicleState from tandem-tool-uav", td::Role::kTool, td::OnStale::kKeepLast, ": its end stays where it was"})),
-      out_(shell_, "CableState", td::kCableResends) {
+      step_(CableDimension<D>::params(scenario)),
+      base_in_(shell_.template add_input<VehicleSample>(cable_vehicle_input<D>(td::Role::kBase))),
+      tool_in_(shell_.template add_input<VehicleSample>(cable_vehicle_input<D>(td::Role::kTool))),
+      out_(shell_, td::Wire<D>::kCableType, td::kCableResends),
+      base_refusal_(std::string(td::Wire<D>::kVehicleType) + " of the base"),
+      tool_refusal_(std::string(td::Wire<D>::kVehicleType) + " of the tool") {
   td::Participant& p = open_link(opts, sync);
-  out_.open(p, td::kCableStateTopic);
+  out_.open(p, td::Wire<D>::kCableTopic);
   // One topic per vehicle (security grants are per topic); a sample whose id disagrees with its topic is dropped.
-  vehicle_reader_ = td::vehicle_reader(p, td::kVehicleStateBaseTopic, core::VehicleId::kBase, limits_, shell_, base_in_);
-  tool_vehicle_reader_ =
-      td::vehicle_reader(p, td::kVehicleStateToolTopic, core::VehicleId::kTool, limits_, shell_, tool_in_);
-  // Readers of CableState: tool, base, ground station.
+  base_reader_ = td::vehicle_reader<D>(p, core::VehicleId::kBase, limits_, shell_, base_in_, base_refusal_, log_);
+  tool_reader_ = td::vehicle_reader<D>(p, core::VehicleId::kTool, limits_, shell_, tool_in_, tool_refusal_, log_);
+  // Readers of the cable's state: tool, base, ground station.
   need_readers(out_, 3);
-  need_writers(*vehicle_reader_, 1);
-  need_writers(*tool_vehicle_reader_, 1);
+  need_writers(*base_reader_, 1);
+  need_writers(*tool_reader_, 1);
   resend_while_waiting(out_);
 }
 
-CableNode::~CableNode() {
-  tool_vehicle_reader_.reset();
-  vehicle_reader_.reset();
+template <class D>
+CableNode<D>::~CableNode() {
+  // Readers first: their callbacks use this object.
+  tool_reader_.reset();
+  base_reader_.reset();
   out_.close();
   close_link();
 }
 
-std::string CableNode::step(std::int64_t k) {
-  result_ = logic_.step(base_in_.sample(), tool_in_.sample());
-  out_.keep(result_);
-  if (result_.status != core::CableStatus::kOk)
-    return std::string("cable: ") + core::to_string(result_.status) + " at step " + std::to_string(k);
-  return "";
+template <class D>
+std::string CableNode<D>::step(std::int64_t k) {
+  std::string error = step_.step(k, base_in_.sample(), tool_in_.sample());
+  out_.keep(step_.result());
+  return error;
 }
 
-void CableNode::close_step(std::int64_t) { out_.publish(result_, log_); }
+template <class D>
+void CableNode<D>::close_step(std::int64_t) {
+  out_.publish(step_.result(), log_);
+}
+
+template class CableNode<core::Planar>;
+template class CableNode<core::Spatial>;
 
 }  // namespace tandem::cable_sim

@@ -13,7 +13,7 @@ RunResult run_in_process(const core::Scenario& scenario, core::ControllerKind ki
   // Each logic gets its own params, built from the scenario as the participants build them.
   base_uav::BaseUavLogic base(core::base_uav_params(scenario));
   tool_uav::ToolUavLogic tool(core::tool_uav_params(scenario), kind);
-  cable_sim::CableSimLogic cable(core::cable_sim_params(scenario));
+  cable_sim::CableLogic<core::Planar> cable(core::cable_sim_params(scenario));
   const core::StateLimits valid;  // the participants' (dds::SampleLimits)
   RunResult result;
   const long long n = scenario.steps();

@@ -5,7 +5,7 @@
 #include <utility>
 
 #include "tandem/base_uav/base_logic3d.hpp"
-#include "tandem/cable_sim/cable_logic3d.hpp"
+#include "tandem/cable_sim/cable_logic.hpp"
 #include "tandem/core/limits.hpp"
 #include "tandem/tool_uav/tool_logic3d.hpp"
 
@@ -17,7 +17,7 @@ RunResult run_in_process3d(const core::Scenario& scenario, core::ControllerKind 
   // Each logic gets the run's params, as the participants will build them.
   const core::SpaceRunParams p = core::space_run_params(scenario);
   base_uav::BaseUav3dLogic base(p);
-  cable_sim::CableSim3dLogic cable(p);
+  cable_sim::CableLogic<core::Spatial> cable(p);
   tool_uav::ToolUav3dLogic tool(p, kind);
 
   const core::StateLimits valid;  // the participants' (dds::SampleLimits)

@@ -43,7 +43,7 @@ BENCHMARK(BM_ControllerStepEhgo);
 static void BM_ToolLogicStep(benchmark::State& state) {
   tool_uav::ToolUavLogic tool(core::tool_uav_params(paper()), core::ControllerKind::kEhgo);
   base_uav::BaseUavLogic base(core::base_uav_params(paper()));
-  cable_sim::CableSimLogic cable(core::cable_sim_params(paper()));
+  cable_sim::CableLogic<core::Planar> cable(core::cable_sim_params(paper()));
   const core::CableSample c = cable.step(base.sample(), tool.sample());
   const core::VehicleSample b = base.sample();
   for (auto _ : state) benchmark::DoNotOptimize(tool.advance(b, c));

@@ -2,7 +2,7 @@
 // participants (two vehicles and the cable as the replier), each subscription delivered by its own thread as a
 // DDS reader's listener would be, so that steps run on whichever thread completes them. No Fast DDS participant
 // exists here; these tests run under ThreadSanitizer too (label shell). The 3-D participants' steps (ToolStep3d,
-// BaseStep3d, CableStep3d, what ToolNode3d, BaseNode3d and CableNode3d run) go through the wire types and the
+// BaseStep3d, CableStep<Spatial>, what ToolNode3d, BaseNode3d and CableNode<Spatial> run) go through the wire types and the
 // validators on the same bus and equal sim::run_in_process3d bit for bit.
 #include <gtest/gtest.h>
 
@@ -22,7 +22,8 @@
 #include <spdlog/spdlog.h>
 
 #include "base_step3d.hpp"
-#include "cable_step3d.hpp"
+#include "cable_step.hpp"
+#include "memory_bus.hpp"
 #include "tandem/dds/reader_checks.hpp"
 #include "tandem/dds/stepping_shell.hpp"
 #include "tandem/io/scenario_yaml.hpp"
@@ -33,154 +34,11 @@ namespace td = tandem::dds;
 namespace tc = tandem::core;
 
 namespace {
-
-// ---- the in-memory transport ----
-
-/// One subscription: a queue and the thread that delivers it (a lost sample is dropped at publication).
-template <class T>
-class Delivery {
- public:
-  Delivery(std::function<void(const T&)> on_sample, double loss, unsigned seed)
-      : on_sample_(std::move(on_sample)), loss_(loss), rng_(seed), thread_([this] { loop(); }) {}
-  ~Delivery() {
-    {
-      std::lock_guard<std::mutex> lk(mu_);
-      done_ = true;
-    }
-    cv_.notify_one();
-    thread_.join();
-  }
-  void push(const T& s) {
-    {
-      std::lock_guard<std::mutex> lk(mu_);
-      if (loss_ > 0.0 && std::uniform_real_distribution<double>(0.0, 1.0)(rng_) < loss_) {
-        ++lost_;
-        return;
-      }
-      queue_.push_back(s);
-    }
-    cv_.notify_one();
-  }
-  std::uint64_t lost() const {
-    std::lock_guard<std::mutex> lk(mu_);
-    return lost_;
-  }
-
- private:
-  void loop() {
-    std::unique_lock<std::mutex> lk(mu_);
-    for (;;) {
-      cv_.wait(lk, [this] { return done_ || !queue_.empty(); });
-      if (queue_.empty()) return;
-      T s = std::move(queue_.front());
-      queue_.pop_front();
-      lk.unlock();
-      on_sample_(s);
-      lk.lock();
-    }
-  }
-  std::function<void(const T&)> on_sample_;
-  double loss_;
-  mutable std::mutex mu_;
-  std::condition_variable cv_;
-  std::deque<T> queue_;
-  bool done_{false};
-  std::uint64_t lost_{0};
-  std::mt19937 rng_;
-  std::thread thread_;
-};
-
-/// A topic: every published sample goes to every subscription.
-template <class T>
-class Topic {
- public:
-  void subscribe(std::function<void(const T&)> on_sample, double loss = 0.0, unsigned seed = 1) {
-    subs_.push_back(std::make_unique<Delivery<T>>(std::move(on_sample), loss, seed));
-  }
-  void publish(const T& s) {
-    for (auto& d : subs_) d->push(s);
-  }
-  std::uint64_t lost() const {
-    std::uint64_t n = lost_;
-    for (const auto& d : subs_) n += d->lost();
-    return n;
-  }
-  void close() {  // joins the delivery threads
-    lost_ = lost();
-    subs_.clear();
-  }
-
- private:
-  std::vector<std::unique_ptr<Delivery<T>>> subs_;
-  std::uint64_t lost_{0};  // of the closed subscriptions
-};
-
-/// The participants of one in-memory run that have finished theirs (the ground station's stop once all have).
-struct Finishers {
-  std::mutex mu{};
-  std::condition_variable cv{};
-  int done{0};
-  int expected{1};
-};
-
-/// Run control in memory: the run starts at once; the recorder's progress is what the test sets. A finished
-/// participant lingers, re-publishing its latest outputs (as over DDS: a peer may still miss them), until every
-/// participant of the run has finished.
-class MemoryLink final : public td::RunLink {
- public:
-  explicit MemoryLink(std::int64_t recorded = 1 << 30, Finishers* finishers = nullptr)
-      : recorded_(recorded), finishers_(finishers ? finishers : &own_) {}
-  td::JoinResult join(std::unique_lock<std::mutex>&, const std::function<std::string()>& unmatched) override {
-    td::JoinResult r;
-    r.error = unmatched();
-    r.ok = r.error.empty();
-    r.run_id = "memory";
-    r.t0 = std::chrono::steady_clock::now();
-    return r;
-  }
-  std::optional<td::RunStop> stop() const override {
-    std::lock_guard<std::mutex> lk(mu_);
-    return stop_;
-  }
-  std::string lost_peer(const std::vector<td::Role>&) const override { return ""; }
-  std::int64_t recorded_steps() const override { return recorded_.load(); }
-  void finish(std::unique_lock<std::mutex>& lk, bool ok, const std::string& message, const td::NodeStats& stats,
-              double linger_s, const std::function<void()>& resend) override {
-    finished_ok = ok;
-    finished_message = message;
-    finished_stats = stats;
-    lk.unlock();
-    std::unique_lock<std::mutex> f(finishers_->mu);
-    ++finishers_->done;
-    finishers_->cv.notify_all();
-    const auto give_up = std::chrono::steady_clock::now() + std::chrono::duration<double>(linger_s);
-    while (finishers_->done < finishers_->expected && std::chrono::steady_clock::now() < give_up) {
-      if (resend) {
-        f.unlock();
-        resend();
-        f.lock();
-      }
-      finishers_->cv.wait_for(f, std::chrono::milliseconds(2));  // the resend interval
-    }
-    f.unlock();
-    lk.lock();
-  }
-  void set_stop(td::RunStop s) {
-    std::lock_guard<std::mutex> lk(mu_);
-    stop_ = std::move(s);
-  }
-
-  bool finished_ok{false};
-  std::string finished_message;
-  td::NodeStats finished_stats;
-
- private:
-  std::atomic<std::int64_t> recorded_;
-  Finishers own_;
-  Finishers* finishers_;
-  mutable std::mutex mu_;
-  std::optional<td::RunStop> stop_;
-};
+using tandem_test::Delivery;
+using tandem_test::Finishers;
+using tandem_test::MemoryLink;
+using tandem_test::quiet_logger;
+using tandem_test::Topic;
 
 // ---- three processes with the participants' topology and a simple, exactly reproducible physics ----
 
@@ -311,10 +169,6 @@ void reference(std::int64_t n, tc::Vec2 b, tc::Vec2 t, std::vector<tc::Vec2>& bs
     bs.push_back(b);
     ts.push_back(t);
   }
-}
-
-std::shared_ptr<spdlog::logger> quiet_logger(const std::string& name) {
-  return std::make_shared<spdlog::logger>(name, std::make_shared<spdlog::sinks::null_sink_mt>());
 }
 
 /// The three shells of one run, wired on `bus` (loss: per delivery).
@@ -750,7 +604,7 @@ class Cable3 final : public td::StepProcess {
   std::vector<tc::CableSample3> results;
 
  private:
-  tandem::cable_sim::CableStep3d step_;
+  tandem::cable_sim::CableStep<tc::Spatial> step_;
 
  public:
   td::Input<tc::VehicleSample3>& base;

@@ -75,7 +75,7 @@ TEST(SimClock, EveryLogicStampsStepKWithTheClock) {
   const core::Scenario s = paper();
   base_uav::BaseUavLogic base(core::base_uav_params(s));
   tool_uav::ToolUavLogic tool(core::tool_uav_params(s), core::ControllerKind::kEhgo);
-  cable_sim::CableSimLogic cable(core::cable_sim_params(s));
+  cable_sim::CableLogic<core::Planar> cable(core::cable_sim_params(s));
   for (int k = 0; k < 1500; ++k) {
     const core::VehicleSample b = base.sample(), t = tool.sample();
     const core::CableSample c = cable.step(b, t);
@@ -278,7 +278,7 @@ TEST(ComponentParams, CableRefusesABadValueNamingItsKey) {
   expect_refused<P>(ok, [](P& p) { p.initial_tool_position_m.x() = kNaN; }, "scenario.tool.initial_position_m[0] = nan");
   P bad = ok;
   bad.cable.segments = 0;
-  EXPECT_THROW(cable_sim::CableSimLogic{bad}, std::invalid_argument);
+  EXPECT_THROW(cable_sim::CableLogic<core::Planar>{bad}, std::invalid_argument);
 }
 
 TEST(ComponentParams, TheScenarioRefusesWithTheParamsMessage) {

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "tandem/base_uav/base_logic3d.hpp"
-#include "tandem/cable_sim/cable_logic3d.hpp"
+#include "tandem/cable_sim/cable_logic.hpp"
 #include "tandem/io/scenario_yaml.hpp"
 #include "tandem/sim/run3d.hpp"
 #include "tandem/tool_uav/tool_logic3d.hpp"
@@ -23,7 +23,7 @@ TEST(Logic3d, EachComponentStartsWhereTheParamsPutIt) {
   const core::SpaceRunParams p = core::space_run_params(scenario3d("paper3d.yaml"));
   const base_uav::BaseUav3dLogic base(p);
   const tool_uav::ToolUav3dLogic tool(p, core::ControllerKind::kEhgo);
-  const cable_sim::CableSim3dLogic cable(p);
+  const cable_sim::CableLogic<core::Spatial> cable(p);
   EXPECT_EQ(base.sample().p_m, p.initial_base_position_m());
   EXPECT_EQ(base.sample().vehicle, core::VehicleId::kBase);
   const core::VehicleSample3 t = tool.sample();
@@ -40,7 +40,7 @@ TEST(Logic3d, StaticCableCarriesItsWeightAtStepZero) {
   const core::SpaceRunParams p = core::space_run_params(scenario3d("paper3d.yaml"));
   const base_uav::BaseUav3dLogic base(p);
   const tool_uav::ToolUav3dLogic tool(p, core::ControllerKind::kStateFeedback);
-  cable_sim::CableSim3dLogic cable(p);
+  cable_sim::CableLogic<core::Spatial> cable(p);
   // Both ends held at rest where the cable was placed (the scenario's base may start moving).
   core::VehicleSample3 base0 = base.sample(), tool0 = tool.sample();
   base0.v_mps.setZero();
@@ -64,7 +64,7 @@ TEST(Logic3d, StepsByHandGiveTheInProcessRecords) {
     const core::SpaceRunParams p = core::space_run_params(s);
     base_uav::BaseUav3dLogic base(p);
     tool_uav::ToolUav3dLogic tool(p, core::ControllerKind::kEhgo);
-    cable_sim::CableSim3dLogic cable(p);
+    cable_sim::CableLogic<core::Spatial> cable(p);
     long long checked = 0;
     sim::run_in_process3d(s, core::ControllerKind::kEhgo, [&](const core::StepRecord3& r) {
       if (r.step >= 200) return;

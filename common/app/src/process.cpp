@@ -128,4 +128,11 @@ void check_3d_scope(const NodeOptions& opts, const core::Scenario& scenario) {
                                 "(--mode lockstep, or tandem-sim)");
 }
 
+void check_3d_scope(const NodeOptions& opts, const core::Scenario& scenario, dds::Role role) {
+  // The cable simulator is one node over the dimension: its 3-D form has the planar real-time behaviour (a
+  // stopped vehicle stream keeps that end where it was last seen).
+  if (role == dds::Role::kCable) return;
+  check_3d_scope(opts, scenario);
+}
+
 }  // namespace tandem::app

@@ -18,6 +18,7 @@
 #include <spdlog/logger.h>
 
 #include "tandem/app/options.hpp"
+#include "tandem/core/dimension.hpp"
 #include "tandem/core/scenario.hpp"
 #include "tandem/dds/node.hpp"
 
@@ -84,6 +85,9 @@ std::string run_hash(const core::Scenario& scenario, const dds::NodeConfig& cfg)
 /// The 3-D scope of the stepping participants: a dimension: 3 scenario runs in lockstep only. Throws
 /// std::invalid_argument naming the option and the scenario otherwise.
 void check_3d_scope(const NodeOptions& opts, const core::Scenario& scenario);
+/// The same for stepping participant `role`: the cable simulator (one node over the dimension, with the planar
+/// real-time behaviour) runs a dimension: 3 scenario in both modes; the others as check_3d_scope above.
+void check_3d_scope(const NodeOptions& opts, const core::Scenario& scenario, dds::Role role);
 
 /// The main of a stepping participant (base, tool, cable): options, logger, scenario (planar, or 3-D in lockstep:
 /// check_3d_scope), real-time priority
@@ -105,7 +109,7 @@ int participant_main(int argc, char** argv, dds::Role role, const std::string& n
   core::Scenario scenario;
   try {
     scenario = load_scenario(&*opts, *log, Dimensions::kPlanarAnd3d);
-    check_3d_scope(*opts, scenario);
+    check_3d_scope(*opts, scenario, role);
   } catch (const std::exception& e) {
     log->error("{}", e.what());
     return 2;
@@ -153,6 +157,19 @@ int stepping_main(int argc, char** argv, dds::Role role, const SteppingUsage& us
   return stepping_main(argc, argv, role, usage,
                        [](const NodeOptions& opts, const core::Scenario& scenario, dds::NodeSync& sync,
                           spdlog::logger& log) { return run_guarded<Node>(log, opts, scenario, sync, log); });
+}
+
+/// The same for a node written once over the dimension, `Node<D>` (built as above), run on the scenario's
+/// dimension: core::with_dimension, the process's one dispatch.
+template <template <class> class Node>
+int stepping_main(int argc, char** argv, dds::Role role, const SteppingUsage& usage) {
+  return stepping_main(argc, argv, role, usage,
+                       [](const NodeOptions& opts, const core::Scenario& scenario, dds::NodeSync& sync,
+                          spdlog::logger& log) {
+                         return core::with_dimension(scenario.dimension, [&](auto d) {
+                           return run_guarded<Node<decltype(d)>>(log, opts, scenario, sync, log);
+                         });
+                       });
 }
 
 /// The same for a process with a planar node `Node` and a 3-D one `Node3d` (both built as above), run on the

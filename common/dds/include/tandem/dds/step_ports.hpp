@@ -19,6 +19,7 @@
 #include "tandem/dds/participant.hpp"
 #include "tandem/dds/qos.hpp"
 #include "tandem/dds/stepping_shell.hpp"
+#include "tandem/dds/wire.hpp"
 
 namespace tandem::dds {
 
@@ -164,5 +165,42 @@ std::unique_ptr<Reader<msg::VehicleState3PubSubType>> vehicle3_reader(Participan
 std::unique_ptr<Reader<msg::CableState3PubSubType>> cable3_reader(Participant& p, const SampleLimits& lim,
                                                                  SteppingShell& shell, Input<core::CableSample3>& in,
                                                                  FirstRefusal& refusal, spdlog::logger& log);
+
+/// The readers of a node written once over the dimension D: D's VehicleState of `vehicle` on its topic
+/// (Wire<D>::vehicle_topic; a sample whose wire id disagrees with its stream is a wrong id, check_received), and D's
+/// CableState, each sample checked against `lim` before `in` takes it; the first refusal of each stream is logged
+/// through `refusal` (all are counted by the shell).
+template <class D>
+std::unique_ptr<Reader<typename Wire<D>::VehicleMsg>> vehicle_reader(Participant& p, core::VehicleId vehicle,
+                                                                     const SampleLimits& lim, SteppingShell& shell,
+                                                                     Input<typename D::VehicleSample>& in,
+                                                                     FirstRefusal& refusal, spdlog::logger& log) {
+  using Msg = typename Wire<D>::VehicleMsg;
+  return std::make_unique<Reader<Msg>>(
+      p, Wire<D>::vehicle_topic(vehicle), step_reader_qos(false),
+      [vehicle, &lim, &shell, &in, &refusal, &log](const typename Msg::type& m) {
+        const typename D::VehicleSample s = from_msg(m);
+        std::string why;
+        const Verdict v = check_received(m, s, vehicle, lim, &why);
+        refusal.note(v, why, log);
+        shell.accept(in, v, s, why);
+      });
+}
+template <class D>
+std::unique_ptr<Reader<typename Wire<D>::CableMsg>> cable_reader(Participant& p, const SampleLimits& lim,
+                                                                 SteppingShell& shell,
+                                                                 Input<typename D::CableSample>& in,
+                                                                 FirstRefusal& refusal, spdlog::logger& log) {
+  using Msg = typename Wire<D>::CableMsg;
+  return std::make_unique<Reader<Msg>>(
+      p, Wire<D>::kCableTopic, step_reader_qos(false), [&lim, &shell, &in, &refusal, &log](const typename Msg::type& m) {
+        typename D::CableSample s;
+        from_msg(m, s);
+        std::string why;
+        const Verdict v = check(s, lim, &why);
+        refusal.note(v, why, log);
+        shell.accept(in, v, std::move(s), why);
+      });
+}
 
 }  // namespace tandem::dds
