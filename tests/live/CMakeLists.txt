@@ -1,6 +1,6 @@
 # The live view (docs/ARCHITECTURE.md, "Live server"): the server's library in-process (unit; no DDS), and real
 # runs watched by real clients (the npm packages @foxglove/ws-protocol over ws, puppeteer-core driving Debian's
-# chromium). Multiprocess tests: label live, each on its own DDS domain (110-119, 160, 195)
+# chromium). Multiprocess tests: label live, each on its own DDS domain (110-119, 160, 195-196)
 # and its own live port (48000 + domain), under the CPU lock of the DDS tests. (live.mcap_check: mcap_check.cmake.)
 add_executable(tandem_live_tests test_live_protocol.cpp test_live_server.cpp test_live_server3d.cpp)
 target_link_libraries(tandem_live_tests PRIVATE tandem_live_server GTest::gtest_main)
@@ -26,3 +26,4 @@ tandem_live_script_test(page page 115 600)                          # the page i
 tandem_live_script_test(port_taken port_taken 116 120)              # a port in use: reported, the run goes on
 tandem_live_script_test(refusals refusals 160 150)                  # a foreign page's requests refused, end to end
 tandem_live_script_test(foxglove3d foxglove3d 195 150)              # 3-D: a Foxglove client's scenes equal the CSV
+tandem_live_script_test(page3d page3d 196 600)                      # 3-D: the page in headless Chromium (WebGL)

@@ -298,6 +298,7 @@ TEST(LiveServer, ServesThePageFilesAndNamesWhatIsMissing) {
   std::filesystem::create_directories(dir);
   std::ofstream(dir / "index.html") << "<!doctype html><title>t</title>";
   std::ofstream(dir / "app.js") << "//";
+  std::ofstream(dir / "three.module.js") << "export {};";  // a 3-D run's view: three.js's module
   Commands cmds;
   tl::LiveServerOptions o = options();
   o.web_dir = dir;
@@ -322,6 +323,10 @@ TEST(LiveServer, ServesThePageFilesAndNamesWhatIsMissing) {
   EXPECT_EQ(get(server.port(), "/app.js?x=1").result_int(), 200);
   EXPECT_EQ(get(server.port(), "/../CMakeLists.txt").result_int(), 404);  // only the page's own names
   EXPECT_EQ(get(server.port(), "/style.css").result_int(), 404);
+  res = get(server.port(), "/three.module.js");
+  EXPECT_EQ(res.result_int(), 200);
+  EXPECT_EQ(res[http::field::content_type], "text/javascript; charset=utf-8");
+  EXPECT_EQ(get(server.port(), "/three.webgpu.js").result_int(), 404);  // only the files the page imports
   // Without index.html the page answers why.
   std::filesystem::remove(dir / "index.html");
   tl::LiveServer bare(o, cmds.submit(), quiet_log());

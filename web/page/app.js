@@ -2,7 +2,9 @@
 // port that served it. It subscribes to the tool, telemetry, base, cable and event channels, plots them with
 // uPlot, draws the side view on a canvas (with the desired path that the /scene channel draws: the plan as the
 // tool's acknowledgements left it), and publishes operator commands on /command as
-// {"command": "LINE"} — the lines of the ground station's terminal. With ?token=TOKEN in the page's address
+// {"command": "LINE"} — the lines of the ground station's terminal. A dimension: 3 run (serverInfo metadata
+// "dimension": "3") is drawn in 3-D instead of the side view (view3d.js, on three.js, loaded only then), with a z
+// plot, σ on three axes, and a waypoint form that sends "waypoint X Y Z DURATION". With ?token=TOKEN in the page's address
 // the token goes with the WebSocket (needed for commands whenever the ground station has a --live-token-file;
 // without it the page watches only, and the answer to a command says so).
 "use strict";
@@ -20,6 +22,9 @@
   let commandChannel = 0;
   let latest = { tool: null, telemetry: null, base: null, cable: null };
   let desiredPath = [];  // planar points of the scene's "desired_path" line strip (scene (x, 0, z) is planar (x, y))
+  let space = false;     // a dimension: 3 run
+  let view = null;       // its 3-D view (view3d.js), once loaded
+  let scene3 = null;     // the newest /scene of a 3-D run and its time stamp: [message, ns]
   let simTime = 0;
   let dirty = false;
   const counts = { messages: 0, statuses: 0 };
@@ -54,16 +59,46 @@
     dirty = true;
   }
 
+  // A dimension: 3 run: a z plot, σ on three axes, the 3-D view instead of the side view, z in the forms.
+  function enterSpace() {
+    space = true;
+    $("fig-z").hidden = false;
+    $("side-view").closest("figure").hidden = true;
+    $("fig-3d").hidden = false;
+    $("wp-z-label").hidden = false;
+    const z = document.createElement("option");
+    z.textContent = "z";
+    $("dist-axis").append(z);
+    disturbance.z = "off";
+    fromScenario.z = true;
+    series.z = [[], [], []];
+    series.sigma = [[], [], [], [], [], [], []];
+    if (plots) {
+      plots.z = makePlot($("plot-z"), [["z", "#1f77b4"], ["z desired", "#ff7f0e", [6, 4]]]);
+      plots.sigma.destroy();
+      plots.sigma = makePlot($("plot-sigma"), [["σx true", "#1f77b4"], ["σx estimate", "#1f77b4", [6, 4]],
+                                               ["σy true", "#d62728"], ["σy estimate", "#d62728", [6, 4]],
+                                               ["σz true", "#2ca02c"], ["σz estimate", "#2ca02c", [6, 4]]]);
+      resize();
+    }
+    import("./view3d.js").then((m) => {
+      view = m.createView($("view-3d"));
+      dirty = true;
+    }).catch((e) => log("error", `no 3-D view: ${e.message} (three.js is installed beside the page: see the ground station's log)`));
+  }
+
   // ---- messages ----
   function onToolState(m) {
     latest.tool = m;
     push("x", [m.t_s, m.p_m.x, m.p_desired_m.x]);
     push("y", [m.t_s, m.p_m.y, m.p_desired_m.y]);
+    if (space) push("z", [m.t_s, m.p_m.z, m.p_desired_m.z]);
   }
   function onTelemetry(m) {
     latest.telemetry = m;
     push("error", [m.t_s, m.error_norm_m]);
-    push("sigma", [m.t_s, m.sigma_true_mps2.x, m.sigma_hat_mps2.x, m.sigma_true_mps2.y, m.sigma_hat_mps2.y]);
+    const st = m.sigma_true_mps2, sh = m.sigma_hat_mps2;
+    push("sigma", space ? [m.t_s, st.x, sh.x, st.y, sh.y, st.z, sh.z] : [m.t_s, st.x, sh.x, st.y, sh.y]);
   }
   function onCable(m) {
     latest.cable = m;
@@ -90,7 +125,14 @@
       log(e.kind === "refused" ? "error" : "info", e.text, "event");
     }
   }
-  function onScene(m) {
+  function onScene(m, tNs) {
+    if (space) {  // drawn whole by the 3-D view: one step's bodies, cable, desired point and path together
+      scene3 = [m, tNs];
+      dirty = true;
+      const e = m.entities.find((x) => x.id === "desired_path");
+      if (e && e.lines.length) desiredPath = e.lines[0].points.map((p) => ({ x: p.x, y: p.y, z: p.z }));
+      return;
+    }
     const e = m.entities.find((x) => x.id === "desired_path");
     if (!e || !e.lines.length) return;
     const pts = e.lines[0].points;
@@ -133,7 +175,8 @@
   function onText(m) {
     if (m.op === "serverInfo") {
       Object.assign(meta, m.metadata || {});
-      $("scenario").textContent = meta.scenario ? `${meta.scenario} · ${meta.mode}` : "live";
+      if (meta.dimension === "3" && !space) enterSpace();
+      $("scenario").textContent = meta.scenario ? `${meta.scenario} · ${meta.mode}${space ? " · 3-D" : ""}` : "live";
       onDisturbanceMeta();
       commandChannel = 1;
       send({ op: "advertise", channels: [{ id: commandChannel, topic: "/command", encoding: "json",
@@ -159,7 +202,7 @@
       const h = topic && handlers[topic];
       if (!h) return;
       ++counts.messages;
-      h(JSON.parse(decoder.decode(new Uint8Array(buf, 13))));
+      h(JSON.parse(decoder.decode(new Uint8Array(buf, 13))), v.getBigUint64(5, true));
     } else if (op === 2) {
       simTime = Number(v.getBigUint64(1, true)) / 1e9;
       showProgress();
@@ -237,18 +280,21 @@
     lastDraw = now;
     dirty = false;
     if (plots) for (const [name, p] of Object.entries(plots)) p.setData(series[name]);
-    drawSideView();
+    if (!space) drawSideView();
+    else if (view && scene3) view.draw(scene3[0], scene3[1]);
   }
 
   function resize() {
     if (!plots) return;
     for (const p of Object.values(plots)) p.setSize({ width: p.root.parentElement.clientWidth - 4, height: 200 });
+    if (view) view.resize();
   }
 
   // ---- controls ----
   $("waypoint-form").addEventListener("submit", (ev) => {
     ev.preventDefault();
-    command(`waypoint ${$("wp-x").value} ${$("wp-y").value} ${$("wp-d").value}`);
+    const z = space ? ` ${$("wp-z").value}` : "";  // a 3-D run's waypoint: x y z duration
+    command(`waypoint ${$("wp-x").value} ${$("wp-y").value}${z} ${$("wp-d").value}`);
   });
   // The disturbance toggle shows what acts on the chosen axis: the scenario's disturbance (serverInfo metadata
   // disturbance_x / disturbance_y, "off" or "sin A W PHI T0" / "step A T0") until the page switches it. The base
@@ -268,7 +314,7 @@
     $("dist-state").textContent = `${axis}: ${what}${fromScenario[axis] && d !== "off" ? " (the scenario's)" : ""}`;
   }
   function onDisturbanceMeta() {
-    for (const axis of ["x", "y"]) {
+    for (const axis of space ? ["x", "y", "z"] : ["x", "y"]) {
       const d = meta[`disturbance_${axis}`];
       if (d) { disturbance[axis] = d; fromScenario[axis] = true; }
     }
@@ -292,7 +338,13 @@
   // For the page's tests (tests/live/page_check.mjs): what arrived and what the plots hold.
   window.tandemLive = { counts, plotPoints: () => (plots ? plots.x.data[0].length : 0), simTime: () => simTime,
                         disturbance: () => ({ ...disturbance }),
-                        desiredPath: () => desiredPath.map((p) => [p.x, p.y]) };
+                        desiredPath: () => desiredPath.map((p) => (space ? [p.x, p.y, p.z] : [p.x, p.y])),
+                        dimension: () => (space ? 3 : 2),
+                        // each plot's points and series: {x: [points, series], ...}
+                        plots: () => Object.fromEntries(Object.entries(plots || {}).map(([k, p]) => [k, [p.data[0].length, p.series.length - 1]])),
+                        view3d: () => (view ? view.state() : null),
+                        view3dOrbit: () => (view ? { azimuth: view.orbit.azimuth, elevation: view.orbit.elevation } : null),
+                        log: () => [...document.querySelectorAll("#log li")].map((l) => l.textContent) };
 
   connect();
   resize();

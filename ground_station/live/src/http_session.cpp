@@ -49,6 +49,10 @@ constexpr Known kFiles[] = {
     {"/style.css", "style.css", "text/css; charset=utf-8"},
     {"/uPlot.iife.min.js", "uPlot.iife.min.js", "text/javascript; charset=utf-8"},
     {"/uPlot.min.css", "uPlot.min.css", "text/css; charset=utf-8"},
+    // A dimension: 3 run's view (view3d.js), on three.js from npm: its ES module and the core it imports.
+    {"/view3d.js", "view3d.js", "text/javascript; charset=utf-8"},
+    {"/three.module.js", "three.module.js", "text/javascript; charset=utf-8"},
+    {"/three.core.js", "three.core.js", "text/javascript; charset=utf-8"},
 };
 
 bool is_loopback(const asio::ip::address& a) {
@@ -76,8 +80,8 @@ WebFiles::WebFiles(const std::filesystem::path& dir) {
   }
   if (!missing.empty())
     missing_ = "the live page is not installed in '" + dir.string() + "' (missing " + missing +
-               "): the build copies web/page and uPlot there (uPlot from web/node_modules: cd web && npm ci "
-               "--ignore-scripts, then build again), or give --live-web-dir DIR";
+               "): the build copies web/page, uPlot and three.js there (uPlot and three from web/node_modules: cd web "
+               "&& npm ci --ignore-scripts, then build again), or give --live-web-dir DIR";
 }
 
 const WebFiles::File* WebFiles::find(const std::string& path) const {

@@ -8,7 +8,8 @@
 ///   frames carry the newest step's time), alarms and command answers as status messages, operator commands from
 ///   clients that publish {"command": "LINE"} on /command. Commands go to `submit`: the ground station's own parser,
 ///   validation, acknowledgement and log, as for its terminal and command port.
-/// - HTTP: the live page (index.html, app.js, style.css and uPlot) from web_dir.
+/// - HTTP: the live page (index.html, app.js, view3d.js, style.css, uPlot, and three.js for a 3-D run's view) from
+///   web_dir.
 /// The recorder hands steps over with offer(), which never blocks: a full hand-off drops the step (counted);
 /// a slow or stuck client loses frames (counted) and never holds up the others or the run.
 #include <cstdint>
