@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <optional>
 
 #include <gtest/gtest.h>
 
@@ -149,6 +150,45 @@ TEST(Validate, CommandsGetReasons) {
   d.command_id = 2;
   d.disturbance.amplitude = std::numeric_limits<double>::infinity();
   EXPECT_EQ(td::check(d, lim), "disturbance.x.amplitude_m = inf: must be finite");
+}
+
+TEST(Convert, TrajectoryCommand3KeepsEachYawAndItsAbsence) {
+  core::TrajectoryCommand3 c;
+  c.command_id = 7;
+  c.waypoints = {{core::Waypoint3{core::Vec3(6.0, 1.0, 1.0 / 3.0), 1.5}, 0.4},
+                 {core::Waypoint3{core::Vec3(0.1, -0.2, 3.0), 2.0}, std::nullopt}};
+  tandem::msg::TrajectoryCommand3 m;
+  td::to_msg(c, m);
+  core::TrajectoryCommand3 back = td::from_msg(m);
+  EXPECT_EQ(back.command_id, 7u);
+  EXPECT_FALSE(back.hold);
+  ASSERT_EQ(back.waypoints.size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(back.waypoints[i].waypoint.p_m, c.waypoints[i].waypoint.p_m) << i;
+    EXPECT_EQ(back.waypoints[i].waypoint.duration_s, c.waypoints[i].waypoint.duration_s) << i;
+  }
+  EXPECT_EQ(back.waypoints[0].yaw_rad, std::optional<double>(0.4));
+  EXPECT_FALSE(back.waypoints[1].yaw_rad.has_value());
+  // The message object is reused by a writer: a hold leaves no waypoint of the previous command in it.
+  c.hold = true;
+  c.waypoints.clear();
+  td::to_msg(c, m);
+  back = td::from_msg(m);
+  EXPECT_TRUE(back.hold);
+  EXPECT_TRUE(back.waypoints.empty());
+}
+
+TEST(Validate, Commands3GetTheCoresReasons) {
+  td::SampleLimits lim;
+  core::TrajectoryCommand3 t;
+  t.command_id = 1;
+  EXPECT_EQ(td::check(t, lim), "no waypoint given");
+  t.waypoints.push_back({core::Waypoint3{core::Vec3(1, 2, std::nan("")), 1.0}, std::nullopt});
+  EXPECT_EQ(td::check(t, lim), "waypoints[0].position_m[2] = nan: must be finite");
+  t.waypoints[0] = {core::Waypoint3{core::Vec3(1, 2, 3), 1.0}, -2000.0};
+  EXPECT_EQ(td::check(t, lim), "waypoints[0].yaw_rad = -2000: |yaw| must be <= 1000 rad");
+  t.waypoints[0].yaw_rad = 3.0;
+  EXPECT_EQ(td::check(t, lim), "");
 }
 
 TEST(StepRing, NewDuplicateStaleAhead) {

@@ -8,6 +8,7 @@
 
 #include "tandem/core/component_params.hpp"
 #include "tandem/core/controller.hpp"
+#include "tandem/core/plan3.hpp"
 #include "tandem/core/scenario.hpp"
 #include "validate_util.hpp"
 
@@ -178,9 +179,12 @@ std::string check_disturbance(const AxisDisturbance& d, const std::string& prefi
   return "";
 }
 
-std::string check_waypoint(const Waypoint& w, const std::string& prefix, double control_period_s) {
-  const char* axis[] = {"[0]", "[1]"};
-  for (int i = 0; i < 2; ++i) {
+namespace {
+// One waypoint's rules in either dimension: position_m[i] finite and within kMaxAbsPositionM, then the duration.
+template <class V>
+std::string check_waypoint_of(const WaypointT<V>& w, const std::string& prefix, double control_period_s) {
+  const char* axis[] = {"[0]", "[1]", "[2]"};
+  for (int i = 0; i < V::RowsAtCompileTime; ++i) {
     const double v = w.p_m[i];
     const std::string path = prefix + ".position_m" + axis[i];
     if (!std::isfinite(v)) return said(path, v, "must be finite");
@@ -196,17 +200,45 @@ std::string check_waypoint(const Waypoint& w, const std::string& prefix, double 
   return "";
 }
 
-std::string check_command(const TrajectoryCommand& c, double control_period_s) {
+// A trajectory command's rules in either dimension; check(w, prefix) is one waypoint's.
+template <class Command, class CheckWaypoint>
+std::string check_trajectory_command(const Command& c, CheckWaypoint&& check) {
   if (c.command_id == 0) return "command_id = 0: must be > 0";
   if (!c.hold && c.waypoints.empty()) return "no waypoint given";
   if (c.waypoints.size() > limits::kMaxWaypoints)
     return "waypoints: " + std::to_string(c.waypoints.size()) + " given, at most " +
            std::to_string(limits::kMaxWaypoints);
   for (std::size_t i = 0; i < c.waypoints.size(); ++i) {
-    const std::string why = check_waypoint(c.waypoints[i], "waypoints[" + std::to_string(i) + "]", control_period_s);
+    const std::string why = check(c.waypoints[i], "waypoints[" + std::to_string(i) + "]");
     if (!why.empty()) return why;
   }
   return "";
+}
+// A yaw reference (3-D): finite, and within the states' angle bound (as scenario.tool.waypoints[i].yaw_rad).
+std::string check_yaw(double yaw_rad, const std::string& key) {
+  if (!std::isfinite(yaw_rad)) return said(key, yaw_rad, "must be finite");
+  if (!(std::abs(yaw_rad) <= limits::kMaxAbsAngleRad))
+    return said(key, yaw_rad, "|yaw| must be <= " + fmt_limited(limits::kMaxAbsAngleRad) + " rad");
+  return "";
+}
+}  // namespace
+
+std::string check_waypoint(const Waypoint& w, const std::string& prefix, double control_period_s) {
+  return check_waypoint_of(w, prefix, control_period_s);
+}
+
+std::string check_command(const TrajectoryCommand& c, double control_period_s) {
+  return check_trajectory_command(c, [&](const Waypoint& w, const std::string& prefix) {
+    return check_waypoint(w, prefix, control_period_s);
+  });
+}
+
+std::string check_command(const TrajectoryCommand3& c, double control_period_s) {
+  return check_trajectory_command(c, [&](const CommandWaypoint3& w, const std::string& prefix) {
+    std::string why = check_waypoint_of(w.waypoint, prefix, control_period_s);
+    if (why.empty() && w.yaw_rad) why = check_yaw(*w.yaw_rad, prefix + ".yaw_rad");
+    return why;
+  });
 }
 
 std::string check_command(const DisturbanceCommand& c, const CommandLimits& lim) {

@@ -292,4 +292,32 @@ core::BaseTelemetry3 from_msg(const msg::BaseTelemetry3& in) {
   return t;
 }
 
+void to_msg(const core::TrajectoryCommand3& in, msg::TrajectoryCommand3& out) {
+  out.command_id(in.command_id);
+  out.hold(in.hold);
+  auto& w = out.waypoints();
+  w.clear();
+  for (std::size_t i = 0; i < in.waypoints.size() && i < kMaxWaypoints; ++i) {
+    const core::CommandWaypoint3& c = in.waypoints[i];
+    msg::Waypoint3 m;
+    m.p_m(v(c.waypoint.p_m));
+    m.duration_s(c.waypoint.duration_s);
+    m.has_yaw(c.yaw_rad.has_value());
+    m.yaw_rad(c.yaw_rad.value_or(0.0));
+    w.push_back(m);
+  }
+}
+
+core::TrajectoryCommand3 from_msg(const msg::TrajectoryCommand3& in) {
+  core::TrajectoryCommand3 c;
+  c.command_id = in.command_id();
+  c.hold = in.hold();
+  for (const auto& m : in.waypoints()) {
+    core::CommandWaypoint3 w{core::Waypoint3{v(m.p_m()), m.duration_s()}, std::nullopt};
+    if (m.has_yaw()) w.yaw_rad = m.yaw_rad();
+    c.waypoints.push_back(w);
+  }
+  return c;
+}
+
 }  // namespace tandem::dds

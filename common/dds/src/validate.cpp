@@ -163,6 +163,10 @@ std::string check(const core::TrajectoryCommand& c, const SampleLimits& lim) {
   return core::check_command(c, lim.period_s);
 }
 
+std::string check(const core::TrajectoryCommand3& c, const SampleLimits& lim) {
+  return core::check_command(c, lim.period_s);
+}
+
 std::string check(const core::DisturbanceCommand& c, const SampleLimits& lim) {
   return core::check_command(c, lim.commands);
 }

@@ -4,6 +4,7 @@
 /// the dimension is chosen once per process at start-up (app::stepping_main, sim's main). Only the leaf models
 /// differ: the planar UAV of eq. 2 against the rigid body on SO(3), the paper's law against the geometric one,
 /// planar against spatial samples. D names those leaf types; the code above them asks D, never `dimension == 3`.
+#include "tandem/core/plan3.hpp"
 #include "tandem/core/samples.hpp"
 #include "tandem/core/samples3d.hpp"
 #include "tandem/core/trajectory.hpp"
@@ -22,6 +23,7 @@ struct Planar {
   using StepRecord = core::StepRecord;
   using Waypoint = core::Waypoint;
   using Trajectory = core::Trajectory;
+  using TrajectoryCommand = core::TrajectoryCommand;  ///< the tool's plan: a Trajectory
 };
 
 /// The spatial system (x, y horizontal, z up; attitude a unit quaternion).
@@ -35,6 +37,7 @@ struct Spatial {
   using StepRecord = StepRecord3;
   using Waypoint = Waypoint3;
   using Trajectory = Trajectory3;
+  using TrajectoryCommand = TrajectoryCommand3;  ///< the tool's plan: a Plan3 (path and yaw reference)
 };
 
 /// Calls f(Planar{}) or f(Spatial{}) for a scenario's `dimension` (2 or 3; validate() refuses any other value):

@@ -25,6 +25,7 @@
 namespace tandem::core {
 
 struct Scenario;
+struct TrajectoryCommand3;
 
 namespace limits {
 
@@ -122,10 +123,14 @@ double cable_substeps_needed(const CableParams& p, double control_period_s);
 std::string check_cable_substeps(const CableParams& p, double control_period_s, const std::string& prefix);
 
 /// The one check of a TrajectoryCommand, wherever it comes from: the tool's DDS node (dds::check) and the tool's
-/// logic (ToolUavLogic::apply) both call it. command_id > 0; waypoints given unless hold; at most kMaxWaypoints;
+/// logic (ToolLogic<D>::apply) both call it. command_id > 0; waypoints given unless hold; at most kMaxWaypoints;
 /// each waypoint as check_waypoint ("waypoints[i]"). Returns "" when fine, else the reason. The domain guard,
 /// which needs the base's position, is the tool's (check_guard).
 std::string check_command(const TrajectoryCommand& c, double control_period_s);
+/// The same for a 3-D command (tandem/core/plan3.hpp): each waypoint as check_waypoint with "position_m[2]" too, and
+/// each yaw given finite with |yaw| <= kMaxAbsAngleRad ("waypoints[i].yaw_rad"). The 3-D domain guard is the tool's
+/// (check_guard on its Plan3).
+std::string check_command(const TrajectoryCommand3& c, double control_period_s);
 
 /// The one check of a DisturbanceCommand (the base's DDS node and BaseUavLogic::apply): command_id > 0, axis 0
 /// or 1, and the axis's disturbance as check_disturbance ("disturbance.x" / "disturbance.y").

@@ -4,6 +4,7 @@
 /// Doubles are copied unchanged (bit for bit). Writers fill a reused message object.
 #include <string>
 
+#include "tandem/core/plan3.hpp"
 #include "tandem/core/samples.hpp"
 #include "tandem/core/samples3d.hpp"
 #include "tandem/core/wire_bounds.hpp"
@@ -41,6 +42,11 @@ core::ToolTelemetry3 from_msg(const msg::ToolTelemetry3& in);
 
 void to_msg(const core::BaseTelemetry3& in, msg::BaseTelemetry3& out);
 core::BaseTelemetry3 from_msg(const msg::BaseTelemetry3& in);
+
+/// Waypoints beyond the IDL bound (kMaxWaypoints) are not sent, as for TrajectoryCommand; a waypoint without a
+/// yaw travels as has_yaw false, yaw_rad 0.
+void to_msg(const core::TrajectoryCommand3& in, msg::TrajectoryCommand3& out);
+core::TrajectoryCommand3 from_msg(const msg::TrajectoryCommand3& in);
 
 /// The IDL's bounds (CableState nodes, TrajectoryCommand waypoints): the core's constants, taken from the IDL.
 using core::wire::kMaxCableNodes;

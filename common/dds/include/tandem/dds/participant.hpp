@@ -47,6 +47,7 @@ inline constexpr const char* kVehicleState3ToolTopic = "tandem/vehicle_state3/to
 inline constexpr const char* kCableState3Topic = "tandem/cable_state3";
 inline constexpr const char* kToolTelemetry3Topic = "tandem/tool_telemetry3";
 inline constexpr const char* kBaseTelemetry3Topic = "tandem/base_telemetry3";
+inline constexpr const char* kTrajectoryCommand3Topic = "tandem/trajectory_command3";
 /// Base of the per-role run-control topics: "tandem/run_control/<role>" (role as in security_role()).
 inline constexpr const char* kRunControlTopicBase = "tandem/run_control";
 

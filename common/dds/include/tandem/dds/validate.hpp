@@ -7,6 +7,7 @@
 #include <string>
 
 #include "tandem/core/limits.hpp"
+#include "tandem/core/plan3.hpp"
 #include "tandem/core/samples.hpp"
 #include "tandem/core/samples3d.hpp"
 #include "tandem/core/scenario.hpp"
@@ -53,6 +54,7 @@ Verdict check(const core::BaseTelemetry3& s, const SampleLimits& lim, std::strin
 /// The rules are core's (tandem/core/limits.hpp), the same as for the scenario file and the operator's
 /// lines, so a command is refused the same way wherever it comes from.
 std::string check(const core::TrajectoryCommand& c, const SampleLimits& lim);
+std::string check(const core::TrajectoryCommand3& c, const SampleLimits& lim);
 std::string check(const core::DisturbanceCommand& c, const SampleLimits& lim);
 
 /// What the validators and the step bookkeeping dropped, per node.
