@@ -87,8 +87,11 @@ int main(int argc, char** argv) {
   std::vector<core::ControllerKind> kinds;
   if (controller.empty()) kinds = {scenario.tool.controller};
   else if (const auto kind = core::parse_controller_kind(controller)) kinds = {*kind};
-  else if (controller == "both") kinds = {core::ControllerKind::kStateFeedback, core::ControllerKind::kEhgo};
-  else return usage_error("--controller = '" + controller + "': must be sf, ehgo or both");
+  else if (controller == "both") {  // every kind
+    for (const auto& e : core::kControllerKinds) kinds.push_back(e.kind);
+  } else {
+    return usage_error("--controller = '" + controller + "': must be " + core::controller_names(", ", ", ") + " or both");
+  }
   // One controller: the run's parameters (summary.json) name the one that ran, as the ground station's do.
   if (kinds.size() == 1) scenario.tool.controller = kinds.front();
 

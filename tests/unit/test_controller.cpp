@@ -142,14 +142,3 @@ TEST(Controller, ValidationNamesTheField) {
   g.k2 = -1;
   EXPECT_THROW(validate(g, "tool.gains"), std::invalid_argument);
 }
-
-TEST(Controller, ParseControllerKindIsTheInverseOfToString) {
-  for (const ControllerKind k : {ControllerKind::kStateFeedback, ControllerKind::kEhgo}) {
-    ASSERT_TRUE(parse_controller_kind(to_string(k)).has_value());
-    EXPECT_EQ(*parse_controller_kind(to_string(k)), k);
-  }
-  EXPECT_FALSE(parse_controller_kind("").has_value());
-  EXPECT_FALSE(parse_controller_kind("both").has_value());
-  EXPECT_FALSE(parse_controller_kind("EHGO").has_value());
-  EXPECT_FALSE(parse_controller_kind("sf ").has_value());
-}

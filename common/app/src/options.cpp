@@ -68,7 +68,7 @@ std::optional<NodeOptions> parse_node_options(int argc, char** argv, dds::Role r
       else if (v == "realtime") o.mode = dds::Mode::kRealtime;
       else return fail("--mode = '" + v + "': must be lockstep or realtime");
     } else if (a == "--controller") {
-      if (!core::parse_controller_kind(v)) return fail("--controller = '" + v + "': must be " + core::kControllerNames);
+      if (!core::parse_controller_kind(v)) return fail("--controller = '" + v + "': must be " + core::controller_names());
       o.controller = v;
     } else if (a == "--log-dir") o.log_dir = v;
     else if (a == "--dds-profile") profile = v;
@@ -110,7 +110,8 @@ std::string stepping_usage(dds::Role role, const SteppingUsage& u) {
          "  --domain N              DDS domain id (default 17)\n"
          "  --mode lockstep|realtime  lockstep (default): step k+1 waits for the cable's forces of step k;\n"
          "                          realtime: paced at the control period, latest samples used\n" +
-         "  --controller sf|ehgo    the run's tracking controller (default: the scenario's tool.controller); a\n"
+         "  --controller " + core::controller_names("|", "|") +
+         "    the run's tracking controller (default: the scenario's tool.controller); a\n"
          "                          run parameter: the four participants must be given the same\n" +
          u.own_options +
          "  --log-dir DIR           also log to DIR/" + name + ".log\n" +

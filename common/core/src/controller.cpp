@@ -3,18 +3,35 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "feedback_force.hpp"
 #include "validate_util.hpp"
 
+// make_controller switches on every ControllerKind without a default: a kind listed in controller_kind.hpp
+// without its planar controller is a compile error here.
+#pragma GCC diagnostic error "-Wswitch"
+
 namespace tandem::core {
 
-const char* to_string(ControllerKind k) { return k == ControllerKind::kStateFeedback ? "sf" : "ehgo"; }
+const char* to_string(ControllerKind k) {
+  const auto i = static_cast<std::size_t>(k);
+  return i < kControllerKinds.size() ? kControllerKinds[i].name : "unknown";
+}
 
 std::optional<ControllerKind> parse_controller_kind(std::string_view name) {
-  for (const ControllerKind k : {ControllerKind::kStateFeedback, ControllerKind::kEhgo})
-    if (name == to_string(k)) return k;
+  for (const ControllerKindEntry& e : kControllerKinds)
+    if (name == e.name) return e.kind;
   return std::nullopt;
+}
+
+std::string controller_names(std::string_view separator, std::string_view last_separator) {
+  std::string out;
+  for (std::size_t i = 0; i < kControllerKinds.size(); ++i) {
+    if (i > 0) out += i + 1 == kControllerKinds.size() ? last_separator : separator;
+    out += kControllerKinds[i].name;
+  }
+  return out;
 }
 
 void validate(const TrackingGains& g, const char* prefix) {
@@ -114,8 +131,12 @@ ControlOutput EhgoController::update(const ControlInput& in) {
 }
 
 std::unique_ptr<Controller> make_controller(ControllerKind kind, const ControllerParams& p) {
-  if (kind == ControllerKind::kStateFeedback) return std::make_unique<StateFeedbackController>(p);
-  return std::make_unique<EhgoController>(p);
+  switch (kind) {
+    case ControllerKind::kStateFeedback: return std::make_unique<StateFeedbackController>(p);
+    case ControllerKind::kEhgo: return std::make_unique<EhgoController>(p);
+  }
+  throw std::invalid_argument("controller kind " + std::to_string(static_cast<int>(kind)) + ": not one of " +
+                              controller_names());
 }
 
 }  // namespace tandem::core

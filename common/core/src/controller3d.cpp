@@ -9,6 +9,10 @@
 #include "feedback_force.hpp"
 #include "validate_util.hpp"
 
+// make_controller3d switches on every ControllerKind without a default: a kind listed in controller_kind.hpp
+// without its 3-D controller is a compile error here.
+#pragma GCC diagnostic error "-Wswitch"
+
 namespace tandem::core {
 
 void validate(const Controller3dParams& p, const char* prefix) {
@@ -129,8 +133,12 @@ ControlOutput3 EhgoController3d::update(const ControlInput3& in) {
 }
 
 std::unique_ptr<Controller3d> make_controller3d(ControllerKind kind, const Controller3dParams& p) {
-  if (kind == ControllerKind::kStateFeedback) return std::make_unique<StateFeedbackController3d>(p);
-  return std::make_unique<EhgoController3d>(p);
+  switch (kind) {
+    case ControllerKind::kStateFeedback: return std::make_unique<StateFeedbackController3d>(p);
+    case ControllerKind::kEhgo: return std::make_unique<EhgoController3d>(p);
+  }
+  throw std::invalid_argument("controller kind " + std::to_string(static_cast<int>(kind)) + ": not one of " +
+                              controller_names());
 }
 
 }  // namespace tandem::core

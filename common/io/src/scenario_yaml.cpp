@@ -269,7 +269,7 @@ core::Scenario parse_root(const YAML::Node& root) {
       t.text("controller", ctl);
       const auto kind = core::parse_controller_kind(ctl);
       if (!kind)
-        throw std::invalid_argument("scenario.tool.controller = " + quote_value(ctl) + ": must be " + core::kControllerNames);
+        throw std::invalid_argument("scenario.tool.controller = " + quote_value(ctl) + ": must be " + core::controller_names());
       sc.tool.controller = *kind;
       parse_gains(t, "gains", sc.tool.gains);
       {

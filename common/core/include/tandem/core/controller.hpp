@@ -15,14 +15,12 @@
 
 #include <Eigen/Core>
 
+#include "tandem/core/controller_kind.hpp"
 #include "tandem/core/ehgo.hpp"
 #include "tandem/core/trajectory.hpp"
 #include "tandem/core/types.hpp"
 
 namespace tandem::core {
-
-enum class ControllerKind { kStateFeedback, kEhgo };
-const char* to_string(ControllerKind k);  ///< "sf" / "ehgo"
 
 struct TrackingGains {
   double k1{4.0};  ///< position stiffness [1/s^2]
