@@ -84,6 +84,10 @@ echo "named $victim_name after: ${summary%, }"
 
 if [ "$VICTIM" != gs ]; then
   grep -q "RUN FAILED: .*$victim_name" "$WORK/gs.out" || fail "ground station does not name $victim_name: $(grep -E 'FAIL|error' "$WORK/gs.out")"
+  # A surviving vehicle's abort, naming the victim, is logged by the station as it arrives (not when the station's
+  # own loop next looks, which a write to the dead peer's shared-memory port can hold up for a second).
+  grep -Eq "peer tandem-(base|tool|cable)-[a-z]+ aborted the run: .*$victim_name" "$WORK/gs.out" ||
+    fail "the ground station did not log a vehicle's abort naming $victim_name: $(grep -E 'peer|FAIL' "$WORK/gs.out" | head -5)"
   n=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['steps_recorded'])" "$WORK/run/summary.json") ||
     fail "no summary.json"
   for csv in tool base cable; do

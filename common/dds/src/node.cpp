@@ -169,6 +169,7 @@ void Session::on_sample(const msg::RunControl& m, Role topic_role, const std::st
     return;
   }
   std::string ignored;
+  std::string aborted;  // a peer's reason for aborting the run, logged as it arrives
   {
     std::lock_guard<std::mutex> lk(mu_);
     auto& peer = peers_[r];
@@ -211,6 +212,8 @@ void Session::on_sample(const msg::RunControl& m, Role topic_role, const std::st
         peer.left = false;
         peer.lost_detail.clear();
       }
+      if (m.state() == msg::RUN_ABORT && !(peer.guid == writer_guid && peer.last && peer.last->state() == msg::RUN_ABORT))
+        aborted = m.message().to_string();
       peer.guid = writer_guid;
       peer.proven = true;
       peer.last = m;
@@ -233,6 +236,10 @@ void Session::on_sample(const msg::RunControl& m, Role topic_role, const std::st
     log_.warn("run control: ignoring {}; its run control is dropped", ignored);
     return;
   }
+  // Named here, on the thread that received it, not when this participant's own loop next looks: that loop may be
+  // held up (a write to a killed peer's shared-memory port waits up to 1 s for the lock the dead process held), and a
+  // peer's report is often the first news of a loss.
+  if (!aborted.empty()) log_.warn("peer {} aborted the run: {}", participant_name(static_cast<Role>(r)), aborted);
   cv_.notify_all();
 }
 
