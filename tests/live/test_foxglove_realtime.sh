@@ -28,7 +28,14 @@ spawn cable $(rt tandem-cable-sim)
 spawn base $(rt tandem-base-uav)
 spawn tool $(rt tandem-tool-uav)
 wait_pid "$gs" 90; status=$?
-[ $status -eq 0 ] || fail "ground station exited $status: $(tail -5 "$WORK/gs.out")"
+# A run that completed with real-time alarms (a stream that stopped for longer than --stale-after-s while the machine
+# stalled: exit 1, "completed with N alarm(s)") is still a whole run for what this test checks, the Foxglove client's
+# view of it; which alarms a loaded machine raises is the timing tests' subject (tests/dds/test_realtime*.sh).
+if [ $status -eq 1 ] && grep -q "^tandem-ground-station: completed with [0-9]* alarm(s)" "$WORK/gs.out"; then
+  echo "note: the run completed with real-time alarms: $(grep -m1 '^tandem-ground-station: completed' "$WORK/gs.out")"
+elif [ $status -ne 0 ]; then
+  fail "ground station exited $status: $(tail -5 "$WORK/gs.out")"
+fi
 wait_pid "$client" 20; cstatus=$?
 [ $cstatus -eq 0 ] || fail "client exited $cstatus: $(cat "$WORK/client.out"; head -c 2000 "$WORK/client.json")"
 node "$SRC/tests/live/scene_paths.mjs" "$SRC/web" "$WORK/run/run.mcap" >"$WORK/mcap_paths.json" ||
