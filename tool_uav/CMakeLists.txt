@@ -1,3 +1,3 @@
 # Pure logic (links tandem_core only): used by the in-process runner and by the DDS node (node.cmake).
 include(${PROJECT_SOURCE_DIR}/cmake/TandemProcess.cmake)
-tandem_process_folder(tandem_tool_logic SOURCES src/tool_logic.cpp src/tool_logic3d.cpp)
+tandem_process_folder(tandem_tool_logic SOURCES src/tool_logic.cpp)

@@ -7,7 +7,7 @@
 #include "tandem/base_uav/base_logic3d.hpp"
 #include "tandem/cable_sim/cable_logic.hpp"
 #include "tandem/core/limits.hpp"
-#include "tandem/tool_uav/tool_logic3d.hpp"
+#include "tandem/tool_uav/tool_logic.hpp"
 
 namespace tandem::sim {
 
@@ -18,7 +18,7 @@ RunResult run_in_process3d(const core::Scenario& scenario, core::ControllerKind 
   const core::SpaceRunParams p = core::space_run_params(scenario);
   base_uav::BaseUav3dLogic base(p);
   cable_sim::CableLogic<core::Spatial> cable(p);
-  tool_uav::ToolUav3dLogic tool(p, kind);
+  tool_uav::ToolLogic<core::Spatial> tool(p, kind);
 
   const core::StateLimits valid;  // the participants' (dds::SampleLimits)
   RunResult result;
@@ -42,7 +42,7 @@ RunResult run_in_process3d(const core::Scenario& scenario, core::ControllerKind 
     core::CableSample3 c = cable.step(base_k, tool_k);
     if (refuse(refused_state("CableState3 from tandem-cable-sim", k, "CableState3", core::check_state(c, valid))))
       break;
-    const core::ToolTelemetry3 tel = tool.advance(base_k.p_m, c.force_on_tool_n);
+    const core::ToolTelemetry3 tel = tool.advance(base_k, c);
     const core::BaseTelemetry3 btel = base.advance(c.force_on_base_n, tool_k.p_m);
     const core::CableStatus status = c.status;
     const core::StepRecord3 rec = core::record_of(tool_k, base_k, std::move(c), tel, btel, base.dynamic());

@@ -28,7 +28,7 @@
 #include "tandem/dds/stepping_shell.hpp"
 #include "tandem/io/scenario_yaml.hpp"
 #include "tandem/sim/run3d.hpp"
-#include "tool_step3d.hpp"
+#include "tandem/tool_uav/tool_step.hpp"
 
 namespace td = tandem::dds;
 namespace tc = tandem::core;
@@ -526,7 +526,7 @@ class Tool3 final : public td::StepProcess {
   std::vector<tc::ToolTelemetry3> telemetry;
 
  private:
-  tandem::tool_uav::ToolStep3d step_;
+  tandem::tool_uav::ToolStep<tc::Spatial> step_;
 
  public:
   td::Input<tc::CableSample3>& cable;

@@ -74,7 +74,7 @@ TEST(SimClock, TimeOfStepIsStepTimesPeriod) {
 TEST(SimClock, EveryLogicStampsStepKWithTheClock) {
   const core::Scenario s = paper();
   base_uav::BaseUavLogic base(core::base_uav_params(s));
-  tool_uav::ToolUavLogic tool(core::tool_uav_params(s), core::ControllerKind::kEhgo);
+  tool_uav::ToolLogic<core::Planar> tool(core::tool_uav_params(s), core::ControllerKind::kEhgo);
   cable_sim::CableLogic<core::Planar> cable(core::cable_sim_params(s));
   for (int k = 0; k < 1500; ++k) {
     const core::VehicleSample b = base.sample(), t = tool.sample();
@@ -237,7 +237,7 @@ TEST(ComponentParams, ToolRefusesABadValueNamingItsKey) {
   P bad = ok;
   bad.body.mass_kg = -1.0;
   try {
-    tool_uav::ToolUavLogic tool(bad, core::ControllerKind::kEhgo);
+    tool_uav::ToolLogic<core::Planar> tool(bad, core::ControllerKind::kEhgo);
     ADD_FAILURE() << "accepted a negative mass";
   } catch (const std::invalid_argument& e) {
     EXPECT_EQ(std::string(e.what()), error_of(bad));
@@ -299,7 +299,7 @@ TEST(ComponentParams, TheScenarioRefusesWithTheParamsMessage) {
 
 TEST(CommandCheck, TheToolRefusesWithTheCoreCheck) {
   const core::Scenario s = paper();
-  tool_uav::ToolUavLogic tool(core::tool_uav_params(s), core::ControllerKind::kEhgo);
+  tool_uav::ToolLogic<core::Planar> tool(core::tool_uav_params(s), core::ControllerKind::kEhgo);
   core::TrajectoryCommand ok;
   ok.command_id = 1;
   ok.waypoints = {{Vec2(6.0, 3.0), 2.0}};

@@ -17,7 +17,7 @@ core::Scenario paper() { return io::load_scenario(std::string(TANDEM_SOURCE_DIR)
 }  // namespace
 
 TEST(ToolGuard, RefusesAGoalBeyondLStarAndKeepsThePlan) {
-  tool_uav::ToolUavLogic tool(core::tool_uav_params(paper()), core::ControllerKind::kEhgo);
+  tool_uav::ToolLogic<core::Planar> tool(core::tool_uav_params(paper()), core::ControllerKind::kEhgo);
   const double end_before = tool.trajectory().end_time_s();
   core::TrajectoryCommand cmd;
   cmd.command_id = 1;
@@ -30,7 +30,7 @@ TEST(ToolGuard, RefusesAGoalBeyondLStarAndKeepsThePlan) {
 }
 
 TEST(ToolGuard, RefusesAGoalThatNeedsTooMuchTilt) {
-  tool_uav::ToolUavLogic tool(core::tool_uav_params(paper()), core::ControllerKind::kEhgo);
+  tool_uav::ToolLogic<core::Planar> tool(core::tool_uav_params(paper()), core::ControllerKind::kEhgo);
   core::TrajectoryCommand cmd;
   cmd.command_id = 1;
   cmd.waypoints = {{core::Vec2(3.0, 0.0), 0.2}};  // 4 m in 0.2 s: peak acceleration ~ 230 m/s^2
@@ -41,7 +41,7 @@ TEST(ToolGuard, RefusesAGoalThatNeedsTooMuchTilt) {
 }
 
 TEST(ToolGuard, AcceptsAReachableGoalAfterThePlan) {
-  tool_uav::ToolUavLogic tool(core::tool_uav_params(paper()), core::ControllerKind::kEhgo);
+  tool_uav::ToolLogic<core::Planar> tool(core::tool_uav_params(paper()), core::ControllerKind::kEhgo);
   core::TrajectoryCommand cmd;
   cmd.command_id = 1;
   cmd.waypoints = {{core::Vec2(6.0, 3.0), 2.0}, {core::Vec2(4.0, -2.0), 3.0}};
@@ -58,7 +58,7 @@ TEST(ToolGuard, AcceptsAReachableGoalAfterThePlan) {
 
 TEST(ToolTrim, StartsAtRestWithBetaEqualToBetaC) {
   const core::Scenario s = paper();
-  tool_uav::ToolUavLogic tool(core::tool_uav_params(s), core::ControllerKind::kEhgo);
+  tool_uav::ToolLogic<core::Planar> tool(core::tool_uav_params(s), core::ControllerKind::kEhgo);
   const core::VehicleSample t0 = tool.sample();
   // Independent: beta^c = atan2(-T_x, T_y + M g) with the catenary tension at (5, 0) from the origin.
   const auto cat = core::solve_catenary(core::Vec2(0, 0), core::Vec2(5, 0), s.catenary());
@@ -183,7 +183,7 @@ TEST(BaseDynamic, HoversAgainstTheCableAndRejectsAForceStep) {
   s.base.mode = core::BaseMode::kDynamic;
   s.base.disturbance = {};
   base_uav::BaseUavLogic base(core::base_uav_params(s));
-  tool_uav::ToolUavLogic tool(core::tool_uav_params(s), core::ControllerKind::kEhgo);
+  tool_uav::ToolLogic<core::Planar> tool(core::tool_uav_params(s), core::ControllerKind::kEhgo);
   core::DisturbanceCommand push;
   push.command_id = 1;
   push.axis = 0;
@@ -209,7 +209,7 @@ TEST(BaseDynamic, HoversAgainstTheCableAndRejectsAForceStep) {
 // Real-time fallback: with the cable simulator gone, the tool's plant holds the quasi-static catenary force.
 TEST(ToolCatenaryFallback, EndForcesBalanceTheCableWeight) {
   const core::Scenario s = paper();
-  tool_uav::ToolUavLogic tool(core::tool_uav_params(s), core::ControllerKind::kEhgo);
+  tool_uav::ToolLogic<core::Planar> tool(core::tool_uav_params(s), core::ControllerKind::kEhgo);
   const core::CableSample c = tool.catenary_cable(core::Vec2(0.3, -0.2));
   // Static equilibrium of the whole cable: the two end forces on the vehicles add up to its weight.
   const double weight = s.cable.lambda_kgpm * s.cable.length_m * s.gravity_mps2;
@@ -227,7 +227,7 @@ TEST(ToolCatenaryFallback, FlyingOnTheCatenaryAloneLeavesNothingToEstimate) {
   // every step, and the paper's trajectory is tracked at least as well as with the lumped-mass cable
   // (paper.yaml in process: EHGO max error 0.021 m, final 0.0061 m).
   const core::Scenario s = paper();
-  tool_uav::ToolUavLogic tool(core::tool_uav_params(s), core::ControllerKind::kEhgo);
+  tool_uav::ToolLogic<core::Planar> tool(core::tool_uav_params(s), core::ControllerKind::kEhgo);
   core::VehicleSample base;
   base.vehicle = core::VehicleId::kBase;
   double max_err = 0.0, last_err = 0.0;

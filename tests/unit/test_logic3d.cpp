@@ -9,7 +9,7 @@
 #include "tandem/cable_sim/cable_logic.hpp"
 #include "tandem/io/scenario_yaml.hpp"
 #include "tandem/sim/run3d.hpp"
-#include "tandem/tool_uav/tool_logic3d.hpp"
+#include "tandem/tool_uav/tool_logic.hpp"
 
 using namespace tandem;
 
@@ -22,7 +22,7 @@ core::Scenario scenario3d(const char* name) {
 TEST(Logic3d, EachComponentStartsWhereTheParamsPutIt) {
   const core::SpaceRunParams p = core::space_run_params(scenario3d("paper3d.yaml"));
   const base_uav::BaseUav3dLogic base(p);
-  const tool_uav::ToolUav3dLogic tool(p, core::ControllerKind::kEhgo);
+  const tool_uav::ToolLogic<core::Spatial> tool(p, core::ControllerKind::kEhgo);
   const cable_sim::CableLogic<core::Spatial> cable(p);
   EXPECT_EQ(base.sample().p_m, p.initial_base_position_m());
   EXPECT_EQ(base.sample().vehicle, core::VehicleId::kBase);
@@ -39,7 +39,7 @@ TEST(Logic3d, EachComponentStartsWhereTheParamsPutIt) {
 TEST(Logic3d, StaticCableCarriesItsWeightAtStepZero) {
   const core::SpaceRunParams p = core::space_run_params(scenario3d("paper3d.yaml"));
   const base_uav::BaseUav3dLogic base(p);
-  const tool_uav::ToolUav3dLogic tool(p, core::ControllerKind::kStateFeedback);
+  const tool_uav::ToolLogic<core::Spatial> tool(p, core::ControllerKind::kStateFeedback);
   cable_sim::CableLogic<core::Spatial> cable(p);
   // Both ends held at rest where the cable was placed (the scenario's base may start moving).
   core::VehicleSample3 base0 = base.sample(), tool0 = tool.sample();
@@ -63,7 +63,7 @@ TEST(Logic3d, StepsByHandGiveTheInProcessRecords) {
     const core::Scenario s = scenario3d(name);
     const core::SpaceRunParams p = core::space_run_params(s);
     base_uav::BaseUav3dLogic base(p);
-    tool_uav::ToolUav3dLogic tool(p, core::ControllerKind::kEhgo);
+    tool_uav::ToolLogic<core::Spatial> tool(p, core::ControllerKind::kEhgo);
     cable_sim::CableLogic<core::Spatial> cable(p);
     long long checked = 0;
     sim::run_in_process3d(s, core::ControllerKind::kEhgo, [&](const core::StepRecord3& r) {
@@ -77,7 +77,7 @@ TEST(Logic3d, StepsByHandGiveTheInProcessRecords) {
       EXPECT_EQ(c.force_on_tool_n, r.cable.force_on_tool_n);
       EXPECT_EQ(c.force_on_base_n, r.cable.force_on_base_n);
       EXPECT_EQ(c.nodes_m, r.cable.nodes_m);
-      const core::ToolTelemetry3 tel = tool.advance(base_k.p_m, c.force_on_tool_n);
+      const core::ToolTelemetry3 tel = tool.advance(base_k, c);
       EXPECT_EQ(tel.step, r.step);
       EXPECT_EQ(tel.actuation.thrust_n, r.telemetry.actuation.thrust_n);
       EXPECT_EQ(tel.actuation.torque_nm, r.telemetry.actuation.torque_nm);

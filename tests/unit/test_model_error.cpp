@@ -52,7 +52,7 @@ struct Hover {
   // Steps `seconds` and returns the last step's telemetry; *p_end is where the tool ends.
   core::ToolTelemetry fly(core::ControllerKind kind, double seconds, Vec2* p_end) const {
     core::validate(s);
-    tool_uav::ToolUavLogic tool(core::tool_uav_params(s), kind);
+    tool_uav::ToolLogic<core::Planar> tool(core::tool_uav_params(s), kind);
     core::VehicleSample base;
     base.vehicle = core::VehicleId::kBase;
     base.p_m = Vec2::Zero();

@@ -107,7 +107,7 @@ TEST(Scenario, SyntaxErrorsAreReported) {
 TEST(Scenario, WaypointBeyondReachIsRefusedAtLoadByTheGuard) {
   // sqrt(9.4^2 + 1) = 9.453 < L* = 9.5: inside, and the tool's guard agrees.
   const core::Scenario s = io::parse_scenario(mutate("position_m: \\[7.0, 2.0\\]", "position_m: [9.4, 1.0]"));
-  EXPECT_NO_THROW(tool_uav::ToolUavLogic(core::tool_uav_params(s), core::ControllerKind::kEhgo));
+  EXPECT_NO_THROW(tool_uav::ToolLogic<core::Planar>(core::tool_uav_params(s), core::ControllerKind::kEhgo));
   // sqrt(9.5^2 + 1) = 9.55: refused by the scenario's validation already (every runner, before it starts).
   const std::string msg = error_of(mutate("position_m: \\[7.0, 2.0\\]", "position_m: [9.5, 1.0]"));
   EXPECT_EQ(msg, "scenario.tool.waypoints[0].position_m = 9.55249: distance to the base must be < guard.max_distance_m = 9.5 m");

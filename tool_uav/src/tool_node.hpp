@@ -1,26 +1,36 @@
 #pragma once
 /// @file tool_node.hpp
-/// tandem-tool-uav: ToolUavLogic with its DDS ports in a SteppingShell (tandem/dds/stepping_shell.hpp).
-/// Reads CableState, the base's VehicleState and TrajectoryCommand; writes its VehicleState, ToolTelemetry and
-/// CommandAck. The controller sees the base only through the base's VehicleState; the plant sees the cable
-/// only through CableState (in real time, while that stream has stopped, through the catenary estimate).
+/// tandem-tool-uav, once for both dimensions: ToolStep<D> (tool_step.hpp) with its DDS ports in a SteppingShell
+/// (tandem/dds/stepping_shell.hpp). Reads D's CableState, the base's vehicle state (Wire<D>'s topics) and D's
+/// TrajectoryCommand; writes its vehicle state, D's ToolTelemetry and CommandAck. The controller sees the base only
+/// through the base's state; the plant sees the cable only through the cable's state (in real time, while that
+/// stream has stopped, through the catenary estimate).
 #include <cstdint>
 #include <memory>
+#include <string>
 
 #include <spdlog/logger.h>
 
 #include "tandem/dds/dds_link.hpp"
+#include "tandem/dds/reader_checks.hpp"
 #include "tandem/dds/step_ports.hpp"
 #include "tandem/dds/stepping_shell.hpp"
-#include "tandem/tool_uav/tool_logic.hpp"
+#include "tandem/dds/wire.hpp"
+#include "tandem/tool_uav/tool_step.hpp"
 
 namespace tandem::tool_uav {
 
+template <class D>
 class ToolNode final : public dds::StepNode {
  public:
-  /// Creates the participant and endpoints. Throws std::runtime_error / std::invalid_argument.
-  ToolNode(const dds::NodeConfig& opts, const core::Scenario& scenario, core::ControllerKind kind, dds::NodeSync& sync,
-           spdlog::logger& log);
+  using VehicleSample = typename D::VehicleSample;
+  using CableSample = typename D::CableSample;
+  using TrajectoryCommand = typename D::TrajectoryCommand;
+  using Wire = dds::Wire<D>;
+
+  /// Creates the participant and endpoints; the controller is the run's (scenario.tool.controller, --controller
+  /// applied). Throws std::runtime_error / std::invalid_argument (a scenario the logic refuses).
+  ToolNode(const dds::NodeConfig& opts, const core::Scenario& scenario, dds::NodeSync& sync, spdlog::logger& log);
   ~ToolNode() override;
 
  private:
@@ -30,21 +40,24 @@ class ToolNode final : public dds::StepNode {
   void close_step(std::int64_t k) override;
   void log_end(spdlog::logger& log, const dds::NodeStats& stats) override;
 
-  ToolUavLogic logic_;
-  dds::Input<core::CableSample>& cable_in_;
-  dds::Input<core::VehicleSample>& base_in_;
-  dds::StepWriter<msg::VehicleStatePubSubType, core::VehicleSample> out_;
-  dds::CommandQueue<core::TrajectoryCommand> commands_;
+  ToolStep<D> step_;
+  dds::Input<CableSample>& cable_in_;
+  dds::Input<VehicleSample>& base_in_;
+  dds::StepWriter<typename Wire::VehicleMsg, VehicleSample> out_;
+  dds::CommandQueue<TrajectoryCommand> commands_;
+  dds::FirstRefusal cable_refusal_, base_refusal_;
   // The stepping thread's (one at a time):
-  core::ToolTelemetry telemetry_;  // of the step that ran last
   std::int64_t estimated_steps_{0};
-  msg::ToolTelemetry telemetry_msg_;
+  typename Wire::ToolTelemetryMsg::type telemetry_msg_;
 
   std::unique_ptr<dds::CommandAcks> acks_;
-  std::unique_ptr<dds::Writer<msg::ToolTelemetryPubSubType>> telemetry_writer_;
-  std::unique_ptr<dds::Reader<msg::VehicleStatePubSubType>> vehicle_reader_;
-  std::unique_ptr<dds::Reader<msg::CableStatePubSubType>> cable_reader_;
-  std::unique_ptr<dds::Reader<msg::TrajectoryCommandPubSubType>> command_reader_;
+  std::unique_ptr<dds::Writer<typename Wire::ToolTelemetryMsg>> telemetry_writer_;
+  std::unique_ptr<dds::Reader<typename Wire::VehicleMsg>> vehicle_reader_;
+  std::unique_ptr<dds::Reader<typename Wire::CableMsg>> cable_reader_;
+  std::unique_ptr<dds::Reader<typename Wire::TrajectoryCommandMsg>> command_reader_;
 };
+
+extern template class ToolNode<core::Planar>;
+extern template class ToolNode<core::Spatial>;
 
 }  // namespace tandem::tool_uav
