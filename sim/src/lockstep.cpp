@@ -11,7 +11,7 @@ std::string refused_state(const char* input, std::int64_t step, const char* type
 
 RunResult run_in_process(const core::Scenario& scenario, core::ControllerKind kind, const StepSink& sink) {
   // Each logic gets its own params, built from the scenario as the participants build them.
-  base_uav::BaseUavLogic base(core::base_uav_params(scenario));
+  base_uav::BaseLogic<core::Planar> base(core::base_uav_params(scenario));
   tool_uav::ToolLogic<core::Planar> tool(core::tool_uav_params(scenario), kind);
   cable_sim::CableLogic<core::Planar> cable(core::cable_sim_params(scenario));
   const core::StateLimits valid;  // the participants' (dds::SampleLimits)

@@ -4,7 +4,7 @@
 #include <string>
 #include <utility>
 
-#include "tandem/base_uav/base_logic3d.hpp"
+#include "tandem/base_uav/base_logic.hpp"
 #include "tandem/cable_sim/cable_logic.hpp"
 #include "tandem/core/limits.hpp"
 #include "tandem/tool_uav/tool_logic.hpp"
@@ -16,7 +16,7 @@ RunResult run_in_process3d(const core::Scenario& scenario, core::ControllerKind 
                                                            std::to_string(scenario.dimension) + ": must be 3");
   // Each logic gets the run's params, as the participants will build them.
   const core::SpaceRunParams p = core::space_run_params(scenario);
-  base_uav::BaseUav3dLogic base(p);
+  base_uav::BaseLogic<core::Spatial> base(p);
   cable_sim::CableLogic<core::Spatial> cable(p);
   tool_uav::ToolLogic<core::Spatial> tool(p, kind);
 
@@ -43,7 +43,8 @@ RunResult run_in_process3d(const core::Scenario& scenario, core::ControllerKind 
     if (refuse(refused_state("CableState3 from tandem-cable-sim", k, "CableState3", core::check_state(c, valid))))
       break;
     const core::ToolTelemetry3 tel = tool.advance(base_k, c);
-    const core::BaseTelemetry3 btel = base.advance(c.force_on_base_n, tool_k.p_m);
+    base.advance(c, tool_k);
+    const core::BaseTelemetry3& btel = base.model().telemetry();
     const core::CableStatus status = c.status;
     const core::StepRecord3 rec = core::record_of(tool_k, base_k, std::move(c), tel, btel, base.dynamic());
     if (sink) sink(rec);

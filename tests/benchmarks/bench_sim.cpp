@@ -42,7 +42,7 @@ BENCHMARK(BM_ControllerStepEhgo);
 // One tool step: catenary + EHGO update + plant RK4 (what tandem-tool-uav does per step).
 static void BM_ToolLogicStep(benchmark::State& state) {
   tool_uav::ToolLogic<core::Planar> tool(core::tool_uav_params(paper()), core::ControllerKind::kEhgo);
-  base_uav::BaseUavLogic base(core::base_uav_params(paper()));
+  base_uav::BaseLogic<core::Planar> base(core::base_uav_params(paper()));
   cable_sim::CableLogic<core::Planar> cable(core::cable_sim_params(paper()));
   const core::CableSample c = cable.step(base.sample(), tool.sample());
   const core::VehicleSample b = base.sample();

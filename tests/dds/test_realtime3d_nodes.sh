@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # A 3-D scenario in real time, at the level that runs it today: the participants written once over the dimension
-# (tandem-cable-sim) accept --mode realtime on a dimension: 3 scenario, where they refused it at start-up ('the
+# (tandem-cable-sim, tandem-base-uav) accept --mode realtime on a dimension: 3 scenario, where they refused it at start-up ('the
 # distributed 3-D run is lockstep only'), create their participant and wait for their peers on the 3-D topics; a
 # lone one names its 3-D endpoints still unmatched when it gives up. The tool and the ground station still refuse
 # a 3-D real-time run (integration.participants_3d), so no complete 3-D real-time run is started here; the
@@ -10,6 +10,7 @@ SCENARIO3="$SRC/deploy/scenarios/paper3d.yaml"
 # participant|the endpoints its error names
 cases=(
   "tandem-cable-sim|tandem/cable_state3: 0 of 3 readers|tandem/vehicle_state3/base_uav: 0 of 1 writers|tandem/vehicle_state3/tool_uav: 0 of 1 writers"
+  "tandem-base-uav|tandem/vehicle_state3/base_uav: 0 of 3 readers|tandem/base_telemetry3: 0 of 1 readers|tandem/cable_state3: 0 of 1 writers|tandem/disturbance_command: 0 of 1 writers"
 )
 for c in "${cases[@]}"; do
   IFS='|' read -r -a f <<<"$c"

@@ -1,7 +1,7 @@
 // The stepping nodes written once over the dimension, in real time, on the in-memory bus (memory_bus.hpp): the
-// step a node runs with the inputs it declares, the same code for the planar and the 3-D run. Before it was one
-// node over D, the 3-D cable simulator was refused in real time (app::check_3d_scope); its inputs had no
-// stale-stream policy of their own.
+// step a node runs with the inputs it declares, the same code for the planar and the 3-D run. Before they were
+// one node over D, the 3-D cable simulator and base were refused in real time (app::check_3d_scope): their
+// inputs had no stale-stream policy, the 3-D base no catenary estimate.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -14,6 +14,8 @@
 #include <spdlog/sinks/ostream_sink.h>
 #include <spdlog/spdlog.h>
 
+#include "base_node.hpp"
+#include "base_step.hpp"
 #include "cable_node.hpp"
 #include "cable_step.hpp"
 #include "memory_bus.hpp"
@@ -23,6 +25,7 @@
 namespace td = tandem::dds;
 namespace tc = tandem::core;
 namespace tcs = tandem::cable_sim;
+namespace tbu = tandem::base_uav;
 using tandem_test::MemoryLink;
 
 namespace {
@@ -32,6 +35,8 @@ tc::Scenario load(const std::string& name) {
 }
 tc::Scenario scenario_of(tc::Planar) { return load("paper.yaml"); }
 tc::Scenario scenario_of(tc::Spatial) { return load("paper3d.yaml"); }
+tc::Scenario dynamic_scenario_of(tc::Planar) { return load("dynamic_base.yaml"); }
+tc::Scenario dynamic_scenario_of(tc::Spatial) { return load("dynamic_base3d.yaml"); }
 
 /// A real-time shell: 2 ms steps, a stream stopped once its newest sample is 2 steps old.
 td::ShellConfig realtime_config(td::Role role, std::int64_t steps) {
@@ -118,6 +123,77 @@ void expect_runs_on_with_its_ends_held(D) {
 TEST(SteppingRealtime, TheCableRunsOnTheEndsLastSeenWhenBothVehicleStreamsStopInBothDimensions) {
   expect_runs_on_with_its_ends_held(tc::Planar{});
   expect_runs_on_with_its_ends_held(tc::Spatial{});
+}
+
+/// tandem-base-uav's step and inputs (BaseNode<D>'s) in a shell of its own, fed by the test.
+template <class D>
+struct BaseProcess final : td::StepProcess {
+  using VehicleSample = typename D::VehicleSample;
+  using CableSample = typename D::CableSample;
+  BaseProcess(const td::ShellConfig& cfg, spdlog::logger& log, const tc::Scenario& sc)
+      : shell(cfg, sync, log), step_(tbu::BaseModel<D>::params(sc), sc.catenary(), cfg.steps),
+        cable(shell.add_input<CableSample>(tbu::base_cable_input<D>(step_.reads_tool()))),
+        tool(shell.add_input<VehicleSample>(tbu::base_tool_input<D>())) {}
+  std::string unmatched_endpoints() const override { return ""; }
+  void open_step(std::int64_t) override { states.push_back(step_.open()); }
+  std::string step(std::int64_t k) override {
+    const bool stale = cable.on_estimate();
+    std::string error = step_.step(k, cable.sample(), &tool.sample(), stale);
+    estimated.push_back(stale);
+    if (stale) forces.push_back(step_.estimated().force_on_base_n);
+    else forces.push_back(cable.sample().force_on_base_n);
+    return error;
+  }
+  void resend_latest() override {}
+
+  td::NodeSync sync;
+  td::SteppingShell shell;
+  tbu::BaseStep<D> step_;
+  td::Input<CableSample>& cable;
+  td::Input<VehicleSample>& tool;
+  // The stepping thread's; read after run().
+  std::vector<VehicleSample> states;
+  std::vector<bool> estimated;
+  std::vector<typename D::Vec> forces;  // the cable force on the base each step used
+};
+
+template <class D>
+void expect_flies_on_the_catenary_estimate(D) {
+  SCOPED_TRACE(D::kName);
+  const tc::Scenario sc = dynamic_scenario_of(D{});
+  ASSERT_EQ(sc.base.mode, tc::BaseMode::kDynamic);
+  std::ostringstream logged;
+  auto log = std::make_shared<spdlog::logger>("base", std::make_shared<spdlog::sinks::ostream_sink_mt>(logged));
+  BaseProcess<D> p(realtime_config(td::Role::kBase, 50), *log, sc);
+  MemoryLink link;
+  // The tool's state and the cable's of step 0 (the cable at rest between the initial ends); then both stop.
+  const tcs::CableLogicParams<D> cable_params = tcs::CableDimension<D>::params(sc);
+  tcs::CableLogic<D> cable(cable_params);
+  const typename D::VehicleSample tool0 =
+      at_rest<D>(tc::VehicleId::kTool, cable_params.initial_tool_position_m);
+  const typename D::CableSample cable0 = cable.step(p.step_.open(), tool0);
+  p.shell.accept(p.tool, td::Verdict::kOk, tool0);
+  p.shell.accept(p.cable, td::Verdict::kOk, cable0);
+  ASSERT_EQ(p.shell.run(link, p), 0) << link.finished_message;
+  ASSERT_EQ(p.forces.size(), 50u);
+  const std::string want = std::string("no ") + td::Wire<D>::kCableType +
+                           " from tandem-cable-sim since step 0: the plant holds the catenary estimate";
+  EXPECT_NE(logged.str().find(want), std::string::npos) << want << " in:\n" << logged.str();
+  // From step 3 on (3 - 0 > 2 steps) the base holds the quasi-static catenary force between where it is and where
+  // the tool was last seen: the catenary's solution, computed here from the states the base opened each step with.
+  for (std::size_t k = 0; k < p.forces.size(); ++k) {
+    ASSERT_EQ(p.estimated[k], k >= 3) << k;
+    if (!p.estimated[k]) continue;
+    const auto cat = tc::solve_catenary(p.states[k].p_m, tool0.p_m, sc.catenary());
+    ASSERT_EQ(cat.status, tc::CatenaryStatus::kOk) << k;
+    for (int i = 0; i < D::kDimension; ++i) ASSERT_EQ(p.forces[k][i], cat.force_on_base_n[i]) << k;
+    ASSERT_TRUE(p.states[k].p_m.allFinite()) << k;
+  }
+}
+
+TEST(SteppingRealtime, TheDynamicBaseHoldsTheCatenaryEstimateWhenTheCableStopsInBothDimensions) {
+  expect_flies_on_the_catenary_estimate(tc::Planar{});
+  expect_flies_on_the_catenary_estimate(tc::Spatial{});
 }
 
 }  // namespace

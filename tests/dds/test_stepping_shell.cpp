@@ -2,7 +2,7 @@
 // participants (two vehicles and the cable as the replier), each subscription delivered by its own thread as a
 // DDS reader's listener would be, so that steps run on whichever thread completes them. No Fast DDS participant
 // exists here; these tests run under ThreadSanitizer too (label shell). The 3-D participants' steps (ToolStep3d,
-// BaseStep3d, CableStep<Spatial>, what ToolNode3d, BaseNode3d and CableNode<Spatial> run) go through the wire types and the
+// BaseStep<Spatial>, CableStep<Spatial>, what ToolNode3d and the nodes over D run) go through the wire types and the
 // validators on the same bus and equal sim::run_in_process3d bit for bit.
 #include <gtest/gtest.h>
 
@@ -21,7 +21,7 @@
 #include <spdlog/sinks/ostream_sink.h>
 #include <spdlog/spdlog.h>
 
-#include "base_step3d.hpp"
+#include "base_step.hpp"
 #include "cable_step.hpp"
 #include "memory_bus.hpp"
 #include "tandem/dds/reader_checks.hpp"
@@ -541,7 +541,7 @@ class Base3 final : public td::StepProcess {
  public:
   Base3(const td::ShellConfig& cfg, td::NodeSync& sync, spdlog::logger& log, const tc::Scenario& sc,
         Topic<tandem::msg::VehicleState3>& out_topic)
-      : shell(cfg, sync, log), step_(tc::space_run_params(sc), cfg.steps),
+      : shell(cfg, sync, log), step_(tc::space_run_params(sc), sc.catenary(), cfg.steps),
         cable(shell.add_input<tc::CableSample3>({.name = "CableState3", .from = td::Role::kCable})),
         tool(step_.reads_tool()
                  ? &shell.add_input<tc::VehicleSample3>({.name = "VehicleState3 of the tool", .from = td::Role::kTool})
@@ -557,7 +557,7 @@ class Base3 final : public td::StepProcess {
   std::string step(std::int64_t k) override {
     return step_.step(k, cable.sample(), tool ? &tool->sample() : nullptr);
   }
-  void close_step(std::int64_t) override { telemetry.push_back(step_.telemetry()); }
+  void close_step(std::int64_t) override { telemetry.push_back(step_.logic().model().telemetry()); }
   void resend_latest() override {
     for (const auto& s : shell.resends(out_, {-1, 0})) publish(out_topic_, s);
   }
@@ -567,7 +567,7 @@ class Base3 final : public td::StepProcess {
   std::vector<tc::BaseTelemetry3> telemetry;
 
  private:
-  tandem::base_uav::BaseStep3d step_;
+  tandem::base_uav::BaseStep<tc::Spatial> step_;
 
  public:
   td::Input<tc::CableSample3>& cable;

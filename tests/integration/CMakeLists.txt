@@ -30,8 +30,8 @@ add_test(NAME integration.sim_folder
 add_test(NAME integration.launch_folder
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_launch_folder.sh ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/work/launch_folder)
-# A 3-D scenario before joining a run (no DDS traffic): base, tool and ground station refuse a real-time 3-D run,
-# the ground station also the live server and operator commands.
+# A 3-D scenario before joining a run (no DDS traffic): the tool and the ground station refuse a real-time 3-D
+# run, the ground station also the live server and operator commands.
 add_test(NAME integration.participants_3d
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_participants_3d.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/work/participants_3d)

@@ -2,8 +2,8 @@
 # A dimension: 3 scenario at start-up, before any participant joins a run (no DDS traffic: a participant that got
 # as far as joining would wait for its peers and hit the guard timeout below), exit 2 with one line naming the
 # option and the scenario:
-#  - the base, the tool and the ground station run it in lockstep only: --mode realtime is refused (the cable
-#    simulator, one node over the dimension, takes it: dds.realtime3d_nodes);
+#  - the tool and the ground station run it in lockstep only: --mode realtime is refused (the cable simulator and
+#    the base, one node over the dimension each, take it: dds.realtime3d_nodes);
 #  - tandem-ground-station records it without operator commands: --commands is refused too (--live-port is
 #    taken: the live server draws a 3-D run in 3-D, live.foxglove3d, live.page3d).
 # Usage: test_participants_3d.sh BIN_DIR SOURCE_DIR WORK_DIR
@@ -16,7 +16,6 @@ rt_want="--mode realtime: $scenario is 3-D (dimension: 3) and the distributed 3-
 # participant|its options|the refusal
 cases=(
   "tandem-tool-uav|--mode realtime|$rt_want"
-  "tandem-base-uav|--mode realtime|$rt_want"
   "tandem-ground-station|--mode realtime|$rt_want"
   "tandem-ground-station|--commands $scenario|--commands: $scenario is 3-D (dimension: 3) and the 3-D participants take no operator commands"
 )
@@ -41,4 +40,4 @@ for c in "${cases[@]}"; do
   ! grep -q -F "DDS participant" "$out" || fail "$p created its participant: $(cat "$out")"
   [ ! -e "$WORK/$p-$i-out/tool.csv" ] || fail "$p wrote a run folder"
 done
-echo "ok: base, tool and ground station refuse a 3-D real-time run, the ground station also --commands, before joining"
+echo "ok: the tool and the ground station refuse a 3-D real-time run, the ground station also --commands, before joining"

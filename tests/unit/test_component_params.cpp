@@ -73,7 +73,7 @@ TEST(SimClock, TimeOfStepIsStepTimesPeriod) {
 
 TEST(SimClock, EveryLogicStampsStepKWithTheClock) {
   const core::Scenario s = paper();
-  base_uav::BaseUavLogic base(core::base_uav_params(s));
+  base_uav::BaseLogic<core::Planar> base(core::base_uav_params(s));
   tool_uav::ToolLogic<core::Planar> tool(core::tool_uav_params(s), core::ControllerKind::kEhgo);
   cable_sim::CableLogic<core::Planar> cable(core::cable_sim_params(s));
   for (int k = 0; k < 1500; ++k) {
@@ -259,7 +259,7 @@ TEST(ComponentParams, BaseRefusesABadValueNamingItsKey) {
                     "scenario.base.disturbance.y.amplitude_m = 50: |A| must be < cable.length_m = 10 m");
   P bad = ok;
   bad.disturbance.axis[0].start_s = -1.0;
-  EXPECT_THROW(base_uav::BaseUavLogic{bad}, std::invalid_argument);
+  EXPECT_THROW(base_uav::BaseLogic<core::Planar>{bad}, std::invalid_argument);
 }
 
 TEST(ComponentParams, CableRefusesABadValueNamingItsKey) {
@@ -326,7 +326,7 @@ TEST(CommandCheck, TheToolRefusesWithTheCoreCheck) {
 
 TEST(CommandCheck, TheBaseRefusesWithTheCoreCheck) {
   const core::Scenario s = paper();
-  base_uav::BaseUavLogic base(core::base_uav_params(s));
+  base_uav::BaseLogic<core::Planar> base(core::base_uav_params(s));
   core::DisturbanceCommand ok;
   ok.command_id = 7;
   ok.axis = 1;
@@ -342,7 +342,7 @@ TEST(CommandCheck, TheBaseRefusesWithTheCoreCheck) {
     EXPECT_EQ(core::check_command(bad[i], lim), expected[i]);
     EXPECT_EQ(base.apply(bad[i]).reason, expected[i]);
   }
-  EXPECT_EQ(base.disturbance().axis[1].kind, core::DisturbanceKind::kSinusoid);  // unchanged
+  EXPECT_EQ(base.model().disturbance().axis[1].kind, core::DisturbanceKind::kSinusoid);  // unchanged
   EXPECT_TRUE(base.apply(ok).accepted);
-  EXPECT_EQ(base.disturbance().axis[1].kind, core::DisturbanceKind::kStep);
+  EXPECT_EQ(base.model().disturbance().axis[1].kind, core::DisturbanceKind::kStep);
 }

@@ -72,7 +72,7 @@ TEST(BaseDisturbance, KinematicBaseFollowsTheCommandedStepAfterABlend) {
   // core::kDisturbanceBlendS along the quintic whose value, slope and curvature match the sinusoid's at 2 s and
   // the step's at 2 s + T: here solved as its own 6x6 system, independently of core::SwitchedAxis.
   core::Scenario s = paper();
-  base_uav::BaseUavLogic base(core::base_uav_params(s));
+  base_uav::BaseLogic<core::Planar> base(core::base_uav_params(s));
   core::DisturbanceCommand step_y;
   step_y.command_id = 1;
   step_y.axis = 1;
@@ -114,7 +114,7 @@ TEST(BaseDisturbance, SwitchingOnOrOffNeverMovesTheKinematicBaseAtOnce) {
   // again at 6.2 s, then a new one, superseded before its start. Each 1 ms step moves the base by less than
   // 1 mm (1 m/s) and changes its velocity by less than 5 mm/s (5 m/s^2): without the blend it jumps 53 mm.
   core::Scenario s = paper();
-  base_uav::BaseUavLogic base(core::base_uav_params(s));
+  base_uav::BaseLogic<core::Planar> base(core::base_uav_params(s));
   core::CableSample c;
   core::VehicleSample tool;
   const double dt = s.control_period_s;
@@ -146,7 +146,7 @@ TEST(BaseDisturbance, SwitchingOnOrOffNeverMovesTheKinematicBaseAtOnce) {
   EXPECT_LT(worst_dv, 5e-3);
   // After the last blend, exactly the last command's sinusoid.
   EXPECT_NEAR(prev.p_m.x(), 0.05 * std::sin(2.0 * (12.0 - 9.2) + 1.0), 1e-15);
-  EXPECT_EQ(base.disturbance().axis[0].amplitude, 0.05);
+  EXPECT_EQ(base.model().disturbance().axis[0].amplitude, 0.05);
 }
 
 TEST(BaseDisturbance, AForceOnTheDynamicBaseSwitchesAtItsStart) {
@@ -161,7 +161,7 @@ TEST(BaseDisturbance, AForceOnTheDynamicBaseSwitchesAtItsStart) {
 }
 
 TEST(BaseDisturbance, RefusesBadCommandsWithTheirName) {
-  base_uav::BaseUavLogic base(core::base_uav_params(paper()));
+  base_uav::BaseLogic<core::Planar> base(core::base_uav_params(paper()));
   core::DisturbanceCommand d;
   d.command_id = 1;
   d.axis = 2;
@@ -174,15 +174,15 @@ TEST(BaseDisturbance, RefusesBadCommandsWithTheirName) {
   EXPECT_EQ(base.apply(d).reason, "disturbance.x.amplitude_m = 50: |A| must be < cable.length_m = 10 m (peak displacement)");
   d.disturbance = {core::DisturbanceKind::kSinusoid, 0.1, 1e12, 0.0, 0.0};
   EXPECT_NE(base.apply(d).reason.find("disturbance.x.angular_frequency_radps = 1e+12"), std::string::npos);
-  EXPECT_EQ(base.disturbance().axis[0].kind, core::DisturbanceKind::kSinusoid);
-  EXPECT_EQ(base.disturbance().axis[0].amplitude, 0.1);
+  EXPECT_EQ(base.model().disturbance().axis[0].kind, core::DisturbanceKind::kSinusoid);
+  EXPECT_EQ(base.model().disturbance().axis[0].amplitude, 0.1);
 }
 
 TEST(BaseDynamic, HoversAgainstTheCableAndRejectsAForceStep) {
   core::Scenario s = paper();
   s.base.mode = core::BaseMode::kDynamic;
   s.base.disturbance = {};
-  base_uav::BaseUavLogic base(core::base_uav_params(s));
+  base_uav::BaseLogic<core::Planar> base(core::base_uav_params(s));
   tool_uav::ToolLogic<core::Planar> tool(core::tool_uav_params(s), core::ControllerKind::kEhgo);
   core::DisturbanceCommand push;
   push.command_id = 1;

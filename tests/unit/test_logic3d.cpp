@@ -5,7 +5,7 @@
 #include <cmath>
 #include <string>
 
-#include "tandem/base_uav/base_logic3d.hpp"
+#include "tandem/base_uav/base_logic.hpp"
 #include "tandem/cable_sim/cable_logic.hpp"
 #include "tandem/io/scenario_yaml.hpp"
 #include "tandem/sim/run3d.hpp"
@@ -21,7 +21,7 @@ core::Scenario scenario3d(const char* name) {
 
 TEST(Logic3d, EachComponentStartsWhereTheParamsPutIt) {
   const core::SpaceRunParams p = core::space_run_params(scenario3d("paper3d.yaml"));
-  const base_uav::BaseUav3dLogic base(p);
+  const base_uav::BaseLogic<core::Spatial> base(p);
   const tool_uav::ToolLogic<core::Spatial> tool(p, core::ControllerKind::kEhgo);
   const cable_sim::CableLogic<core::Spatial> cable(p);
   EXPECT_EQ(base.sample().p_m, p.initial_base_position_m());
@@ -38,7 +38,7 @@ TEST(Logic3d, EachComponentStartsWhereTheParamsPutIt) {
 
 TEST(Logic3d, StaticCableCarriesItsWeightAtStepZero) {
   const core::SpaceRunParams p = core::space_run_params(scenario3d("paper3d.yaml"));
-  const base_uav::BaseUav3dLogic base(p);
+  const base_uav::BaseLogic<core::Spatial> base(p);
   const tool_uav::ToolLogic<core::Spatial> tool(p, core::ControllerKind::kStateFeedback);
   cable_sim::CableLogic<core::Spatial> cable(p);
   // Both ends held at rest where the cable was placed (the scenario's base may start moving).
@@ -62,7 +62,7 @@ TEST(Logic3d, StepsByHandGiveTheInProcessRecords) {
   for (const char* name : {"paper3d.yaml", "dynamic_base3d.yaml"}) {
     const core::Scenario s = scenario3d(name);
     const core::SpaceRunParams p = core::space_run_params(s);
-    base_uav::BaseUav3dLogic base(p);
+    base_uav::BaseLogic<core::Spatial> base(p);
     tool_uav::ToolLogic<core::Spatial> tool(p, core::ControllerKind::kEhgo);
     cable_sim::CableLogic<core::Spatial> cable(p);
     long long checked = 0;
@@ -83,11 +83,35 @@ TEST(Logic3d, StepsByHandGiveTheInProcessRecords) {
       EXPECT_EQ(tel.actuation.torque_nm, r.telemetry.actuation.torque_nm);
       EXPECT_EQ(tel.sigma_true_mps2, r.telemetry.sigma_true_mps2);
       EXPECT_EQ(tel.sigma_hat_mps2, r.telemetry.sigma_hat_mps2);
-      const core::BaseTelemetry3 b = base.advance(c.force_on_base_n, tool_k.p_m);
+      base.advance(c, tool_k);
+      const core::BaseTelemetry3 b = base.model().telemetry();
       EXPECT_EQ(b.actuation.thrust_n, r.base_telemetry.actuation.thrust_n);
       EXPECT_EQ(base.dynamic(), p.base_mode == core::BaseMode::kDynamic);
       ++checked;
     });
     EXPECT_EQ(checked, 200) << name;
   }
+}
+
+TEST(Logic3d, TheBaseRefusesADisturbanceCommandNamingWhyAndFliesTheScenariosOn) {
+  const core::SpaceRunParams p = core::space_run_params(scenario3d("dynamic_base3d.yaml"));
+  base_uav::BaseLogic<core::Spatial> base(p);
+  base_uav::BaseLogic<core::Spatial> untouched(p);
+  core::DisturbanceCommand cmd;
+  cmd.command_id = 1;
+  cmd.axis = 1;
+  const core::CommandResult r = base.apply(cmd);
+  EXPECT_FALSE(r.accepted);
+  EXPECT_EQ(r.reason, "disturbance on axis 1: the 3-D base takes no disturbance commands (the scenario's disturbance acts)");
+  // The refused command changed nothing: 100 steps under the same inputs give the untouched base's states.
+  core::CableSample3 c;
+  core::VehicleSample3 tool;
+  tool.p_m = p.initial_tool_position_m;
+  for (int k = 0; k < 100; ++k) {
+    c.step = tool.step = k;
+    base.advance(c, tool);
+    untouched.advance(c, tool);
+  }
+  EXPECT_EQ(base.sample().p_m, untouched.sample().p_m);
+  EXPECT_EQ(base.sample().v_mps, untouched.sample().v_mps);
 }

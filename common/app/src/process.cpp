@@ -129,9 +129,10 @@ void check_3d_scope(const NodeOptions& opts, const core::Scenario& scenario) {
 }
 
 void check_3d_scope(const NodeOptions& opts, const core::Scenario& scenario, dds::Role role) {
-  // The cable simulator is one node over the dimension: its 3-D form has the planar real-time behaviour (a
-  // stopped vehicle stream keeps that end where it was last seen).
-  if (role == dds::Role::kCable) return;
+  // The cable simulator and the base are one node over the dimension each: their 3-D forms have the planar
+  // real-time behaviour (a stopped vehicle stream keeps the cable's end where it was last seen; a stopped cable
+  // leaves the dynamic base on the catenary estimate).
+  if (role == dds::Role::kCable || role == dds::Role::kBase) return;
   check_3d_scope(opts, scenario);
 }
 

@@ -1,54 +1,55 @@
 #pragma once
 /// @file base_logic.hpp
-/// The base UAV as a pure component (no DDS, no wall clock). Two modes (BaseUavParams::mode, scenario.base.mode):
-/// - kinematic (the paper's): p(t) = hover + d(t), d the commanded position disturbance;
-/// - dynamic: a planar UAV (eq. 2 with the base's own M, I) whose hover controller cancels the catenary
-///   force computed from the tool position, with the disturbance acting as an external force [N].
-#include <array>
-#include <memory>
+/// The base UAV as a pure component (no DDS, no wall clock), once for both dimensions (D = core::Planar or
+/// core::Spatial, tandem/core/dimension.hpp): the step k, the state the peers receive, the commands and the
+/// advance to k+1, over the dimension's physics BaseModel<D> (base_model.hpp: kinematic or dynamic).
+#include <cstdint>
 
-#include "tandem/core/component_params.hpp"
-#include "tandem/core/controller.hpp"
+#include "tandem/base_uav/base_model.hpp"
+#include "tandem/core/dimension.hpp"
 #include "tandem/core/samples.hpp"
 
 namespace tandem::base_uav {
 
-class BaseUavLogic {
+/// The params a base of dimension D is built from (core::BaseUavParams, core::SpaceRunParams).
+template <class D>
+using BaseLogicParams = typename BaseModel<D>::Params;
+
+template <class D>
+class BaseLogic {
  public:
+  using VehicleSample = typename D::VehicleSample;
+  using CableSample = typename D::CableSample;
+
   /// Validates `params` (std::invalid_argument naming the scenario key). Starts at step 0 with the params'
   /// disturbances active.
-  explicit BaseUavLogic(const core::BaseUavParams& params);
+  explicit BaseLogic(const BaseLogicParams<D>& params) : model_(params) {}
 
-  /// State at the current step k.
-  core::VehicleSample sample() const;
+  /// The state at the current step k, as the peers receive it.
+  VehicleSample sample() const { return model_.sample(step_); }
 
-  /// Checks the command (core::check_command, the rule the DDS node applies too), then replaces the
-  /// disturbance of one axis from max(now, its start time) on (in simulation time), the one before acting until
-  /// then. A kinematic base goes over to it in core::kDisturbanceBlendS along a blend that keeps its position,
-  /// velocity and acceleration continuous (core::SwitchedAxis); a dynamic base's force switches at once.
-  core::CommandResult apply(const core::DisturbanceCommand& cmd);
+  /// A disturbance command, taken from the current step's time on (BaseModel<D>::apply: checked, then applied or
+  /// refused with the reason).
+  core::CommandResult apply(const core::DisturbanceCommand& cmd) { return model_.apply(cmd, t_s()); }
 
-  /// Advances k -> k+1 with the cable force of step k held. The tool sample of step k is used by the
-  /// dynamic mode's catenary cancellation only.
-  void advance(const core::CableSample& cable_k, const core::VehicleSample& tool_k);
+  /// Advances k -> k+1 with cable k's force on the base held; the tool's state k is used by the dynamic base's
+  /// catenary cancellation only (the kinematic base ignores it: any sample of step k will do).
+  void advance(const CableSample& cable_k, const VehicleSample& tool_k) {
+    model_.advance(step_, cable_k, tool_k);
+    ++step_;
+  }
 
+  /// The dynamic base reads the tool's state; the kinematic one does not.
+  bool dynamic() const { return model_.dynamic(); }
   std::int64_t step() const { return step_; }
-  /// The newest disturbance accepted per axis (the scenario's until a command replaces it).
-  core::PlanarDisturbance disturbance() const;
-  const core::BaseUavParams& params() const { return params_; }
+  /// The dimension's physics (its own accessors: the planar disturbances, the 3-D hover law's telemetry).
+  const BaseModel<D>& model() const { return model_; }
 
  private:
-  core::Vec2 disturbance_value(double t_s) const;
-  core::Vec2 disturbance_rate(double t_s) const;
-  core::BaseUavParams params_;
-  // Derived from params_ once: the plant's parameters, the catenary, the command limits.
-  core::PlanarUavParams body_;
-  core::CatenaryParams catenary_;
-  core::CommandLimits limits_;
-  std::array<core::SwitchedAxis, 2> axes_;
+  double t_s() const { return sample().t_s; }
+
+  BaseModel<D> model_;
   std::int64_t step_{0};
-  core::PlanarUavState state_{};
-  std::unique_ptr<core::Controller> hover_;  // dynamic mode
 };
 
 }  // namespace tandem::base_uav

@@ -2,7 +2,7 @@
 /// @file run3d.hpp
 /// The in-process run of a dimension: 3 scenario: the three processes' 3-D logic (ToolUav3dLogic: the tool UAV as
 /// a rigid body flown by the 3-D SF or EHGO controller; CableLogic<core::Spatial>: the 3-D lumped-mass cable;
-/// BaseUav3dLogic: the 3-D base, kinematic or dynamic), wired by direct calls in the planar runner's order
+/// BaseLogic<core::Spatial>: the 3-D base, kinematic or dynamic), wired by direct calls in the planar runner's order
 /// (lockstep.hpp): the states of step k ->
 /// cable.step -> the tool's control at k and its plant over the period under cable k's force -> the base to
 /// k+1 (dynamic: its hover law at k against the catenary to the tool at k, its plant under cable k's force).

@@ -85,8 +85,8 @@ std::string run_hash(const core::Scenario& scenario, const dds::NodeConfig& cfg)
 /// The 3-D scope of the stepping participants: a dimension: 3 scenario runs in lockstep only. Throws
 /// std::invalid_argument naming the option and the scenario otherwise.
 void check_3d_scope(const NodeOptions& opts, const core::Scenario& scenario);
-/// The same for stepping participant `role`: the cable simulator (one node over the dimension, with the planar
-/// real-time behaviour) runs a dimension: 3 scenario in both modes; the others as check_3d_scope above.
+/// The same for stepping participant `role`: the cable simulator and the base (one node over the dimension each,
+/// with the planar real-time behaviour) run a dimension: 3 scenario in both modes; the others as check_3d_scope.
 void check_3d_scope(const NodeOptions& opts, const core::Scenario& scenario, dds::Role role);
 
 /// The main of a stepping participant (base, tool, cable): options, logger, scenario (planar, or 3-D in lockstep:
@@ -169,18 +169,6 @@ int stepping_main(int argc, char** argv, dds::Role role, const SteppingUsage& us
                          return core::with_dimension(scenario.dimension, [&](auto d) {
                            return run_guarded<Node<decltype(d)>>(log, opts, scenario, sync, log);
                          });
-                       });
-}
-
-/// The same for a process with a planar node `Node` and a 3-D one `Node3d` (both built as above), run on the
-/// scenario's dimension.
-template <class Node, class Node3d>
-int stepping_main(int argc, char** argv, dds::Role role, const SteppingUsage& usage) {
-  return stepping_main(argc, argv, role, usage,
-                       [](const NodeOptions& opts, const core::Scenario& scenario, dds::NodeSync& sync,
-                          spdlog::logger& log) {
-                         return scenario.dimension == 3 ? run_guarded<Node3d>(log, opts, scenario, sync, log)
-                                                        : run_guarded<Node>(log, opts, scenario, sync, log);
                        });
 }
 

@@ -45,6 +45,10 @@ struct Wire<core::Spatial> {
   static constexpr const char* kToolTelemetryType = "ToolTelemetry3";
   static constexpr const char* kCableTopic = kCableState3Topic;
   static constexpr const char* kToolTelemetry = kToolTelemetry3Topic;
+  /// The base's telemetry (the dynamic base's hover law, every step; the planar wire has none yet).
+  using BaseTelemetryMsg = msg::BaseTelemetry3PubSubType;
+  static constexpr const char* kBaseTelemetryType = "BaseTelemetry3";
+  static constexpr const char* kBaseTelemetry = kBaseTelemetry3Topic;
   using TrajectoryCommandMsg = msg::TrajectoryCommand3PubSubType;
   static constexpr const char* kTrajectoryCommand = kTrajectoryCommand3Topic;
   /// The ground station does not write TrajectoryCommand3 yet: a 3-D tool joins without that writer and takes
