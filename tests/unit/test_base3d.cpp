@@ -125,7 +125,7 @@ TEST(Base3d, DynamicBaseRefusesBadParameters) {
   try {
     DynamicBase3d b(p, Vec3(5, 0, 0));
   } catch (const std::invalid_argument& e) {
-    EXPECT_EQ(std::string(e.what()), "base.body.mass_kg = -4: must be > 0 and finite");
+    EXPECT_EQ(std::string(e.what()), "scenario.base.mass_kg = -4: must be > 0 and finite");
   }
 }
 

@@ -26,7 +26,7 @@ Controller3dParams hover_controller_params(const DynamicBase3dParams& p) {
 }
 
 void validate(const DynamicBase3dParams& p, const char* prefix) {
-  validate(p.body, detail::join(prefix, "body").c_str());
+  validate(p.body, prefix);
   validate(hover_controller_params(p), prefix);
   for (int i = 0; i < 3; ++i) {
     detail::require_finite(prefix, "hover_position_m", p.hover_position_m[i]);
@@ -38,7 +38,7 @@ void validate(const DynamicBase3dParams& p, const char* prefix) {
 
 namespace {
 const DynamicBase3dParams& validated(const DynamicBase3dParams& p) {
-  validate(p, "base");
+  validate(p, "scenario.base");  // its params are the scenario's base keys (SpaceRunParams::dynamic_base)
   return p;
 }
 }  // namespace

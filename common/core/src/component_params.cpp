@@ -6,6 +6,7 @@
 #include <cmath>
 #include <string>
 
+#include "tandem/core/inertia.hpp"
 #include "tandem/core/scenario.hpp"
 #include "validate_util.hpp"
 
@@ -52,8 +53,8 @@ void require_yaw(const std::string& key, double yaw_rad) {
 void require(const std::string& why) {
   if (!why.empty()) throw std::invalid_argument(why);
 }
-// A 3-D vehicle's plant: mass, principal moments (the triangle inequality of a rigid body's), actuator bounds (the
-// tool's and the dynamic base's): the rigid body's own rules, named by the scenario's keys.
+// A 3-D vehicle's plant: mass, principal moments (require_inertia: the triangle inequality of a rigid body's),
+// actuator bounds (the tool's and the dynamic base's): the rigid body's own rules, named by the scenario's keys.
 void require_rigid_body(const char* prefix, const RigidBodyParams& b) {
   core::validate(b, prefix);
   require_mass(prefix, b.mass_kg);
@@ -61,7 +62,7 @@ void require_rigid_body(const char* prefix, const RigidBodyParams& b) {
 void require_body(const char* prefix, const BodyParams& b) {
   detail::require_positive(prefix, "mass_kg", b.mass_kg);
   require_mass(prefix, b.mass_kg);
-  detail::require_positive(prefix, "inertia_kgm2", b.inertia_kgm2);
+  require_inertia(detail::join(prefix, "inertia_kgm2"), b.inertia_kgm2);
 }
 void require_tilt_margin(double margin_rad) {
   detail::require_positive("scenario.guard", "tilt_margin_rad", margin_rad);
@@ -140,7 +141,7 @@ CatenaryParams ControllerModel::catenary(double g_mps2) const {
 void validate(const ControllerModel& m, const char* prefix) {
   detail::require_positive(prefix, "mass_kg", m.mass_kg);
   require_mass(prefix, m.mass_kg);
-  detail::require_positive(prefix, "inertia_kgm2", m.inertia_kgm2);
+  require_inertia(detail::join(prefix, "inertia_kgm2"), m.inertia_kgm2);
   detail::require_positive(prefix, "cable_lambda_kgpm", m.cable_lambda_kgpm);
   detail::require_positive(prefix, "cable_length_m", m.cable_length_m);
 }

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "feedback_force.hpp"
+#include "tandem/core/inertia.hpp"
 #include "validate_util.hpp"
 
 // make_controller3d switches on every ControllerKind without a default: a kind listed in controller_kind.hpp
@@ -17,7 +18,7 @@ namespace tandem::core {
 
 void validate(const Controller3dParams& p, const char* prefix) {
   detail::require_positive(prefix, "mass_kg", p.mass_kg);
-  detail::require_positive_components(prefix, "inertia_kgm2", p.inertia_kgm2.data(), 3);
+  require_inertia(detail::join(prefix, "inertia_kgm2"), p.inertia_kgm2);
   detail::require_positive(prefix, "g_mps2", p.g_mps2);
   detail::require_positive(prefix, "period_s", p.period_s);
   if (!(p.max_tilt_rad > 0.0 && p.max_tilt_rad < M_PI / 2.0))

@@ -6,20 +6,14 @@
 #include <cmath>
 
 #include "state_arithmetic.hpp"
+#include "tandem/core/inertia.hpp"
 #include "validate_util.hpp"
 
 namespace tandem::core {
 
 void validate(const RigidBodyParams& p, const char* prefix) {
   detail::require_positive(prefix, "mass_kg", p.mass_kg);
-  detail::require_positive_components(prefix, "inertia_kgm2", p.inertia_kgm2.data(), 3);
-  // Principal moments of a rigid body obey the triangle inequality (J_xx <= J_yy + J_zz, ...).
-  static const char* const kField[] = {"inertia_kgm2[0]", "inertia_kgm2[1]", "inertia_kgm2[2]"};
-  const Vec3& j = p.inertia_kgm2;
-  for (int i = 0; i < 3; ++i) {
-    if (j[i] > j[(i + 1) % 3] + j[(i + 2) % 3])
-      detail::fail(detail::join(prefix, kField[i]), j[i], "must not exceed the sum of the other two principal moments");
-  }
+  require_inertia(detail::join(prefix, "inertia_kgm2"), p.inertia_kgm2);  // > 0, finite, the triangle inequality
   detail::require_positive(prefix, "g_mps2", p.g_mps2);
   detail::require_positive(prefix, "max_thrust_n", p.max_thrust_n);
   detail::require_positive(prefix, "max_torque_nm", p.max_torque_nm);

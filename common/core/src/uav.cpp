@@ -3,13 +3,14 @@
 #include <cmath>
 
 #include "state_arithmetic.hpp"
+#include "tandem/core/inertia.hpp"
 #include "validate_util.hpp"
 
 namespace tandem::core {
 
 void validate(const PlanarUavParams& p, const char* prefix) {
   detail::require_positive(prefix, "mass_kg", p.mass_kg);
-  detail::require_positive(prefix, "inertia_kgm2", p.inertia_kgm2);
+  require_inertia(detail::join(prefix, "inertia_kgm2"), p.inertia_kgm2);
   detail::require_positive(prefix, "g_mps2", p.g_mps2);
 }
 

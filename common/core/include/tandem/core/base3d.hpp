@@ -45,7 +45,8 @@ struct DynamicBase3dParams {
   SpatialDisturbance disturbance_n{};  ///< external force per axis [N]
 };
 
-/// Throws std::invalid_argument naming "<prefix>.<field> = <value>: ...".
+/// Throws std::invalid_argument naming "<prefix>.<field> = <value>: ...", the body's fields directly under the
+/// prefix as the scenario writes them ("scenario.base.inertia_kgm2[2]").
 void validate(const DynamicBase3dParams& p, const char* prefix);
 
 class DynamicBase3d {
