@@ -45,6 +45,7 @@ tool:
 base:
   mode: dynamic
   hover_position_m: [0.0, 0.0, 0.0]
+  hover_yaw_rad: 0.0                 # the yaw its hover law holds, about z
   mass_kg: 4.0
   inertia_kgm2: [0.15, 0.15, 0.25]
   max_thrust_n: 150.0

@@ -11,8 +11,8 @@
 #  - a yaw of 1e300, initial or a waypoint's (ran): scenario.tool.initial_yaw_rad, scenario.tool.waypoints[0].yaw_rad.
 # One rule per inertia (core::require_inertia, issue #21): every inertia key, planar and 3-D, the plant's and the
 # believed one, is refused by all five programs with the same whole message (the key, the value, the rule):
-#  - 3-D principal moments beyond the triangle inequality: tool.inertia_kgm2, base.inertia_kgm2; a zero moment of
-#    the tool;
+#  - 3-D principal moments beyond the triangle inequality: tool.inertia_kgm2, base.inertia_kgm2 and the believed
+#    tool.controller_model.inertia_kgm2; a zero moment of the tool;
 #  - planar: tool.inertia_kgm2, the dynamic base's base.inertia_kgm2, tool.controller_model.inertia_kgm2.
 source "$(dirname "$0")/lib.sh"
 S="$WORK/scenarios"; mkdir -p "$S"
@@ -29,6 +29,8 @@ bad() {
 TRIANGLE="must not exceed the sum of the other two principal moments"
 bad tool_inertia_triangle "$P3" "scenario.tool.inertia_kgm2[2] = 0.07: $TRIANGLE" 's/inertia_kgm2: \[0.03, 0.03, 0.05\]/inertia_kgm2: [0.03, 0.03, 0.07]/'
 bad base_inertia_triangle "$DB3" "scenario.base.inertia_kgm2[2] = 0.35: $TRIANGLE" 's/inertia_kgm2: \[0.15, 0.15, 0.25\]/inertia_kgm2: [0.15, 0.15, 0.35]/'
+bad believed_inertia_triangle "$P3" "scenario.tool.controller_model.inertia_kgm2[2] = 0.07: $TRIANGLE" \
+  's/^  controller: ehgo$/  controller: ehgo\n  controller_model: {inertia_kgm2: [0.03, 0.03, 0.07]}/'
 bad tool_inertia3_zero "$P3" "scenario.tool.inertia_kgm2[1] = 0: must be > 0 and finite" 's/inertia_kgm2: \[0.03, 0.03, 0.05\]/inertia_kgm2: [0.03, 0, 0.05]/'
 bad tool_inertia_planar "$PAPER" "scenario.tool.inertia_kgm2 = -0.03: must be > 0 and finite" 's/^  inertia_kgm2: 0.03$/  inertia_kgm2: -0.03/'
 bad base_inertia_planar "$SRC/deploy/scenarios/dynamic_base.yaml" "scenario.base.inertia_kgm2 = 0: must be > 0 and finite" \
@@ -60,7 +62,7 @@ for f in "$S"/*.yaml; do
   echo "$name: tandem-sim and the four participants refuse it, exit 2, naming '$want'"
   n=$((n + 1))
 done
-[ $n -eq 10 ] || fail "$n scenarios tried, expected 10"
+[ $n -eq 11 ] || fail "$n scenarios tried, expected 11"
 
 # The sweep refuses such a value in a grid, naming the key, before anything runs.
 sweep_refuses() {  # sweep_refuses NAME SCENARIO AXIS VALUE KEY
@@ -73,4 +75,4 @@ sweep_refuses() {  # sweep_refuses NAME SCENARIO AXIS VALUE KEY
 }
 sweep_refuses gravity "$PAPER" g_mps2 1e300 "scenario.g_mps2 = 1e+300"
 sweep_refuses tool_mass "$PAPER" tool.mass_kg 1e-300 "scenario.tool.mass_kg = 1e-300"
-pass "10 scenarios refused alike by tandem-sim and the four participants, 2 grid values by tandem-sweep (planar only)"
+pass "11 scenarios refused alike by tandem-sim and the four participants, 2 grid values by tandem-sweep (planar only)"

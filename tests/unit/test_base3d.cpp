@@ -55,7 +55,7 @@ DynamicBase3dParams dynamic_params() {
   DynamicBase3dParams p;
   p.hover_position_m = Vec3(0.5, -0.3, 2.0);
   p.max_tilt_rad = M_PI / 2.0 - 0.2;
-  p.yaw_rad = 0.4;
+  p.hover_yaw_rad = 0.4;
   return p;
 }
 

@@ -87,7 +87,11 @@ INSTANTIATE_TEST_SUITE_P(
         Case{"dynamic_base3d.yaml", R"(inertia_kgm2: \[0\.15, 0\.15, 0\.25\])", "inertia_kgm2: [0.15, 0.15, 0.35]",
              "scenario.base.inertia_kgm2", true, 0, Vec3(0.15, 0.15, 0.35)},
         Case{"dynamic_base3d.yaml", R"(inertia_kgm2: \[0\.15, 0\.15, 0\.25\])", "inertia_kgm2: [0.45, 0.15, 0.25]",
-             "scenario.base.inertia_kgm2", true, 0, Vec3(0.45, 0.15, 0.25)}),
+             "scenario.base.inertia_kgm2", true, 0, Vec3(0.45, 0.15, 0.25)},
+        Case{"paper3d.yaml", "controller: ehgo", "controller: ehgo\n  controller_model: {inertia_kgm2: [0.03, 0.03, 0.07]}",
+             "scenario.tool.controller_model.inertia_kgm2", true, 0, Vec3(0.03, 0.03, 0.07)},
+        Case{"paper3d.yaml", "controller: ehgo", "controller: ehgo\n  controller_model: {inertia_kgm2: [-0.03, 0.03, 0.05]}",
+             "scenario.tool.controller_model.inertia_kgm2", true, 0, Vec3(-0.03, 0.03, 0.05)}),
     [](const ::testing::TestParamInfo<Case>& info) { return "case" + std::to_string(info.index); });
 
 // The models' validators, given the scenario's prefix, refuse with the same message as the scenario does.

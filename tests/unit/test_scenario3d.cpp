@@ -90,6 +90,54 @@ TEST(Scenario3d, DynamicBase3dLoadsWithItsBodyAndForcesAndMapsToTheBasesModel) {
   EXPECT_NE(io::scenario_hash(heavier), io::scenario_hash(s));
 }
 
+// tool.controller_model.inertia_kgm2 in 3-D: the believed principal moments, the plant's when the file omits them
+// (then the run's parameters and hash are what they were with the plant's written out), recorded as used.
+TEST(Scenario3d, TheBelievedInertiaIsThePlantsUnlessGivenAndReachesTheControllersParams) {
+  const core::Scenario plain = io::parse_scenario(text_of("paper3d.yaml"));
+  EXPECT_FALSE(plain.space.tool_believed_inertia_kgm2.has_value());
+  const core::SpaceRunParams p = core::space_run_params(plain);
+  EXPECT_EQ(p.controller_inertia_kgm2, p.tool.inertia_kgm2);
+  EXPECT_EQ(p.controller().inertia_kgm2, core::Vec3(0.03, 0.03, 0.05));
+  const nlohmann::json j = io::scenario_to_json(plain);
+  EXPECT_EQ(j.at("tool").at("controller_model").at("inertia_kgm2"), nlohmann::json::array({0.03, 0.03, 0.05}));
+  const core::Scenario same = io::parse_scenario(
+      mutate("paper3d.yaml", "controller: ehgo", "controller: ehgo\n  controller_model: {inertia_kgm2: [0.03, 0.03, 0.05]}"));
+  EXPECT_EQ(io::scenario_hash(same), io::scenario_hash(plain));
+
+  const core::Scenario wrong = io::parse_scenario(
+      mutate("paper3d.yaml", "controller: ehgo", "controller: ehgo\n  controller_model: {inertia_kgm2: [0.036, 0.04, 0.06]}"));
+  ASSERT_TRUE(wrong.space.tool_believed_inertia_kgm2.has_value());
+  const core::SpaceRunParams q = core::space_run_params(wrong);
+  EXPECT_EQ(q.tool.inertia_kgm2, core::Vec3(0.03, 0.03, 0.05));  // the plant keeps its own
+  EXPECT_EQ(q.controller_inertia_kgm2, core::Vec3(0.036, 0.04, 0.06));
+  EXPECT_EQ(q.controller().inertia_kgm2, core::Vec3(0.036, 0.04, 0.06));
+  EXPECT_EQ(io::scenario_to_json(wrong).at("tool").at("controller_model").at("inertia_kgm2"),
+            nlohmann::json::array({0.036, 0.04, 0.06}));
+  EXPECT_NE(io::scenario_hash(wrong), io::scenario_hash(plain));
+  // A controller_model section without it lists it among the defaults, as the planar keys.
+  const core::Scenario mass_only = io::parse_scenario(
+      mutate("paper3d.yaml", "controller: ehgo", "controller: ehgo\n  controller_model: {mass_kg: 1.4}"));
+  EXPECT_NE(io::join_keys(mass_only.defaults_used).find("scenario.tool.controller_model.inertia_kgm2"), std::string::npos);
+}
+
+// base.hover_yaw_rad: the dynamic base's yaw reference, 0 by default (the reference runs), into its model's params.
+TEST(Scenario3d, TheBasesYawReferenceReachesTheDynamicBaseAndItsParameters) {
+  const core::Scenario s = io::parse_scenario(text_of("dynamic_base3d.yaml"));
+  EXPECT_EQ(s.space.base_hover_yaw_rad, 0.0);
+  EXPECT_EQ(core::space_run_params(s).dynamic_base().hover_yaw_rad, 0.0);
+  const core::Scenario turned = io::parse_scenario(mutate("dynamic_base3d.yaml", "hover_yaw_rad: 0.0", "hover_yaw_rad: -1.2"));
+  const core::SpaceRunParams p = core::space_run_params(turned);
+  EXPECT_EQ(p.hover_yaw_rad, -1.2);
+  EXPECT_EQ(p.dynamic_base().hover_yaw_rad, -1.2);
+  EXPECT_EQ(io::scenario_to_json(turned).at("base").at("hover_yaw_rad"), -1.2);
+  EXPECT_NE(io::scenario_hash(turned), io::scenario_hash(s));
+  // Omitted: listed as a default of the dynamic base; a kinematic base has no attitude to turn and lists none.
+  const core::Scenario omitted = io::parse_scenario(mutate("dynamic_base3d.yaml", "  hover_yaw_rad: 0.0[^\n]*\n", ""));
+  EXPECT_NE(io::join_keys(omitted.defaults_used).find("scenario.base.hover_yaw_rad"), std::string::npos);
+  EXPECT_EQ(io::scenario_hash(omitted), io::scenario_hash(s));
+  EXPECT_EQ(io::join_keys(io::parse_scenario(text_of("paper3d.yaml")).defaults_used).find("hover_yaw_rad"), std::string::npos);
+}
+
 TEST(Scenario3d, TheDynamicBasesKeysDefaultToMODELmdsTableAndMatterOnlyInDynamicMode) {
   std::string yaml = text_of("dynamic_base3d.yaml");
   for (const char* line : {R"(  mass_kg: 4\.0\n)", R"(  inertia_kgm2: \[0\.15[^\n]*\n)",
@@ -179,9 +227,19 @@ INSTANTIATE_TEST_SUITE_P(
         Bad3d{"paper3d.yaml", "    z: \\{kind: sinusoid, amplitude_m: 0.1",
               "    z: {kind: sinusoid, amplitude_m: 20", "scenario.base.disturbance.z.amplitude_m = 20"},
         Bad3d{"paper3d.yaml", "    z: \\{kind: sinusoid", "    z: {kind: wobble", "scenario.base.disturbance.z.kind = 'wobble'"},
-        // Planar-only keys in a 3-D scenario.
+        // The believed inertia in its 3-D form, under the plant's rule.
         Bad3d{"paper3d.yaml", "controller: ehgo", "controller: ehgo\n  controller_model: {inertia_kgm2: 0.03}",
-              "scenario.tool.controller_model.inertia_kgm2 = '0.03': planar only"},
+              "scenario.tool.controller_model.inertia_kgm2 = '0.03': must be a list of 3 numbers [x, y, z]"},
+        Bad3d{"paper3d.yaml", "controller: ehgo", "controller: ehgo\n  controller_model: {inertia_kgm2: [0.03, 0, 0.05]}",
+              "scenario.tool.controller_model.inertia_kgm2[1] = 0: must be > 0 and finite"},
+        Bad3d{"paper3d.yaml", "controller: ehgo", "controller: ehgo\n  controller_model: {inertia_kgm2: [0.03, 0.03, 0.07]}",
+              "scenario.tool.controller_model.inertia_kgm2[2] = 0.07: must not exceed the sum of the other two principal moments"},
+        // The base's yaw reference.
+        Bad3d{"dynamic_base3d.yaml", "hover_yaw_rad: 0.0", "hover_yaw_rad: 1e300",
+              "scenario.base.hover_yaw_rad = 1e+300: |yaw| must be <= 1000 rad"},
+        Bad3d{"dynamic_base3d.yaml", "hover_yaw_rad: 0.0", "hover_yaw_rad: .nan", "scenario.base.hover_yaw_rad = nan: must be finite"},
+        Bad3d{"dynamic_base.yaml", "  mass_kg: 4.0", "  mass_kg: 4.0\n  hover_yaw_rad: 0.5",
+              "scenario.base.hover_yaw_rad = '0.5': only in a 3-D scenario (dimension: 3)"},
         // 3-D-only keys in a planar scenario.
         Bad3d{"paper.yaml", "mass_kg: 1.5", "mass_kg: 1.5\n  max_thrust_n: 60",
               "scenario.tool.max_thrust_n = '60': only in a 3-D scenario (dimension: 3)"},

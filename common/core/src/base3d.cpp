@@ -33,7 +33,7 @@ void validate(const DynamicBase3dParams& p, const char* prefix) {
     static const char* const kAxis[] = {"disturbance.x", "disturbance.y", "disturbance.z"};
     validate(p.disturbance_n.axis[static_cast<std::size_t>(i)], detail::join(prefix, kAxis[i]).c_str());
   }
-  detail::require_finite(prefix, "yaw_rad", p.yaw_rad);
+  detail::require_finite(prefix, "hover_yaw_rad", p.hover_yaw_rad);
 }
 
 namespace {
@@ -48,7 +48,7 @@ DynamicBase3d::DynamicBase3d(const DynamicBase3dParams& p, const Vec3& tool_posi
   state_.p_m = p_.hover_position_m;
   ControlInput3 in = control_input(0.0, tool_position_m);
   state_.r_wb = commanded_attitude(commanded_force(hover_controller_params(p_), in, Vec3::Zero(), Vec3::Zero()),
-                                   p_.yaw_rad, p_.max_tilt_rad);
+                                   p_.hover_yaw_rad, p_.max_tilt_rad);
   in.r_wb = state_.r_wb;
   hover_.reset(in);
 }
@@ -61,7 +61,7 @@ ControlInput3 DynamicBase3d::control_input(double t_s, const Vec3& tool_position
   in.v_mps = state_.v_mps;
   in.omega_radps = state_.omega_radps;
   in.desired.p_m = p_.hover_position_m;
-  in.yaw_rad = p_.yaw_rad;
+  in.yaw_rad = p_.hover_yaw_rad;
   const CatenaryResult3 cat = solve_catenary(state_.p_m, tool_position_m, p_.catenary);
   if (cat.status == CatenaryStatus::kOk) last_tension_n_ = -cat.force_on_base_n;
   in.catenary_tension_n = last_tension_n_;

@@ -6,9 +6,8 @@
 #include <cmath>
 #include <string>
 
-#include "tandem/core/inertia.hpp"
+#include "param_rules.hpp"
 #include "tandem/core/scenario.hpp"
-#include "validate_util.hpp"
 
 namespace tandem::core {
 
@@ -16,112 +15,7 @@ const char* to_string(BaseMode m) { return m == BaseMode::kKinematic ? "kinemati
 
 double max_tilt_rad(double tilt_margin_rad) { return M_PI / 2.0 - tilt_margin_rad; }
 
-namespace {
-
-using detail::fail;
-
-void require_point(const std::string& path, const Vec2& p) {
-  for (int i = 0; i < 2; ++i) {
-    const std::string key = path + (i == 0 ? "[0]" : "[1]");
-    if (!std::isfinite(p[i])) fail(key, p[i], "must be finite");
-    if (!(std::abs(p[i]) <= limits::kMaxAbsPositionM))
-      fail(key, p[i], "|x| must be <= " + detail::fmt_value(limits::kMaxAbsPositionM) + " m");
-  }
-}
-void require_point3(const std::string& path, const Vec3& p) {
-  static const char* const kIndex[] = {"[0]", "[1]", "[2]"};
-  for (int i = 0; i < 3; ++i) {
-    const std::string key = path + kIndex[i];
-    if (!std::isfinite(p[i])) fail(key, p[i], "must be finite");
-    if (!(std::abs(p[i]) <= limits::kMaxAbsPositionM))
-      fail(key, p[i], "|x| must be <= " + detail::fmt_value(limits::kMaxAbsPositionM) + " m");
-  }
-}
-// A vehicle's mass (> 0 checked first): within what a multirotor weighs.
-void require_mass(const char* prefix, double mass_kg) {
-  if (!(mass_kg >= limits::kMinVehicleMassKg && mass_kg <= limits::kMaxVehicleMassKg))
-    fail(detail::join(prefix, "mass_kg"), mass_kg,
-         "must be in [" + detail::fmt_value(limits::kMinVehicleMassKg) + ", " +
-             detail::fmt_value(limits::kMaxVehicleMassKg) + "] kg");
-}
-// A yaw reference: finite, and within the states' angle bound (the yaw reference turns the tool that many times).
-void require_yaw(const std::string& key, double yaw_rad) {
-  if (!std::isfinite(yaw_rad)) fail(key, yaw_rad, "must be finite");
-  if (!(std::abs(yaw_rad) <= limits::kMaxAbsAngleRad))
-    fail(key, yaw_rad, "|yaw| must be <= " + detail::fmt_value(limits::kMaxAbsAngleRad) + " rad");
-}
-void require(const std::string& why) {
-  if (!why.empty()) throw std::invalid_argument(why);
-}
-// A 3-D vehicle's plant: mass, principal moments (require_inertia: the triangle inequality of a rigid body's),
-// actuator bounds (the tool's and the dynamic base's): the rigid body's own rules, named by the scenario's keys.
-void require_rigid_body(const char* prefix, const RigidBodyParams& b) {
-  core::validate(b, prefix);
-  require_mass(prefix, b.mass_kg);
-}
-void require_body(const char* prefix, const BodyParams& b) {
-  detail::require_positive(prefix, "mass_kg", b.mass_kg);
-  require_mass(prefix, b.mass_kg);
-  require_inertia(detail::join(prefix, "inertia_kgm2"), b.inertia_kgm2);
-}
-void require_tilt_margin(double margin_rad) {
-  detail::require_positive("scenario.guard", "tilt_margin_rad", margin_rad);
-  if (!(margin_rad < M_PI / 2.0)) fail("scenario.guard.tilt_margin_rad", margin_rad, "must be < pi/2");
-}
-// The catenary's part of the cable (what the vehicles' models use of it).
-void require_catenary_cable(double length_m, double lambda_kgpm) {
-  detail::require_positive("scenario.cable", "length_m", length_m);
-  detail::require_positive("scenario.cable", "lambda_kgpm", lambda_kgpm);
-}
-
-// The lumped-mass cable's params from the scenario's cable and the run's gravity (planar and 3-D alike).
-CableParams cable_params(const CableProperties& cable, double gravity_mps2) {
-  CableParams p;
-  p.length_m = cable.length_m;
-  p.lambda_kgpm = cable.lambda_kgpm;
-  p.segments = cable.segments;
-  p.axial_stiffness_n = cable.axial_stiffness_n;
-  p.damping_ratio = cable.damping_ratio;
-  p.g_mps2 = gravity_mps2;
-  return p;
-}
-// The dynamic cable's rules: its params, a finite EA, the RK4 sub-step bound at this clock.
-void require_dynamic_cable(const CableParams& m, const SimClock& clock) {
-  core::validate(m, "scenario.cable");
-  if (!std::isfinite(m.axial_stiffness_n))
-    fail("scenario.cable.axial_stiffness_n", m.axial_stiffness_n, "must be finite for the dynamic cable");
-  require(check_cable_substeps(m, clock.dt_s, "scenario.cable"));
-}
-// The tool's guard (L* < L, delta), then its plant's body (body_rules), then what its controller believes (the
-// model's values, L* < its believed L): in this order, planar and 3-D alike.
-template <class BodyRules>
-void require_tool(const GuardParams& guard, double cable_length_m, const BodyRules& body_rules,
-                  const ControllerModel& model) {
-  detail::require_positive("scenario.guard", "max_distance_m", guard.max_distance_m);
-  if (!(guard.max_distance_m < cable_length_m))
-    fail("scenario.guard.max_distance_m", guard.max_distance_m, "must be < cable.length_m");
-  require_tilt_margin(guard.tilt_margin_rad);
-  body_rules();
-  core::validate(model, "scenario.tool.controller_model");
-  // The guard keeps goals where the controller's catenary is slack: inside its believed length too.
-  if (!(guard.max_distance_m < model.cable_length_m))
-    fail("scenario.tool.controller_model.cable_length_m", model.cable_length_m,
-         "must be > guard.max_distance_m = " + detail::fmt_value(guard.max_distance_m) + " m");
-}
-// The domain guard's context (planar GuardContext or GuardContext3) with the base at base_m.
-template <class Context, class V>
-Context guard_context_of(const V& base_m, const ControllerModel& model, double g_mps2, const GuardParams& guard) {
-  Context c;
-  c.base_m = base_m;
-  c.catenary = model.catenary(g_mps2);
-  c.mass_kg = model.mass_kg;
-  c.g_mps2 = g_mps2;
-  c.max_distance_m = guard.max_distance_m;
-  c.max_tilt_rad = max_tilt_rad(guard.tilt_margin_rad);
-  return c;
-}
-
-}  // namespace
+using namespace detail;  // the rules (param_rules.hpp)
 
 void validate(const SimClock& clock) {
   detail::require_positive("scenario", "control_period_s", clock.dt_s);
@@ -262,109 +156,6 @@ void CableSimParams::validate() const {
 
 CableParams CableSimParams::model() const { return cable_params(cable, gravity_mps2); }
 
-// ---- 3-D run ----
-
-void SpaceRunParams::validate() const {
-  core::validate(clock);
-  validate_gravity(gravity_mps2);
-  require_dynamic_cable(cable_model(), clock);  // as the planar cable process checks it
-  // The tool: guard, plant (the 3-D body and its actuator bounds), believed model; then the gains.
-  require_tool(guard, cable.length_m, [&] { require_rigid_body("scenario.tool", tool); }, controller_model);
-  core::validate(gains, "scenario.tool.gains");
-  core::validate(ehgo, "scenario.tool.ehgo");
-  require_point3("scenario.tool.initial_position_m", initial_tool_position_m);
-  require_yaw("scenario.tool.initial_yaw_rad", initial_yaw_rad);
-  // The base: its hover point; the dynamic base's plant and hover gains (checked whatever the mode, as the
-  // planar base's); its per-axis disturbance, with the limits of its mode (a displacement or a force).
-  require_point3("scenario.base.hover_position_m", hover_position_m);
-  require_rigid_body("scenario.base", base_body);
-  core::validate(base_gains, "scenario.base.gains");
-  CommandLimits lim;
-  lim.dynamic_base = base_mode == BaseMode::kDynamic;
-  lim.cable_length_m = cable.length_m;
-  lim.base_weight_n = base_body.mass_kg * gravity_mps2;
-  lim.control_period_s = clock.dt_s;
-  static const char* const kAxis[] = {"scenario.base.disturbance.x", "scenario.base.disturbance.y",
-                                      "scenario.base.disturbance.z"};
-  for (std::size_t i = 0; i < 3; ++i) require(check_disturbance(base_disturbance.axis[i], kAxis[i], lim));
-  // The waypoints, each as the planar ones, then the 3-D domain guard from where the base is at t = 0.
-  if (waypoints.size() > limits::kMaxWaypoints)
-    fail("scenario.tool.waypoints", static_cast<double>(waypoints.size()),
-         "at most " + std::to_string(limits::kMaxWaypoints) + " waypoints (TrajectoryCommand's bound)");
-  const Vec3 base0 = initial_base_position_m();
-  const double d0 = (initial_tool_position_m - base0).norm();
-  if (!(d0 < guard.max_distance_m))
-    fail("scenario.tool.initial_position_m", d0, "distance to the base must be < guard.max_distance_m");
-  std::vector<Waypoint3> plain;
-  for (std::size_t i = 0; i < waypoints.size(); ++i) {
-    const std::string key = "scenario.tool.waypoints[" + std::to_string(i) + "]";
-    const Waypoint3& w = waypoints[i].waypoint;
-    require_point3(key + ".position_m", w.p_m);
-    require(check_waypoint(Waypoint{Vec2(w.p_m.x(), w.p_m.z()), w.duration_s}, key, clock.dt_s));
-    require_yaw(key + ".yaw_rad", waypoints[i].yaw_rad);
-    const double d = (w.p_m - base0).norm();
-    if (!(d < guard.max_distance_m))
-      fail(key + ".position_m", d,
-           "distance to the base must be < guard.max_distance_m = " + detail::fmt_value(guard.max_distance_m) + " m");
-    plain.push_back(w);
-  }
-  if (!plain.empty()) {
-    const std::string why =
-        check_guard3d(Trajectory3(initial_tool_position_m), plain, 0.0, guard_context(base0), nullptr);
-    if (!why.empty()) throw std::invalid_argument("scenario.tool.waypoints: " + why);
-  }
-}
-
-Vec3 SpaceRunParams::initial_base_position_m() const {
-  return base_mode == BaseMode::kKinematic ? Vec3(hover_position_m + base_disturbance.value(0.0)) : hover_position_m;
-}
-
-DynamicBase3dParams SpaceRunParams::dynamic_base() const {
-  DynamicBase3dParams b;
-  b.body = base_body;
-  b.gains = base_gains;
-  b.period_s = clock.dt_s;
-  b.max_tilt_rad = max_tilt_rad(guard.tilt_margin_rad);
-  b.yaw_rad = 0.0;
-  b.hover_position_m = hover_position_m;
-  b.catenary = catenary();
-  b.disturbance_n = base_disturbance;
-  return b;
-}
-
-CableParams SpaceRunParams::cable_model() const { return cable_params(cable, gravity_mps2); }
-
-Controller3dParams SpaceRunParams::controller() const {
-  Controller3dParams p;
-  p.mass_kg = controller_model.mass_kg;
-  p.inertia_kgm2 = tool.inertia_kgm2;
-  p.g_mps2 = gravity_mps2;
-  p.period_s = clock.dt_s;
-  p.max_tilt_rad = max_tilt_rad(guard.tilt_margin_rad);
-  p.gains = gains;
-  p.ehgo = ehgo;
-  return p;
-}
-
-CatenaryParams SpaceRunParams::catenary() const { return CatenaryParams{cable.length_m, cable.lambda_kgpm, gravity_mps2}; }
-
-CatenaryParams SpaceRunParams::controller_catenary() const { return controller_model.catenary(gravity_mps2); }
-
-GuardContext3 SpaceRunParams::guard_context(const Vec3& base_m) const {
-  return guard_context_of<GuardContext3>(base_m, controller_model, gravity_mps2, guard);
-}
-
-double SpaceRunParams::yaw_at(double t_s) const {
-  double yaw = initial_yaw_rad, t0 = 0.0;
-  for (const YawWaypoint3& w : waypoints) {
-    const double t1 = t0 + w.waypoint.duration_s;
-    if (t_s < t1) return yaw + (w.yaw_rad - yaw) * std::max(0.0, t_s - t0) / w.waypoint.duration_s;
-    yaw = w.yaw_rad;
-    t0 = t1;
-  }
-  return yaw;
-}
-
 // ---- from the scenario: every key once ----
 
 BaseUavParams base_uav_params(const Scenario& s) {
@@ -408,31 +199,6 @@ ToolUavParams tool_uav_params(const Scenario& s) {
   p.ehgo = s.tool.ehgo;
   p.waypoints = s.tool.waypoints;
   return p;
-}
-
-SpaceRunParams space_run_params(const Scenario& s) {
-  // Every field named, in declaration order: the shared sections as the planar tool reads them, s.space for
-  // the 3-D forms.
-  return SpaceRunParams{
-      .clock = s.clock(),
-      .gravity_mps2 = s.gravity_mps2,
-      .cable = s.cable,
-      .tool = RigidBodyParams{s.tool.body.mass_kg, s.space.tool_inertia_kgm2, s.gravity_mps2,
-                              s.space.tool_max_thrust_n, s.space.tool_max_torque_nm},
-      .controller_model = tool_controller_model(s),
-      .guard = s.guard,
-      .gains = s.tool.gains,
-      .ehgo = s.tool.ehgo,
-      .initial_tool_position_m = s.space.tool_initial_position_m,
-      .initial_yaw_rad = s.space.tool_initial_yaw_rad,
-      .waypoints = s.space.waypoints,
-      .hover_position_m = s.space.base_hover_position_m,
-      .base_mode = s.base.mode,
-      .base_body = RigidBodyParams{s.base.body.mass_kg, s.space.base_inertia_kgm2, s.gravity_mps2,
-                                   s.space.base_max_thrust_n, s.space.base_max_torque_nm},
-      .base_gains = s.base.gains,
-      .base_disturbance = s.space.base_disturbance,
-  };
 }
 
 CableSimParams cable_sim_params(const Scenario& s) {

@@ -88,7 +88,7 @@ nlohmann::json space_to_json(const core::Scenario& s, nlohmann::json j) {
   t["initial_yaw_rad"] = sp.tool_initial_yaw_rad;
   t["max_thrust_n"] = sp.tool_max_thrust_n;
   t["max_torque_nm"] = sp.tool_max_torque_nm;
-  t["controller_model"].erase("inertia_kgm2");
+  t["controller_model"]["inertia_kgm2"] = point3(sp.tool_believed_inertia_kgm2.value_or(sp.tool_inertia_kgm2));
   nlohmann::json wps = nlohmann::json::array();
   for (const auto& w : sp.waypoints)
     wps.push_back({{"position_m", point3(w.waypoint.p_m)}, {"duration_s", w.waypoint.duration_s}, {"yaw_rad", w.yaw_rad}});
@@ -96,6 +96,7 @@ nlohmann::json space_to_json(const core::Scenario& s, nlohmann::json j) {
   nlohmann::json& b = j["base"];
   // The dynamic base's keys in their 3-D forms; a kinematic base has none (its run does not read them).
   if (s.base.mode == core::BaseMode::kDynamic) {
+    b["hover_yaw_rad"] = sp.base_hover_yaw_rad;
     b["inertia_kgm2"] = point3(sp.base_inertia_kgm2);
     b["max_thrust_n"] = sp.base_max_thrust_n;
     b["max_torque_nm"] = sp.base_max_torque_nm;

@@ -178,11 +178,12 @@ void parse_gains(Section& sec, const std::string& key, core::TrackingGains& g, b
 }
 
 // scenario.tool.controller_model: what the controller believes. Each key it omits is the plant's value; a file
-// without the section has no model error, which is no default of its own (not listed in defaults_used).
-void parse_controller_model(Section& tool, core::ControllerModelScenario& m, int dimension) {
+// without the section has no model error, which is no default of its own (not listed in defaults_used). The
+// inertia in its dimension's form: a number (planar) or the principal moments [Ixx, Iyy, Izz] (3-D).
+void parse_controller_model(Section& tool, core::Scenario& sc) {
+  core::ControllerModelScenario& m = sc.tool.controller_model;
   const bool present = tool.has("controller_model");
   Section s = tool.child("controller_model");
-  if (dimension == 3) s.refuse_if_present("inertia_kgm2", 2);  // the 3-D controller uses the plant's J
   const auto believed = [&](const char* key, std::optional<double>& out) {
     if (!s.has(key)) return s.defaulted(key, present);
     double v = 0.0;
@@ -190,7 +191,15 @@ void parse_controller_model(Section& tool, core::ControllerModelScenario& m, int
     out = v;
   };
   believed("mass_kg", m.mass_kg);
-  if (dimension == 2) believed("inertia_kgm2", m.inertia_kgm2);
+  if (sc.dimension == 2) {
+    believed("inertia_kgm2", m.inertia_kgm2);
+  } else if (!s.has("inertia_kgm2")) {
+    s.defaulted("inertia_kgm2", present);
+  } else {
+    core::Vec3 j = core::Vec3::Zero();
+    s.point3("inertia_kgm2", j);
+    sc.space.tool_believed_inertia_kgm2 = j;
+  }
   believed("cable_lambda_kgpm", m.cable_lambda_kgpm);
   believed("cable_length_m", m.cable_length_m);
 }
@@ -263,7 +272,7 @@ core::Scenario parse_root(const YAML::Node& root) {
         for (const char* key : {"initial_yaw_rad", "max_thrust_n", "max_torque_nm"}) t.refuse_if_present(key, 3);
         t.number("inertia_kgm2", sc.tool.body.inertia_kgm2);
       }
-      parse_controller_model(t, sc.tool.controller_model, sc.dimension);
+      parse_controller_model(t, sc);
       if (!space) t.point("initial_position_m", sc.tool.initial_position_m);
       std::string ctl = "ehgo";
       t.text("controller", ctl);
@@ -329,6 +338,7 @@ core::Scenario parse_root(const YAML::Node& root) {
       // The dynamic base's keys, read (and listed as defaults) as the planar ones: they matter in dynamic mode.
       if (space) {
         b.point3("hover_position_m", sc.space.base_hover_position_m);
+        b.number("hover_yaw_rad", sc.space.base_hover_yaw_rad, dynamic);
         b.number("mass_kg", sc.base.body.mass_kg, dynamic);
         b.point3("inertia_kgm2", sc.space.base_inertia_kgm2, dynamic);
         b.number("max_thrust_n", sc.space.base_max_thrust_n, dynamic);
@@ -338,7 +348,7 @@ core::Scenario parse_root(const YAML::Node& root) {
         for (std::size_t i = 0; i < 3; ++i)
           parse_disturbance(d, std::string(1, "xyz"[i]), sc.base.mode, sc.space.base_disturbance.axis[i]);
       } else {
-        for (const char* key : {"max_thrust_n", "max_torque_nm"}) b.refuse_if_present(key, 3);
+        for (const char* key : {"max_thrust_n", "max_torque_nm", "hover_yaw_rad"}) b.refuse_if_present(key, 3);
         b.point("hover_position_m", sc.base.hover_position_m);
         b.number("mass_kg", sc.base.body.mass_kg, dynamic);
         b.number("inertia_kgm2", sc.base.body.inertia_kgm2, dynamic);

@@ -39,8 +39,8 @@ struct DynamicBase3dParams {
   TrackingGains gains{4.0, 4.0, 400.0, 40.0};  ///< hover law: K1, K2; attitude k_R = K3 J, k_Omega = K4 J
   double period_s{0.001};
   double max_tilt_rad{1.37};
-  double yaw_rad{0.0};
   Vec3 hover_position_m{Vec3::Zero()};
+  double hover_yaw_rad{0.0};  ///< the hover law's yaw reference: b1c = (cos, sin, 0)
   CatenaryParams catenary{};
   SpatialDisturbance disturbance_n{};  ///< external force per axis [N]
 };

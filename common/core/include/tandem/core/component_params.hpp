@@ -4,7 +4,8 @@
 /// (ToolUavLogic), CableSimParams (CableSimLogic). A logic keeps its params, never the whole Scenario.
 ///
 /// - Built from a Scenario here, in one place (base_uav_params, tool_uav_params, cable_sim_params): each
-///   scenario key is mapped to a component's field once, in component_params.cpp.
+///   scenario key is mapped to a component's field once, in component_params.cpp (space_run_params.cpp for a
+///   dimension: 3 run's SpaceRunParams), by the rules of param_rules.hpp.
 /// - Time: each carries the run's SimClock (dt_s = scenario.control_period_s); every t_k is clock.t_of(k).
 /// - Gravity: each carries the scenario's single g_mps2 as gravity_mps2, once; the models' parameter structs
 ///   (PlanarUavParams, CatenaryParams, CableParams, ControllerParams) are derived from it by the accessors
@@ -171,7 +172,10 @@ struct SpaceRunParams {
   double gravity_mps2{9.81};
   CableProperties cable{};
   RigidBodyParams tool{};              ///< the plant: mass, inertia, thrust and torque bounds, the run's gravity
-  ControllerModel controller_model{};  ///< believed mass and cable (the believed inertia is the plant's)
+  ControllerModel controller_model{};  ///< believed mass and cable (its scalar inertia is the planar one, unused)
+  /// The believed principal moments (scenario.tool.controller_model.inertia_kgm2; the plant's by default): what
+  /// the 3-D controller's attitude law and observer use for J (controller()).
+  Vec3 controller_inertia_kgm2{0.03, 0.03, 0.05};
   GuardParams guard{};
   TrackingGains gains{};
   EhgoParams ehgo{};
@@ -179,6 +183,7 @@ struct SpaceRunParams {
   double initial_yaw_rad{0.0};
   std::vector<YawWaypoint3> waypoints{};
   Vec3 hover_position_m{Vec3::Zero()};
+  double hover_yaw_rad{0.0};  ///< the dynamic base's yaw reference (scenario.base.hover_yaw_rad)
   BaseMode base_mode{BaseMode::kKinematic};
   /// The dynamic base's plant and bounds (scenario.base.mass_kg, inertia_kgm2, max_thrust_n, max_torque_nm).
   RigidBodyParams base_body{4.0, Vec3(0.15, 0.15, 0.25), 9.81, 150.0, 10.0};
@@ -192,9 +197,11 @@ struct SpaceRunParams {
   /// The hover point, displaced by the kinematic disturbance at t = 0 (the dynamic base starts on it).
   Vec3 initial_base_position_m() const;
   /// The dynamic base (base3d.hpp): its body, hover gains, the run's period, the tool's tilt bound pi/2 - delta
-  /// (as the planar base's hover controller), yaw 0, the true cable's catenary and the disturbance forces.
+  /// (as the planar base's hover controller), the yaw hover_yaw_rad, the true cable's catenary and the
+  /// disturbance forces.
   DynamicBase3dParams dynamic_base() const;
   CableParams cable_model() const;
+  /// The tool's controller: the believed mass (controller_model) and principal moments (controller_inertia_kgm2).
   Controller3dParams controller() const;
   CatenaryParams catenary() const;             ///< the true cable's
   CatenaryParams controller_catenary() const;  ///< the controller's (controller_model)

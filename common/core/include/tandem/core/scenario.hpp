@@ -22,7 +22,7 @@ namespace tandem::core {
 /// section has no model error.
 struct ControllerModelScenario {
   std::optional<double> mass_kg;            ///< default: tool.mass_kg
-  std::optional<double> inertia_kgm2;       ///< default: tool.inertia_kgm2
+  std::optional<double> inertia_kgm2;       ///< default: tool.inertia_kgm2 (planar; 3-D: SpaceScenario's)
   std::optional<double> cable_lambda_kgpm;  ///< default: cable.lambda_kgpm
   std::optional<double> cable_length_m;     ///< default: cable.length_m
 };
@@ -54,8 +54,12 @@ struct SpaceScenario {
   Vec3 tool_inertia_kgm2{0.03, 0.03, 0.05};          ///< scenario.tool.inertia_kgm2 [Ixx, Iyy, Izz]
   double tool_max_thrust_n{60.0};                    ///< scenario.tool.max_thrust_n
   double tool_max_torque_nm{2.0};                    ///< scenario.tool.max_torque_nm (each body axis)
+  /// scenario.tool.controller_model.inertia_kgm2 [Ixx, Iyy, Izz]: the believed principal moments; the file
+  /// omits it: the plant's (tool_inertia_kgm2)
+  std::optional<Vec3> tool_believed_inertia_kgm2{};
   std::vector<YawWaypoint3> waypoints{};             ///< scenario.tool.waypoints, absolute world positions
   Vec3 base_hover_position_m{0.0, 0.0, 0.0};         ///< scenario.base.hover_position_m
+  double base_hover_yaw_rad{0.0};                    ///< scenario.base.hover_yaw_rad (dynamic base; 3-D only)
   /// scenario.base.disturbance.{x, y, z}: [m] for the kinematic base, [N] for the dynamic one (as planar)
   SpatialDisturbance base_disturbance{};
   // The dynamic base's 3-D forms (its mass and gains are base.mass_kg and base.gains, as planar).
