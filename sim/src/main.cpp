@@ -13,11 +13,11 @@
 #include <vector>
 
 #include "tandem/core/controller_kind.hpp"
+#include "tandem/io/plot.hpp"
 #include "tandem/io/recorder.hpp"
 #include "tandem/io/run_folder.hpp"
 #include "tandem/io/scenario_yaml.hpp"
 #include "tandem/sim/lockstep.hpp"
-#include "tandem/sim/run3d.hpp"
 
 namespace {
 
@@ -45,6 +45,51 @@ int usage_error(const std::string& msg) {
   std::cerr << "tandem-sim: " << msg << "\n\n" << kUsage;
   return 2;
 }
+
+using tandem::core::Planar;
+using tandem::core::Spatial;
+
+/// What tandem-sim writes of a run of dimension D beside the CSV files: its recorder, what summary.json adds of
+/// it, and the figure (planar: x, y and the errors; 3-D: x, y, z, the error norm, the path with the cable at five
+/// instants of the last controller's run).
+template <class D>
+struct Outputs;
+
+template <>
+struct Outputs<Planar> {
+  using Recorder = tandem::io::RunRecorder;
+  void begin() {}
+  void record(const tandem::core::StepRecord&, long long) {}
+  static void summarise(const Recorder&, const tandem::core::Scenario&, nlohmann::json&) {}
+  bool plot(const std::filesystem::path& png, const std::map<std::string, std::filesystem::path>& runs,
+            std::string* why) const {
+    return tandem::io::write_tracking_plot(png, runs, why);
+  }
+};
+
+template <>
+struct Outputs<Spatial> {
+  using Recorder = tandem::io::SpaceRunRecorder;
+  std::vector<std::vector<tandem::core::Vec3>> cable_snapshots;  // the figure's cable
+  void begin() { cable_snapshots.clear(); }  // the last controller's run, at five instants
+  void record(const tandem::core::StepRecord3& s, long long steps) {
+    const long long every = std::max(1LL, steps / 4);
+    if (s.step % every == 0 || s.step + 1 == steps) cable_snapshots.push_back(s.cable.nodes_m);
+  }
+  static void summarise(const Recorder& rec, const tandem::core::Scenario& scenario, nlohmann::json& run) {
+    const auto counts = [](const tandem::io::SaturationCounts& sat) {
+      return nlohmann::json{{"thrust_steps", sat.thrust_steps},
+                            {"torque_steps", sat.torque_steps},
+                            {"tilt_clamped_steps", sat.tilt_clamped_steps}};
+    };
+    run["saturation"] = counts(rec.saturation());
+    if (scenario.base.mode == tandem::core::BaseMode::kDynamic) run["base_saturation"] = counts(rec.base_saturation());
+  }
+  bool plot(const std::filesystem::path& png, const std::map<std::string, std::filesystem::path>& runs,
+            std::string* why) const {
+    return tandem::io::write_tracking_plot3(png, runs, cable_snapshots, why);
+  }
+};
 
 }  // namespace
 
@@ -108,82 +153,59 @@ int main(int argc, char** argv) {
   std::map<std::string, io::TrackingMetrics> metrics;
   std::map<std::string, std::filesystem::path> run_dirs;
   nlohmann::json extra = {{"runner", "tandem-sim"}, {"mode", "in-process"}};
-  std::vector<std::vector<core::Vec3>> cable_snapshots;  // 3-D: the figure's cable
-  int status = 0;
-  try {
-    const bool space = scenario.dimension == 3;
-    for (const core::ControllerKind kind : kinds) {
-      const std::string name = core::to_string(kind);
-      const std::filesystem::path dir = kinds.size() > 1 ? out / name : out;
-      // The run, timed, then its rows closed (checked: a row that did not reach the disk fails the run).
-      const auto timed = [&](auto& rec, const auto& run) {
+  // The run's dimension, once: everything below is the same code for both.
+  return core::with_dimension(scenario.dimension, [&](auto d) -> int {
+    using D = decltype(d);
+    Outputs<D> outputs;
+    int status = 0;
+    try {
+      for (const core::ControllerKind kind : kinds) {
+        const std::string name = core::to_string(kind);
+        const std::filesystem::path dir = kinds.size() > 1 ? out / name : out;
+        typename Outputs<D>::Recorder rec(dir, scenario);
+        outputs.begin();
+        // The run, timed, then its rows closed (checked: a row that did not reach the disk fails the run).
         const auto t0 = std::chrono::steady_clock::now();
-        const sim::RunResult r = run();
+        const sim::RunResult r = sim::run_in_process<D>(scenario, kind, [&](const typename D::StepRecord& s) {
+          rec.record(s);
+          outputs.record(s, scenario.steps());
+        });
         const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         rec.close();
         metrics[name] = rec.metrics();
         run_dirs[name] = dir;
         extra["runs"][name] = {{"steps", r.steps}, {"ok", r.ok}, {"error", r.error}, {"wall_time_s", wall}};
-        return r;
-      };
-      sim::RunResult r;
-      if (space) {
-        io::SpaceRunRecorder rec(dir, scenario);
-        cable_snapshots.clear();  // the figure's cable: the last controller's run, at five instants
-        const long long every = std::max(1LL, scenario.steps() / 4);
-        r = timed(rec, [&] {
-          return sim::run_in_process3d(scenario, kind, [&](const core::StepRecord3& s) {
-            rec.record(s);
-            if (s.step % every == 0 || s.step + 1 == scenario.steps()) cable_snapshots.push_back(s.cable.nodes_m);
-          });
-        });
-        const auto counts = [](const io::SaturationCounts& sat) {
-          return nlohmann::json{{"thrust_steps", sat.thrust_steps},
-                                {"torque_steps", sat.torque_steps},
-                                {"tilt_clamped_steps", sat.tilt_clamped_steps}};
-        };
-        extra["runs"][name]["saturation"] = counts(rec.saturation());
-        if (scenario.base.mode == core::BaseMode::kDynamic)
-          extra["runs"][name]["base_saturation"] = counts(rec.base_saturation());
-      } else {
-        io::RunRecorder rec(dir, scenario);
-        r = timed(rec, [&] {
-          return sim::run_in_process(scenario, kind, [&](const core::StepRecord& s) { rec.record(s); });
-        });
+        Outputs<D>::summarise(rec, scenario, extra["runs"][name]);
+        if (!r.ok) {
+          std::cerr << "tandem-sim: " << name << " run stopped: " << r.error << "\n";
+          status = 1;
+        }
       }
-      if (!r.ok) {
-        std::cerr << "tandem-sim: " << name << " run stopped: " << r.error << "\n";
-        status = 1;
-      }
-    }
-    write_summary(out, scenario, metrics, extra);
-  } catch (const std::exception& e) {
-    std::cerr << "tandem-sim: " << e.what() << "\n";
-    if (dynamic_cast<const std::invalid_argument*>(&e)) return 2;  // the logic refused the scenario: as the participants
-    // An output could not be written (a full disk, a file-size limit): summary.json says so where it can be written.
-    extra["ok"] = false;
-    extra["error"] = e.what();
-    try {
       write_summary(out, scenario, metrics, extra);
-    } catch (const std::exception& again) {
-      std::cerr << "tandem-sim: no summary.json: " << again.what() << "\n";
+    } catch (const std::exception& e) {
+      std::cerr << "tandem-sim: " << e.what() << "\n";
+      if (dynamic_cast<const std::invalid_argument*>(&e)) return 2;  // the logic refused the scenario: as the participants
+      // An output could not be written (a full disk, a file-size limit): summary.json says so where it can be written.
+      extra["ok"] = false;
+      extra["error"] = e.what();
+      try {
+        write_summary(out, scenario, metrics, extra);
+      } catch (const std::exception& again) {
+        std::cerr << "tandem-sim: no summary.json: " << again.what() << "\n";
+      }
+      return 1;
     }
-    return 1;
-  }
-  std::string why;
-  try {
-    const bool drawn = scenario.dimension == 3
-                           ? io::write_tracking_plot3(out / "tracking.png", run_dirs, cable_snapshots, &why)
-                           : io::write_tracking_plot(out / "tracking.png", run_dirs, &why);
-    if (!drawn) std::cerr << "tandem-sim: no figure: " << why << "\n";
-  } catch (const std::exception& e) {
-    std::cerr << "tandem-sim: " << e.what() << "\n";
-    return 1;
-  }
-
-  std::printf("scenario %s (%s), %lld steps of %g s\n", scenario.name.c_str(), io::scenario_hash(scenario).c_str(),
-              scenario.steps(), scenario.control_period_s);
-  for (const auto& [name, m] : metrics) std::fputs(io::metrics_line(name, m).c_str(), stdout);
-  std::printf("results in %s\n", std::filesystem::absolute(out).string().c_str());
-  return status;
+    std::string why;
+    try {
+      if (!outputs.plot(out / "tracking.png", run_dirs, &why)) std::cerr << "tandem-sim: no figure: " << why << "\n";
+    } catch (const std::exception& e) {
+      std::cerr << "tandem-sim: " << e.what() << "\n";
+      return 1;
+    }
+    std::printf("scenario %s (%s), %lld steps of %g s\n", scenario.name.c_str(), io::scenario_hash(scenario).c_str(),
+                scenario.steps(), scenario.control_period_s);
+    for (const auto& [name, m] : metrics) std::fputs(io::metrics_line(name, m).c_str(), stdout);
+    std::printf("results in %s\n", std::filesystem::absolute(out).string().c_str());
+    return status;
+  });
 }

@@ -41,7 +41,7 @@ const char* saturation(const core::ToolTelemetry& t, bool ehgo, const core::Ehgo
 }  // namespace
 
 RunOutcome execute_run(const core::Scenario& scenario, const Limits& limits, const std::atomic<bool>* stop,
-                       const sim::StepSink& also) {
+                       const sim::StepSinkOf<core::Planar>& also) {
   RunOutcome out;
   const core::ControllerKind kind = scenario.tool.controller;
   const bool ehgo = kind == core::ControllerKind::kEhgo;
@@ -81,7 +81,7 @@ RunOutcome execute_run(const core::Scenario& scenario, const Limits& limits, con
   };
 
   try {
-    const sim::RunResult res = sim::run_in_process(scenario, kind, sink);
+    const sim::RunResult res = sim::run_in_process<core::Planar>(scenario, kind, sink);
     out.steps = res.steps;
     if (!res.ok) {
       out.status = RunStatus::kDiverged;

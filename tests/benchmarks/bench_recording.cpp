@@ -23,7 +23,7 @@ const core::Scenario& paper() {
 const std::vector<core::StepRecord>& steps() {
   static const std::vector<core::StepRecord> v = [] {
     std::vector<core::StepRecord> out;
-    sim::run_in_process(paper(), core::ControllerKind::kEhgo, [&](const core::StepRecord& s) { out.push_back(s); });
+    sim::run_in_process<core::Planar>(paper(), core::ControllerKind::kEhgo, [&](const core::StepRecord& s) { out.push_back(s); });
     return out;
   }();
   return v;

@@ -3,10 +3,12 @@
 
 #include <filesystem>
 
+#include "tandem/base_uav/base_logic.hpp"
+#include "tandem/cable_sim/cable_logic.hpp"
 #include "tandem/io/recorder.hpp"
 #include "tandem/io/scenario_yaml.hpp"
 #include "tandem/sim/lockstep.hpp"
-#include "tandem/sim/run3d.hpp"
+#include "tandem/tool_uav/tool_logic.hpp"
 
 using namespace tandem;
 
@@ -53,7 +55,7 @@ BENCHMARK(BM_ToolLogicStep);
 // tandem-sim paper.yaml --controller ehgo without file output: 10 000 steps of 1 ms = 10 s simulated.
 static void BM_PaperRunEhgo(benchmark::State& state) {
   for (auto _ : state) {
-    const sim::RunResult r = sim::run_in_process(paper(), core::ControllerKind::kEhgo, {});
+    const sim::RunResult r = sim::run_in_process<core::Planar>(paper(), core::ControllerKind::kEhgo, {});
     benchmark::DoNotOptimize(r);
   }
   state.counters["sim_s_per_wall_s"] = benchmark::Counter(10.0 * state.iterations(), benchmark::Counter::kIsRate);
@@ -65,7 +67,7 @@ static void BM_PaperRunEhgoRecorded(benchmark::State& state) {
   const auto dir = std::filesystem::temp_directory_path() / "tandem-bench-run";
   for (auto _ : state) {
     io::RunRecorder rec(dir, paper());
-    const sim::RunResult r = sim::run_in_process(paper(), core::ControllerKind::kEhgo, [&](const core::StepRecord& s) { rec.record(s); });
+    const sim::RunResult r = sim::run_in_process<core::Planar>(paper(), core::ControllerKind::kEhgo, [&](const core::StepRecord& s) { rec.record(s); });
     benchmark::DoNotOptimize(r);
   }
   std::filesystem::remove_all(dir);
@@ -77,7 +79,7 @@ static void BM_Paper3dRun(benchmark::State& state) {
   static const core::Scenario s3 =
       io::load_scenario(std::string(TANDEM_SOURCE_DIR) + "/deploy/scenarios/paper3d.yaml");
   for (auto _ : state) {
-    const sim::RunResult r = sim::run_in_process3d(s3, core::ControllerKind::kEhgo, {});
+    const sim::RunResult r = sim::run_in_process<core::Spatial>(s3, core::ControllerKind::kEhgo, {});
     benchmark::DoNotOptimize(r);
   }
   state.counters["sim_s_per_wall_s"] = benchmark::Counter(10.0 * state.iterations(), benchmark::Counter::kIsRate);

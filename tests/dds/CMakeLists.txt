@@ -94,9 +94,9 @@ gtest_discover_tests(tandem_dds_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABEL
 # The ground station's operator input without DDS (parser, bounded line reader, the command port on a socket).
 # The stepping shell on an in-memory transport (no participant): also run under ThreadSanitizer (label shell;
 # one label only: CMake 3.25's gtest_discover_tests flattens a list, "unit;shell" gave LABELS unit and no shell).
-# The 3-D participants' steps (*_step*.hpp, header-only, in the process folders) against tandem-sim's runner, and
-# the cable's and the base's steps in real time with the inputs their nodes declare (test_stepping_realtime.cpp).
-add_executable(tandem_stepping_shell_tests test_stepping_shell.cpp test_stepping_realtime.cpp)
+# The participants' steps (*_step.hpp, header-only, in the process folders) against tandem-sim's runner, planar and
+# 3-D (test_stepping_steps.cpp), and in real time with the inputs their nodes declare (test_stepping_realtime.cpp).
+add_executable(tandem_stepping_shell_tests test_stepping_shell.cpp test_stepping_steps.cpp test_stepping_realtime.cpp)
 target_include_directories(tandem_stepping_shell_tests PRIVATE ${PROJECT_SOURCE_DIR}/tool_uav/src
                            ${PROJECT_SOURCE_DIR}/base_uav/src ${PROJECT_SOURCE_DIR}/cable_sim/src)
 target_link_libraries(tandem_stepping_shell_tests PRIVATE tandem_dds tandem_sim tandem_io GTest::gtest_main)

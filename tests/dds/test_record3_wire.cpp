@@ -1,6 +1,6 @@
 // The ground station's 3-D record is tandem-sim's by construction: the step's samples, sent through their msg::*3
 // types (bit-exact), filed into the station's StepAssembler3 in an arbitrary arrival order and written with
-// core::record_of, give the same tool.csv, base.csv, cable.csv and run.mcap bytes as run_in_process3d's records.
+// core::record_of, give the same tool.csv, base.csv, cable.csv and run.mcap bytes as run_in_process<Spatial>'s records.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -18,7 +18,7 @@
 #include "tandem/io/csv_rows.hpp"
 #include "tandem/io/recorder.hpp"
 #include "tandem/io/scenario_yaml.hpp"
-#include "tandem/sim/run3d.hpp"
+#include "tandem/sim/lockstep.hpp"
 
 namespace tandem {
 namespace {
@@ -70,7 +70,7 @@ TEST_P(Record3Wire, StationFolderFromTheWireIsTheInProcessFolder) {
   {
     io::SpaceRunRecorder sim_rec(dir_ / "sim", s), station_rec(dir_ / "station", s);
     std::string a, b;
-    const sim::RunResult r = sim::run_in_process3d(s, core::ControllerKind::kEhgo, [&](const core::StepRecord3& rec) {
+    const sim::RunResult r = sim::run_in_process<core::Spatial>(s, core::ControllerKind::kEhgo, [&](const core::StepRecord3& rec) {
       sim_rec.record(rec);
       // The samples as the station receives them, the telemetries first, the base last.
       const core::BaseTelemetry3 btel = wire<core::BaseTelemetry3, msg::BaseTelemetry3>(rec.base_telemetry);

@@ -16,7 +16,7 @@ core::Scenario paper() { return io::load_scenario(std::string(TANDEM_SOURCE_DIR)
 
 io::TrackingMetrics run(const core::Scenario& s, core::ControllerKind kind, sim::RunResult* result = nullptr) {
   io::MetricsAccumulator acc;
-  const sim::RunResult r = sim::run_in_process(s, kind, [&](const core::StepRecord& rec) { acc.add(rec); });
+  const sim::RunResult r = sim::run_in_process<core::Planar>(s, kind, [&](const core::StepRecord& rec) { acc.add(rec); });
   if (result) *result = r;
   return acc.result();
 }
@@ -45,7 +45,7 @@ TEST(PaperScenario, BothControllersTrackAndEhgoIsBetter) {
 TEST(PaperScenario, EhgoEstimateFollowsTheTrueSigma) {
   const core::Scenario s = paper();
   double sum_sq = 0.0, sum_sq_true = 0.0;
-  sim::run_in_process(s, core::ControllerKind::kEhgo, [&](const core::StepRecord& r) {
+  sim::run_in_process<core::Planar>(s, core::ControllerKind::kEhgo, [&](const core::StepRecord& r) {
     if (r.tool.t_s < 1.0) return;  // past the observer's transient
     sum_sq += (r.telemetry.sigma_hat_mps2 - r.telemetry.sigma_true_mps2).squaredNorm();
     sum_sq_true += r.telemetry.sigma_true_mps2.squaredNorm();
@@ -65,8 +65,8 @@ TEST(PaperScenario, TwoRunsAreBitIdentical) {
       out.insert(out.end(), std::begin(v), std::end(v));
     };
   };
-  sim::run_in_process(s, core::ControllerKind::kEhgo, collect(a));
-  sim::run_in_process(s, core::ControllerKind::kEhgo, collect(b));
+  sim::run_in_process<core::Planar>(s, core::ControllerKind::kEhgo, collect(a));
+  sim::run_in_process<core::Planar>(s, core::ControllerKind::kEhgo, collect(b));
   ASSERT_EQ(a.size(), b.size());
   EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(double)), 0);
 }
@@ -74,7 +74,7 @@ TEST(PaperScenario, TwoRunsAreBitIdentical) {
 TEST(PaperScenario, TrimStartHasNoInitialTransient) {
   const core::Scenario s = paper();
   double max_err_first_100ms = 0.0;
-  sim::run_in_process(s, core::ControllerKind::kEhgo, [&](const core::StepRecord& r) {
+  sim::run_in_process<core::Planar>(s, core::ControllerKind::kEhgo, [&](const core::StepRecord& r) {
     if (r.tool.t_s < 0.1) max_err_first_100ms = std::max(max_err_first_100ms, (r.telemetry.p_desired_m - r.tool.p_m).norm());
   });
   EXPECT_LT(max_err_first_100ms, 1e-3);

@@ -254,7 +254,7 @@ TEST(Paper3d, InTheXzPlaneItFliesThePlanarPaperRun) {
   c.disturbance_amplitude_m = Vec3(0.1, 0.0, 0.1);
   for (const ControllerKind k : {ControllerKind::kStateFeedback, ControllerKind::kEhgo}) {
     std::vector<Vec2> path;
-    tandem::sim::run_in_process(planar, k, [&](const StepRecord& r) { path.push_back(r.tool.p_m); });
+    tandem::sim::run_in_process<Planar>(planar, k, [&](const StepRecord& r) { path.push_back(r.tool.p_m); });
     const Result r = run(c, k);
     ASSERT_TRUE(r.ok);
     ASSERT_EQ(path.size() * 13, r.trace.size());

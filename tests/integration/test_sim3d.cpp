@@ -31,7 +31,7 @@
 
 #include "tandem/core/catenary.hpp"
 #include "tandem/io/scenario_yaml.hpp"
-#include "tandem/sim/run3d.hpp"
+#include "tandem/sim/lockstep.hpp"
 
 namespace {
 
@@ -304,7 +304,7 @@ TEST(Sim3d, UndisturbedDynamicBaseHoldsItsHoverEquilibrium) {
     core::Vec3 df = core::Vec3::Zero(), last = core::Vec3::Zero(), last_v = core::Vec3::Zero();
     double worst = 0.0, worst_tool = 0.0;
     bool saturated = false;
-    const sim::RunResult r = sim::run_in_process3d(scenario, kind, [&](const core::StepRecord3& s) {
+    const sim::RunResult r = sim::run_in_process<core::Spatial>(scenario, kind, [&](const core::StepRecord3& s) {
       if (s.step == 0)
         df = s.cable.force_on_base_n - core::solve_catenary(s.base.p_m, s.tool.p_m, p.catenary()).force_on_base_n;
       worst = std::max(worst, (s.base.p_m - p.hover_position_m).norm());

@@ -1,5 +1,5 @@
 // The 3-D process components on their own: each starts where the scenario puts it, steps on what its peers
-// would send it at step k, and the exchange of run_in_process3d gives the records it writes.
+// would send it at step k, and the exchange of run_in_process<Spatial> gives the records it writes.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,7 +8,7 @@
 #include "tandem/base_uav/base_logic.hpp"
 #include "tandem/cable_sim/cable_logic.hpp"
 #include "tandem/io/scenario_yaml.hpp"
-#include "tandem/sim/run3d.hpp"
+#include "tandem/sim/lockstep.hpp"
 #include "tandem/tool_uav/tool_logic.hpp"
 
 using namespace tandem;
@@ -66,7 +66,7 @@ TEST(Logic3d, StepsByHandGiveTheInProcessRecords) {
     tool_uav::ToolLogic<core::Spatial> tool(p, core::ControllerKind::kEhgo);
     cable_sim::CableLogic<core::Spatial> cable(p);
     long long checked = 0;
-    sim::run_in_process3d(s, core::ControllerKind::kEhgo, [&](const core::StepRecord3& r) {
+    sim::run_in_process<core::Spatial>(s, core::ControllerKind::kEhgo, [&](const core::StepRecord3& r) {
       if (r.step >= 200) return;
       const core::VehicleSample3 base_k = base.sample(), tool_k = tool.sample();
       ASSERT_EQ(base_k.step, r.step);

@@ -35,7 +35,7 @@ std::string error_of(const std::string& yaml) { return test::scenario_error(yaml
 
 std::vector<core::StepRecord> run(const core::Scenario& s, core::ControllerKind kind) {
   std::vector<core::StepRecord> out;
-  const sim::RunResult r = sim::run_in_process(s, kind, [&](const core::StepRecord& rec) { out.push_back(rec); });
+  const sim::RunResult r = sim::run_in_process<core::Planar>(s, kind, [&](const core::StepRecord& rec) { out.push_back(rec); });
   EXPECT_TRUE(r.ok) << r.error;
   return out;
 }

@@ -25,6 +25,6 @@ struct RunInterrupted {};
 /// - error when the run threw (its message), ok otherwise.
 /// stop is polled every 256 steps (may be null). also, if set, sees every step (a recorder for --keep-runs).
 RunOutcome execute_run(const core::Scenario& scenario, const Limits& limits, const std::atomic<bool>* stop,
-                       const sim::StepSink& also = {});
+                       const sim::StepSinkOf<core::Planar>& also = {});
 
 }  // namespace tandem::sweep
