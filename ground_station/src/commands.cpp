@@ -13,6 +13,7 @@ namespace tandem::ground_station {
 const char* const kCommandHelp =
     "commands:\n"
     "  waypoint X Y DURATION [X Y DURATION ...]       append waypoints (world frame m, durations s)\n"
+    "  waypoint X Y Z DURATION [YAW]                  3-D run: one waypoint; YAW (rad) reached at it, else kept\n"
     "  hold                                           drop the pending segments and hold\n"
     "  disturb x|y sin AMP FREQ_RADPS PHASE_RAD [START_S]  base disturbance A sin(w (t - t0) + phi)\n"
     "  disturb x|y step AMP [START_S]                 base disturbance A from t0 on\n"
@@ -114,7 +115,7 @@ void LineReader::finish() {
   discarding_ = false;
 }
 
-ParseResult parse_command(const std::string& line, const core::CommandLimits& lim) {
+ParseResult parse_command(const std::string& line, const core::CommandLimits& lim, int dimension) {
   ParseResult r;
   if (std::string why = check_line_bytes(line); !why.empty()) {
     r.error = why;
@@ -146,11 +147,34 @@ ParseResult parse_command(const std::string& line, const core::CommandLimits& li
     if (verb == "stop") r.command = StopCommand{};
     else if (verb == "help") r.command = HelpCommand{};
     else if (verb == "status") r.command = StatusCommand{};
-    else {
+    else if (dimension == 3) {
+      core::TrajectoryCommand3 c;
+      c.hold = true;
+      r.command = c;
+    } else {
       core::TrajectoryCommand c;
       c.hold = true;
       r.command = c;
     }
+    return r;
+  }
+  if (verb == "waypoint" && dimension == 3) {
+    // One waypoint a line: its yaw is optional (docs/MODEL.md, "Trajectory commands in 3-D").
+    if (w.size() != 5 && w.size() != 6) return fail("expected X Y Z DURATION [YAW]");
+    double x = 0, y = 0, z = 0, d = 0, yaw = 0;
+    if (!num(1, "X", &x) || !num(2, "Y", &y) || !num(3, "Z", &z) || !num(4, "DURATION", &d)) return r;
+    core::CommandWaypoint3 wp{core::Waypoint3{core::Vec3(x, y, z), d}, std::nullopt};
+    if (w.size() == 6) {
+      if (!num(5, "YAW", &yaw)) return r;
+      wp.yaw_rad = yaw;
+    }
+    core::TrajectoryCommand3 c;
+    c.waypoints.push_back(wp);
+    // The tool's own check (its command id is the station's, given when sent).
+    c.command_id = 1;
+    if (const std::string why = core::check_command(c, lim.control_period_s); !why.empty()) return fail(why);
+    c.command_id = 0;
+    r.command = c;
     return r;
   }
   if (verb == "waypoint") {
@@ -214,6 +238,14 @@ std::string describe(const Command& c) {
     if (t->hold) return "hold";
     o << "waypoint";
     for (const auto& w : t->waypoints) o << " (" << w.p_m.x() << ", " << w.p_m.y() << ") in " << w.duration_s << " s";
+  } else if (const auto* t3 = std::get_if<core::TrajectoryCommand3>(&c)) {
+    if (t3->hold) return "hold";
+    o << "waypoint";
+    for (const auto& w : t3->waypoints) {
+      const core::Vec3& p = w.waypoint.p_m;
+      o << " (" << p.x() << ", " << p.y() << ", " << p.z() << ") in " << w.waypoint.duration_s << " s";
+      if (w.yaw_rad) o << ", yaw " << *w.yaw_rad << " rad";
+    }
   } else if (const auto* d = std::get_if<DisturbanceRequest>(&c)) {
     const auto& a = d->cmd.disturbance;
     o << "disturb " << (d->cmd.axis == 0 ? "x" : "y") << ' ' << core::to_string(a.kind);

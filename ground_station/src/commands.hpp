@@ -4,6 +4,8 @@
 /// commands. Pure: no DDS, no I/O.
 ///
 ///   waypoint X Y DURATION [X Y DURATION ...]   append waypoints (world frame [m], durations [s])
+///   waypoint X Y Z DURATION [YAW]              a dimension: 3 run: one waypoint, the yaw reference YAW [rad]
+///                                              reached at it (none: the plan's yaw is kept)
 ///   hold                                       drop the pending segments, hold
 ///   disturb AXIS sin AMP FREQ_RADPS PHASE [START]   AXIS x|y; A sin(w (t - t0) + phi) from t0 = START
 ///   disturb AXIS step AMP [START]              A from START on
@@ -17,6 +19,7 @@
 #include <variant>
 
 #include "tandem/core/limits.hpp"
+#include "tandem/core/plan3.hpp"
 #include "tandem/core/samples.hpp"
 
 namespace tandem::ground_station {
@@ -28,7 +31,8 @@ struct DisturbanceRequest {
   core::DisturbanceCommand cmd;
   bool start_given{false};  ///< false: start_s is filled in with the latest recorded time when sent
 };
-using Command = std::variant<core::TrajectoryCommand, DisturbanceRequest, StopCommand, HelpCommand, StatusCommand>;
+using Command = std::variant<core::TrajectoryCommand, core::TrajectoryCommand3, DisturbanceRequest, StopCommand,
+                             HelpCommand, StatusCommand>;
 
 struct ParseResult {
   std::optional<Command> command;  ///< empty for a blank/comment line or an error
@@ -48,8 +52,9 @@ std::string bounded_quote(const std::string& text, std::size_t max_bytes = kMaxQ
 std::string check_line_bytes(const std::string& line);
 
 /// Parses one line and checks its values against `lim` (the scenario's: the same rules as for the scenario
-/// file and for commands received over DDS, tandem/core/limits.hpp). Never throws.
-ParseResult parse_command(const std::string& line, const core::CommandLimits& lim = {});
+/// file and for commands received over DDS, tandem/core/limits.hpp). `dimension` is the run's (2 or 3): in 3-D a
+/// waypoint or hold is a core::TrajectoryCommand3. Never throws.
+ParseResult parse_command(const std::string& line, const core::CommandLimits& lim = {}, int dimension = 2);
 
 /// Splits a byte stream into lines with bounded memory: a line longer than max_line_bytes is refused as soon
 /// as it passes the limit (on_error with a bounded quote of its start) and discarded up to its newline

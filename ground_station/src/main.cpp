@@ -145,8 +145,6 @@ std::unique_ptr<tandem::live::LiveServer> start_live_server(const tandem::ground
 std::string check_station_3d_scope(const tandem::app::NodeOptions& opts, const tandem::core::Scenario& scenario) {
   if (scenario.dimension != 3) return "";
   const std::string is_3d = opts.scenario_path + " is 3-D (dimension: 3) and ";
-  if (!opts.commands_file.empty())
-    return "--commands: " + is_3d + "the 3-D participants take no operator commands";
   return "";
 }
 

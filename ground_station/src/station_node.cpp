@@ -45,6 +45,9 @@ StationNode::StationNode(const app::NodeOptions& opts, const core::Scenario& sce
       *participant_, td::kTrajectoryCommandTopic, td::command_writer_qos());
   disturbance_writer_ = std::make_unique<td::Writer<msg::DisturbanceCommandPubSubType>>(
       *participant_, td::kDisturbanceCommandTopic, td::command_writer_qos());
+  if (space_)
+    trajectory3_writer_ = std::make_unique<td::Writer<msg::TrajectoryCommand3PubSubType>>(
+        *participant_, td::kTrajectoryCommand3Topic, td::command_writer_qos());
   // The recorder reads the step topics RELIABLE: every step reaches the CSV files.
   // One topic per vehicle (security grants are per topic); a sample whose id disagrees with its topic is dropped.
   if (space_) {
@@ -93,6 +96,7 @@ StationNode::~StationNode() {
   tool_vehicle_reader_.reset();
   vehicle_reader_.reset();
   disturbance_writer_.reset();
+  trajectory3_writer_.reset();
   trajectory_writer_.reset();
   session_.reset();
   participant_.reset();
@@ -183,7 +187,7 @@ void StationNode::on_ack(const msg::CommandAck& m) {
 // ---- operator commands ----
 
 void StationNode::submit(const std::string& line, const Reply& reply) {
-  const ParseResult p = parse_command(line, limits_.commands);
+  const ParseResult p = parse_command(line, limits_.commands, scenario_.dimension);
   if (!p.error.empty()) {
     reply("error: " + p.error);
     return;
@@ -215,10 +219,9 @@ void StationNode::submit(const std::string& line, const Reply& reply) {
     reply("stopping the run");
     return;
   }
-  if (space_) {  // trajectory and disturbance commands: the 3-D participants take none
+  if (space_ && std::holds_alternative<DisturbanceRequest>(c)) {  // the 3-D base takes no disturbance command
     lk.unlock();
-    reply("error: operator commands (waypoint, hold, disturbance) are not available in a dimension: 3 run; "
-          "the run continues");
+    reply("error: disturbance commands are not available in a dimension: 3 run; the run continues");
     return;
   }
   const std::uint64_t id = ++next_command_id_;
@@ -247,6 +250,12 @@ void StationNode::submit(const std::string& line, const Reply& reply) {
     msg::TrajectoryCommand m;
     td::to_msg(cmd, m);
     ok = publish(*trajectory_writer_, m, td::participant_name(td::Role::kTool), describe(c), cmd);
+  } else if (const auto* t3 = std::get_if<core::TrajectoryCommand3>(&c)) {
+    core::TrajectoryCommand3 cmd = *t3;
+    cmd.command_id = id;
+    msg::TrajectoryCommand3 m;
+    td::to_msg(cmd, m);
+    ok = publish(*trajectory3_writer_, m, td::participant_name(td::Role::kTool), describe(c));
   } else if (const auto* d = std::get_if<DisturbanceRequest>(&c)) {
     DisturbanceRequest req = *d;
     req.cmd.command_id = id;
@@ -292,9 +301,11 @@ void StationNode::note_event_locked(io::live::Event e) {
 bool StationNode::endpoints_matched() const {
   // The run-control writer too: RUN_START must not go out before every peer's reader has matched it (under
   // loss, discovery of one endpoint can lag the others by a builtin heartbeat period, seconds).
-  // A 3-D run: the 3-D nodes take no commands and write no CommandAck (no command endpoint to wait for).
-  const bool commands = space_ || (ack_reader_->matched() >= 2 && trajectory_writer_->matched() >= 1 &&
-                                   disturbance_writer_->matched() >= 1);
+  // Both vehicles take commands and write CommandAck; the tool's trajectory commands go on the run's dimension's
+  // topic (TrajectoryCommand3 in 3-D).
+  const int trajectory_readers = space_ ? trajectory3_writer_->matched() : trajectory_writer_->matched();
+  const bool commands =
+      ack_reader_->matched() >= 2 && trajectory_readers >= 1 && disturbance_writer_->matched() >= 1;
   return session_->control_readers() >= 3 && vehicle_streams_matched() && cable_stream_matched() && commands;
 }
 

@@ -170,6 +170,7 @@ class StationNode {
   std::unique_ptr<dds::Participant> participant_;
   std::unique_ptr<dds::Session> session_;
   std::unique_ptr<dds::Writer<msg::TrajectoryCommandPubSubType>> trajectory_writer_;
+  std::unique_ptr<dds::Writer<msg::TrajectoryCommand3PubSubType>> trajectory3_writer_;  // a dimension: 3 run's
   std::unique_ptr<dds::Writer<msg::DisturbanceCommandPubSubType>> disturbance_writer_;
   std::unique_ptr<dds::Reader<msg::VehicleStatePubSubType>> vehicle_reader_;       // tandem/vehicle_state/base_uav
   std::unique_ptr<dds::Reader<msg::VehicleStatePubSubType>> tool_vehicle_reader_;  // tandem/vehicle_state/tool_uav

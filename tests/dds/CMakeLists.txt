@@ -179,3 +179,10 @@ tandem_dds_script_tests(180
 # A 3-D scenario in real time, where it runs today: the participants written once over the dimension accept it and
 # wait on the 3-D topics (domain 183).
 tandem_dds_script_tests(60 realtime3d_nodes 183)
+
+# 3-D trajectory commands from a commands file (domains 187-188): a waypoint with a yaw acknowledged and flown to
+# (waypoint3d); a waypoint beyond L* refused by the tool's 3-D guard with its reason, a bad yaw and a disturbance
+# refused by the station, the run equal to tandem-sim's (waypoint3d_refused).
+tandem_dds_script_tests(180
+  waypoint3d 187
+  waypoint3d_refused 188)

@@ -281,6 +281,32 @@ TEST(Commands, ErrorsNameTheProblem) {
   EXPECT_EQ(gs::parse_command("stop now").error, "stop: takes no argument");
 }
 
+TEST(Commands, ParsesThe3dForms) {
+  // A dimension: 3 run: one waypoint a line, X Y Z DURATION and an optional YAW; hold is a TrajectoryCommand3.
+  auto r = gs::parse_command("waypoint 6 1 1 1.5 0.4", {}, 3);
+  ASSERT_TRUE(r.command) << r.error;
+  const auto& t = std::get<core::TrajectoryCommand3>(*r.command);
+  ASSERT_EQ(t.waypoints.size(), 1u);
+  EXPECT_EQ(t.waypoints[0].waypoint.p_m, core::Vec3(6, 1, 1));
+  EXPECT_EQ(t.waypoints[0].waypoint.duration_s, 1.5);
+  EXPECT_EQ(t.waypoints[0].yaw_rad, std::optional<double>(0.4));
+  EXPECT_EQ(gs::describe(*r.command), "waypoint (6, 1, 1) in 1.5 s, yaw 0.4 rad");
+  r = gs::parse_command("waypoint 6 1 1 1.5", {}, 3);
+  ASSERT_TRUE(r.command) << r.error;
+  EXPECT_FALSE(std::get<core::TrajectoryCommand3>(*r.command).waypoints[0].yaw_rad.has_value());
+  EXPECT_TRUE(std::get<core::TrajectoryCommand3>(*gs::parse_command("hold", {}, 3).command).hold);
+  EXPECT_EQ(gs::parse_command("waypoint 6 1 1", {}, 3).error, "waypoint: expected X Y Z DURATION [YAW]");
+  EXPECT_EQ(gs::parse_command("waypoint 6 1 1 1 0 2 2 2", {}, 3).error, "waypoint: expected X Y Z DURATION [YAW]");
+  EXPECT_EQ(gs::parse_command("waypoint 6 1 z 1", {}, 3).error, "waypoint: Z = 'z' is not a finite number");
+  EXPECT_EQ(gs::parse_command("waypoint 6 1 1 1 north", {}, 3).error, "waypoint: YAW = 'north' is not a finite number");
+  EXPECT_EQ(gs::parse_command("waypoint 6 1 1 1 1e4", {}, 3).error,
+            "waypoint: waypoints[0].yaw_rad = 10000: |yaw| must be <= 1000 rad");
+  EXPECT_EQ(gs::parse_command("waypoint 6 1 2e4 1", {}, 3).error,
+            "waypoint: waypoints[0].position_m[2] = 20000: |x| must be <= 10000 m");
+  // The planar forms are unchanged.
+  EXPECT_TRUE(std::holds_alternative<core::TrajectoryCommand>(*gs::parse_command("waypoint 6 1 1").command));
+}
+
 // A restarted participant must not take the ports a killed one left in shared memory.
 TEST(ParticipantId, SkipsGenerationsWhosePortsHaveSegments) {
   namespace fs = std::filesystem;

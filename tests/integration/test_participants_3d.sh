@@ -4,8 +4,8 @@
 # option and the scenario:
 #  - the tool and the ground station run it in lockstep only: --mode realtime is refused (the cable simulator and
 #    the base, one node over the dimension each, take it: dds.realtime3d_nodes);
-#  - tandem-ground-station records it without operator commands: --commands is refused too (--live-port is
-#    taken: the live server draws a 3-D run in 3-D, live.foxglove3d, live.page3d).
+#  - tandem-ground-station takes --live-port (the live server draws a 3-D run in 3-D, live.foxglove3d, live.page3d)
+#    and --commands (the tool takes 3-D waypoints, dds.waypoint3d).
 # Usage: test_participants_3d.sh BIN_DIR SOURCE_DIR WORK_DIR
 set -u
 BIN=${1:?bin dir}; SRC=${2:?source dir}; WORK=${3:?work dir}
@@ -17,7 +17,6 @@ rt_want="--mode realtime: $scenario is 3-D (dimension: 3) and the distributed 3-
 cases=(
   "tandem-tool-uav|--mode realtime|$rt_want"
   "tandem-ground-station|--mode realtime|$rt_want"
-  "tandem-ground-station|--commands $scenario|--commands: $scenario is 3-D (dimension: 3) and the 3-D participants take no operator commands"
 )
 i=0
 for c in "${cases[@]}"; do
@@ -40,4 +39,4 @@ for c in "${cases[@]}"; do
   ! grep -q -F "DDS participant" "$out" || fail "$p created its participant: $(cat "$out")"
   [ ! -e "$WORK/$p-$i-out/tool.csv" ] || fail "$p wrote a run folder"
 done
-echo "ok: the tool and the ground station refuse a 3-D real-time run, the ground station also --commands, before joining"
+echo "ok: the tool and the ground station refuse a 3-D real-time run before joining"

@@ -54,7 +54,7 @@ ToolNode<D>::ToolNode(const td::NodeConfig& opts, const core::Scenario& scenario
         commands_.push(std::move(c));
       },
       td::Samples::kAll);
-  if (Wire::kTrajectoryCommandWriters > 0) need_writers(*command_reader_, Wire::kTrajectoryCommandWriters);
+  need_writers(*command_reader_, 1);
 }
 
 template <class D>

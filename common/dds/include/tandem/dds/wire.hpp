@@ -27,8 +27,6 @@ struct Wire<core::Planar> {
   /// The tool's trajectory commands (core::TrajectoryCommand), written by the ground station.
   using TrajectoryCommandMsg = msg::TrajectoryCommandPubSubType;
   static constexpr const char* kTrajectoryCommand = kTrajectoryCommandTopic;
-  /// Writers of kTrajectoryCommand the tool must have matched before it joins a run (the ground station's).
-  static constexpr int kTrajectoryCommandWriters = 1;
   /// The VehicleState topic `vehicle` writes (one topic per writer: security grants are per topic).
   static constexpr const char* vehicle_topic(core::VehicleId vehicle) {
     return vehicle == core::VehicleId::kBase ? kVehicleStateBaseTopic : kVehicleStateToolTopic;
@@ -51,9 +49,6 @@ struct Wire<core::Spatial> {
   static constexpr const char* kBaseTelemetry = kBaseTelemetry3Topic;
   using TrajectoryCommandMsg = msg::TrajectoryCommand3PubSubType;
   static constexpr const char* kTrajectoryCommand = kTrajectoryCommand3Topic;
-  /// The ground station does not write TrajectoryCommand3 yet: a 3-D tool joins without that writer and takes
-  /// the commands of any that appears (a test's).
-  static constexpr int kTrajectoryCommandWriters = 0;
   static constexpr const char* vehicle_topic(core::VehicleId vehicle) {
     return vehicle == core::VehicleId::kBase ? kVehicleState3BaseTopic : kVehicleState3ToolTopic;
   }
