@@ -284,7 +284,7 @@ void StationNode::set_live(live::LiveServer* server) {
 }
 
 void StationNode::note_plan_locked(const core::TrajectoryCommand& cmd, std::int64_t step, double t_s) {
-  // What the tool did with it at that step (ToolUavLogic::apply, accepted).
+  // What the tool did with it at that step (ToolLogic<D>::apply, accepted).
   if (cmd.hold) plan_.drop_pending(t_s);
   else plan_.append(cmd.waypoints, t_s);
   io::live::Path path{plan_.segments().empty() ? plan_.final_point_m() : plan_.segments().front().from_m};

@@ -41,7 +41,7 @@ std::vector<core::StepRecord> run(const core::Scenario& s, core::ControllerKind 
 }
 
 // The tool hovering at its initial position (5, 0) under a base held still at the origin, its cable the true
-// quasi-static catenary (ToolUavLogic::catenary_cable): the plant's cable force is then T(p) exactly, a closed
+// quasi-static catenary (ToolLogic<Planar>::catenary_cable): the plant's cable force is then T(p) exactly, a closed
 // form, and the only model error is the scenario's controller_model.
 struct Hover {
   core::Scenario s;

@@ -1,7 +1,7 @@
 #pragma once
 /// @file component_params.hpp
 /// What each process component needs of a run, and nothing more: BaseUavParams (BaseUavLogic), ToolUavParams
-/// (ToolUavLogic), CableSimParams (CableSimLogic). A logic keeps its params, never the whole Scenario.
+/// (ToolLogic<Planar>), CableSimParams (CableSimLogic). A logic keeps its params, never the whole Scenario.
 ///
 /// - Built from a Scenario here, in one place (base_uav_params, tool_uav_params, cable_sim_params): each
 ///   scenario key is mapped to a component's field once, in component_params.cpp (space_run_params.cpp for a
@@ -113,8 +113,8 @@ struct BaseUavParams {
   CommandLimits command_limits() const;
 };
 
-/// The tool UAV (ToolUavLogic): plant, controller, trajectory and its guard. The plant is body and the cable
-/// (cable_length_m, cable_lambda_kgpm); the controller and the guard use controller_model, what the tool
+/// The planar tool UAV (ToolLogic<Planar>): plant, controller, trajectory and its guard. The plant is body and the
+/// cable (cable_length_m, cable_lambda_kgpm); the controller and the guard use controller_model, what the tool
 /// believes of them.
 struct ToolUavParams {
   SimClock clock{};
