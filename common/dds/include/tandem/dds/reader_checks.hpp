@@ -2,8 +2,7 @@
 /// @file reader_checks.hpp
 /// What every reader of a vehicle's state shares (the stepping nodes and the ground station, planar and 3-D): the
 /// verdict on a received VehicleState(3), its wire id checked against the stream before the validators of
-/// validate.hpp; and, for the 3-D nodes, the log of the first refusal of a stream. A dimension: 3 run is lockstep
-/// only (app::check_3d_scope).
+/// validate.hpp; and, for the stepping nodes of both dimensions, the log of the first refusal of a stream.
 #include <atomic>
 #include <cstdint>
 #include <string>

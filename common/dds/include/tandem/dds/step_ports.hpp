@@ -1,9 +1,9 @@
 #pragma once
 /// @file step_ports.hpp
-/// What the six stepping nodes (tool, base and cable; planar and 3-D) share around their step: the shell and the
-/// DDS link (StepNode), a step stream written and kept for lockstep resends (StepWriter), and the readers that feed
-/// a SteppingShell input with the vehicles' and the cable's states, each sample validated before the shell
-/// accepts it.
+/// What the three stepping nodes (tool, base and cable, each written once over the dimension D) share around their
+/// step: the shell and the DDS link (StepNode), a step stream written and kept for lockstep resends (StepWriter),
+/// and the readers that feed a SteppingShell input with the vehicles' and the cable's states of D, each sample
+/// validated before the shell accepts it.
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -144,27 +144,6 @@ class StepWriter {
   typename PubSubT::type msg_;         // the stepping thread's (one at a time)
   typename PubSubT::type resend_msg_;  // the shell's own thread's (resends)
 };
-
-/// A reader of VehicleState on `topic`, the stream of `vehicle`, feeding `in`: a sample whose id disagrees with
-/// its topic is dropped as a wrong id (security grants are per topic), the others are checked against `lim`.
-std::unique_ptr<Reader<msg::VehicleStatePubSubType>> vehicle_reader(Participant& p, const char* topic,
-                                                                   core::VehicleId vehicle, const SampleLimits& lim,
-                                                                   SteppingShell& shell,
-                                                                   Input<core::VehicleSample>& in);
-/// A reader of CableState feeding `in`, each sample checked against `lim`.
-std::unique_ptr<Reader<msg::CableStatePubSubType>> cable_reader(Participant& p, const SampleLimits& lim,
-                                                               SteppingShell& shell, Input<core::CableSample>& in);
-
-/// The 3-D forms: VehicleState3 checked by check_received, CableState3 by check(); the first refusal of each
-/// stream is logged through `refusal`.
-std::unique_ptr<Reader<msg::VehicleState3PubSubType>> vehicle3_reader(Participant& p, const char* topic,
-                                                                     core::VehicleId vehicle, const SampleLimits& lim,
-                                                                     SteppingShell& shell,
-                                                                     Input<core::VehicleSample3>& in,
-                                                                     FirstRefusal& refusal, spdlog::logger& log);
-std::unique_ptr<Reader<msg::CableState3PubSubType>> cable3_reader(Participant& p, const SampleLimits& lim,
-                                                                 SteppingShell& shell, Input<core::CableSample3>& in,
-                                                                 FirstRefusal& refusal, spdlog::logger& log);
 
 /// The readers of a node written once over the dimension D: D's VehicleState of `vehicle` on its topic
 /// (Wire<D>::vehicle_topic; a sample whose wire id disagrees with its stream is a wrong id, check_received), and D's

@@ -116,7 +116,7 @@ inline std::string use_error(const core::VehicleSample&) { return ""; }
 inline std::string use_error(const core::CableSample& s) {
   return s.status == core::CableStatus::kOk ? std::string() : std::string("cable: ") + core::to_string(s.status);
 }
-/// The same for the 3-D samples (dimension: 3 runs, lockstep only).
+/// The same for the 3-D samples.
 inline std::string use_error(const core::VehicleSample3&) { return ""; }
 inline std::string use_error(const core::CableSample3& s) {
   return s.status == core::CableStatus::kOk ? std::string() : std::string("cable: ") + core::to_string(s.status);
