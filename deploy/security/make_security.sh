@@ -98,8 +98,9 @@ while IFS= read -r line || [ -n "$line" ]; do
 done <"$policy"
 [ ${#policy_topics[@]} -gt 0 ] || die "$policy: no topic"
 
-# Topic names are defined in common/dds: warn if a literal there is missing from the policy.
-for hdr in "$repo"/common/dds/include/tandem/dds/*.hpp; do
+# Topic names are defined in common/dds (the manifest, topics.hpp; tests/dds/test_topic_manifest.cpp checks the
+# grants role by role): warn if a name there is missing from the policy.
+for hdr in "$repo"/common/dds/include/tandem/dds/topics.hpp; do
   [ -r "$hdr" ] || continue
   while IFS= read -r t; do
     found=0
@@ -112,7 +113,7 @@ for hdr in "$repo"/common/dds/include/tandem/dds/*.hpp; do
       0) echo "make_security: warning: topic \"$t\" ($(basename "$hdr")) is not in $(basename "$policy")" >&2 ;;
       2) echo "make_security: note: topic \"$t\" ($(basename "$hdr")) is split per writer in $(basename "$policy") ($t/<role>)" >&2 ;;
     esac
-  done < <(grep -ho 'k[A-Za-z0-9_]*Topic[A-Za-z0-9_]* *= *"[^"]*"' "$hdr" | sed 's/.*"\(.*\)"/\1/')
+  done < <(grep -ho '^ *{"tandem/[^"]*"' "$hdr" | sed 's/.*"\(.*\)"/\1/')
 done
 
 # ---- CA ----

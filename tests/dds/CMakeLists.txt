@@ -91,6 +91,13 @@ target_compile_definitions(tandem_dds_unit_tests PRIVATE TANDEM_SOURCE_DIR="${PR
 target_link_libraries(tandem_dds_unit_tests PRIVATE tandem_dds tandem_app tandem_sim tandem_station_logic GTest::gtest_main)
 gtest_discover_tests(tandem_dds_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dds)
 
+# The topic manifest (tandem/dds/topics.hpp) against policy.conf, the live channels, the schemas and the station's
+# stream names: no processes.
+add_executable(tandem_topic_manifest_tests test_topic_manifest.cpp)
+target_compile_definitions(tandem_topic_manifest_tests PRIVATE TANDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(tandem_topic_manifest_tests PRIVATE tandem_dds tandem_io tandem_station_logic GTest::gtest_main)
+gtest_discover_tests(tandem_topic_manifest_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dds)
+
 # The ground station's operator input without DDS (parser, bounded line reader, the command port on a socket).
 # The stepping shell on an in-memory transport (no participant): also run under ThreadSanitizer (label shell;
 # one label only: CMake 3.25's gtest_discover_tests flattens a list, "unit;shell" gave LABELS unit and no shell).

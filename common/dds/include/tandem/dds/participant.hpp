@@ -28,28 +28,29 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include "tandem/dds/qos.hpp"
+#include "tandem/dds/topics.hpp"
 
 namespace tandem::dds {
 
-/// Topic names. DDS-Security grants act on topic names, never on keys, so a type that more than one role
-/// writes has one topic per writer ("<type topic>/<role>"); a reader drops a sample whose key disagrees with
-/// its topic. deploy/security/policy.conf lists the same names (make_security.sh warns on a mismatch).
-inline constexpr const char* kVehicleStateBaseTopic = "tandem/vehicle_state/base_uav";  ///< vehicle_id 0 only
-inline constexpr const char* kVehicleStateToolTopic = "tandem/vehicle_state/tool_uav";  ///< vehicle_id 1 only
-inline constexpr const char* kCableStateTopic = "tandem/cable_state";
-inline constexpr const char* kToolTelemetryTopic = "tandem/tool_telemetry";
-inline constexpr const char* kTrajectoryCommandTopic = "tandem/trajectory_command";
-inline constexpr const char* kDisturbanceCommandTopic = "tandem/disturbance_command";
-inline constexpr const char* kCommandAckTopic = "tandem/command_ack";
+/// Topic names, read from the manifest (topics.hpp, the one list). DDS-Security grants act on topic names, never on
+/// keys, so a type that more than one role writes has one topic per writer ("<type topic>/<role>"); a reader drops a
+/// sample whose key disagrees with its topic. deploy/security/policy.conf grants the manifest's roles
+/// (tests/dds/test_topic_manifest.cpp checks it).
+inline constexpr const char* kVehicleStateBaseTopic = topic_name(TopicId::kVehicleStateBase);  ///< vehicle_id 0 only
+inline constexpr const char* kVehicleStateToolTopic = topic_name(TopicId::kVehicleStateTool);  ///< vehicle_id 1 only
+inline constexpr const char* kCableStateTopic = topic_name(TopicId::kCableState);
+inline constexpr const char* kToolTelemetryTopic = topic_name(TopicId::kToolTelemetry);
+inline constexpr const char* kTrajectoryCommandTopic = topic_name(TopicId::kTrajectoryCommand);
+inline constexpr const char* kDisturbanceCommandTopic = topic_name(TopicId::kDisturbanceCommand);
+inline constexpr const char* kCommandAckTopic = topic_name(TopicId::kCommandAck);
 /// The step topics of a dimension: 3 run (the msg::*3 types; a planar run never writes them).
-inline constexpr const char* kVehicleState3BaseTopic = "tandem/vehicle_state3/base_uav";  ///< vehicle_id 0 only
-inline constexpr const char* kVehicleState3ToolTopic = "tandem/vehicle_state3/tool_uav";  ///< vehicle_id 1 only
-inline constexpr const char* kCableState3Topic = "tandem/cable_state3";
-inline constexpr const char* kToolTelemetry3Topic = "tandem/tool_telemetry3";
-inline constexpr const char* kBaseTelemetry3Topic = "tandem/base_telemetry3";
-inline constexpr const char* kTrajectoryCommand3Topic = "tandem/trajectory_command3";
-/// Base of the per-role run-control topics: "tandem/run_control/<role>" (role as in security_role()).
-inline constexpr const char* kRunControlTopicBase = "tandem/run_control";
+inline constexpr const char* kVehicleState3BaseTopic = topic_name(TopicId::kVehicleState3Base);  ///< vehicle_id 0
+inline constexpr const char* kVehicleState3ToolTopic = topic_name(TopicId::kVehicleState3Tool);  ///< vehicle_id 1
+inline constexpr const char* kCableState3Topic = topic_name(TopicId::kCableState3);
+inline constexpr const char* kToolTelemetry3Topic = topic_name(TopicId::kToolTelemetry3);
+inline constexpr const char* kBaseTelemetry3Topic = topic_name(TopicId::kBaseTelemetry3);
+inline constexpr const char* kTrajectoryCommand3Topic = topic_name(TopicId::kTrajectoryCommand3);
+// kRunControlTopicBase ("tandem/run_control/<role>") is in topics.hpp, beside the four run-control rows.
 
 /// kLost: its lease expired (it crashed, or its network is gone); kLeft: it deleted its participant (it ended).
 enum class PeerEvent { kDiscovered, kLost, kLeft, kAuthorized, kUnauthorized };
