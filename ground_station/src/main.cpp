@@ -140,14 +140,6 @@ std::unique_ptr<tandem::live::LiveServer> start_live_server(const tandem::ground
   }
 }
 
-/// What the station's 3-D path does not do beyond app::check_3d_scope (real time), named by its option ("" when
-/// the scenario is planar or nothing of it is asked). The live server serves 3-D runs (their own channels).
-std::string check_station_3d_scope(const tandem::app::NodeOptions& opts, const tandem::core::Scenario& scenario) {
-  if (scenario.dimension != 3) return "";
-  const std::string is_3d = opts.scenario_path + " is 3-D (dimension: 3) and ";
-  return "";
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -187,13 +179,8 @@ int main(int argc, char** argv) {
   tandem::core::Scenario scenario;
   try {
     scenario = ta::load_scenario(&*opts, *log, ta::Dimensions::kPlanarAnd3d);
-    ta::check_3d_scope(*opts, scenario);
   } catch (const std::exception& e) {
     log->error("{}", e.what());
-    return 2;
-  }
-  if (std::string why = check_station_3d_scope(*opts, scenario); !why.empty()) {
-    log->error("{}", why);
     return 2;
   }
   if (std::string why = gs::check_live_options(&live_opts); !why.empty()) {

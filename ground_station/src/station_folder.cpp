@@ -46,7 +46,8 @@ OpenedFolder open_station_folder(const fs::path& dir, const core::Scenario& scen
         return out;
       }
       std::int64_t last = -1;
-      out.recorder = io::RunRecorder::resume(dir, scenario, &last);
+      if (scenario.dimension == 3) out.space_recorder = io::SpaceRunRecorder::resume(dir, scenario, &last);
+      else out.recorder = io::RunRecorder::resume(dir, scenario, &last);
       out.rows_on_disk = last + 1;
       return out;
     }
@@ -93,6 +94,25 @@ std::string write_rows(io::SpaceRunRecorder& recorder, std::vector<PartialRecord
   std::string error;
   try {
     for (PartialRecord3& r : rows) {
+      const io::SpaceRunRecorder::Parts parts{r.tool.has_value(), r.base.has_value(), r.cable.has_value(),
+                                              r.telemetry.has_value(), r.base_telemetry.has_value()};
+      if (!(parts.tool && parts.base && parts.cable && parts.telemetry && parts.base_telemetry)) {
+        // Real time: what arrived of the step, the missing parts' columns empty.
+        const std::int64_t step = record_step(r);
+        core::StepRecord3 rec;
+        rec.step = step;
+        rec.t_s = r.tool ? r.tool->t_s : r.base ? r.base->t_s : r.cable ? r.cable->t_s : r.telemetry ? r.telemetry->t_s
+                                                                                                 : r.base_telemetry->t_s;
+        if (r.tool) rec.tool = *r.tool;
+        if (r.base) rec.base = *r.base;
+        if (r.telemetry) rec.telemetry = *r.telemetry;
+        if (r.base_telemetry && dynamic_base) rec.base_telemetry = *r.base_telemetry;
+        if (r.cable) rec.cable = std::move(*r.cable);
+        recorder.record(rec, parts);
+        if (parts.cable && rec.cable.status != core::CableStatus::kOk)
+          return std::string("cable: ") + core::to_string(rec.cable.status) + " at step " + std::to_string(step);
+        continue;
+      }
       const core::StepRecord3 rec = record_of(std::move(r), dynamic_base);
       recorder.record(rec);
       if (written) written(rec);

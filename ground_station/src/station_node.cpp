@@ -20,8 +20,8 @@ StationNode::StationNode(const app::NodeOptions& opts, const core::Scenario& sce
       space_(scenario.dimension == 3),
       // Real time: a step is recorded once complete, or with what arrived once every stream is 2 x stale-after past it.
       assembly_({scenario.steps(), opts.mode == td::Mode::kRealtime, margin_steps(2.0 * opts.stale_after_s, scenario.control_period_s)}),
-      assembly3_({scenario.steps(), false, 1}),  // lockstep only (main refuses real time for a 3-D scenario)
-      alarms_(margin_steps(opts.stale_after_s, scenario.control_period_s)),
+      assembly3_({scenario.steps(), opts.mode == td::Mode::kRealtime, margin_steps(2.0 * opts.stale_after_s, scenario.control_period_s)}),
+      alarms_(margin_steps(opts.stale_after_s, scenario.control_period_s), space_),
       plan_(scenario.tool.initial_position_m) {
   plan_.append(scenario.tool.waypoints, 0.0);  // as the tool's logic loads them
   progress_ = space_ ? static_cast<StepProgress*>(&assembly3_) : &assembly_;
@@ -225,8 +225,8 @@ void StationNode::submit(const std::string& line, const Reply& reply) {
     return;
   }
   const std::uint64_t id = ++next_command_id_;
-  const std::int64_t step = assembly_.next() > 0 ? assembly_.next() - 1 : 0;
-  const double t_s = assembly_.latest_t_s();
+  const std::int64_t step = progress_->next() > 0 ? progress_->next() - 1 : 0;
+  const double t_s = progress_->latest_t_s();
   // Stamped with the station's step, noted (so that its acknowledgement is taken), published without the lock.
   auto publish = [&](auto& writer, auto& m, const char* responder, std::string text,
                      std::optional<core::TrajectoryCommand> trajectory = std::nullopt) {

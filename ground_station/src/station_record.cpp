@@ -17,6 +17,8 @@ using Clock = std::chrono::steady_clock;
 constexpr std::chrono::milliseconds kProgressRepeat{250};
 
 namespace {
+static_assert(int{kBaseState3} == int{kBaseState} && int{kToolState3} == int{kToolState} &&
+              int{kCableState3} == int{kCableState} && int{kToolTelemetry3} == int{kTelemetry});
 const td::Role kStreamRole[kStreams] = {td::Role::kBase, td::Role::kTool, td::Role::kCable, td::Role::kTool};
 }  // namespace
 
@@ -26,7 +28,11 @@ void StationNode::update_alarms_locked(std::int64_t now_step) {
     const auto& peer = session_->peer(kStreamRole[st]);
     loss[st] = {peer.lost, peer.lost_detail};
   }
-  for (const AlarmChange& c : alarms_.update(now_step, assembly_.last_steps(), loss)) {
+  // The streams of the alarms, in their order (a 3-D run's base telemetry, the fifth, raises none of its own).
+  std::array<std::int64_t, kStreams> last{};
+  if (space_) std::copy_n(assembly3_.last_steps().begin(), kStreams, last.begin());
+  else last = assembly_.last_steps();
+  for (const AlarmChange& c : alarms_.update(now_step, last, loss)) {
     note_event_locked({c.step, scenario_.clock().t_of(c.step), c.raised ? "alarm" : "alarm_cleared", c.text, 0});
     if (c.raised) {
       log_.error("{}", c.text);
@@ -103,8 +109,9 @@ std::string StationNode::record(std::unique_lock<std::mutex>& lk, Assembler& ass
 
 std::string StationNode::record(std::unique_lock<std::mutex>& lk, bool* operator_stop) {
   if (space_) {
-    // Complete steps only (lockstep), each the record tandem-sim makes of the same samples. No plan changes: the
-    // 3-D run takes no trajectory commands.
+    // Each complete step the record tandem-sim makes of the same samples; real time also the incomplete ones
+    // (their missing parts' columns empty). The plan changes go unused: run.mcap's 3-D scene draws the
+    // scenario's planned path.
     const bool dynamic_base = scenario_.base.mode == core::BaseMode::kDynamic;
     return record(
         lk, assembly3_,
@@ -112,7 +119,7 @@ std::string StationNode::record(std::unique_lock<std::mutex>& lk, bool* operator
           // The figure's cable at five instants, as tandem-sim draws it.
           const std::int64_t every = std::max<std::int64_t>(1, scenario_.steps() / 4);
           for (const PartialRecord3& r : rows)
-            if (r.cable->step % every == 0 || r.cable->step + 1 == scenario_.steps())
+            if (r.cable && (r.cable->step % every == 0 || r.cable->step + 1 == scenario_.steps()))
               cable_snapshots_.push_back(r.cable->nodes_m);
           if (!live_) return write_rows(*space_recorder_, std::move(rows), dynamic_base);
           // Each record once written, as the planar rows: never blocks (a full hand-off drops the step, counted).

@@ -118,7 +118,8 @@ std::string StationNode::write_rows_planned(const std::vector<io::PartialRecord>
 }
 
 std::string StationNode::write_events(std::vector<io::live::Event> events) {
-  if (events.empty() || !recorder_) return "";  // a 3-D run has none (no alarms in lockstep, no commands)
+  // A 3-D run's run.mcap has no "/events": its alarms and commands are in summary.json (and the log).
+  if (events.empty() || !recorder_) return "";
   try {
     for (const io::live::Event& e : events) recorder_->record_event(e);
   } catch (const std::exception& e) {
@@ -155,7 +156,7 @@ ReportInputs StationNode::report_inputs_locked(bool ok, const std::string& error
     in.peers.push_back(rep);
   }
   in.steps_missing = progress_->steps_missing();
-  in.row_gaps = recorder_ ? recorder_->gaps() : io::RowGaps{};
+  in.row_gaps = recorder_ ? recorder_->gaps() : space_recorder_ ? space_recorder_->gaps() : io::RowGaps{};
   in.estimated_steps = progress_->estimated_steps();
   if (rejoin_) in.rejoined_at_step = joined_at_step_;
   in.rows_on_disk_before = resumed_rows_;

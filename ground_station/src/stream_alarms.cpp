@@ -18,7 +18,7 @@ std::vector<AlarmChange> StreamAlarms::update(std::int64_t now_step, const std::
     const std::int64_t newest = std::max(last_step[i], joined_at_);
     const bool stale = now_step - newest > stale_steps_ || loss[i].lost;
     if (stale && !open) {
-      std::string detail = std::string("no ") + stream_name(st) + " since step " + std::to_string(last_step[i]);
+      std::string detail = std::string("no ") + name(st) + " since step " + std::to_string(last_step[i]);
       if (loss[i].lost) detail += " (" + std::string(stream_participant(st)) + " lost: " + loss[i].detail + ")";
       if (st == kCableState) detail += "; the tool flies on its catenary estimate";
       alarms_.push_back({st, now_step, detail, std::nullopt});
@@ -26,7 +26,7 @@ std::vector<AlarmChange> StreamAlarms::update(std::int64_t now_step, const std::
     } else if (!stale && open) {
       open->cleared_at_step = now_step;
       changes.push_back({false, now_step, st,
-                         "alarm cleared at step " + std::to_string(now_step) + ": " + stream_name(st) + " again"});
+                         "alarm cleared at step " + std::to_string(now_step) + ": " + name(st) + " again"});
     }
   }
   return changes;
@@ -35,7 +35,7 @@ std::vector<AlarmChange> StreamAlarms::update(std::int64_t now_step, const std::
 nlohmann::json StreamAlarms::to_json(double control_period_s) const {
   nlohmann::json out = nlohmann::json::array();
   for (const auto& a : alarms_) {
-    out.push_back({{"stream", stream_name(a.stream)},
+    out.push_back({{"stream", name(a.stream)},
                    {"participant", stream_participant(a.stream)},
                    {"raised_at_step", a.raised_at_step},
                    {"raised_at_s", static_cast<double>(a.raised_at_step) * control_period_s},

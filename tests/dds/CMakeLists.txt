@@ -72,6 +72,23 @@ foreach(i RANGE 0 2 2)
   set_tests_properties(dds.realtime_kill_${victim} PROPERTIES LABELS "dds;timing" TIMEOUT 120 RESOURCE_LOCK tandem_dds_cpu)
 endforeach()
 
+# The same real-time behaviour in 3-D (paper3d.yaml), domains 206-208: a run through deploy/launch.sh completes with
+# the deadline statistics of every participant and a typed waypoint flown (realtime3d); the cable simulator killed
+# (the tool flies on its catenary estimate, ALARM naming CableState3), the ground station killed and restarted
+# (it rejoins): test_realtime_faults.sh with the 3-D scenario. Label timing, as the planar ones.
+tandem_dds_script_tests(120 realtime3d 206)
+set_tests_properties(dds.realtime3d PROPERTIES LABELS "dds;timing")
+set(_rt_faults3d cable 207 gs 208)
+foreach(i RANGE 0 2 2)
+  math(EXPR j "${i} + 1")
+  list(GET _rt_faults3d ${i} victim)
+  list(GET _rt_faults3d ${j} domain)
+  add_test(NAME dds.realtime3d_kill_${victim}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_realtime_faults.sh ${TANDEM_DDS_TEST_BIN} ${PROJECT_SOURCE_DIR} ${domain}
+            ${CMAKE_CURRENT_BINARY_DIR}/work/realtime3d_kill_${victim} ${victim} paper3d.yaml)
+  set_tests_properties(dds.realtime3d_kill_${victim} PROPERTIES LABELS "dds;timing" TIMEOUT 120 RESOURCE_LOCK tandem_dds_cpu)
+endforeach()
+
 # Run folders and outputs: a full disk under a distributed run (domain 80, needs root: else skipped), two launches
 # on one folder (domains 81 and 82).
 add_test(NAME dds.full_disk_gs

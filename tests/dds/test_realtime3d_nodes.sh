@@ -2,9 +2,9 @@
 # A 3-D scenario in real time, at the level that runs it today: the participants written once over the dimension
 # (tandem-cable-sim, tandem-base-uav) accept --mode realtime on a dimension: 3 scenario, where they refused it at start-up ('the
 # distributed 3-D run is lockstep only'), create their participant and wait for their peers on the 3-D topics; a
-# lone one names its 3-D endpoints still unmatched when it gives up. The tool and the ground station still refuse
-# a 3-D real-time run (integration.participants_3d), so no complete 3-D real-time run is started here; the
-# real-time step itself is SteppingRealtime.* (tests/dds/test_stepping_realtime.cpp).
+# lone one names its 3-D endpoints still unmatched when it gives up. A complete 3-D real-time run is dds.realtime3d
+# (and its faults dds.realtime3d_kill_*); the real-time step itself is SteppingRealtime.*
+# (tests/dds/test_stepping_realtime.cpp).
 source "$(dirname "$0")/lib.sh"
 SCENARIO3="$SRC/deploy/scenarios/paper3d.yaml"
 # participant|the endpoints its error names

@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
-# Real-time faults (args: BIN SRC DOMAIN WORK VICTIM, VICTIM cable or gs), paper.yaml at 1 kHz:
+# Real-time faults (args: BIN SRC DOMAIN WORK VICTIM [SCENARIO], VICTIM cable or gs), SCENARIO a file of
+# deploy/scenarios (paper.yaml, the default, or paper3d.yaml: the same faults in 3-D, the streams named by their
+# 3-D types), at 1 kHz:
 #   cable: the cable simulator is SIGKILLed mid-run. The tool keeps flying on its catenary estimate (its plant
 #          holds the quasi-static catenary force: sigma = (T - T^c)/M is exactly zero from then on) within the
 #          real-time error bound; the ground station raises an alarm naming tandem-cable-sim within 2 s, goes on
@@ -11,8 +13,11 @@
 DETECTION_TIMING=1  # times failure detection: the default lease and peer timeout (lib.sh, TOLERANT)
 source "$(dirname "$0")/lib.sh"
 VICTIM=${5:?victim: cable or gs}
+SCENARIO="$SRC/deploy/scenarios/${6:-paper.yaml}"
+NAME=$(sed -n 's/^name: *//p' "$SCENARIO")
+CABLE_TYPE=CableState; grep -qx "dimension: 3" "$SCENARIO" && CABLE_TYPE=CableState3
 mkdir -p "$WORK/logs"
-rt() { node_cmd "$@" --mode realtime --scenario "$PAPER"; }
+rt() { node_cmd "$@" --mode realtime --scenario "$SCENARIO"; }
 declare -A PID
 spawn cable $(rt tandem-cable-sim); PID[cable]=$LAST_PID
 spawn base $(rt tandem-base-uav); PID[base]=$LAST_PID
@@ -27,7 +32,7 @@ kill -KILL "${PID[$VICTIM]}"
 t_kill=$(date +%s%N)
 
 if [ "$VICTIM" = cable ]; then
-  wait_for_line "$WORK/gs.out" "ALARM at step [0-9]+: no CableState from tandem-cable-sim" 5 || fail "no alarm: $(tail -3 "$WORK/gs.out")"
+  wait_for_line "$WORK/gs.out" "ALARM at step [0-9]+: no $CABLE_TYPE from tandem-cable-sim" 5 || fail "no alarm: $(tail -3 "$WORK/gs.out")"
   alarm_ms=$(( ($(date +%s%N) - t_kill) / 1000000 ))
   [ "$alarm_ms" -le 2050 ] || fail "alarm raised $alarm_ms ms after the kill (want <= 2 s)"
   grep -q "the plant holds the catenary estimate" "$WORK/tool.out" || fail "the tool does not say it flies on the estimate"
@@ -56,8 +61,10 @@ assert 2000 <= first <= k_alarm, (first, k_alarm)
 # the plant's force is the catenary the controller cancels, so sigma is exactly zero to the end.
 k_est = 10000 - s["tool_on_catenary_estimate_steps"]
 assert first + 50 <= k_est <= first + 60, (first, k_est)
+sigma = [c for c in rows[0] if c.startswith("sigma_") and c.endswith("_true_mps2")]  # x, y (and z in 3-D)
+assert len(sigma) >= 2, sigma
 for r in rows[k_est:]:
-    assert float(r["sigma_x_true_mps2"]) == 0.0 and float(r["sigma_y_true_mps2"]) == 0.0, r["step"]
+    assert all(float(r[c]) == 0.0 for c in sigma), (r["step"], [r[c] for c in sigma])
 assert any(float(r["sigma_x_true_mps2"]) != 0.0 for r in rows[:first]), "sigma zero before the kill too"
 err = max(float(r["error_m"]) for r in rows)
 assert err < 0.05, f"max tracking error {err} m"
@@ -76,7 +83,7 @@ kill -0 "${PID[tool]}" 2>/dev/null && kill -0 "${PID[base]}" 2>/dev/null && kill
 rows_before=""
 for f in tool base cable; do rows_before+="$(( $(wc -l <"$WORK/run/$f.csv") - 1 )) "; done
 spawn gs2 $(rt tandem-ground-station --out "$WORK/run" --no-stdin); PID[gs2]=$LAST_PID
-wait_for_line "$WORK/gs2.out" "^rejoining paper run [0-9-]+ at step [0-9]+" 10 || fail "no rejoin: $(tail -5 "$WORK/gs2.out")"
+wait_for_line "$WORK/gs2.out" "^rejoining $NAME run [0-9-]+ at step [0-9]+" 10 || fail "no rejoin: $(tail -5 "$WORK/gs2.out")"
 wait_pid "${PID[gs2]}" 30; gs_status=$?
 for r in tool base cable; do wait_pid "${PID[$r]}" 10 || fail "$r exited $? (want 0): $(tail -2 "$WORK/$r.out")"; done
 [ $gs_status -eq 0 ] || fail "restarted ground station exited $gs_status: $(tail -5 "$WORK/gs2.out")"

@@ -30,15 +30,10 @@ add_test(NAME integration.sim_folder
 add_test(NAME integration.launch_folder
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_launch_folder.sh ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/work/launch_folder)
-# A 3-D scenario before joining a run (no DDS traffic): the tool and the ground station refuse a real-time 3-D
-# run, the ground station also the live server and operator commands.
-add_test(NAME integration.participants_3d
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_participants_3d.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR}
-          ${CMAKE_CURRENT_BINARY_DIR}/work/participants_3d)
 # deploy/bootstrap.sh run builds only the programs a run starts (its commands are stand-ins: nothing is built).
 add_test(NAME integration.bootstrap_run
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_bootstrap_run.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/work/bootstrap_run)
 set_tests_properties(integration.full_disk_sim integration.plot_paths integration.sim_folder integration.launch_folder
-  integration.participants_3d integration.bootstrap_run
+  integration.bootstrap_run
   PROPERTIES LABELS integration TIMEOUT 120 SKIP_RETURN_CODE 77)

@@ -119,21 +119,4 @@ std::string run_hash(const core::Scenario& scenario, const dds::NodeConfig& cfg)
   return io::fnv1a64_hex(run.dump());
 }
 
-void check_3d_scope(const NodeOptions& opts, const core::Scenario& scenario) {
-  // The 3-D logic has no real-time substitutes (no catenary estimate of a stopped CableState3, no stale-stream
-  // policy of its own): a 3-D scenario is refused in real time before joining any run.
-  if (scenario.dimension == 3 && opts.mode == dds::Mode::kRealtime)
-    throw std::invalid_argument("--mode realtime: " + opts.scenario_path +
-                                " is 3-D (dimension: 3) and the distributed 3-D run is lockstep only "
-                                "(--mode lockstep, or tandem-sim)");
-}
-
-void check_3d_scope(const NodeOptions& opts, const core::Scenario& scenario, dds::Role role) {
-  // The cable simulator and the base are one node over the dimension each: their 3-D forms have the planar
-  // real-time behaviour (a stopped vehicle stream keeps the cable's end where it was last seen; a stopped cable
-  // leaves the dynamic base on the catenary estimate).
-  if (role == dds::Role::kCable || role == dds::Role::kBase) return;
-  check_3d_scope(opts, scenario);
-}
-
 }  // namespace tandem::app

@@ -261,6 +261,7 @@ void to_msg(const core::ToolTelemetry3& in, msg::ToolTelemetry3& out) {
   out.velocity_error_hat_mps(v(in.velocity_error_hat_mps));
   out.catenary_tension_n(v(in.catenary_tension_n));
   out.catenary_status(static_cast<msg::CatenaryStatusCode>(in.catenary_status));
+  out.cable_estimated(in.cable_estimated);
 }
 
 core::ToolTelemetry3 from_msg(const msg::ToolTelemetry3& in) {
@@ -275,6 +276,7 @@ core::ToolTelemetry3 from_msg(const msg::ToolTelemetry3& in) {
   t.velocity_error_hat_mps = v(in.velocity_error_hat_mps());
   t.catenary_tension_n = v(in.catenary_tension_n());
   t.catenary_status = catenary_status(in.catenary_status());
+  t.cable_estimated = in.cable_estimated();
   return t;
 }
 

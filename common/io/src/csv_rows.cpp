@@ -38,6 +38,10 @@ void put(std::string& b, const core::Vec3& v) {
   put(b, v.y());
   put(b, v.z());
 }
+void put(std::string& b, const core::Vec3* v) {
+  if (v) put(b, *v);
+  else put_empty(b, 3);
+}
 void put(std::string& b, const char* s) {
   b += s;
   b.push_back(',');
@@ -131,7 +135,9 @@ std::string tool_header3() {
 std::string base_header3(bool dynamic) { return base_header_of("xyz", dynamic ? kDynamicBase3Columns : ""); }
 std::string cable_header3(int segments) { return cable_header_of(segments, "xyz"); }
 
-void tool_row3(std::string& b, const core::StepRecord3& r) {
+void tool_row3(std::string& b, const core::StepRecord3& r) { tool_row3(b, r, &r.cable.force_on_tool_n, &r.base.p_m); }
+
+void tool_row3(std::string& b, const core::StepRecord3& r, const core::Vec3* force_on_tool_n, const core::Vec3* base_p_m) {
   const core::VehicleSample3& x = r.tool;
   const core::ToolTelemetry3& tl = r.telemetry;
   const core::Actuation3& u = tl.actuation;
@@ -144,20 +150,24 @@ void tool_row3(std::string& b, const core::StepRecord3& r) {
   const double yaw = std::atan2(R(1, 0), R(0, 0));
   begin_row(b, r.step, r.t_s, tl.p_desired_m, x.p_m, e, e.norm(), q.w(), q.x(), q.y(), q.z(), roll, pitch, yaw,
             tl.yaw_reference_rad, u.thrust_n, u.torque_nm, tl.sigma_true_mps2, tl.sigma_hat_mps2,
-            tl.catenary_tension_n, r.cable.force_on_tool_n, r.base.p_m, flag(u.saturation.thrust),
+            tl.catenary_tension_n, force_on_tool_n, base_p_m, flag(u.saturation.thrust),
             flag(u.saturation.torque), flag(u.tilt_clamped), core::to_string(tl.catenary_status));
   end_row(b);
 }
 
 void base_row3(std::string& b, const core::StepRecord3& r, bool dynamic) {
+  base_row3(b, r, dynamic, &r.cable.force_on_base_n);
+}
+
+void base_row3(std::string& b, const core::StepRecord3& r, bool dynamic, const core::Vec3* force_on_base_n) {
   const core::VehicleSample3& x = r.base;
   if (dynamic) {
     const Eigen::Quaterniond& q = x.q_wb;
     const core::Actuation3& u = r.base_telemetry.actuation;
     begin_row(b, r.step, r.t_s, x.p_m, x.v_mps, q.w(), q.x(), q.y(), q.z(), x.omega_radps, u.thrust_n, u.torque_nm,
-              flag(u.saturation.thrust), flag(u.saturation.torque), flag(u.tilt_clamped), r.cable.force_on_base_n);
+              flag(u.saturation.thrust), flag(u.saturation.torque), flag(u.tilt_clamped), force_on_base_n);
   } else {
-    begin_row(b, r.step, r.t_s, x.p_m, x.v_mps, r.cable.force_on_base_n);
+    begin_row(b, r.step, r.t_s, x.p_m, x.v_mps, force_on_base_n);
   }
   end_row(b);
 }

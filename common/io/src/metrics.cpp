@@ -18,11 +18,11 @@ void MetricsAccumulator::add(const core::VehicleSample& tool, const core::ToolTe
                 (!cable_force_on_tool_n || cable_force_on_tool_n->allFinite()) && (!p_base_m || p_base_m->allFinite()));
 }
 
-void MetricsAccumulator::add(const core::StepRecord3& r) {
+void MetricsAccumulator::add(const core::StepRecord3& r, bool with_cable, bool with_base) {
   const double e = (r.telemetry.p_desired_m - r.tool.p_m).norm();
   add_error(r.t_s, e,
             std::isfinite(e) && r.telemetry.sigma_hat_mps2.allFinite() && std::isfinite(r.telemetry.actuation.thrust_n) &&
-                r.cable.force_on_tool_n.allFinite() && r.base.p_m.allFinite());
+                (!with_cable || r.cable.force_on_tool_n.allFinite()) && (!with_base || r.base.p_m.allFinite()));
 }
 
 void MetricsAccumulator::add_error(double t_s, double e, bool finite) {

@@ -166,6 +166,36 @@ void SpaceRunRecorder::record(const core::StepRecord3& r) {
   }
 }
 
+void SpaceRunRecorder::record(const core::StepRecord3& r, const Parts& p) {
+  if (p.tool && p.base && p.cable && p.telemetry && p.base_telemetry) return record(r);
+  if (p.tool && p.telemetry) {
+    csv::tool_row3(buf_, r, p.cable ? &r.cable.force_on_tool_n : nullptr, p.base ? &r.base.p_m : nullptr);
+    tool_.write(buf_);
+    metrics_.add(r, p.cable, p.base);
+    count(saturation_, r.telemetry.actuation);
+  } else {
+    ++gaps_.tool;
+  }
+  if (p.base && (p.base_telemetry || !dynamic_base_)) {
+    csv::base_row3(buf_, r, dynamic_base_, p.cable ? &r.cable.force_on_base_n : nullptr);
+    base_.write(buf_);
+  } else {
+    ++gaps_.base;
+  }
+  if (p.base_telemetry) count(base_saturation_, r.base_telemetry.actuation);
+  if (p.cable) {
+    csv::cable_row3(buf_, r, segments_);
+    cable_.write(buf_);
+  } else {
+    ++gaps_.cable;
+  }
+  if (++since_flush_ >= kFlushEvery) {
+    since_flush_ = 0;
+    for (OutFile* f : {&tool_, &base_, &cable_}) f->flush();
+    mcap_->flush();
+  }
+}
+
 void SpaceRunRecorder::close() {
   since_flush_ = 0;
   const std::string error = close_all({&tool_, &base_, &cable_}, mcap_.get());

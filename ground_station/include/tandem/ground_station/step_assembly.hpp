@@ -60,6 +60,12 @@ struct PartialRecord3 {
   std::optional<core::BaseTelemetry3> base_telemetry;
 };
 
+/// The step of the parts present (they share it), -1 when none is.
+inline std::int64_t record_step(const PartialRecord3& r) {
+  return r.tool ? r.tool->step : r.base ? r.base->step : r.cable ? r.cable->step : r.telemetry ? r.telemetry->step
+         : r.base_telemetry ? r.base_telemetry->step : -1;
+}
+
 /// The record of a complete 3-D step (core::record_of of its five samples; its cable's nodes move).
 /// Precondition: every part present.
 core::StepRecord3 record_of(PartialRecord3&& r, bool dynamic_base);
@@ -88,7 +94,7 @@ struct RecordStreams<PartialRecord3> {
             r.base_telemetry.has_value()};
   }
   static const char* name(int s) { return stream_name(static_cast<Stream3>(s)); }
-  static bool estimated(const PartialRecord3&) { return false; }  // the 3-D tool has no cable-loss estimate
+  static bool estimated(const PartialRecord3& r) { return r.telemetry && r.telemetry->cable_estimated; }
   static const std::optional<core::VehicleSample3>& tool(const PartialRecord3& r) { return r.tool; }
 };
 

@@ -41,7 +41,9 @@ struct AlarmChange {
 class StreamAlarms {
  public:
   /// stale_steps: a stream this many steps behind the newest (margin_steps(stale_after_s, T)) has stopped.
-  explicit StreamAlarms(std::int64_t stale_steps) : stale_steps_(stale_steps) {}
+  /// spatial: a dimension: 3 run, whose streams are named by their 3-D types ("CableState3 from ..."; the first
+  /// four of Stream3, in the order of Stream: its base telemetry raises no alarm of its own).
+  explicit StreamAlarms(std::int64_t stale_steps, bool spatial = false) : stale_steps_(stale_steps), spatial_(spatial) {}
 
   /// A rejoining ground station: a stream that has not arrived since counts from this step, not from -1.
   void joined_at(std::int64_t step) { joined_at_ = step; }
@@ -61,7 +63,10 @@ class StreamAlarms {
   std::string completion_error() const;
 
  private:
+  const char* name(Stream s) const { return spatial_ ? stream_name(static_cast<Stream3>(s)) : stream_name(s); }
+
   std::int64_t stale_steps_;
+  bool spatial_{false};
   std::int64_t joined_at_{0};
   std::vector<Alarm> alarms_;
 };

@@ -67,7 +67,7 @@ class TeardownGuard {
   std::thread watchdog_;
 };
 
-/// The scenarios a participant runs: all four also run dimension: 3 scenarios (in lockstep: check_3d_scope).
+/// The scenarios a participant runs: all four also run dimension: 3 scenarios, in lockstep and in real time.
 enum class Dimensions { kPlanarOnly, kPlanarAnd3d };
 
 /// Loads opts->scenario_path (io::load_scenario: throws, naming the key, on a bad scenario), logs the keys it
@@ -82,15 +82,9 @@ core::Scenario load_scenario(NodeOptions* opts, spdlog::logger& log, Dimensions 
 /// differ in any of them announce different hashes.
 std::string run_hash(const core::Scenario& scenario, const dds::NodeConfig& cfg);
 
-/// The 3-D scope of the stepping participants: a dimension: 3 scenario runs in lockstep only. Throws
-/// std::invalid_argument naming the option and the scenario otherwise.
-void check_3d_scope(const NodeOptions& opts, const core::Scenario& scenario);
-/// The same for stepping participant `role`: the cable simulator and the base (one node over the dimension each,
-/// with the planar real-time behaviour) run a dimension: 3 scenario in both modes; the others as check_3d_scope.
-void check_3d_scope(const NodeOptions& opts, const core::Scenario& scenario, dds::Role role);
 
-/// The main of a stepping participant (base, tool, cable): options, logger, scenario (planar, or 3-D in lockstep:
-/// check_3d_scope), real-time priority
+/// The main of a stepping participant (base, tool, cable): options, logger, scenario (planar or 3-D), real-time
+/// priority
 /// and signal handling, then `run_node(opts, scenario, sync, log)` returns the exit status
 /// (0 run completed, 1 run failed, 2 bad command line or scenario).
 template <class RunNode>
@@ -109,7 +103,6 @@ int participant_main(int argc, char** argv, dds::Role role, const std::string& n
   core::Scenario scenario;
   try {
     scenario = load_scenario(&*opts, *log, Dimensions::kPlanarAnd3d);
-    check_3d_scope(*opts, scenario, role);
   } catch (const std::exception& e) {
     log->error("{}", e.what());
     return 2;

@@ -64,6 +64,9 @@ struct ToolTelemetry3 {
   Vec3 velocity_error_hat_mps{Vec3::Zero()};  ///< e2 used by the law (true for SF, estimate for EHGO)
   Vec3 catenary_tension_n{Vec3::Zero()};  ///< T^c the controller cancelled
   CatenaryStatus catenary_status{CatenaryStatus::kOk};
+  /// Real time only: the cable stream was stale, so the plant held the quasi-static catenary force at the tool
+  /// (counted in summary.json's tool_on_catenary_estimate_steps; not a column of tool.csv).
+  bool cable_estimated{false};
 };
 
 /// What the dynamic base's hover law computed at step k (all zero for the kinematic base; msg::BaseTelemetry3).

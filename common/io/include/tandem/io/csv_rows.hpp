@@ -37,6 +37,10 @@ std::string base_header3(bool dynamic);
 std::string cable_header3(int segments);
 void tool_row3(std::string& b, const core::StepRecord3& r);
 void base_row3(std::string& b, const core::StepRecord3& r, bool dynamic);
+/// The same rows of a real-time step whose cable or base sample did not arrive: a null pointer leaves its
+/// columns empty (cable_f*_on_tool_n, base_*_m; cable_f*_on_base_n). With every pointer set, the rows above.
+void tool_row3(std::string& b, const core::StepRecord3& r, const core::Vec3* force_on_tool_n, const core::Vec3* base_p_m);
+void base_row3(std::string& b, const core::StepRecord3& r, bool dynamic, const core::Vec3* force_on_base_n);
 void cable_row3(std::string& b, const core::StepRecord3& r, int segments);
 
 std::vector<std::string_view> split(std::string_view line);

@@ -50,8 +50,9 @@ class MetricsAccumulator {
   /// the tool (N) and of the base position (m) is checked only for the parts given.
   void add(const core::VehicleSample& tool, const core::ToolTelemetry& telemetry,
            const std::optional<core::Vec2>& cable_force_on_tool_n, const std::optional<core::Vec2>& p_base_m);
-  /// A 3-D step: the same metrics of |q1^d - q1| in space.
-  void add(const core::StepRecord3& r);
+  /// A 3-D step: the same metrics of |q1^d - q1| in space. with_cable / with_base false: a real-time step whose
+  /// cable or base sample is missing, whose finiteness is then not checked.
+  void add(const core::StepRecord3& r, bool with_cable = true, bool with_base = true);
   TrackingMetrics result() const;
 
  private:

@@ -116,10 +116,26 @@ class SpaceRunRecorder {
  public:
   /// Creates dir and the files as RunRecorder does (the run.<N>.mcap segments of an earlier run are removed).
   SpaceRunRecorder(const std::filesystem::path& dir, const core::Scenario& scenario);
+  /// Continues the 3-D run folder dir as RunRecorder::resume continues a planar one (headers checked, a partial
+  /// last line cut off, the metrics and saturation counts rebuilt from the rows, the files opened for appending,
+  /// run.mcap continued in a new segment); *last_step: the largest step in tool.csv, -1 without rows. Throws
+  /// std::runtime_error naming the folder or file, the files unchanged then.
+  static std::unique_ptr<SpaceRunRecorder> resume(const std::filesystem::path& dir, const core::Scenario& scenario,
+                                                  std::int64_t* last_step);
   ~SpaceRunRecorder();
   SpaceRunRecorder(const SpaceRunRecorder&) = delete;
   SpaceRunRecorder& operator=(const SpaceRunRecorder&) = delete;
   void record(const core::StepRecord3& r);
+  /// Real time: a step as far as it arrived (the parts not in `parts` hold defaults in r; r.step and r.t_s are
+  /// those of the parts present). Each file's row as RunRecorder::record(PartialRecord) writes it: tool.csv iff
+  /// tool and telemetry (cable_f*_on_tool_n empty without cable, base_*_m without base), base.csv iff base (and,
+  /// base.mode: dynamic, its telemetry; cable_f*_on_base_n empty without cable), cable.csv iff cable; each row
+  /// not written counts in gaps(). run.mcap takes complete steps only. All parts: record(r).
+  struct Parts {
+    bool tool{true}, base{true}, cable{true}, telemetry{true}, base_telemetry{true};
+  };
+  void record(const core::StepRecord3& r, const Parts& parts);
+  RowGaps gaps() const { return gaps_; }
   /// Closes every file, checked (run.mcap gets its index and summary); throws the first error.
   void close();
   const std::filesystem::path& mcap_path() const;
@@ -129,6 +145,9 @@ class SpaceRunRecorder {
   SaturationCounts base_saturation() const { return base_saturation_; }
 
  private:
+  struct Resumed {};
+  SpaceRunRecorder(Resumed, const std::filesystem::path& dir, const core::Scenario& scenario);
+
   std::filesystem::path dir_;
   int segments_;
   bool dynamic_base_;
@@ -137,6 +156,7 @@ class SpaceRunRecorder {
   std::unique_ptr<live::McapRecording> mcap_;
   MetricsAccumulator metrics_;
   SaturationCounts saturation_, base_saturation_;
+  RowGaps gaps_;
   std::int64_t since_flush_{0};
 };
 
