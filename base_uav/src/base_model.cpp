@@ -65,6 +65,9 @@ core::CommandResult BaseModel<core::Planar>::apply(const core::DisturbanceComman
 void BaseModel<core::Planar>::advance(std::int64_t k, const core::CableSample& cable_k,
                                       const core::VehicleSample& tool_k) {
   const double t_next = params_.clock.t_of(k + 1);
+  telemetry_ = core::BaseTelemetry{};
+  telemetry_.step = k;
+  telemetry_.t_s = params_.clock.t_of(k);
   if (params_.mode == core::BaseMode::kKinematic) {
     state_.p_m = params_.hover_position_m + disturbance_value(t_next);
     state_.v_mps = disturbance_rate(t_next);
@@ -83,8 +86,14 @@ void BaseModel<core::Planar>::advance(std::int64_t k, const core::CableSample& c
     core::PlanarUavInput pin;
     pin.thrust_n = u.thrust_n;
     pin.torque_nm = u.torque_nm;
-    pin.external_force_n = cable_k.force_on_base_n + disturbance_value(t);
+    const core::Vec2 d = disturbance_value(t);
+    pin.external_force_n = cable_k.force_on_base_n + d;
     state_ = core::step_planar_uav(body_, state_, pin, params_.clock.dt_s);
+    telemetry_.thrust_n = u.thrust_n;
+    telemetry_.torque_nm = u.torque_nm;
+    telemetry_.beta_c_rad = u.beta_c_rad;
+    telemetry_.tilt_clamped = u.tilt_clamped;
+    telemetry_.disturbance_force_n = d;
   }
 }
 

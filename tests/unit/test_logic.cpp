@@ -206,6 +206,45 @@ TEST(BaseDynamic, HoversAgainstTheCableAndRejectsAForceStep) {
   EXPECT_NEAR(base.sample().p_m.x(), 2.0 / (s.base.body.mass_kg * s.base.gains.k1), 2e-3);
 }
 
+// The planar base's telemetry (core::BaseTelemetry): the step it was computed at, the disturbance force d(t_k) of
+// the push as commanded, and, in the hover before it, the thrust and commanded pitch that hold the base against its
+// weight and the cable's pull (eq. 2 at rest: T (-sin beta, cos beta) = M g y - F_cable); the kinematic base
+// reports zeros.
+TEST(BaseDynamic, TelemetryIsTheHoverLawsThrustAndTheDisturbanceForce) {
+  core::Scenario s = paper();
+  s.base.mode = core::BaseMode::kDynamic;
+  s.base.disturbance = {};
+  base_uav::BaseLogic<core::Planar> base(core::base_uav_params(s));
+  tool_uav::ToolLogic<core::Planar> tool(core::tool_uav_params(s), core::ControllerKind::kEhgo);
+  core::DisturbanceCommand push;
+  push.command_id = 1;
+  push.axis = 0;
+  push.disturbance = {core::DisturbanceKind::kStep, 2.0, 0.0, 0.0, 1.0};  // 2 N from t = 1 s
+  ASSERT_TRUE(base.apply(push).accepted);
+  core::CableSample c;
+  const double dt = s.control_period_s;
+  for (std::int64_t k = 0; k < 1500; ++k) {
+    c.force_on_base_n = core::solve_catenary(base.sample().p_m, tool.sample().p_m, s.catenary()).force_on_base_n;
+    base.advance(c, tool.sample());
+    const core::BaseTelemetry& b = base.model().telemetry();
+    ASSERT_EQ(b.step, k);
+    ASSERT_EQ(b.t_s, s.clock().t_of(k));
+    ASSERT_EQ(b.disturbance_force_n.x(), k * dt < 1.0 - 1e-12 ? 0.0 : 2.0) << k;
+    ASSERT_EQ(b.disturbance_force_n.y(), 0.0);
+    if (k < 900) {  // hovering in trim: the thrust carries the weight and the cable
+      const core::Vec2 need = core::Vec2(0.0, s.base.body.mass_kg * s.gravity_mps2) - c.force_on_base_n;
+      ASSERT_NEAR(b.thrust_n, need.norm(), 1e-9 * need.norm()) << k;
+      ASSERT_NEAR(b.beta_c_rad, std::atan2(-need.x(), need.y()), 1e-9) << k;
+      ASSERT_FALSE(b.tilt_clamped);
+    }
+  }
+  base_uav::BaseLogic<core::Planar> kinematic(core::base_uav_params(paper()));
+  kinematic.advance(c, tool.sample());
+  EXPECT_EQ(kinematic.model().telemetry().step, 0);
+  EXPECT_EQ(kinematic.model().telemetry().thrust_n, 0.0);
+  EXPECT_EQ(kinematic.model().telemetry().disturbance_force_n, core::Vec2::Zero());
+}
+
 // Real-time fallback: with the cable simulator gone, the tool's plant holds the quasi-static catenary force.
 TEST(ToolCatenaryFallback, EndForcesBalanceTheCableWeight) {
   const core::Scenario s = paper();

@@ -13,6 +13,7 @@
 #include <optional>
 
 #include "tandem/core/base3d.hpp"
+#include "tandem/core/base_telemetry.hpp"
 #include "tandem/core/component_params.hpp"
 #include "tandem/core/controller.hpp"
 #include "tandem/core/dimension.hpp"
@@ -49,6 +50,8 @@ class BaseModel<core::Planar> {
   /// The newest disturbance accepted per axis (the scenario's until a command replaces it).
   core::PlanarDisturbance disturbance() const;
   const Params& params() const { return params_; }
+  /// What the last advance() computed (core::BaseTelemetry of that step; zero for the kinematic base).
+  const core::BaseTelemetry& telemetry() const { return telemetry_; }
 
  private:
   core::Vec2 disturbance_value(double t_s) const;
@@ -61,6 +64,7 @@ class BaseModel<core::Planar> {
   std::array<core::SwitchedAxis, 2> axes_;
   core::PlanarUavState state_{};
   std::unique_ptr<core::Controller> hover_;  // dynamic mode
+  core::BaseTelemetry telemetry_{};
 };
 
 /// The 3-D base (core::KinematicBase3d, core::DynamicBase3d).
