@@ -36,8 +36,11 @@ std::string read_text(const std::filesystem::path& p) {
 
 std::string roles_text(unsigned set) {
   std::string out;
-  for (std::size_t i = 0; i < td::kRoleCount; ++i)
-    if (set & (1u << i)) out += (out.empty() ? "" : ",") + std::string(td::kRoleNames[i]);
+  for (std::size_t i = 0; i < td::kRoleCount; ++i) {
+    if (!(set & (1u << i))) continue;
+    if (!out.empty()) out += ',';
+    out += td::kRoleNames[i];
+  }
   return out.empty() ? "-" : out;
 }
 
@@ -233,5 +236,26 @@ TEST(TopicManifest, EachRecordedTopicNamesAFileTheRecorderWrites) {
     if (*t.csv == '\0') continue;
     EXPECT_TRUE(files.count(t.csv)) << t.name << ": " << t.csv << ".csv";
     EXPECT_EQ(t.qos, td::TopicQos::kStep) << t.name << ": only the step streams are recorded";
+  }
+}
+
+// The live page subscribes by channel name (web/page/app.js, TOPICS): each is a channel the station streams, so a
+// renamed channel in the manifest and live_channels.cpp cannot leave the page subscribing to nothing.
+TEST(TopicManifest, TheLivePageSubscribesToStreamedChannelsOnly) {
+  const std::string app = read_text(kSource / "web/page/app.js");
+  const auto at = app.find("const TOPICS = [");
+  ASSERT_NE(at, std::string::npos) << "web/page/app.js: no TOPICS list";
+  const std::string list = app.substr(at, app.find(']', at) - at);
+  std::set<std::string> streamed;
+  for (const live::Channel& c : live::channels()) streamed.insert(c.topic);
+  int n = 0;
+  for (auto q = list.find('"'); q != std::string::npos; q = list.find('"', list.find('"', q + 1) + 1), ++n) {
+    const std::string topic = list.substr(q + 1, list.find('"', q + 1) - q - 1);
+    EXPECT_TRUE(streamed.count(topic)) << "app.js subscribes to " << topic << ", which no live channel is";
+  }
+  EXPECT_GE(n, 4);
+  for (const td::TopicSpec& t : td::kTopics) {  // every channel a topic feeds is one the page draws
+    if (*t.live_channel == '\0') continue;
+    EXPECT_NE(list.find('"' + std::string(t.live_channel) + '"'), std::string::npos) << t.name;
   }
 }
