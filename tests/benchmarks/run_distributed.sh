@@ -5,7 +5,7 @@
 #    resend protocol and CPU placement as the lockstep run, no physics, 10 000 steps;
 # 2. the paper scenario (10 000 steps at 1 kHz) across the four participants in lockstep (deploy/launch.sh);
 #    --scenario FILE runs another one instead (deploy/scenarios/paper3d.yaml: the 3-D run on the 3-D topics);
-# 3. with --realtime, one real-time run: deadline misses and sample ages per participant.
+# 3. with --realtime, one real-time run of the same scenario: deadline misses and sample ages per participant.
 # Prints steps/s of each repetition (barrier and run alternating), the medians, the median of the per-pair
 # ratios and the real-time factor at 1 kHz.
 # Across network namespaces (0 % / 5 % loss / DDS-Security, as tests/netns): tests/benchmarks/run_netns.sh.
@@ -69,9 +69,9 @@ awk -v b="$mb" -v g="$mg" -v c="$mc" -v r="$mr" 'BEGIN {
   printf "median: barrier %.0f steps/s; lockstep run %.0f steps/s (%.1fx real time at 1 kHz); cable sim %.0f steps/s; lockstep / barrier, median of the pairs: %.0f%%\n",
          b, g, g / 1000, c, 100 * r }'
 if [ "$realtime" = 1 ]; then
-  echo "real-time paper run (10 s):"
+  echo "real-time run of $(basename "$scenario"):"
   out="$work/rt"
-  TANDEM_BIN_DIR="$bin" timeout 60 "$repo/deploy/launch.sh" "$repo/deploy/scenarios/paper.yaml" --mode realtime \
+  TANDEM_BIN_DIR="$bin" timeout 60 "$repo/deploy/launch.sh" "$scenario" --mode realtime \
     --domain $((domain + 2)) --out "$out" </dev/null >"$out.log" 2>&1 || echo "real-time run failed: $(tail -3 "$out.log")"
   python3 -c "
 import json; s=json.load(open('$out/summary.json'))
