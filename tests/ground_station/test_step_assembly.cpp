@@ -209,6 +209,22 @@ TEST(StreamAlarms, RaisedOnceThePeersAreMoreThanTheMarginAheadAndClearedWhenBack
             "on its catenary estimate");
 }
 
+TEST(StreamAlarms, A3dRunNamesTheStreamsByTheir3dTypes) {
+  StreamAlarms al(50, /*spatial=*/true);
+  auto ch = al.update(2062, steps(2062, 2062, 2011, 2062), kNoLoss);
+  ASSERT_EQ(ch.size(), 1u);
+  EXPECT_EQ(ch[0].text,
+            "ALARM at step 2062: no CableState3 from tandem-cable-sim since step 2011; the tool flies on its catenary "
+            "estimate");
+  ch = al.update(2600, steps(2600, 2600, 2599, 2600), kNoLoss);
+  ASSERT_EQ(ch.size(), 1u);
+  EXPECT_EQ(ch[0].text, "alarm cleared at step 2600: CableState3 from tandem-cable-sim again");
+  const nlohmann::json j = al.to_json(0.001);
+  ASSERT_EQ(j.size(), 1u);
+  EXPECT_EQ(j[0]["stream"], "CableState3 from tandem-cable-sim");
+  EXPECT_EQ(j[0]["participant"], "tandem-cable-sim");
+}
+
 TEST(StreamAlarms, LateTogetherIsNotStopped) {
   StreamAlarms al(5);
   // Every stream equally behind a clock: relative to one another nothing stopped.
