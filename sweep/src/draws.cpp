@@ -81,14 +81,45 @@ double truncated_normal(double mean, double std, double lo, double hi, double u)
   return std::clamp(mean + sign * z * std, lo, hi);  // rounding at the bounds stays inside them
 }
 
+std::vector<double> scaled(const std::vector<double>& of, double factor) {
+  std::vector<double> v(of.size());
+  for (std::size_t i = 0; i < of.size(); ++i) v[i] = factor * of[i];
+  // A positive factor keeps every triangle inequality of three positive elements, a <= b + c (an inertia's
+  // principal moments, core::require_inertia), in exact arithmetic; the rounding of the products can break one
+  // that `of` holds at equality (a flat body) by an ulp or two. Such an element is set to the sum, which is within two
+  // ulps of its product, so that every draw of a valid inertia is valid.
+  if (v.size() == 3 && of[0] > 0.0 && of[1] > 0.0 && of[2] > 0.0)
+    for (std::size_t i = 0; i < 3; ++i) {
+      const double a = of[i], b = of[(i + 1) % 3], c = of[(i + 2) % 3];
+      const double rest = v[(i + 1) % 3] + v[(i + 2) % 3];
+      if (a <= b + c && v[i] > rest) v[i] = rest;
+    }
+  return v;
+}
+
+Value distribution_value(const Distribution& d, double x) {
+  if (d.of.empty()) return number_value(x);
+  Value out;
+  out.node = YAML::Node(YAML::NodeType::Sequence);
+  out.node.SetStyle(YAML::EmitterStyle::Flow);
+  std::string text;
+  for (const double e : scaled(d.of, x)) {
+    const Value n = number_value(e);
+    out.node.push_back(n.node);
+    text += (text.empty() ? "" : ", ") + n.text;
+  }
+  out.text = '[' + text + ']';
+  return out;
+}
+
 Value draw_value(const Distribution& d, std::uint64_t seed, std::int64_t draw, const std::string& key) {
   std::mt19937_64 engine(draw_seed(seed, draw, key));
   const double u = unit_open(engine);
   switch (d.kind) {
     case Distribution::Kind::kUniform:
-      return number_value(std::clamp(d.lo + (d.hi - d.lo) * u, d.lo, d.hi));
+      return distribution_value(d, std::clamp(d.lo + (d.hi - d.lo) * u, d.lo, d.hi));
     case Distribution::Kind::kNormal:
-      return number_value(truncated_normal(d.mean, d.std, d.lo, d.hi, u));
+      return distribution_value(d, truncated_normal(d.mean, d.std, d.lo, d.hi, u));
     case Distribution::Kind::kChoice:
       break;
   }

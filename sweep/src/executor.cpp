@@ -66,6 +66,26 @@ class Progress {
   std::int64_t last_shown_{-1};
 };
 
+// The recorder of a kept run of dimension D (tandem-sim's), and what its summary.json adds of it (tandem-sim's
+// 3-D additions: the steps the tool's actuators and tilt were at their bounds).
+template <class D>
+struct Kept;
+template <>
+struct Kept<core::Planar> {
+  using Recorder = io::RunRecorder;
+  static void summarise(const Recorder&, nlohmann::json&) {}
+};
+template <>
+struct Kept<core::Spatial> {
+  using Recorder = io::SpaceRunRecorder;
+  static void summarise(const Recorder& rec, nlohmann::json& extra) {
+    const io::SaturationCounts sat = rec.saturation();
+    extra["saturation"] = {{"thrust_steps", sat.thrust_steps},
+                           {"torque_steps", sat.torque_steps},
+                           {"tilt_clamped_steps", sat.tilt_clamped_steps}};
+  }
+};
+
 RunOutcome run_one(const PreparedRun& run, const ExecOptions& o, const std::atomic<bool>* halt) {
   if (!run.scenario) {
     RunOutcome r;
@@ -74,15 +94,20 @@ RunOutcome run_one(const PreparedRun& run, const ExecOptions& o, const std::atom
     return r;
   }
   if (!o.keep_runs_dir) return execute_run(*run.scenario, o.limits, halt);
-  // --keep-runs: the run's rows and summary, as tandem-sim writes them.
-  const std::filesystem::path dir = *o.keep_runs_dir / std::to_string(run.id);
-  io::RunRecorder rec(dir, *run.scenario);
-  const RunOutcome r = execute_run(*run.scenario, o.limits, halt, [&](const core::StepRecord& s) { rec.record(s); });
-  rec.close();
-  const std::string name = core::to_string(run.scenario->tool.controller);
-  io::write_summary(dir, *run.scenario, {{name, rec.metrics()}},
-                    {{"runner", "tandem-sweep"}, {"run", run.id}, {"status", to_string(r.status)}, {"reason", r.reason}});
-  return r;
+  // --keep-runs: the run's rows and summary, as tandem-sim writes them (in the scenario's dimension).
+  return core::with_dimension(run.scenario->dimension, [&](auto d) {
+    using D = decltype(d);
+    const std::filesystem::path dir = *o.keep_runs_dir / std::to_string(run.id);
+    typename Kept<D>::Recorder rec(dir, *run.scenario);
+    const RunOutcome r =
+        execute_run_of<D>(*run.scenario, o.limits, halt, [&](const typename D::StepRecord& s) { rec.record(s); });
+    rec.close();
+    const std::string name = core::to_string(run.scenario->tool.controller);
+    nlohmann::json extra = {{"runner", "tandem-sweep"}, {"run", run.id}, {"status", to_string(r.status)}, {"reason", r.reason}};
+    Kept<D>::summarise(rec, extra);
+    io::write_summary(dir, *run.scenario, {{name, rec.metrics()}}, extra);
+    return r;
+  });
 }
 
 }  // namespace

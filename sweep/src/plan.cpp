@@ -34,10 +34,12 @@ std::string shown(const std::string& text) { return "'" + (text.size() > 40 ? te
 core::Scenario SweepPlan::load(const YAML::Node& tree) const {
   // The one scenario loader: exactly what a scenario file with these values would meet.
   core::Scenario s = io::parse_scenario_node(tree);
-  // The runner is the planar one (spec.cpp refuses a `dimension` key; this keeps any other way out).
-  if (s.dimension != 2)
+  // A sweep is over one dimension, the base scenario's (spec.cpp refuses a `dimension` key; this keeps any
+  // other way out): the runner and results.csv's metrics are of that dimension.
+  if (s.dimension != base_dimension_)
     throw std::invalid_argument("scenario.dimension = " + std::to_string(s.dimension) +
-                                ": tandem-sweep runs planar scenarios only: 3-D studies are not supported yet");
+                                ": a sweep is over one dimension, the base scenario's (" +
+                                std::to_string(base_dimension_) + ")");
   s.defaults_used.clear();  // a record of the file, not a parameter; runs are kept in memory by the thousand
   return s;
 }
@@ -46,10 +48,7 @@ SweepPlan::SweepPlan(SweepSpec spec) : spec_(std::move(spec)) {
   const std::string file = spec_.file.string();
   // The base scenario alone, with the loader's own message (file name, key, line).
   try {
-    if (io::load_scenario(spec_.scenario_path).dimension == 3)
-      throw std::invalid_argument(spec_.scenario_path.string() +
-                                  ": the scenario is 3-D (dimension: 3): tandem-sweep runs planar scenarios only: "
-                                  "3-D studies are not supported yet");
+    base_dimension_ = io::load_scenario(spec_.scenario_path).dimension;
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(file + ": scenario: " + e.what());
   }
@@ -84,8 +83,8 @@ SweepPlan::SweepPlan(SweepSpec spec) : spec_(std::move(spec)) {
       if (d.kind == Distribution::Kind::kChoice) {
         for (const auto& v : d.choices) check_alone(m.entry, {m.path}, v, "choice");
       } else {
-        check_alone(m.entry, {m.path}, number_value(d.lo), d.kind == Distribution::Kind::kUniform ? "lower bound" : "min");
-        check_alone(m.entry, {m.path}, number_value(d.hi), d.kind == Distribution::Kind::kUniform ? "upper bound" : "max");
+        check_alone(m.entry, {m.path}, distribution_value(d, d.lo), d.kind == Distribution::Kind::kUniform ? "lower bound" : "min");
+        check_alone(m.entry, {m.path}, distribution_value(d, d.hi), d.kind == Distribution::Kind::kUniform ? "upper bound" : "max");
       }
     }
   }

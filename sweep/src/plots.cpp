@@ -111,7 +111,7 @@ std::string line_figure(const Table& t, const GridAxis& x, const std::vector<std
   g << "set xlabel " << q(x.key) << "\n" << (x.log ? "set logscale x\n" : "") << "set xrange [" << format_number(x_lo)
     << ":" << format_number(x_hi) << "]\n";
   static const char* labels[] = {"RMS error [m]", nullptr, "max error [m]", "final error [m]", "peak cable tension at the tool [N]",
-                                 "peak thrust [N]", "peak tilt |beta| [rad]"};
+                                 "peak thrust [N]", "peak tilt [rad]"};  // |beta|; 3-D: the thrust axis from vertical
   const std::string style = points_only ? "with points pt 7 ps 0.5" : "with linespoints pt 7 ps 0.6";
   for (int m = 0; m < 7; ++m) {
     const bool error = m < 4;

@@ -118,11 +118,11 @@ class Parser {
   }
   std::int64_t runs() const { return runs_; }
 
-  // 3-D studies come later (the planar runner would run a 3-D scenario's keys as planar ones).
+  // A sweep is over one dimension, its base scenario's: the runner, the metrics and the keys are that dimension's.
   void refuse_dimension(const std::string& key, const std::string& entry) const {
     if (key == "dimension")
-      fail(entry, "tandem-sweep runs planar scenarios only: 3-D studies are not supported yet (the key 'dimension' "
-                  "cannot be set or swept)");
+      fail(entry, "the key 'dimension' cannot be set or swept: a sweep is over one dimension, its base "
+                  "scenario's (write a sweep per dimension, each on a scenario of that dimension)");
   }
 
   [[noreturn]] void fail(const std::string& entry, const std::string& why) const {
@@ -257,6 +257,19 @@ class Parser {
       a.values.push_back(number_value(v));
     }
     return a;
+  }
+
+  // A distribution, or {scale: <distribution>, of: [numbers]}: the list scaled by one drawn factor > 0.
+  Distribution varied(const YAML::Node& n, const std::string& entry) const {
+    if (!n.IsMap() || !n["scale"]) return distribution(n, entry);
+    only_keys(n, entry, {"scale", "of"});
+    Distribution d = distribution(n["scale"], entry);
+    if (d.kind == Distribution::Kind::kChoice) fail(entry, "scale must be a uniform or a normal factor");
+    if (!(d.lo > 0.0)) fail(entry, "scale factor's lower bound " + number_value(d.lo).text + ": must be > 0");
+    const YAML::Node of = n["of"];
+    if (!of || !of.IsSequence() || of.size() == 0) fail(entry, "scale needs of: the list of numbers it scales");
+    for (std::size_t i = 0; i < of.size(); ++i) d.of.push_back(number(of[i], entry, "of[" + std::to_string(i) + "]"));
+    return d;
   }
 
   Distribution distribution(const YAML::Node& n, const std::string& entry) const {
@@ -425,7 +438,7 @@ SweepSpec parse_sweep(const std::string& text, const std::filesystem::path& file
     for (const auto& kv : mc["vary"]) {
       const std::string key = kv.first.Scalar(), entry_name = "monte_carlo.vary '" + key + "'";
       p.refuse_dimension(key, entry_name);
-      m.vary.push_back({entry_name, key, p.key_path(key, entry_name), p.distribution(kv.second, entry_name)});
+      m.vary.push_back({entry_name, key, p.key_path(key, entry_name), p.varied(kv.second, entry_name)});
     }
     s.monte_carlo = std::move(m);
   }
@@ -497,6 +510,7 @@ nlohmann::json to_json(const SweepSpec& s) {
       if (d.kind == Distribution::Kind::kUniform) e["uniform"] = {d.lo, d.hi};
       else if (d.kind == Distribution::Kind::kNormal) e["normal"] = {{"mean", d.mean}, {"std", d.std}, {"min", d.lo}, {"max", d.hi}};
       else e["choice"] = texts(d.choices);
+      if (!d.of.empty()) e["scale_of"] = d.of;  // the factor above scales this list
       vary.push_back(e);
     }
     j["monte_carlo"] = {{"runs", s.monte_carlo->runs}, {"seed", s.monte_carlo->seed}, {"vary", vary}};

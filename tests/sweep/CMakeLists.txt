@@ -6,8 +6,8 @@ target_compile_definitions(tandem_sweep_tests PRIVATE TANDEM_SOURCE_DIR="${PROJE
 gtest_discover_tests(tandem_sweep_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
 # The executable: determinism across --jobs and shards, GNU parallel, Ctrl-C and --resume, refusals, and its runs
-# against tandem-sim's. No DDS: they run beside the unit tests.
-foreach(t determinism parallel interrupt refusals reference folders)
+# against tandem-sim's, a 3-D study (3d). No DDS: they run beside the unit tests.
+foreach(t determinism parallel interrupt refusals reference folders 3d)
   add_test(NAME sweep.${t}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_sweep_${t}.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR}
             ${CMAKE_CURRENT_BINARY_DIR}/work/${t})

@@ -10,6 +10,13 @@ short_paper() {
   grep -qx "duration_s: $d" "$out" || fail "paper.yaml has no top-level duration_s line"
   echo "$out"
 }
+# deploy/scenarios/NAME.yaml shortened to DURATION seconds, as WORK/NAME_DURATION.yaml.
+short_scenario() {
+  local name=$1 d=$2 out="$WORK/$1_$2.yaml"
+  sed "s/^duration_s: .*/duration_s: $d/" "$SRC/deploy/scenarios/$name.yaml" >"$out"
+  grep -qx "duration_s: $d" "$out" || fail "$name.yaml has no top-level duration_s line"
+  echo "$out"
+}
 # A sweep of 18 runs of 2 s: three epsilons (the last one unstable at 1 kHz) x both controllers x 3 draws.
 small_sweep() {
   short_paper 2 >/dev/null

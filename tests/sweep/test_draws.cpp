@@ -138,3 +138,42 @@ TEST(Draws, ChoiceIsUniformOverItsValues) {
   ASSERT_EQ(count.size(), 3u);
   for (const auto& [v, c] : count) EXPECT_NEAR(c, n / 3.0, 5 * std::sqrt(n * (1 / 3.0) * (2 / 3.0))) << v;
 }
+
+// {scale: <factor>, of: [...]}: one drawn factor times the list, so an inertia's ratios are the plant's, and every
+// draw of a valid inertia passes core::require_inertia (each moment at most the sum of the other two).
+TEST(Draws, AScaledListIsTheListTimesOneDrawnFactor) {
+  Distribution d = uniform(0.8, 1.2);
+  d.of = {0.03, 0.03, 0.05};
+  for (std::int64_t j = 0; j < 200; ++j) {
+    const double f = draw_value(uniform(0.8, 1.2), 9, j, "k").number.value();  // the factor alone, same stream
+    const Value v = draw_value(d, 9, j, "k");
+    ASSERT_FALSE(v.number);
+    ASSERT_TRUE(v.node.IsSequence());
+    ASSERT_EQ(v.node.size(), 3u);
+    for (std::size_t i = 0; i < 3; ++i) EXPECT_EQ(v.node[i].as<double>(), f * d.of[i]);
+    const std::string a = number_value(f * 0.03).text, c = number_value(f * 0.05).text;
+    EXPECT_EQ(v.text, std::string(1, '[') + a + ", " + a + ", " + c + ']');
+  }
+}
+
+TEST(Draws, ScalingKeepsATriangleThatHoldsAtEquality) {
+  // A flat body: Izz = Ixx + Iyy exactly. Over many factors, the rounded products would break the rule for some;
+  // scaled() keeps it, and moves an element by at most two ulps of its product (the
+  // sum of two rounded products, rounded).
+  const std::vector<double> of = {0.1, 0.2, 0.1 + 0.2};
+  int broken_by_rounding = 0;
+  std::mt19937_64 engine(3);
+  for (int n = 0; n < 20000; ++n) {
+    const double f = 0.5 + unit_open(engine);
+    const std::vector<double> v = scaled(of, f);
+    if (f * of[2] > f * of[0] + f * of[1]) ++broken_by_rounding;
+    EXPECT_LE(v[2], v[0] + v[1]) << f;
+    EXPECT_LE(v[0], v[1] + v[2]) << f;
+    EXPECT_LE(v[1], v[0] + v[2]) << f;
+    EXPECT_LE(std::abs(v[2] - f * of[2]), 2 * (std::nextafter(f * of[2], 1e300) - f * of[2])) << f;
+    EXPECT_EQ(v[0], f * of[0]);
+  }
+  EXPECT_GT(broken_by_rounding, 0);  // the case the rule is for occurs
+  // A list that does not satisfy the rule (a position) is scaled as it is.
+  EXPECT_EQ(scaled({5.0, 1.0, 1.0}, 2.0), (std::vector<double>{10.0, 2.0, 2.0}));
+}

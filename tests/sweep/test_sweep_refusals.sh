@@ -33,12 +33,13 @@ refused 'controllers: [sf, lqr]' "controllers: value 'lqr': scenario.tool.contro
 refused 'grid: {cable.length_m: {from: 12, to: 14, steps: 0}}' "grid axis 'cable.length_m': steps = '0': must be an integer in 2..1000000"
 refused 'grid: {cable.length_m: [10]}
 grid: {cable.length_m: [11]}' "grid: duplicate key (line 3)"
-# 3-D studies are not supported yet: a key that makes a planar base 3-D is refused, whatever else makes it valid.
+# A sweep is over one dimension, its base scenario's: a key that makes a planar base 3-D is refused, whatever else
+# makes it valid, and so is one that makes a 3-D base planar.
 d3='  tool.inertia_kgm2: [0.03, 0.03, 0.05]
   tool.initial_position_m: [5.0, 0.0, 0.0]
   tool.waypoints: [{position_m: [7.0, 1.5, 2.0], duration_s: 5.0}]
   base.hover_position_m: [0.0, 0.0, 0.0]'
-no3d="tandem-sweep runs planar scenarios only: 3-D studies are not supported yet"
+no3d="the key 'dimension' cannot be set or swept: a sweep is over one dimension, its base scenario's (write a sweep per dimension, each on a scenario of that dimension)"
 refused "controllers: [sf]
 set:
   dimension: 3
@@ -49,6 +50,28 @@ grid: {dimension: [2, 3]}" "grid axis 'dimension': $no3d"
 refused "set:
 $d3
 monte_carlo: {runs: 2, seed: 1, vary: {dimension: {choice: [3]}}}" "monte_carlo.vary 'dimension': $no3d"
+# On a 3-D base: the key 'dimension' refused alike; a scale factor that can be <= 0; a scaled believed inertia
+# whose bounds break the plant's rule, in the scenario loader's words.
+paper3d=$(short_scenario paper3d 1)
+refused3d() {  # as refused, on the 3-D base
+  local body=$1 want=$2 f="$WORK/bad$n.yaml"
+  printf 'scenario: %s\n%s\n' "$(basename "$paper3d")" "$body" >"$f"
+  "$SWEEP" "$f" --out "$WORK/out$n" >"$WORK/bad$n.txt" 2>&1; local st=$?
+  [ $st -eq 2 ] && grep -qF -- "tandem-sweep: $f: $want" "$WORK/bad$n.txt" || fail "3-D ($st): $body
+got:  $(cat "$WORK/bad$n.txt")
+want: tandem-sweep: $f: $want"
+  [ -e "$WORK/out$n" ] && fail "refused sweep created its folder: $body"
+  n=$((n + 1))
+}
+refused3d "grid: {dimension: [2]}" "grid axis 'dimension': $no3d"
+refused3d "monte_carlo: {runs: 2, seed: 1, vary: {tool.controller_model.inertia_kgm2: {scale: {uniform: [0, 1.2]}, of: [0.03, 0.03, 0.05]}}}" \
+  "monte_carlo.vary 'tool.controller_model.inertia_kgm2': scale factor's lower bound 0: must be > 0"
+refused3d "monte_carlo: {runs: 2, seed: 1, vary: {tool.controller_model.inertia_kgm2: {scale: {choice: [1, 2]}, of: [0.03, 0.03, 0.05]}}}" \
+  "monte_carlo.vary 'tool.controller_model.inertia_kgm2': scale must be a uniform or a normal factor"
+refused3d "monte_carlo: {runs: 2, seed: 1, vary: {tool.controller_model.inertia_kgm2: {scale: {uniform: [0.8, 1.2]}}}}" \
+  "monte_carlo.vary 'tool.controller_model.inertia_kgm2': scale needs of: the list of numbers it scales"
+refused3d "monte_carlo: {runs: 2, seed: 1, vary: {tool.controller_model.inertia_kgm2: {scale: {uniform: [0.8, 1.2]}, of: [0.03, 0.03, 0.07]}}}" \
+  "monte_carlo.vary 'tool.controller_model.inertia_kgm2': lower bound '[0.024, 0.024, 0.05600000000000001]': scenario.tool.controller_model.inertia_kgm2[2] = 0.056: must not exceed the sum of the other two principal moments"
 
 # The command line.
 sweep=$(small_sweep)

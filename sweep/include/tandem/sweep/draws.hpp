@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "tandem/sweep/spec.hpp"
 
@@ -30,6 +31,13 @@ double truncated_normal_mass(double mean, double std, double lo, double hi);
 /// per draw, whatever the bounds; the upper tail is mirrored so that both tails keep their precision).
 double truncated_normal(double mean, double std, double lo, double hi, double u);
 
+/// of times factor, element by element; a list of three positive numbers that satisfies a triangle inequality
+/// (each at most the sum of the other two, core::require_inertia's rule) keeps it after rounding (an element the
+/// rounding put above the sum of the others is set to that sum, within two ulps).
+std::vector<double> scaled(const std::vector<double>& of, double factor);
+/// The value a drawn number x gives: x itself, or for a scale distribution (d.of not empty) the list
+/// scaled(d.of, x), in YAML flow form ("[0.033, 0.033, 0.055]", each element in shortest round-trip form).
+Value distribution_value(const Distribution& d, double x);
 /// Draw `draw` of `key` from d.
 Value draw_value(const Distribution& d, std::uint64_t seed, std::int64_t draw, const std::string& key);
 

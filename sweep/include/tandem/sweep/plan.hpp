@@ -56,6 +56,7 @@ class SweepPlan {
   SweepSpec spec_;
   YAML::Node base_tree_;  // the base scenario's tree with `set` applied
   core::Scenario base_;
+  int base_dimension_{2};  // the base scenario file's: every run's (a sweep is over one dimension)
   std::vector<std::string> columns_;
   bool controller_column_{false};  // tool.controller is a column of its own (not swept)
 };

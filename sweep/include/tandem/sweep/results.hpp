@@ -4,6 +4,8 @@
 /// gives the same bytes however it ran (threads, shards merged, interrupted and resumed). Columns:
 ///   run, <each swept key path>, status, event_step, steps, rms_error_m, max_error_m, <window RMS>,
 ///   final_error_m, peak_tension_n, peak_thrust_n, peak_tilt_rad, reason
+/// The same columns in both dimensions: the errors are of ||q1^d - q1|| (in 3-D, in space), peak_tilt_rad is
+/// max |beta| in the plane and in 3-D the largest angle of the tool's thrust axis from the vertical.
 /// status: ok; saturated (ran to the end, but an estimate or the commanded tilt reached its limit: event_step is
 /// the first such step, the metrics are the run's); diverged (the tracking error left limits.max_error_m, a state
 /// went non-finite or the cable failed: event_step is that step, no metrics); refused (the scenario checks
@@ -33,7 +35,7 @@ struct RunOutcome {
   io::TrackingMetrics metrics{};    ///< written for ok and saturated only
   double peak_tension_n{0.0};       ///< max ||cable force on the tool||
   double peak_thrust_n{0.0};        ///< max thrust f
-  double peak_tilt_rad{0.0};        ///< max |beta| of the tool
+  double peak_tilt_rad{0.0};        ///< max |beta| of the tool (3-D: of its thrust axis from the vertical)
   std::string reason;
 };
 

@@ -20,6 +20,8 @@
 ///     tool.mass_kg: {uniform: [1.2, 1.8]}
 ///     cable.length_m: {normal: {mean: 10, std: 0.5, min: 8, max: 12}}
 ///     base.mode: {choice: [kinematic, dynamic]}
+///     tool.controller_model.inertia_kgm2: {scale: {uniform: [0.8, 1.2]}, of: [0.03, 0.03, 0.05]}  # a list
+///                                          # times one drawn factor > 0 (3-D: the believed inertia vector)
 /// limits: {max_error_m: 1.0}               # optional: a tracking error beyond this is a diverged run
 /// ```
 /// Every refusal names the file and the entry: "eps.yaml: grid axis 'tool.ehgo.epsilon_s': steps = 1: must be
@@ -76,6 +78,9 @@ struct Distribution {
   double lo{0.0}, hi{0.0};       ///< uniform: [lo, hi]; normal: truncated to [lo, hi] (min, max)
   double mean{0.0}, std{0.0};    ///< normal
   std::vector<Value> choices;    ///< choice: drawn with equal probability
+  /// {scale: <uniform or normal>, of: [...]}: the value is this list times the drawn factor (one factor for all
+  /// the elements, so their ratios are kept; see draws.hpp). Empty: the value is the drawn number.
+  std::vector<double> of;
 };
 
 struct Varied {
@@ -120,7 +125,7 @@ struct SweepSpec {
 /// Reads and parses a sweep file. Throws std::invalid_argument naming the file and the entry (syntax, unknown or
 /// duplicate key, empty axis, inverted or empty range, a normal without min and max, more than kMaxRuns runs
 /// (refused at the axis that crosses the limit, before its values are made), aliases expanding past
-/// kMaxSweepNodes, two entries setting one key, a `dimension` key: 3-D studies are not supported yet), std::runtime_error when it cannot be read. Scenario keys are checked later,
+/// kMaxSweepNodes, two entries setting one key, a `dimension` key: a sweep is over one dimension, its base scenario's; a scale factor that can be <= 0), std::runtime_error when it cannot be read. Scenario keys are checked later,
 /// against the base scenario (SweepPlan).
 SweepSpec load_sweep(const std::filesystem::path& path);
 /// The same from text; `file` names it in messages and anchors the relative scenario path.
