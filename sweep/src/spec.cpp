@@ -7,15 +7,11 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
-#include <map>
 #include <set>
-#include <sstream>
 #include <stdexcept>
 #include <system_error>
 
-#include <yaml-cpp/eventhandler.h>
-#include <yaml-cpp/parser.h>
-
+#include "node_budget.hpp"
 #include "tandem/sweep/draws.hpp"
 
 namespace tandem::sweep {
@@ -54,55 +50,6 @@ std::string line_of(const YAML::Node& n) {
   const YAML::Mark m = n.Mark();
   return m.line >= 0 ? " (line " + std::to_string(m.line + 1) + ")" : "";
 }
-
-// Counts the nodes of a YAML text as a walk of its tree meets them, an alias as the nodes of its anchor's node,
-// and throws TooManyNodes at `budget`. yaml-cpp shares an anchored node among its aliases, so the tree of a few
-// hundred bytes of nested aliases is small, but every walk of it (the duplicate check, a clone, the emitter)
-// visits each alias's nodes again. Linear in the text: the parser's events, no tree.
-struct TooManyNodes {
-  YAML::Mark mark;
-};
-class NodeCounter : public YAML::EventHandler {
- public:
-  explicit NodeCounter(std::uint64_t budget) : budget_(budget) {}
-  void OnDocumentStart(const YAML::Mark&) override {}
-  void OnDocumentEnd() override {}
-  void OnNull(const YAML::Mark& m, YAML::anchor_t a) override { leaf(m, a); }
-  void OnAlias(const YAML::Mark& m, YAML::anchor_t a) override {
-    const auto it = size_.find(a);
-    add(m, it == size_.end() ? 1 : it->second);  // an alias of a node still open (recursive): its own node
-  }
-  void OnScalar(const YAML::Mark& m, const std::string&, YAML::anchor_t a, const std::string&) override { leaf(m, a); }
-  void OnSequenceStart(const YAML::Mark& m, const std::string&, YAML::anchor_t a, YAML::EmitterStyle::value) override {
-    open(m, a);
-  }
-  void OnSequenceEnd() override { close(); }
-  void OnMapStart(const YAML::Mark& m, const std::string&, YAML::anchor_t a, YAML::EmitterStyle::value) override { open(m, a); }
-  void OnMapEnd() override { close(); }
-
- private:
-  void add(const YAML::Mark& m, std::uint64_t n) {
-    count_ += n;  // n <= budget_ and count_ <= budget_ before: no overflow
-    if (count_ > budget_) throw TooManyNodes{m};
-  }
-  void leaf(const YAML::Mark& m, YAML::anchor_t a) {
-    add(m, 1);
-    if (a != YAML::NullAnchor) size_[a] = 1;
-  }
-  void open(const YAML::Mark& m, YAML::anchor_t a) {
-    open_.emplace_back(count_, a);
-    add(m, 1);
-  }
-  void close() {
-    const auto [start, a] = open_.back();
-    open_.pop_back();
-    if (a != YAML::NullAnchor) size_[a] = count_ - start;
-  }
-
-  std::uint64_t budget_, count_{0};
-  std::vector<std::pair<std::uint64_t, YAML::anchor_t>> open_;
-  std::map<YAML::anchor_t, std::uint64_t> size_;
-};
 
 class Parser {
  public:
@@ -363,17 +310,10 @@ SweepSpec parse_sweep(const std::string& text, const std::filesystem::path& file
   }
   if (docs.size() > 1) p.fail("sweep", std::to_string(docs.size()) + " YAML documents: a sweep file holds one");
   if (docs.empty() || !docs[0].IsMap()) p.fail("sweep", "must be a mapping (scenario, grid, monte_carlo, ...)");
-  try {
-    std::istringstream in(text);
-    YAML::Parser events(in);
-    NodeCounter counter(kMaxSweepNodes);
-    while (events.HandleNextDocument(counter)) {
-    }
-  } catch (const TooManyNodes& e) {
+  if (const auto line = line_past_node_budget(text, kMaxSweepNodes))
     p.fail("sweep", "YAML aliases expand the file to more than " + std::to_string(kMaxSweepNodes) + " nodes" +
-                        (e.mark.line >= 0 ? " (line " + std::to_string(e.mark.line + 1) + ")" : std::string()) +
+                        (*line > 0 ? " (line " + std::to_string(*line) + ")" : std::string()) +
                         ": write the values out, or alias less");
-  }
   const YAML::Node root = docs[0];
   p.check_duplicates(root, "");
   p.only_keys(root, "sweep", {"scenario", "name", "set", "grid", "controllers", "monte_carlo", "limits"});
@@ -487,36 +427,6 @@ SweepSpec load_sweep(const std::filesystem::path& path) {
   if (!in) throw std::runtime_error("cannot open sweep file '" + path.string() + "'");
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   return parse_sweep(text, path);
-}
-
-nlohmann::json to_json(const SweepSpec& s) {
-  const auto texts = [](const std::vector<Value>& vs) {
-    nlohmann::json a = nlohmann::json::array();
-    for (const auto& v : vs) a.push_back(v.text);
-    return a;
-  };
-  nlohmann::json j = {{"name", s.name}, {"scenario", s.scenario_entry}};
-  j["set"] = nlohmann::json::object();
-  for (const auto& f : s.set) j["set"][f.key] = f.value.text;
-  j["grid"] = nlohmann::json::array();
-  for (const auto& a : s.grid)
-    j["grid"].push_back({{"key", a.key}, {"keys", a.keys}, {"scale", a.scale == Scale::kLog ? "log" : "linear"},
-                         {"values", texts(a.values)}});
-  if (s.monte_carlo) {
-    nlohmann::json vary = nlohmann::json::array();
-    for (const auto& v : s.monte_carlo->vary) {
-      const Distribution& d = v.dist;
-      nlohmann::json e = {{"key", v.key}};
-      if (d.kind == Distribution::Kind::kUniform) e["uniform"] = {d.lo, d.hi};
-      else if (d.kind == Distribution::Kind::kNormal) e["normal"] = {{"mean", d.mean}, {"std", d.std}, {"min", d.lo}, {"max", d.hi}};
-      else e["choice"] = texts(d.choices);
-      if (!d.of.empty()) e["scale_of"] = d.of;  // the factor above scales this list
-      vary.push_back(e);
-    }
-    j["monte_carlo"] = {{"runs", s.monte_carlo->runs}, {"seed", s.monte_carlo->seed}, {"vary", vary}};
-  }
-  j["limits"] = {{"max_error_m", s.limits.max_error_m}};
-  return j;
 }
 
 }  // namespace tandem::sweep
