@@ -206,3 +206,29 @@ TEST(SweepSpec, AliasesThatExpandPastTheLimitAreRefused) {
   const SweepSpec s = parse("grid:\n  cable.length_m: &v [6, 8]\n  tool.mass_kg: *v\n");
   EXPECT_EQ(s.total_runs(), 4);
 }
+
+// {scale: <factor>, of: [...]}: a list times one drawn factor (the believed 3-D inertia); the factor's distribution
+// as any number's, the list in the canonical JSON (so it is part of the sweep's hash); a planar sweep's JSON has
+// no scale_of (its hash is unchanged).
+TEST(SweepSpec, AScaledListParsesWithItsFactorAndList) {
+  const SweepSpec s = parse(
+      "monte_carlo: {runs: 2, seed: 1, vary: {tool.controller_model.inertia_kgm2: "
+      "{scale: {normal: {mean: 1, std: 0.1, min: 0.8, max: 1.2}}, of: [0.03, 0.03, 0.05]}}}\n");
+  const Distribution& d = s.monte_carlo->vary.at(0).dist;
+  EXPECT_EQ(d.kind, Distribution::Kind::kNormal);
+  EXPECT_EQ(d.lo, 0.8);
+  EXPECT_EQ(d.hi, 1.2);
+  EXPECT_EQ(d.of, (std::vector<double>{0.03, 0.03, 0.05}));
+  const nlohmann::json j = to_json(s)["monte_carlo"]["vary"][0];
+  EXPECT_EQ(j["scale_of"], nlohmann::json::array({0.03, 0.03, 0.05}));
+  EXPECT_EQ(j["normal"]["min"], 0.8);
+  EXPECT_FALSE(to_json(parse("monte_carlo: {runs: 2, seed: 1, vary: {tool.mass_kg: {uniform: [1, 2]}}}\n"))
+                   ["monte_carlo"]["vary"][0]
+                       .contains("scale_of"));
+  EXPECT_EQ(refusal("monte_carlo: {runs: 2, seed: 1, vary: {k: {scale: {uniform: [1, 2]}, of: [1, x]}}}\n"),
+            "dir/s.yaml: monte_carlo.vary 'k': of[1] = 'x': must be a finite number");
+  EXPECT_EQ(refusal("monte_carlo: {runs: 2, seed: 1, vary: {k: {scale: {uniform: [1, 2]}, of: [1], by: 2}}}\n"),
+            "dir/s.yaml: monte_carlo.vary 'k': 'by': unknown key (expected of, scale)");
+  EXPECT_EQ(refusal("monte_carlo: {runs: 2, seed: 1, vary: {k: {scale: {uniform: [-1, 2]}, of: [1]}}}\n"),
+            "dir/s.yaml: monte_carlo.vary 'k': scale factor's lower bound -1: must be > 0");
+}
