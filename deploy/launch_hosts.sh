@@ -256,8 +256,7 @@ command_of() {  # ROLE -> the shell command run on its host
   args=(--scenario "$rd/scenario.yaml" --domain "$domain" --mode "$mode" --dds-profile "$rd/profiles/$r.xml"
         --log-dir "$rd/logs")
   if [ -n "$security_dir" ] && [ "$security_via" = flag ]; then args+=(--security-dir "$rd/security"); fi
-  # A parameter of the run, which all four agree on at the start (their run hash): each is given it.
-  [ -n "$controller" ] && args+=(--controller "$controller")
+  [ -n "$controller" ] && args+=(--controller "$controller")  # all four agree on it (their run hash)
   [ "$r" = ground_station ] && args+=(--out "$rd")
   [ "$r" = ground_station ] && [ $gs_stdin = 0 ] && args+=(--no-stdin)
   # shellcheck disable=SC2206  # split on spaces on purpose
