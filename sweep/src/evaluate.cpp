@@ -163,15 +163,4 @@ template RunOutcome execute_run_of<core::Planar>(const core::Scenario&, const Li
 template RunOutcome execute_run_of<core::Spatial>(const core::Scenario&, const Limits&, const std::atomic<bool>*,
                                                   const sim::StepSinkOf<core::Spatial>&);
 
-RunOutcome execute_run(const core::Scenario& scenario, const Limits& limits, const std::atomic<bool>* stop) {
-  return core::with_dimension(scenario.dimension, [&](auto d) {
-    return execute_run_of<decltype(d)>(scenario, limits, stop, {});
-  });
-}
-
-RunOutcome execute_run(const core::Scenario& scenario, const Limits& limits, const std::atomic<bool>* stop,
-                       const sim::StepSinkOf<core::Planar>& also) {
-  return execute_run_of<core::Planar>(scenario, limits, stop, also);
-}
-
 }  // namespace tandem::sweep

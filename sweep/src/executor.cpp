@@ -93,10 +93,11 @@ RunOutcome run_one(const PreparedRun& run, const ExecOptions& o, const std::atom
     r.reason = run.refusal;
     return r;
   }
-  if (!o.keep_runs_dir) return execute_run(*run.scenario, o.limits, halt);
-  // --keep-runs: the run's rows and summary, as tandem-sim writes them (in the scenario's dimension).
+  // The sweep's one turn of the dimension into a type (a sweep is over its base scenario's dimension).
   return core::with_dimension(run.scenario->dimension, [&](auto d) {
     using D = decltype(d);
+    if (!o.keep_runs_dir) return execute_run_of<D>(*run.scenario, o.limits, halt, {});
+    // --keep-runs: the run's rows and summary, as tandem-sim writes them.
     const std::filesystem::path dir = *o.keep_runs_dir / std::to_string(run.id);
     typename Kept<D>::Recorder rec(dir, *run.scenario);
     const RunOutcome r =

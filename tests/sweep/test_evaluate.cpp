@@ -48,7 +48,7 @@ core::Scenario paper(const SweepDir& d) { return io::load_scenario(d.path() / "p
 // The run's rows, with no divergence bound, into dir.
 Columns recorded(const core::Scenario& s, const std::filesystem::path& dir) {
   io::RunRecorder rec(dir, s);
-  execute_run(s, Limits{1e300}, nullptr, [&](const core::StepRecord& r) { rec.record(r); });
+  execute_run_of<core::Planar>(s, Limits{1e300}, nullptr, [&](const core::StepRecord& r) { rec.record(r); });
   rec.close();
   return read_csv(dir / "tool.csv");
 }
@@ -58,7 +58,7 @@ Columns recorded(const core::Scenario& s, const std::filesystem::path& dir) {
 TEST(Evaluate, MetricsAndPeaksAreThoseOfTheRecordedRows) {
   SweepDir d;
   const core::Scenario s = paper(d);
-  const RunOutcome r = execute_run(s, Limits{}, nullptr);
+  const RunOutcome r = execute_run_of<core::Planar>(s, Limits{}, nullptr, {});
   ASSERT_EQ(r.status, RunStatus::kOk) << r.reason;
   EXPECT_EQ(r.steps, 10000);
   const Columns tool = recorded(s, d.path() / "run");
@@ -92,7 +92,7 @@ TEST(Evaluate, AnUnstableRunIsDivergedAtTheStepItsErrorLeavesTheBound) {
   SweepDir d;
   core::Scenario s = paper(d);
   s.tool.ehgo.epsilon_s = 0.001;
-  const RunOutcome r = execute_run(s, Limits{0.5}, nullptr);
+  const RunOutcome r = execute_run_of<core::Planar>(s, Limits{0.5}, nullptr, {});
   ASSERT_EQ(r.status, RunStatus::kDiverged);
   const Columns tool = recorded(s, d.path() / "run");
   const auto e = tool.col("error_m");
@@ -111,7 +111,7 @@ TEST(Evaluate, ASaturatedEstimateIsReportedFromItsFirstStep) {
   SweepDir d;
   core::Scenario s = paper(d);
   s.tool.ehgo.max_sigma_mps2 = 1.0;
-  const RunOutcome r = execute_run(s, Limits{}, nullptr);
+  const RunOutcome r = execute_run_of<core::Planar>(s, Limits{}, nullptr, {});
   ASSERT_EQ(r.status, RunStatus::kSaturated) << r.reason;
   const Columns tool = recorded(s, d.path() / "run");
   const auto sx = tool.col("sigma_x_hat_mps2"), sy = tool.col("sigma_y_hat_mps2");
@@ -132,14 +132,14 @@ TEST(Evaluate, ASaturatedEstimateIsReportedFromItsFirstStep) {
 TEST(Evaluate, AStopRequestAbandonsTheRun) {
   SweepDir d;
   const std::atomic<bool> stop{true};
-  EXPECT_THROW(execute_run(paper(d), Limits{}, &stop), RunInterrupted);
+  EXPECT_THROW(execute_run_of<core::Planar>(paper(d), Limits{}, &stop, {}), RunInterrupted);
 }
 
 TEST(Evaluate, ARunThatThrowsIsAnError) {
   SweepDir d;
   core::Scenario s = paper(d);
   s.tool.initial_position_m = core::Vec2(12.0, 0.0);  // not validated: beyond the 10 m cable
-  const RunOutcome r = execute_run(s, Limits{}, nullptr);
+  const RunOutcome r = execute_run_of<core::Planar>(s, Limits{}, nullptr, {});
   EXPECT_EQ(r.status, RunStatus::kError);
   EXPECT_FALSE(r.reason.empty());
   EXPECT_NE(results_row(0, {}, r).find(",error,,0,,,,,,,,"), std::string::npos);

@@ -79,7 +79,7 @@ sweep::RunStatus run(const SweepDir& d, double T, double eps) {
   core::Scenario s = io::load_scenario(d.path() / "paper.yaml");
   s.control_period_s = T;
   s.tool.ehgo.epsilon_s = eps;
-  const sweep::RunOutcome r = sweep::execute_run(s, sweep::Limits{1.0}, nullptr);
+  const sweep::RunOutcome r = sweep::execute_run_of<core::Planar>(s, sweep::Limits{1.0}, nullptr, {});
   return r.status;
 }
 

@@ -12,7 +12,7 @@
 
 namespace tandem::sweep {
 
-/// Thrown by execute_run when *stop became true during the run (Ctrl-C): the run is not recorded.
+/// Thrown by execute_run_of when *stop became true during the run (Ctrl-C): the run is not recorded.
 struct RunInterrupted {};
 
 /// Runs scenario (of dimension D: core::Planar or core::Spatial) with its tool.controller. The outcome:
@@ -35,11 +35,5 @@ extern template RunOutcome execute_run_of<core::Planar>(const core::Scenario&, c
                                                         const sim::StepSinkOf<core::Planar>&);
 extern template RunOutcome execute_run_of<core::Spatial>(const core::Scenario&, const Limits&,
                                                          const std::atomic<bool>*, const sim::StepSinkOf<core::Spatial>&);
-
-/// The run in the scenario's own dimension (scenario.dimension), seen by nothing else.
-RunOutcome execute_run(const core::Scenario& scenario, const Limits& limits, const std::atomic<bool>* stop);
-/// A planar run, every step also seen by `also`.
-RunOutcome execute_run(const core::Scenario& scenario, const Limits& limits, const std::atomic<bool>* stop,
-                       const sim::StepSinkOf<core::Planar>& also);
 
 }  // namespace tandem::sweep
