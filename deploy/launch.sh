@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Runs a scenario across the four Tandem participants on this host (shared memory transport):
-#   deploy/launch.sh SCENARIO [--mode lockstep|realtime] [--domain N] [--out DIR] [--controller sf|ehgo]
+#   deploy/launch.sh SCENARIO [--mode lockstep|realtime] [--domain N] [--out DIR] [--controller KIND]
 #                    [--command-port N] [--commands FILE] [--lease-s S] [--peer-timeout-s S] [--join-timeout-s S] [--no-pin] [--overwrite]
-#                    [--live-port N (default 8765; 0 = off, the default for a dimension: 3 scenario)] [--live-bind ADDR] [--live-rate-hz R] [--live-token-file F] [--live-allow-origin O]
+#                    [--live-port N (default 8765; 0 = off)] [--live-bind ADDR] [--live-rate-hz R] [--live-token-file F] [--live-allow-origin O]
 # The scenario and the options are checked once first (tandem-ground-station --check-config): a problem is printed
 # once, exit 2, and nothing is started or made. --controller goes to all four (a parameter of the run they agree on).
 # Starts tandem-cable-sim, tandem-base-uav, tandem-tool-uav and tandem-ground-station, waits for the
@@ -73,8 +73,8 @@ if [ "$st" -ne 0 ] || [ -z "$dimension" ]; then
   echo "launch.sh: ${why#tandem-ground-station: }" >&2
   exit 2
 fi
-# A 3-D run's live server is off unless asked (an explicit --live-port serves it, drawn in 3-D).
-[ -n "$live_port" ] || { live_port=8765; [ "$dimension" = 3 ] && live_port=0; }
+# The live server serves either dimension (a 3-D run is drawn in 3-D).
+[ -n "$live_port" ] || live_port=8765
 gs_extra+=(--live-port "$live_port")
 # The run folder, settled before any participant starts or any log is opened: by default a new one, unique
 # even for launches in the same second; a given one is locked for the whole launch (on the folder itself; the

@@ -27,7 +27,7 @@
 #                              are pushed to DIR/runs/<run id> on each host (through the remote shell,
 #                              with tar) and logs and results fetched back the same way
 #   --bin-dir DIR              folder of the executables on every host (overrides the hosts file's bin=)
-#   --controller sf|ehgo       the run's controller, passed to every participant
+#   --controller KIND          the run's controller (sf, ehgo: tandem-sim --help), passed to every participant
 #   --args "ARGS"              extra arguments for every process (split on spaces)
 #   --gs-args "ARGS"           extra arguments for the ground station
 #   --gs-stdin                 connect this terminal's input to the ground station (live commands);

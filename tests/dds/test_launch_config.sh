@@ -2,8 +2,9 @@
 # deploy/launch.sh checks the scenario and its options once, with the programs' own parser, before it starts or
 # makes anything (args: BIN SRC DOMAIN WORK; no DDS traffic: the participants are stand-ins, the check is the real
 # tandem-ground-station --check-config):
-# - a 3-D scenario, however its dimension is spelt (3, 3.0, "3", '3'), gets the live server off by default (an
-#   explicit --live-port is passed on: the ground station serves a 3-D run live); a planar one keeps it on;
+# - a 3-D scenario, however its dimension is spelt (3, 3.0, "3", '3'), passes the check and gets the live server
+#   on its default port as a planar one does (the ground station serves a 3-D run live); an explicit --live-port
+#   is passed on;
 # - a bad option value (--controller pid) or a bad scenario is printed once, on one line naming the option or key,
 #   exit 2, no participant started, no run folder made (neither the default one nor --out);
 # - the participants' --help lists --security-dir and --controller.
@@ -33,8 +34,8 @@ for spelling in "3" "3.0" '"3"' "'3'"; do
   : >"$WORK/started.txt"
   launch "$WORK/space$n.yaml" --domain "$DOMAIN" --out "$WORK/space$n" >"$WORK/space$n.out" 2>&1; s=$?
   [ $s -eq 0 ] || fail "dimension: $spelling: launch.sh exited $s: $(tail -3 "$WORK/space$n.out")"
-  grep -q "^tandem-ground-station .*--live-port 0" "$WORK/started.txt" ||
-    fail "dimension: $spelling: the ground station is not given --live-port 0: $(grep ground "$WORK/started.txt")"
+  grep -q "^tandem-ground-station .*--live-port 8765" "$WORK/started.txt" ||
+    fail "dimension: $spelling: the ground station is not given --live-port 8765: $(grep ground "$WORK/started.txt")"
 done
 : >"$WORK/started.txt"
 launch "$PAPER" --domain "$DOMAIN" --out "$WORK/plane" >"$WORK/plane.out" 2>&1 || fail "planar launch: $(tail -3 "$WORK/plane.out")"
