@@ -98,7 +98,7 @@ std::string write_rows(io::SpaceRunRecorder& recorder, std::vector<PartialRecord
                                               r.telemetry.has_value(), r.base_telemetry.has_value()};
       if (!(parts.tool && parts.base && parts.cable && parts.telemetry && parts.base_telemetry)) {
         // Real time: what arrived of the step, the missing parts' columns empty.
-        const std::int64_t step = record_step(r);
+        const std::int64_t step = r.step();
         core::StepRecord3 rec;
         rec.step = step;
         rec.t_s = r.tool ? r.tool->t_s : r.base ? r.base->t_s : r.cable ? r.cable->t_s : r.telemetry ? r.telemetry->t_s

@@ -34,7 +34,7 @@ inline core::StepRecord step_samples(std::int64_t k, double err_x_m = 0.0, doubl
 }
 
 /// Every part of the step, as the step assembly releases a complete one.
-inline io::PartialRecord whole(const core::StepRecord& r) { return {r.tool, r.base, r.cable, r.telemetry}; }
+inline io::PartialRecord whole(const core::StepRecord& r) { return {r.tool, r.base, r.cable, r.telemetry, std::nullopt}; }
 
 /// Each test gets a fresh directory of its own, removed after it.
 class TempDirTest : public ::testing::Test {

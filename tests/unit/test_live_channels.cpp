@@ -37,7 +37,7 @@ io::PartialRecord full_record() {
   r.telemetry.catenary_tension_n = {1.5, 2.5};
   r.telemetry.base_position_used_m = {0.01, 0.02};
   r.telemetry.base_sample_step = 1234;
-  return {r.tool, r.base, r.cable, r.telemetry};
+  return {r.tool, r.base, r.cable, r.telemetry, std::nullopt};
 }
 
 double num(const json& j) { return j.get<double>(); }

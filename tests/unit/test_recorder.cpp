@@ -72,7 +72,7 @@ core::StepRecord make_record(std::int64_t k, double t_s, const core::Vec2& err_m
   return r;
 }
 
-io::PartialRecord whole(const core::StepRecord& r) { return {r.tool, r.base, r.cable, r.telemetry}; }
+io::PartialRecord whole(const core::StepRecord& r) { return {r.tool, r.base, r.cable, r.telemetry, std::nullopt}; }
 
 std::string slurp(const fs::path& p) {
   std::ifstream f(p, std::ios::binary);

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "tandem/io/csv_rows.hpp"
@@ -183,4 +184,23 @@ TEST(SpaceRecorderResume, WrongHeaderThrowsNamingTheFile) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("base.csv"), std::string::npos) << e.what();
   }
+}
+
+TEST(PartialRecord, TheStepIsThatOfAnyPartPresentInBothDimensions) {
+  io::PartialRecord3 r;
+  EXPECT_EQ(r.step(), -1);
+  r.base_telemetry = core::BaseTelemetry3{};
+  r.base_telemetry->step = 9;
+  EXPECT_EQ(r.step(), 9);  // the fifth 3-D stream alone names the step
+  r.cable = core::CableSample3{};
+  r.cable->step = 9;
+  EXPECT_EQ(r.step(), 9);
+  io::PartialRecord p;
+  EXPECT_EQ(p.step(), -1);
+  p.telemetry = core::ToolTelemetry{};
+  p.telemetry->step = 4;
+  EXPECT_EQ(p.step(), 4);
+  EXPECT_FALSE(p.base_telemetry.has_value());  // a planar run has no base-telemetry stream: left empty
+  static_assert(std::is_same_v<io::PartialRecord, io::BasicPartialRecord<core::Planar>>);
+  static_assert(std::is_same_v<decltype(r.base_telemetry), std::optional<core::Spatial::BaseTelemetry>>);
 }

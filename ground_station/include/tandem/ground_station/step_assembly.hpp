@@ -52,19 +52,8 @@ enum class Filed {
   kAhead,          ///< beyond the run's last step
 };
 
-/// The parts of one step of a dimension: 3 run that arrived so far (the five 3-D step topics).
-struct PartialRecord3 {
-  std::optional<core::VehicleSample3> tool, base;
-  std::optional<core::CableSample3> cable;
-  std::optional<core::ToolTelemetry3> telemetry;
-  std::optional<core::BaseTelemetry3> base_telemetry;
-};
-
-/// The step of the parts present (they share it), -1 when none is.
-inline std::int64_t record_step(const PartialRecord3& r) {
-  return r.tool ? r.tool->step : r.base ? r.base->step : r.cable ? r.cable->step : r.telemetry ? r.telemetry->step
-         : r.base_telemetry ? r.base_telemetry->step : -1;
-}
+/// The parts of one step of a dimension: 3 run that arrived so far (the five 3-D step topics; io::PartialRecord3).
+using io::PartialRecord3;
 
 /// The record of a complete 3-D step (core::record_of of its five samples; its cable's nodes move).
 /// Precondition: every part present.

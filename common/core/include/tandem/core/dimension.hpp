@@ -4,6 +4,7 @@
 /// the dimension is chosen once per process at start-up (app::stepping_main, sim's main). Only the leaf models
 /// differ: the planar UAV of eq. 2 against the rigid body on SO(3), the paper's law against the geometric one,
 /// planar against spatial samples. D names those leaf types; the code above them asks D, never `dimension == 3`.
+#include "tandem/core/base_telemetry.hpp"
 #include "tandem/core/plan3.hpp"
 #include "tandem/core/samples.hpp"
 #include "tandem/core/samples3d.hpp"
@@ -20,6 +21,7 @@ struct Planar {
   using VehicleSample = core::VehicleSample;
   using CableSample = core::CableSample;
   using ToolTelemetry = core::ToolTelemetry;
+  using BaseTelemetry = core::BaseTelemetry;  ///< the base's hover law (not on the wire yet: empty in a record)
   using StepRecord = core::StepRecord;
   using Waypoint = core::Waypoint;
   using Trajectory = core::Trajectory;
@@ -34,6 +36,7 @@ struct Spatial {
   using VehicleSample = VehicleSample3;
   using CableSample = CableSample3;
   using ToolTelemetry = ToolTelemetry3;
+  using BaseTelemetry = BaseTelemetry3;
   using StepRecord = StepRecord3;
   using Waypoint = Waypoint3;
   using Trajectory = Trajectory3;

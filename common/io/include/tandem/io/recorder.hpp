@@ -16,6 +16,7 @@
 #include "tandem/core/scenario.hpp"
 #include "tandem/io/metrics.hpp"
 #include "tandem/io/out_file.hpp"
+#include "tandem/io/partial_record.hpp"
 #include "tandem/io/plot.hpp"
 #include "tandem/io/summary.hpp"
 
@@ -25,17 +26,6 @@ namespace live {
 class McapRecording;
 struct Event;
 }  // namespace live
-
-/// One step as far as it arrived (a participant may have stopped publishing). All parts belong to the same step.
-struct PartialRecord {
-  std::optional<core::VehicleSample> tool, base;
-  std::optional<core::CableSample> cable;
-  std::optional<core::ToolTelemetry> telemetry;
-  /// The step of the parts present (they share it), -1 when none is.
-  std::int64_t step() const {
-    return tool ? tool->step : base ? base->step : cable ? cable->step : telemetry ? telemetry->step : -1;
-  }
-};
 
 /// Steps whose row a recorder could not write, per file (record() calls with that row's parts missing).
 struct RowGaps {
