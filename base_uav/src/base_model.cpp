@@ -18,7 +18,7 @@ BaseModel<core::Planar>::BaseModel(const Params& params)
       body_(params_.uav()),
       catenary_(params_.catenary()),
       limits_(params_.command_limits()),
-      axes_{core::SwitchedAxis(params_.disturbance.axis[0]), core::SwitchedAxis(params_.disturbance.axis[1])} {
+      disturbance_(params_.disturbance) {
   state_.p_m = params_.initial_position_m();
   state_.v_mps = params_.mode == core::BaseMode::kKinematic ? disturbance_rate(0.0) : Vec2::Zero();
   if (params_.mode == core::BaseMode::kDynamic) {
@@ -35,18 +35,10 @@ BaseModel<core::Planar>::BaseModel(const Params& params)
   }
 }
 
-core::PlanarDisturbance BaseModel<core::Planar>::disturbance() const {
-  core::PlanarDisturbance d;
-  for (std::size_t i = 0; i < axes_.size(); ++i) d.axis[i] = axes_[i].latest();
-  return d;
-}
+core::PlanarDisturbance BaseModel<core::Planar>::disturbance() const { return disturbance_.latest(); }
 
-Vec2 BaseModel<core::Planar>::disturbance_value(double t_s) const {
-  return {axes_[0].at(t_s).value, axes_[1].at(t_s).value};
-}
-Vec2 BaseModel<core::Planar>::disturbance_rate(double t_s) const {
-  return {axes_[0].at(t_s).rate, axes_[1].at(t_s).rate};
-}
+Vec2 BaseModel<core::Planar>::disturbance_value(double t_s) const { return disturbance_.value(t_s); }
+Vec2 BaseModel<core::Planar>::disturbance_rate(double t_s) const { return disturbance_.rate(t_s); }
 
 core::VehicleSample BaseModel<core::Planar>::sample(std::int64_t k) const {
   return core::sample_of(k, params_.clock.t_of(k), core::VehicleId::kBase, state_);
@@ -58,7 +50,7 @@ core::CommandResult BaseModel<core::Planar>::apply(const core::DisturbanceComman
   if (const std::string why = core::check_command(cmd, limits_); !why.empty()) return {false, why};
   // A kinematic base's position is the disturbance: it is blended over, never jumps. A force switches at once.
   const double blend_s = params_.mode == core::BaseMode::kKinematic ? core::kDisturbanceBlendS : 0.0;
-  axes_[static_cast<std::size_t>(cmd.axis)].replace(cmd.disturbance, t_s, blend_s);
+  disturbance_.replace(cmd.axis, cmd.disturbance, t_s, blend_s);
   return {true, ""};
 }
 
@@ -103,7 +95,8 @@ namespace {
 const core::ControlOutput3 kNoControl{};
 }  // namespace
 
-BaseModel<core::Spatial>::BaseModel(const Params& params) : clock_(core::validated(params).clock) {
+BaseModel<core::Spatial>::BaseModel(const Params& params)
+    : clock_(core::validated(params).clock), limits_(params.command_limits()) {
   if (params.base_mode == core::BaseMode::kDynamic) dynamic_.emplace(params.dynamic_base(), params.initial_tool_position_m);
   else kinematic_.emplace(params.hover_position_m, params.base_disturbance);
 }
@@ -116,9 +109,17 @@ core::VehicleSample3 BaseModel<core::Spatial>::sample(std::int64_t k) const {
   return core::sample_of(k, clock_.t_of(k), core::VehicleId::kBase, state(k));
 }
 
-core::CommandResult BaseModel<core::Spatial>::apply(const core::DisturbanceCommand& cmd, double) {
-  return {false, "disturbance on axis " + std::to_string(cmd.axis) +
-                     ": the 3-D base takes no disturbance commands (the scenario's disturbance acts)"};
+core::CommandResult BaseModel<core::Spatial>::apply(const core::DisturbanceCommand& cmd, double t_s) {
+  // The planar base's rules on three axes: the one check, then the kinematic base blends (KinematicBase3d::replace)
+  // and the dynamic base's force switches at once (DynamicBase3d::replace).
+  if (const std::string why = core::check_command(cmd, limits_); !why.empty()) return {false, why};
+  if (dynamic_) dynamic_->replace(cmd.axis, cmd.disturbance, t_s);
+  else kinematic_->replace(cmd.axis, cmd.disturbance, t_s);
+  return {true, ""};
+}
+
+core::SpatialDisturbance BaseModel<core::Spatial>::disturbance() const {
+  return dynamic_ ? dynamic_->disturbance() : kinematic_->disturbance();
 }
 
 void BaseModel<core::Spatial>::advance(std::int64_t k, const core::CableSample3& cable_k,

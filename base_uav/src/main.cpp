@@ -9,5 +9,5 @@ int main(int argc, char** argv) {
                 "CableState and the tool's VehicleState, applies DisturbanceCommands from the ground station (acked on\n"
                 "CommandAck). Scheduled disturbances come from the scenario (simulation time).\n"
                 "A 3-D scenario (dimension: 3) runs the same way on the 3-D topics (VehicleState3, CableState3, and\n"
-                "BaseTelemetry3 every step); its DisturbanceCommands are refused (the scenario's disturbance acts).\n"});
+                "BaseTelemetry3 every step) and applies DisturbanceCommands on x, y and z by the same rules.\n"});
 }

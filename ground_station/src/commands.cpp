@@ -15,15 +15,18 @@ const char* const kCommandHelp =
     "  waypoint X Y DURATION [X Y DURATION ...]       append waypoints (world frame m, durations s)\n"
     "  waypoint X Y Z DURATION [YAW]                  3-D run: one waypoint; YAW (rad) reached at it, else kept\n"
     "  hold                                           drop the pending segments and hold\n"
-    "  disturb x|y sin AMP FREQ_RADPS PHASE_RAD [START_S]  base disturbance A sin(w (t - t0) + phi)\n"
-    "  disturb x|y step AMP [START_S]                 base disturbance A from t0 on\n"
-    "  disturb x|y off [START_S]                      axis undisturbed\n"
+    "  disturb AXIS sin AMP FREQ_RADPS PHASE_RAD [START_S]  base disturbance A sin(w (t - t0) + phi)\n"
+    "  disturb AXIS step AMP [START_S]                base disturbance A from t0 on\n"
+    "  disturb AXIS off [START_S]                     axis undisturbed\n"
+    "AXIS is x or y; in a 3-D run x, y or z.\n"
     "  status                                         latest recorded step\n"
     "  stop                                           stop the run\n"
     "  help                                           this text\n"
     "START_S is simulation time; default: the latest recorded time.\n";
 
 namespace {
+
+const char* const kAxisName[] = {"x", "y", "z"};  // DisturbanceCommand::axis 0, 1, 2
 
 bool number(const std::string& w, double* out) {
   // The whole word must be the number: strtod stops at the first byte it cannot use (the line was
@@ -196,11 +199,16 @@ ParseResult parse_command(const std::string& line, const core::CommandLimits& li
     return r;
   }
   if (verb == "disturb") {
-    if (w.size() < 3) return fail("expected AXIS (x|y) and KIND (sin|step|off)");
+    // The axes are the run's dimension's: x, y planar; x, y, z in 3-D (the base's own check, core::check_command).
+    const bool space = dimension == 3;
+    if (w.size() < 3) return fail(space ? "expected AXIS (x|y|z) and KIND (sin|step|off)"
+                                        : "expected AXIS (x|y) and KIND (sin|step|off)");
     DisturbanceRequest d;
     if (w[1] == "x") d.cmd.axis = 0;
     else if (w[1] == "y") d.cmd.axis = 1;
-    else return fail("AXIS = " + bounded_quote(w[1]) + ": must be x or y");
+    else if (w[1] == "z" && space) d.cmd.axis = 2;
+    else if (w[1] == "z") return fail("AXIS = 'z': a dimension: 2 run's base has the axes x and y only");
+    else return fail("AXIS = " + bounded_quote(w[1]) + (space ? ": must be x, y or z" : ": must be x or y"));
     auto& a = d.cmd.disturbance;
     std::size_t start_at = 0;
     if (w[2] == "sin") {
@@ -224,7 +232,7 @@ ParseResult parse_command(const std::string& line, const core::CommandLimits& li
       if (!num(start_at, "START_S", &a.start_s)) return r;
       d.start_given = true;
     }
-    const std::string why = core::check_disturbance(a, d.cmd.axis == 0 ? "disturbance.x" : "disturbance.y", lim);
+    const std::string why = core::check_disturbance(a, std::string("disturbance.") + kAxisName[d.cmd.axis], lim);
     if (!why.empty()) return fail(why);
     r.command = d;
     return r;
@@ -248,7 +256,8 @@ std::string describe(const Command& c) {
     }
   } else if (const auto* d = std::get_if<DisturbanceRequest>(&c)) {
     const auto& a = d->cmd.disturbance;
-    o << "disturb " << (d->cmd.axis == 0 ? "x" : "y") << ' ' << core::to_string(a.kind);
+    o << "disturb " << (d->cmd.axis >= 0 && d->cmd.axis < 3 ? kAxisName[d->cmd.axis] : "?") << ' '
+      << core::to_string(a.kind);
     if (a.kind == core::DisturbanceKind::kSinusoid)
       o << " A=" << a.amplitude << " w=" << a.angular_frequency_radps << " rad/s phi=" << a.phase_rad;
     if (a.kind == core::DisturbanceKind::kStep) o << " A=" << a.amplitude;

@@ -7,7 +7,8 @@
 ///   waypoint X Y Z DURATION [YAW]              a dimension: 3 run: one waypoint, the yaw reference YAW [rad]
 ///                                              reached at it (none: the plan's yaw is kept)
 ///   hold                                       drop the pending segments, hold
-///   disturb AXIS sin AMP FREQ_RADPS PHASE [START]   AXIS x|y; A sin(w (t - t0) + phi) from t0 = START
+///   disturb AXIS sin AMP FREQ_RADPS PHASE [START]   AXIS x|y (a dimension: 3 run: x|y|z); A sin(w (t - t0) + phi)
+///                                              from t0 = START
 ///   disturb AXIS step AMP [START]              A from START on
 ///   disturb AXIS off [START]                   that axis undisturbed
 ///   status | stop | help
@@ -53,7 +54,8 @@ std::string check_line_bytes(const std::string& line);
 
 /// Parses one line and checks its values against `lim` (the scenario's: the same rules as for the scenario
 /// file and for commands received over DDS, tandem/core/limits.hpp). `dimension` is the run's (2 or 3): in 3-D a
-/// waypoint or hold is a core::TrajectoryCommand3. Never throws.
+/// waypoint or hold is a core::TrajectoryCommand3, and disturb takes the axis z too (refused in a planar run,
+/// naming the axis and the dimension). Never throws.
 ParseResult parse_command(const std::string& line, const core::CommandLimits& lim = {}, int dimension = 2);
 
 /// Splits a byte stream into lines with bounded memory: a line longer than max_line_bytes is refused as soon

@@ -67,7 +67,7 @@ constexpr const char* kUsage =
     "  disturb x|y sin AMP FREQ_RADPS PHASE_RAD [START_S] | disturb x|y step AMP [START_S] | disturb x|y off\n"
     "  status | stop | help\n"
     "dimension: 3 scenarios: lockstep or real time; commands are 'waypoint X Y Z DURATION [YAW]' (one waypoint a\n"
-    "line) and hold; disturb is refused (the run continues); the live server draws the run in 3-D.\n"
+    "line), hold and disturb x|y|z ... (the same forms and limits); the live server draws the run in 3-D.\n"
     "real time: started while a run is in progress (this ground station was restarted), it rejoins that run and\n"
     "continues the --out folder its predecessor left (run.json there names the run).\n"
     "exit status: 0 run completed (or stopped by the operator), 1 run failed (real time: also completed with\n"

@@ -219,11 +219,6 @@ void StationNode::submit(const std::string& line, const Reply& reply) {
     reply("stopping the run");
     return;
   }
-  if (space_ && std::holds_alternative<DisturbanceRequest>(c)) {  // the 3-D base takes no disturbance command
-    lk.unlock();
-    reply("error: disturbance commands are not available in a dimension: 3 run; the run continues");
-    return;
-  }
   const std::uint64_t id = ++next_command_id_;
   const std::int64_t step = progress_->next() > 0 ? progress_->next() - 1 : 0;
   const double t_s = progress_->latest_t_s();

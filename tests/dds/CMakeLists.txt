@@ -205,8 +205,19 @@ tandem_dds_script_tests(180
 tandem_dds_script_tests(60 realtime3d_nodes 183)
 
 # 3-D trajectory commands from a commands file (domains 187-188): a waypoint with a yaw acknowledged and flown to
-# (waypoint3d); a waypoint beyond L* refused by the tool's 3-D guard with its reason, a bad yaw and a disturbance
-# refused by the station, the run equal to tandem-sim's (waypoint3d_refused).
+# (waypoint3d); a waypoint beyond L* refused by the tool's 3-D guard with its reason, a bad yaw and a z disturbance
+# beyond the cable's length refused by the station, the run equal to tandem-sim's (waypoint3d_refused).
 tandem_dds_script_tests(180
   waypoint3d 187
   waypoint3d_refused 188)
+
+# 3-D disturbance commands from a commands file (domain 230): 'disturb z sin ...' and 'disturb x off ...'
+# acknowledged by the base and flown from max(their start, the step it applied them) (the blend, the new sinusoid,
+# off), a z step beyond the cable's length refused by the station; the run is tandem-sim's up to the first switch.
+tandem_dds_script_tests(180 disturb3d 230)
+
+# The plan the tool flies, from its plan topic (domains 216-217): the station's summary.json "plans" and run.mcap's
+# desired path are the tool's plans from the steps it applied the commands (a waypoint; in 3-D a hold after it).
+tandem_dds_script_tests(120
+  tool_plan 216
+  tool_plan3d 217)

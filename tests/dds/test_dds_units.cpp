@@ -273,7 +273,9 @@ TEST(Commands, ErrorsNameTheProblem) {
   EXPECT_EQ(gs::parse_command("waypoint 1 2").error, "waypoint: expected X Y DURATION [X Y DURATION ...]");
   EXPECT_EQ(gs::parse_command("waypoint 1 2 -1").error, "waypoint: waypoints[0].duration_s = -1: must be > 0 and finite");
   EXPECT_EQ(gs::parse_command("waypoint 1 2 nan").error, "waypoint: DURATION = 'nan' is not a finite number");
-  EXPECT_EQ(gs::parse_command("disturb z sin 1 1 0").error, "disturb: AXIS = 'z': must be x or y");
+  EXPECT_EQ(gs::parse_command("disturb z sin 1 1 0").error,
+            "disturb: AXIS = 'z': a dimension: 2 run's base has the axes x and y only");
+  EXPECT_EQ(gs::parse_command("disturb w sin 1 1 0").error, "disturb: AXIS = 'w': must be x or y");
   EXPECT_EQ(gs::parse_command("disturb x wobble").error, "disturb: KIND = 'wobble': must be sin, step or off");
   EXPECT_EQ(gs::parse_command("disturb x sin 1 1").error, "disturb: missing PHASE_RAD");
   EXPECT_EQ(gs::parse_command("disturb x step 1 2 3").error, "disturb: too many arguments");
@@ -305,6 +307,40 @@ TEST(Commands, ParsesThe3dForms) {
             "waypoint: waypoints[0].position_m[2] = 20000: |x| must be <= 10000 m");
   // The planar forms are unchanged.
   EXPECT_TRUE(std::holds_alternative<core::TrajectoryCommand>(*gs::parse_command("waypoint 6 1 1").command));
+}
+
+TEST(Commands, DisturbTakesTheAxesOfTheRunsDimension) {
+  // The one parser: x, y planar; x, y, z in 3-D; each axis's values under the same limits, named by its key.
+  core::CommandLimits lim3;  // paper3d.yaml's: a kinematic base under a 10 m cable
+  lim3.dimension = 3;
+  auto r = gs::parse_command("disturb z sin 0.05 2 0.5 1.5", lim3, 3);
+  ASSERT_TRUE(r.command) << r.error;
+  const auto d = std::get<gs::DisturbanceRequest>(*r.command);
+  EXPECT_EQ(d.cmd.axis, 2);
+  EXPECT_EQ(d.cmd.disturbance.kind, core::DisturbanceKind::kSinusoid);
+  EXPECT_EQ(d.cmd.disturbance.amplitude, 0.05);
+  EXPECT_EQ(d.cmd.disturbance.angular_frequency_radps, 2.0);
+  EXPECT_EQ(d.cmd.disturbance.phase_rad, 0.5);
+  EXPECT_EQ(d.cmd.disturbance.start_s, 1.5);
+  EXPECT_EQ(gs::describe(*r.command), "disturb z sinusoid A=0.05 w=2 rad/s phi=0.5 from t=1.5 s");
+  // The station sends what the base then checks: command_id given when sent, the axis one of the run's.
+  core::DisturbanceCommand sent = d.cmd;
+  sent.command_id = 1;
+  EXPECT_EQ(core::check_command(sent, lim3), "");
+  EXPECT_EQ(core::check_command(sent, core::CommandLimits{}),
+            "axis = 2: must be 0 (x) or 1 (y) in a dimension: 2 run (2 is z, a dimension: 3 axis)");
+  sent.axis = 3;
+  EXPECT_EQ(core::check_command(sent, lim3), "axis = 3: must be 0 (x), 1 (y) or 2 (z)");
+  EXPECT_EQ(std::get<gs::DisturbanceRequest>(*gs::parse_command("disturb x off", lim3, 3).command).cmd.axis, 0);
+  EXPECT_EQ(std::get<gs::DisturbanceRequest>(*gs::parse_command("disturb y step 0.1", lim3, 3).command).cmd.axis, 1);
+  EXPECT_EQ(gs::parse_command("disturb z step 20", lim3, 3).error,
+            "disturb: disturbance.z.amplitude_m = 20: |A| must be < cable.length_m = 10 m (peak displacement)");
+  EXPECT_EQ(gs::parse_command("disturb w step 0.1", lim3, 3).error, "disturb: AXIS = 'w': must be x, y or z");
+  EXPECT_EQ(gs::parse_command("disturb", lim3, 3).error, "disturb: expected AXIS (x|y|z) and KIND (sin|step|off)");
+  // In a planar run z names itself and the run's dimension.
+  EXPECT_EQ(gs::parse_command("disturb z step 0.1").error,
+            "disturb: AXIS = 'z': a dimension: 2 run's base has the axes x and y only");
+  EXPECT_EQ(gs::parse_command("disturb").error, "disturb: expected AXIS (x|y) and KIND (sin|step|off)");
 }
 
 // A restarted participant must not take the ports a killed one left in shared memory.

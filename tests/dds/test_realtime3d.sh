@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # A 3-D real-time run through deploy/launch.sh completes (paper3d.yaml, shortened to 9 s): every participant
 # reports its ticks, deadline misses and sample ages in the station's summary; typed commands on the command port
-# (--command-port) are answered: a waypoint with a yaw acknowledged by the tool and flown, a disturbance refused
-# by the station (the 3-D base takes none), an unknown command reported. paper3d flies its own waypoint
+# (--command-port) are answered: a waypoint with a yaw acknowledged by the tool and flown, a disturbance acknowledged
+# by the base (the scenario's own 0.1 sin t on x, so that the flight is unchanged), an unknown command reported. paper3d flies its own waypoint
 # (7, 1.5, 2) in 5 s; the command, sent at the start, is appended after it (5 s to 6.5 s), so that from 6.5 s on
 # tool.csv's desired point is the command's (6, 1, 1) and its yaw reference 0.4 rad, exactly, and by the last
 # step (2.5 s later) the recorded position and yaw have reached them (within 5 cm and 0.01 rad, as in lockstep:
@@ -23,12 +23,11 @@ answers="$WORK/port.txt"
 end=$((SECONDS + 20))
 while [ $SECONDS -lt $end ]; do
   IFS= read -r -t 1 line <&3 && echo "$line" >>"$answers"
-  grep -q "^ack 1:" "$answers" && grep -q "^error: fly" "$answers" && break
+  grep -q "^ack 1:" "$answers" && grep -q "^ack 2:" "$answers" && grep -q "^error: fly" "$answers" && break
 done
 exec 3>&-
 grep -Eq "^ack 1: accepted by tandem-tool-uav at step [0-9]+" "$answers" || fail "waypoint not accepted: $(cat "$answers")"
-grep -q "^error: disturbance commands are not available in a dimension: 3 run" "$answers" ||
-  fail "disturbance not refused: $(cat "$answers")"
+grep -Eq "^ack 2: accepted by tandem-base-uav at step [0-9]+" "$answers" || fail "disturbance not accepted: $(cat "$answers")"
 grep -q "^error: fly: unknown command" "$answers" || fail "bad command not reported: $(cat "$answers")"
 wait_pid "$launch" 60; status=$?
 [ $status -eq 0 ] || fail "3-D real-time run failed ($status): $(tail -20 "$WORK/launch.out")"

@@ -47,8 +47,9 @@ TEST(Base3d, KinematicBaseIsTheHoverPointDisplacedPerAxis) {
     EXPECT_DOUBLE_EQ(s.v_mps.z(), t >= 1.0 ? 0.15 * std::cos(3.0 * (t - 1.0) + 0.5) : 0.0);
     EXPECT_EQ(s.r_wb, Mat3::Identity());
   }
-  b.set_axis(0, AxisDisturbance{});  // off
-  EXPECT_EQ(b.state_at(1.0).p_m.x(), 1.0);
+  b.replace(0, AxisDisturbance{}, 4.0);  // off from t = 4 s, over the blend (test_disturbance3d.cpp)
+  EXPECT_EQ(b.state_at(4.0 + kDisturbanceBlendS).p_m.x(), 1.0);
+  EXPECT_EQ(b.state_at(4.0 + kDisturbanceBlendS).v_mps.x(), 0.0);
 }
 
 DynamicBase3dParams dynamic_params() {

@@ -335,7 +335,7 @@ TEST(CommandCheck, TheBaseRefusesWithTheCoreCheck) {
   bad[0].command_id = 0;
   bad[1].axis = 2;
   bad[2].disturbance.amplitude = 50.0;
-  const std::string expected[] = {"command_id = 0: must be > 0", "axis = 2: must be 0 (x) or 1 (y)",
+  const std::string expected[] = {"command_id = 0: must be > 0", "axis = 2: must be 0 (x) or 1 (y) in a dimension: 2 run (2 is z, a dimension: 3 axis)",
                                   "disturbance.y.amplitude_m = 50: |A| must be < cable.length_m = 10 m (peak displacement)"};
   const core::CommandLimits lim = core::command_limits(s);
   for (std::size_t i = 0; i < bad.size(); ++i) {

@@ -93,16 +93,16 @@ TEST(Logic3d, StepsByHandGiveTheInProcessRecords) {
   }
 }
 
-TEST(Logic3d, TheBaseRefusesADisturbanceCommandNamingWhyAndFliesTheScenariosOn) {
+TEST(Logic3d, TheBaseRefusesABadDisturbanceCommandNamingWhyAndFliesTheScenariosOn) {
   const core::SpaceRunParams p = core::space_run_params(scenario3d("dynamic_base3d.yaml"));
   base_uav::BaseLogic<core::Spatial> base(p);
   base_uav::BaseLogic<core::Spatial> untouched(p);
   core::DisturbanceCommand cmd;
   cmd.command_id = 1;
-  cmd.axis = 1;
+  cmd.axis = 3;  // x, y, z are 0, 1, 2 (a good command is taken: test_disturbance3d.cpp)
   const core::CommandResult r = base.apply(cmd);
   EXPECT_FALSE(r.accepted);
-  EXPECT_EQ(r.reason, "disturbance on axis 1: the 3-D base takes no disturbance commands (the scenario's disturbance acts)");
+  EXPECT_EQ(r.reason, "axis = 3: must be 0 (x), 1 (y) or 2 (z)");
   // The refused command changed nothing: 100 steps under the same inputs give the untouched base's states.
   core::CableSample3 c;
   core::VehicleSample3 tool;

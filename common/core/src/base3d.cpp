@@ -44,7 +44,7 @@ const DynamicBase3dParams& validated(const DynamicBase3dParams& p) {
 }  // namespace
 
 DynamicBase3d::DynamicBase3d(const DynamicBase3dParams& p, const Vec3& tool_position_m)
-    : p_(validated(p)), hover_(hover_controller_params(p_)) {
+    : p_(validated(p)), disturbance_n_(p_.disturbance_n), hover_(hover_controller_params(p_)) {
   state_.p_m = p_.hover_position_m;
   ControlInput3 in = control_input(0.0, tool_position_m);
   state_.r_wb = commanded_attitude(commanded_force(hover_controller_params(p_), in, Vec3::Zero(), Vec3::Zero()),
@@ -73,7 +73,7 @@ ActuatorSaturation DynamicBase3d::advance(double t_s, const Vec3& cable_force_on
   RigidBodyInput u;
   u.thrust_n = last_.thrust_n;
   u.torque_nm = last_.torque_nm;
-  u.external_force_n = cable_force_on_base_n + p_.disturbance_n.value(t_s);
+  u.external_force_n = cable_force_on_base_n + disturbance_n_.value(t_s);
   const auto [next, sat] = step_rigid_body(p_.body, state_, u, p_.period_s);
   state_ = next;
   return sat;

@@ -14,7 +14,12 @@
 
 namespace tandem::core {
 
-CommandLimits command_limits(const Scenario& s) { return base_uav_params(s).command_limits(); }
+CommandLimits command_limits(const Scenario& s) {
+  // The rules' values are the same keys in both dimensions (the base's mass and mode, the cable's length, the period).
+  CommandLimits l = base_uav_params(s).command_limits();
+  l.dimension = s.dimension;
+  return l;
+}
 
 std::string fmt_limited(double v) { return detail::fmt_value(v); }
 
@@ -243,8 +248,14 @@ std::string check_command(const TrajectoryCommand3& c, double control_period_s) 
 
 std::string check_command(const DisturbanceCommand& c, const CommandLimits& lim) {
   if (c.command_id == 0) return "command_id = 0: must be > 0";
-  if (c.axis != 0 && c.axis != 1) return "axis = " + std::to_string(c.axis) + ": must be 0 (x) or 1 (y)";
-  return check_disturbance(c.disturbance, c.axis == 0 ? "disturbance.x" : "disturbance.y", lim);
+  static const char* const kAxis[] = {"disturbance.x", "disturbance.y", "disturbance.z"};
+  if (lim.dimension == 3) {
+    if (c.axis < 0 || c.axis > 2) return "axis = " + std::to_string(c.axis) + ": must be 0 (x), 1 (y) or 2 (z)";
+  } else if (c.axis != 0 && c.axis != 1) {
+    return "axis = " + std::to_string(c.axis) + ": must be 0 (x) or 1 (y) in a dimension: 2 run" +
+           (c.axis == 2 ? " (2 is z, a dimension: 3 axis)" : "");
+  }
+  return check_disturbance(c.disturbance, kAxis[c.axis], lim);
 }
 
 double cable_substeps_needed(const CableParams& p, double control_period_s) {

@@ -32,11 +32,7 @@ void SpaceRunParams::validate() const {
   require_yaw("scenario.base.hover_yaw_rad", hover_yaw_rad);
   require_rigid_body("scenario.base", base_body);
   core::validate(base_gains, "scenario.base.gains");
-  CommandLimits lim;
-  lim.dynamic_base = base_mode == BaseMode::kDynamic;
-  lim.cable_length_m = cable.length_m;
-  lim.base_weight_n = base_body.mass_kg * gravity_mps2;
-  lim.control_period_s = clock.dt_s;
+  const CommandLimits lim = command_limits();
   static const char* const kAxis[] = {"scenario.base.disturbance.x", "scenario.base.disturbance.y",
                                       "scenario.base.disturbance.z"};
   for (std::size_t i = 0; i < 3; ++i) require(check_disturbance(base_disturbance.axis[i], kAxis[i], lim));
@@ -83,6 +79,16 @@ DynamicBase3dParams SpaceRunParams::dynamic_base() const {
   b.catenary = catenary();
   b.disturbance_n = base_disturbance;
   return b;
+}
+
+CommandLimits SpaceRunParams::command_limits() const {
+  CommandLimits lim;
+  lim.dynamic_base = base_mode == BaseMode::kDynamic;
+  lim.cable_length_m = cable.length_m;
+  lim.base_weight_n = base_body.mass_kg * gravity_mps2;
+  lim.control_period_s = clock.dt_s;
+  lim.dimension = 3;
+  return lim;
 }
 
 CableParams SpaceRunParams::cable_model() const { return cable_params(cable, gravity_mps2); }

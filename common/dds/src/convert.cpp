@@ -206,8 +206,8 @@ bool from_msg(const msg::DisturbanceCommand& in, core::DisturbanceCommand& c, st
     *why = "target_vehicle_id = " + std::to_string(in.target_vehicle_id()) + ": this base UAV is 0";
     return false;
   }
-  if (in.axis() > 1) {
-    *why = "axis = " + std::to_string(in.axis()) + ": must be 0 (x) or 1 (y)";
+  if (in.axis() > 2) {  // which axes the run has is the base's check (core::check_command: x, y; z in 3-D)
+    *why = "axis = " + std::to_string(in.axis()) + ": must be 0 (x), 1 (y) or 2 (z)";
     return false;
   }
   c.disturbance.kind = static_cast<core::DisturbanceKind>(code);

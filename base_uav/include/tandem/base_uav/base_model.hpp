@@ -61,7 +61,7 @@ class BaseModel<core::Planar> {
   core::PlanarUavParams body_;
   core::CatenaryParams catenary_;
   core::CommandLimits limits_;
-  std::array<core::SwitchedAxis, 2> axes_;
+  core::SwitchedDisturbances<2> disturbance_;
   core::PlanarUavState state_{};
   std::unique_ptr<core::Controller> hover_;  // dynamic mode
   core::BaseTelemetry telemetry_{};
@@ -80,7 +80,10 @@ class BaseModel<core::Spatial> {
 
   /// The state at step k (kinematic: hover + d(t_k), velocity d'(t_k), level).
   core::VehicleSample3 sample(std::int64_t k) const;
-  /// A disturbance command is refused, naming why: the 3-D base flies the scenario's disturbance only.
+  /// As the planar base's, on x, y and z: checks the command (core::check_command, the rule the DDS node applies
+  /// too), then replaces the disturbance of one axis from max(t_s, its start time) on; the kinematic base goes over
+  /// to it in core::kDisturbanceBlendS with position, velocity and acceleration continuous, the dynamic base's
+  /// force switches at once.
   core::CommandResult apply(const core::DisturbanceCommand& cmd, double t_s);
   /// Step k -> k+1, as the planar base: the dynamic base's hover law at t_k from its state and the catenary to
   /// the tool at step k, then its plant over the period under cable k's force on the base and the disturbance at
@@ -88,6 +91,8 @@ class BaseModel<core::Spatial> {
   void advance(std::int64_t k, const core::CableSample3& cable_k, const core::VehicleSample3& tool_k);
 
   bool dynamic() const { return dynamic_.has_value(); }
+  /// The newest disturbance accepted per axis (the scenario's until a command replaces it).
+  core::SpatialDisturbance disturbance() const;
   /// What the hover law computed in the last advance() (BaseTelemetry3 of that step; zero for the kinematic base).
   const core::BaseTelemetry3& telemetry() const { return telemetry_; }
   /// Everything the hover law computed in the last advance() (zero for the kinematic base).
@@ -96,6 +101,7 @@ class BaseModel<core::Spatial> {
  private:
   core::RigidBodyState state(std::int64_t k) const;
   core::SimClock clock_;
+  core::CommandLimits limits_;
   std::optional<core::KinematicBase3d> kinematic_;
   std::optional<core::DynamicBase3d> dynamic_;
   core::BaseTelemetry3 telemetry_{};

@@ -6,6 +6,9 @@
 /// - DynamicBase3d: a rigid-body multirotor (rigid_body.hpp) with its own hover controller, the 3-D state
 ///   feedback law (controller3d.hpp) that cancels the catenary force of the cable on the base (computed
 ///   from the tool's position); the disturbance is an external force [N] per axis.
+/// Both take the operator's disturbance commands per axis (replace) with the planar base's rules
+/// (SwitchedDisturbances, disturbance.hpp): the kinematic base goes over in kDisturbanceBlendS with its position,
+/// velocity and acceleration continuous; the dynamic base's force switches at once.
 #include <memory>
 
 #include "tandem/core/catenary.hpp"
@@ -23,15 +26,19 @@ class KinematicBase3d {
   /// Position hover + d(t), velocity d'(t), R = I, no rotation.
   RigidBodyState state_at(double t_s) const;
 
-  /// Replaces one axis's disturbance (0 = x, 1 = y, 2 = z). Precondition: axis in 0..2, d checked by the
-  /// caller (limits).
-  void set_axis(int axis, const AxisDisturbance& d) { disturbance_.axis[static_cast<std::size_t>(axis)] = d; }
-  const SpatialDisturbance& disturbance() const { return disturbance_; }
+  /// Replaces one axis's disturbance (0 = x, 1 = y, 2 = z) from max(now_s, d.start_s) on, blended over
+  /// kDisturbanceBlendS (SwitchedAxis): the base never jumps. Precondition: axis in 0..2, d checked by the
+  /// caller (check_command), now_s finite.
+  void replace(int axis, const AxisDisturbance& d, double now_s) {
+    disturbance_.replace(axis, d, now_s, kDisturbanceBlendS);
+  }
+  /// The newest disturbance accepted per axis.
+  SpatialDisturbance disturbance() const { return disturbance_.latest(); }
   const Vec3& hover_position_m() const { return hover_m_; }
 
  private:
   Vec3 hover_m_;
-  SpatialDisturbance disturbance_;
+  SwitchedDisturbances<3> disturbance_;
 };
 
 struct DynamicBase3dParams {
@@ -66,13 +73,17 @@ class DynamicBase3d {
   /// What the hover law computed in the last advance().
   const ControlOutput3& last_control() const { return last_; }
 
-  void set_axis(int axis, const AxisDisturbance& d) { p_.disturbance_n.axis[static_cast<std::size_t>(axis)] = d; }
-  const SpatialDisturbance& disturbance() const { return p_.disturbance_n; }
+  /// Replaces one axis's disturbance force from max(now_s, d.start_s) on, at once (a force changes the base's
+  /// acceleration only). Precondition: axis in 0..2, d checked by the caller (check_command), now_s finite.
+  void replace(int axis, const AxisDisturbance& d, double now_s) { disturbance_n_.replace(axis, d, now_s, 0.0); }
+  /// The newest disturbance force accepted per axis.
+  SpatialDisturbance disturbance() const { return disturbance_n_.latest(); }
 
  private:
   ControlInput3 control_input(double t_s, const Vec3& tool_position_m);
 
   DynamicBase3dParams p_;
+  SwitchedDisturbances<3> disturbance_n_;  // p_.disturbance_n until a command replaces an axis
   StateFeedbackController3d hover_;
   RigidBodyState state_{};
   Vec3 last_tension_n_{Vec3::Zero()};

@@ -200,6 +200,8 @@ struct SpaceRunParams {
   /// (as the planar base's hover controller), the yaw hover_yaw_rad, the true cable's catenary and the
   /// disturbance forces.
   DynamicBase3dParams dynamic_base() const;
+  /// What the base's disturbance commands are checked against: the planar base's rules on x, y and z.
+  CommandLimits command_limits() const;
   CableParams cable_model() const;
   /// The tool's controller: the believed mass (controller_model) and principal moments (controller_inertia_kgm2).
   Controller3dParams controller() const;

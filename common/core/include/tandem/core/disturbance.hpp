@@ -89,4 +89,40 @@ class SwitchedAxis {
   std::size_t count_{1};
 };
 
+/// The N axes of a base's disturbance, each a SwitchedAxis: until a replace() exactly the scenario's
+/// AxisDisturbances<N> (the same evaluate() per axis, so the same numbers). The one implementation of a switched
+/// disturbance for both dimensions (x, y planar; x, y, z in 3-D).
+template <int N>
+class SwitchedDisturbances {
+ public:
+  using Vector = Eigen::Matrix<double, N, 1>;
+  SwitchedDisturbances() = default;
+  explicit SwitchedDisturbances(const AxisDisturbances<N>& initial) {
+    for (std::size_t i = 0; i < N; ++i) axes_[i] = SwitchedAxis(initial.axis[i]);
+  }
+  /// SwitchedAxis::replace of axis `axis`. Precondition: axis in [0, N), as SwitchedAxis::replace.
+  void replace(int axis, const AxisDisturbance& next, double now_s, double blend_s) {
+    axes_[static_cast<std::size_t>(axis)].replace(next, now_s, blend_s);
+  }
+  Vector value(double t_s) const {
+    Vector v;
+    for (int i = 0; i < N; ++i) v[i] = axes_[static_cast<std::size_t>(i)].at(t_s).value;
+    return v;
+  }
+  Vector rate(double t_s) const {
+    Vector v;
+    for (int i = 0; i < N; ++i) v[i] = axes_[static_cast<std::size_t>(i)].at(t_s).rate;
+    return v;
+  }
+  /// The newest disturbance accepted per axis (the scenario's until a command replaces it).
+  AxisDisturbances<N> latest() const {
+    AxisDisturbances<N> d;
+    for (std::size_t i = 0; i < N; ++i) d.axis[i] = axes_[i].latest();
+    return d;
+  }
+
+ private:
+  std::array<SwitchedAxis, N> axes_{};
+};
+
 }  // namespace tandem::core

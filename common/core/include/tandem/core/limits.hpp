@@ -98,8 +98,9 @@ struct CommandLimits {
   double cable_length_m{10.0};    ///< kinematic base: peak displacement must stay below it
   double base_weight_n{4.0 * 9.81};  ///< dynamic base: force bound = kMaxDisturbanceForceWeights * M g
   double control_period_s{0.001};    ///< sinusoid frequency must not exceed pi / control_period_s
+  int dimension{2};                  ///< the run's: its base's disturbance axes are x, y (2) or x, y, z (3)
 };
-/// The limits of a run of scenario `s`: base_uav_params(s).command_limits().
+/// The limits of a run of scenario `s`: base_uav_params(s).command_limits(), of the scenario's dimension.
 CommandLimits command_limits(const Scenario& s);
 
 /// Value with at most 6 significant digits ("1e+300", not 300 digits).
@@ -132,8 +133,9 @@ std::string check_command(const TrajectoryCommand& c, double control_period_s);
 /// (check_guard on its Plan3).
 std::string check_command(const TrajectoryCommand3& c, double control_period_s);
 
-/// The one check of a DisturbanceCommand (the base's DDS node and BaseUavLogic::apply): command_id > 0, axis 0
-/// or 1, and the axis's disturbance as check_disturbance ("disturbance.x" / "disturbance.y").
+/// The one check of a DisturbanceCommand (the base's DDS node and BaseModel<D>::apply): command_id > 0, an axis of
+/// the run's dimension (0 x, 1 y; 2 z in 3-D), and the axis's disturbance as check_disturbance ("disturbance.x" /
+/// ".y" / ".z").
 std::string check_command(const DisturbanceCommand& c, const CommandLimits& lim);
 
 /// What the tool's domain guard (Section IV-A) checks new waypoints against.

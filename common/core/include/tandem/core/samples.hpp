@@ -69,7 +69,7 @@ struct ToolTelemetry {
 /// Per-axis disturbance command for the base UAV (replaces what that axis was doing).
 struct DisturbanceCommand {
   std::uint64_t command_id{0};
-  int axis{0};  ///< 0 = x, 1 = y
+  int axis{0};  ///< 0 = x, 1 = y, 2 = z (a dimension: 3 run's)
   AxisDisturbance disturbance{};
 };
 
