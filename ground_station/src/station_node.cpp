@@ -21,9 +21,7 @@ StationNode::StationNode(const app::NodeOptions& opts, const core::Scenario& sce
       // Real time: a step is recorded once complete, or with what arrived once every stream is 2 x stale-after past it.
       assembly_({scenario.steps(), opts.mode == td::Mode::kRealtime, margin_steps(2.0 * opts.stale_after_s, scenario.control_period_s)}),
       assembly3_({scenario.steps(), opts.mode == td::Mode::kRealtime, margin_steps(2.0 * opts.stale_after_s, scenario.control_period_s)}),
-      alarms_(margin_steps(opts.stale_after_s, scenario.control_period_s), space_),
-      plan_(scenario.tool.initial_position_m) {
-  plan_.append(scenario.tool.waypoints, 0.0);  // as the tool's logic loads them
+      alarms_(margin_steps(opts.stale_after_s, scenario.control_period_s), space_) {
   progress_ = space_ ? static_cast<StepProgress*>(&assembly3_) : &assembly_;
   limits_ = td::sample_limits(scenario);
   td::ParticipantConfig cfg;
@@ -48,37 +46,16 @@ StationNode::StationNode(const app::NodeOptions& opts, const core::Scenario& sce
   if (space_)
     trajectory3_writer_ = std::make_unique<td::Writer<msg::TrajectoryCommand3PubSubType>>(
         *participant_, td::kTrajectoryCommand3Topic, td::command_writer_qos());
-  // The recorder reads the step topics RELIABLE: every step reaches the CSV files.
-  // One topic per vehicle (security grants are per topic); a sample whose id disagrees with its topic is dropped.
-  if (space_) {
-    vehicle3_reader_ = std::make_unique<td::Reader<msg::VehicleState3PubSubType>>(
-        *participant_, td::kVehicleState3BaseTopic, td::step_reader_qos(true),
-        [this](const msg::VehicleState3& m) { on_vehicle3(m, core::VehicleId::kBase); });
-    tool_vehicle3_reader_ = std::make_unique<td::Reader<msg::VehicleState3PubSubType>>(
-        *participant_, td::kVehicleState3ToolTopic, td::step_reader_qos(true),
-        [this](const msg::VehicleState3& m) { on_vehicle3(m, core::VehicleId::kTool); });
-    cable3_reader_ = std::make_unique<td::Reader<msg::CableState3PubSubType>>(
-        *participant_, td::kCableState3Topic, td::step_reader_qos(true),
-        [this](const msg::CableState3& m) { on_cable3(m); });
-    telemetry3_reader_ = std::make_unique<td::Reader<msg::ToolTelemetry3PubSubType>>(
-        *participant_, td::kToolTelemetry3Topic, td::step_reader_qos(true),
-        [this](const msg::ToolTelemetry3& m) { on_telemetry3(m); });
-    base_telemetry3_reader_ = std::make_unique<td::Reader<msg::BaseTelemetry3PubSubType>>(
-        *participant_, td::kBaseTelemetry3Topic, td::step_reader_qos(true),
-        [this](const msg::BaseTelemetry3& m) { on_base_telemetry3(m); });
-  } else {
-    vehicle_reader_ = std::make_unique<td::Reader<msg::VehicleStatePubSubType>>(
-        *participant_, td::kVehicleStateBaseTopic, td::step_reader_qos(true),
-        [this](const msg::VehicleState& m) { on_vehicle(m, core::VehicleId::kBase); });
-    tool_vehicle_reader_ = std::make_unique<td::Reader<msg::VehicleStatePubSubType>>(
-        *participant_, td::kVehicleStateToolTopic, td::step_reader_qos(true),
-        [this](const msg::VehicleState& m) { on_vehicle(m, core::VehicleId::kTool); });
-    cable_reader_ = std::make_unique<td::Reader<msg::CableStatePubSubType>>(
-        *participant_, td::kCableStateTopic, td::step_reader_qos(true), [this](const msg::CableState& m) { on_cable(m); });
-    telemetry_reader_ = std::make_unique<td::Reader<msg::ToolTelemetryPubSubType>>(
-        *participant_, td::kToolTelemetryTopic, td::step_reader_qos(true),
-        [this](const msg::ToolTelemetry& m) { on_telemetry(m); });
-  }
+  // The step streams of the run's dimension and the tool's plan (station_streams.hpp).
+  auto take = [this](td::Verdict v, const std::function<Filed()>& file) { this->take(v, file); };
+  if (space_)
+    space_streams_ = std::make_unique<StationStreams<core::Spatial>>(
+        *participant_, limits_, scenario.steps(), assembly3_, take,
+        [this](core::ToolPlan3&& p, const std::string& why) { on_plan(std::move(p), why); });
+  else
+    planar_streams_ = std::make_unique<StationStreams<core::Planar>>(
+        *participant_, limits_, scenario.steps(), assembly_, take,
+        [this](core::ToolPlan&& p, const std::string& why) { on_plan(std::move(p), why); });
   ack_reader_ = std::make_unique<td::Reader<msg::CommandAckPubSubType>>(
       *participant_, td::kCommandAckTopic, td::command_reader_qos(), [this](const msg::CommandAck& m) { on_ack(m); },
       td::Samples::kAll);
@@ -86,15 +63,8 @@ StationNode::StationNode(const app::NodeOptions& opts, const core::Scenario& sce
 
 StationNode::~StationNode() {
   ack_reader_.reset();
-  base_telemetry3_reader_.reset();
-  telemetry3_reader_.reset();
-  cable3_reader_.reset();
-  tool_vehicle3_reader_.reset();
-  vehicle3_reader_.reset();
-  telemetry_reader_.reset();
-  cable_reader_.reset();
-  tool_vehicle_reader_.reset();
-  vehicle_reader_.reset();
+  space_streams_.reset();
+  planar_streams_.reset();
   disturbance_writer_.reset();
   trajectory3_writer_.reset();
   trajectory_writer_.reset();
@@ -120,44 +90,17 @@ void StationNode::take(td::Verdict v, const std::function<Filed()>& file) {
   if (wake) sync_.cv.notify_all();  // the recorder's next step is complete
 }
 
-void StationNode::on_vehicle(const msg::VehicleState& m, core::VehicleId topic_vehicle) {
-  const core::VehicleSample s = td::from_msg(m);
-  // A sample whose vehicle id is not its topic's is dropped (kBadId).
-  take(td::check_received(m, s, topic_vehicle, limits_),
-       [&] { return topic_vehicle == core::VehicleId::kBase ? assembly_.file_base(s) : assembly_.file_tool(s); });
-}
-
-void StationNode::on_cable(const msg::CableState& m) {
-  core::CableSample s;
-  td::from_msg(m, s);
-  take(td::check(s, limits_), [&] { return assembly_.file_cable(s); });
-}
-
-void StationNode::on_telemetry(const msg::ToolTelemetry& m) {
-  const core::ToolTelemetry t = td::from_msg(m);
-  take(td::check(t, limits_), [&] { return assembly_.file_telemetry(t); });
-}
-
-void StationNode::on_vehicle3(const msg::VehicleState3& m, core::VehicleId topic_vehicle) {
-  const core::VehicleSample3 s = td::from_msg(m);
-  take(td::check_received(m, s, topic_vehicle, limits_, nullptr),
-       [&] { return topic_vehicle == core::VehicleId::kBase ? assembly3_.file_base(s) : assembly3_.file_tool(s); });
-}
-
-void StationNode::on_cable3(const msg::CableState3& m) {
-  core::CableSample3 s;
-  td::from_msg(m, s);
-  take(td::check(s, limits_), [&] { return assembly3_.file_cable(s); });
-}
-
-void StationNode::on_telemetry3(const msg::ToolTelemetry3& m) {
-  const core::ToolTelemetry3 t = td::from_msg(m);
-  take(td::check(t, limits_), [&] { return assembly3_.file_telemetry(t); });
-}
-
-void StationNode::on_base_telemetry3(const msg::BaseTelemetry3& m) {
-  const core::BaseTelemetry3 t = td::from_msg(m);
-  take(td::check(t, limits_), [&] { return assembly3_.file_base_telemetry(t); });
+template <class V>
+void StationNode::on_plan(core::ToolPlanT<V>&& plan, const std::string& why) {
+  std::lock_guard<std::mutex> lk(sync_.mu);
+  if (!why.empty()) {
+    // A plan the station cannot draw: counted, the first one logged; the scene keeps the plan before it.
+    if (plans_refused_++ == 0) log_.warn("plan from {} not drawn: {}", td::participant_name(td::Role::kTool), why);
+    return;
+  }
+  log_.info("plan from {}: from step {} (command {}), {} segment(s)", td::participant_name(td::Role::kTool), plan.step,
+            plan.command_id, plan.segments.size());
+  note_plan_locked(plan);
 }
 
 void StationNode::on_ack(const msg::CommandAck& m) {
@@ -178,7 +121,6 @@ void StationNode::on_ack(const msg::CommandAck& m) {
                                         {"step", m.step()}, {"t_s", m.t_s()}});
     note_event_locked({m.step(), m.t_s(), m.accepted() ? "ack" : "refused", text, m.command_id()});
     reply = it->second.reply;
-    if (m.accepted() && it->second.trajectory) note_plan_locked(*it->second.trajectory, m.step(), m.t_s());
   }
   log_.info("{}", text);
   if (reply) reply(text);
@@ -223,12 +165,11 @@ void StationNode::submit(const std::string& line, const Reply& reply) {
   const std::int64_t step = progress_->next() > 0 ? progress_->next() - 1 : 0;
   const double t_s = progress_->latest_t_s();
   // Stamped with the station's step, noted (so that its acknowledgement is taken), published without the lock.
-  auto publish = [&](auto& writer, auto& m, const char* responder, std::string text,
-                     std::optional<core::TrajectoryCommand> trajectory = std::nullopt) {
+  auto publish = [&](auto& writer, auto& m, const char* responder, std::string text) {
     m.step(step);
     m.t_s(t_s);
     note_event_locked({step, t_s, "command", text, id});  // before its acknowledgement can come in
-    commands_[id] = SentCommand{std::move(text), responder, reply, std::move(trajectory)};
+    commands_[id] = SentCommand{std::move(text), responder, reply};
     command_log_.open(id);
     lk.unlock();
     return writer.matched() > 0 && writer.write(m);
@@ -244,7 +185,7 @@ void StationNode::submit(const std::string& line, const Reply& reply) {
     }
     msg::TrajectoryCommand m;
     td::to_msg(cmd, m);
-    ok = publish(*trajectory_writer_, m, td::participant_name(td::Role::kTool), describe(c), cmd);
+    ok = publish(*trajectory_writer_, m, td::participant_name(td::Role::kTool), describe(c));
   } else if (const auto* t3 = std::get_if<core::TrajectoryCommand3>(&c)) {
     core::TrajectoryCommand3 cmd = *t3;
     cmd.command_id = id;
@@ -278,14 +219,15 @@ void StationNode::set_live(live::LiveServer* server) {
   live_ = server;
 }
 
-void StationNode::note_plan_locked(const core::TrajectoryCommand& cmd, std::int64_t step, double t_s) {
-  // What the tool did with it at that step (ToolLogic<D>::apply, accepted).
-  if (cmd.hold) plan_.drop_pending(t_s);
-  else plan_.append(cmd.waypoints, t_s);
-  io::live::Path path{plan_.segments().empty() ? plan_.final_point_m() : plan_.segments().front().from_m};
-  for (const auto& s : plan_.segments()) path.push_back(s.to_m);
-  if (live_) live_->set_desired_path(path, step);
-  plan_changes_.push_back({step, std::move(path)});
+template <class V>
+void StationNode::note_plan_locked(const core::ToolPlanT<V>& plan) {
+  std::vector<V> path = plan.path_m();
+  nlohmann::json points = nlohmann::json::array();
+  for (const V& p : path) points.push_back(std::vector<double>(p.data(), p.data() + p.size()));
+  plans_.push_back({{"step", plan.step}, {"t_s", plan.t_s}, {"command_id", plan.command_id}, {"path_m", points}});
+  if (live_) live_->set_desired_path(path, plan.step);
+  // run.mcap's planar scene draws it from that step on (the 3-D scene draws the scenario's planned path).
+  if constexpr (std::is_same_v<V, core::Vec2>) plan_changes_.push_back({plan.step, std::move(path)});
 }
 
 void StationNode::note_event_locked(io::live::Event e) {
@@ -301,18 +243,16 @@ bool StationNode::endpoints_matched() const {
   const int trajectory_readers = space_ ? trajectory3_writer_->matched() : trajectory_writer_->matched();
   const bool commands =
       ack_reader_->matched() >= 2 && trajectory_readers >= 1 && disturbance_writer_->matched() >= 1;
-  return session_->control_readers() >= 3 && vehicle_streams_matched() && cable_stream_matched() && commands;
+  const bool plan = space_ ? space_streams_->plan_matched() : planar_streams_->plan_matched();
+  return session_->control_readers() >= 3 && vehicle_streams_matched() && cable_stream_matched() && commands && plan;
 }
 
 bool StationNode::vehicle_streams_matched() const {
-  if (space_)
-    return vehicle3_reader_->matched() >= 1 && tool_vehicle3_reader_->matched() >= 1 &&
-           telemetry3_reader_->matched() >= 1 && base_telemetry3_reader_->matched() >= 1;
-  return vehicle_reader_->matched() >= 1 && tool_vehicle_reader_->matched() >= 1 && telemetry_reader_->matched() >= 1;
+  return space_ ? space_streams_->vehicle_streams_matched() : planar_streams_->vehicle_streams_matched();
 }
 
 bool StationNode::cable_stream_matched() const {
-  return space_ ? cable3_reader_->matched() >= 1 : cable_reader_->matched() >= 1;
+  return space_ ? space_streams_->cable_stream_matched() : planar_streams_->cable_stream_matched();
 }
 
 }  // namespace tandem::ground_station

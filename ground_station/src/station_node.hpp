@@ -21,6 +21,7 @@
 
 #include "command_log.hpp"
 #include "commands.hpp"
+#include "station_streams.hpp"
 #include "tandem/app/options.hpp"
 #include "tandem/core/trajectory.hpp"
 #include "tandem/dds/node.hpp"
@@ -65,7 +66,6 @@ class StationNode {
     std::string text;
     std::string responder;
     Reply reply;
-    std::optional<core::TrajectoryCommand> trajectory;  // a waypoint or hold command: the plan once accepted
   };
   /// A new desired path, drawn in the scene (run.mcap, live) from step from_step on.
   struct PlanChange {
@@ -75,14 +75,10 @@ class StationNode {
   enum class Phase { kWaiting, kRunning, kOver };
 
   // station_node.cpp: the endpoints' callbacks (validate, file, notify).
-  void on_vehicle(const msg::VehicleState& m, core::VehicleId topic_vehicle);
-  void on_cable(const msg::CableState& m);
-  void on_telemetry(const msg::ToolTelemetry& m);
   void on_ack(const msg::CommandAck& m);
-  void on_vehicle3(const msg::VehicleState3& m, core::VehicleId topic_vehicle);
-  void on_cable3(const msg::CableState3& m);
-  void on_telemetry3(const msg::ToolTelemetry3& m);
-  void on_base_telemetry3(const msg::BaseTelemetry3& m);
+  /// The plan the tool flies (its ToolPlan topic), checked (`why` "" or the reason it is not drawn).
+  template <class V>
+  void on_plan(core::ToolPlanT<V>&& plan, const std::string& why);
   /// The step readers of the run's dimension (planar or 3-D) have matched their writers: the vehicles' streams and
   /// the cable's.
   bool vehicle_streams_matched() const;
@@ -120,9 +116,10 @@ class StationNode {
   /// An alarm, command or acknowledgement (under sync_.mu): to the live server at once, to run.mcap with the
   /// next rows.
   void note_event_locked(io::live::Event e);
-  /// An accepted trajectory command, applied by the tool at `step` (under sync_.mu): the new plan's path to
-  /// the live server at once, to run.mcap from that step on.
-  void note_plan_locked(const core::TrajectoryCommand& cmd, std::int64_t step, double t_s);
+  /// The plan the tool flies from plan.step on (under sync_.mu): its path to the live server at once, to run.mcap
+  /// from that step on (planar), to summary.json's "plans".
+  template <class V>
+  void note_plan_locked(const core::ToolPlanT<V>& plan);
 
   app::NodeOptions opts_;
   core::Scenario scenario_;
@@ -162,27 +159,21 @@ class StationNode {
   CommandLog command_log_;  // summary.json "commands"
   live::LiveServer* live_{nullptr};  // offer() on the run thread only
   std::vector<io::live::Event> events_;  // alarms, commands, acknowledgements for run.mcap, written by the run thread
-  /// The tool's plan as its acknowledgements tell it (the scenario's, then each accepted trajectory command at
-  /// the step it was applied): the desired path the scene draws.
-  core::Trajectory plan_;
-  std::vector<PlanChange> plan_changes_;  // for run.mcap, taken by the run thread with events_
+  /// The plans the tool published (its ToolPlan topic: the scenario's, then each accepted trajectory command's, from
+  /// the step it applied it): the desired path the scene draws from that step on.
+  std::vector<PlanChange> plan_changes_;  // for run.mcap (planar), taken by the run thread with events_
+  nlohmann::json plans_ = nlohmann::json::array();  // summary.json "plans": each plan taken, in arrival order
+  std::int64_t plans_refused_{0};
 
   std::unique_ptr<dds::Participant> participant_;
   std::unique_ptr<dds::Session> session_;
   std::unique_ptr<dds::Writer<msg::TrajectoryCommandPubSubType>> trajectory_writer_;
   std::unique_ptr<dds::Writer<msg::TrajectoryCommand3PubSubType>> trajectory3_writer_;  // a dimension: 3 run's
   std::unique_ptr<dds::Writer<msg::DisturbanceCommandPubSubType>> disturbance_writer_;
-  std::unique_ptr<dds::Reader<msg::VehicleStatePubSubType>> vehicle_reader_;       // tandem/vehicle_state/base_uav
-  std::unique_ptr<dds::Reader<msg::VehicleStatePubSubType>> tool_vehicle_reader_;  // tandem/vehicle_state/tool_uav
-  std::unique_ptr<dds::Reader<msg::CableStatePubSubType>> cable_reader_;
-  std::unique_ptr<dds::Reader<msg::ToolTelemetryPubSubType>> telemetry_reader_;
   std::unique_ptr<dds::Reader<msg::CommandAckPubSubType>> ack_reader_;
-  // dimension: 3: the 3-D step topics instead of the four above.
-  std::unique_ptr<dds::Reader<msg::VehicleState3PubSubType>> vehicle3_reader_;       // tandem/vehicle_state3/base_uav
-  std::unique_ptr<dds::Reader<msg::VehicleState3PubSubType>> tool_vehicle3_reader_;  // tandem/vehicle_state3/tool_uav
-  std::unique_ptr<dds::Reader<msg::CableState3PubSubType>> cable3_reader_;
-  std::unique_ptr<dds::Reader<msg::ToolTelemetry3PubSubType>> telemetry3_reader_;
-  std::unique_ptr<dds::Reader<msg::BaseTelemetry3PubSubType>> base_telemetry3_reader_;
+  // The readers of the run's dimension's step streams and of the tool's plan (one of the two).
+  std::unique_ptr<StationStreams<core::Planar>> planar_streams_;
+  std::unique_ptr<StationStreams<core::Spatial>> space_streams_;
 };
 
 }  // namespace tandem::ground_station

@@ -315,6 +315,9 @@ int StationNode::run() {
   lk.lock();
   gather_reports(lk);
   nlohmann::json extra = report_extras(report_inputs_locked(ok, error, operator_stop), alarms_, command_log_);
+  // The plans the tool flew, as it published them (from which step, set by which command, the path drawn).
+  extra["plans"] = plans_;
+  if (plans_refused_ > 0) extra["plans_refused"] = plans_refused_;
   if (space_recorder_) {  // as tandem-sim's 3-D summary: the steps at which a bound acted
     const auto counts = [](const io::SaturationCounts& sat) {
       return nlohmann::json{{"thrust_steps", sat.thrust_steps},

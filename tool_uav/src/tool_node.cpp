@@ -33,6 +33,8 @@ ToolNode<D>::ToolNode(const td::NodeConfig& opts, const core::Scenario& scenario
   acks_ = std::make_unique<td::CommandAcks>(p, td::Role::kTool);
   telemetry_writer_ = std::make_unique<td::Writer<typename Wire::ToolTelemetryMsg>>(p, Wire::kToolTelemetry,
                                                                                    td::step_writer_qos());
+  plan_writer_ = std::make_unique<td::Writer<typename Wire::ToolPlanMsg>>(p, Wire::kToolPlan, td::plan_writer_qos());
+  publish_plan(0, 0);  // the scenario's plan; transient local: the ground station gets it whenever it matches
   vehicle_reader_ = td::vehicle_reader<D>(p, core::VehicleId::kBase, limits_, shell_, base_in_, base_refusal_, log_);
   cable_reader_ = td::cable_reader<D>(p, limits_, shell_, cable_in_, cable_refusal_, log_);
   // Readers of our state: cable, ground station (+ the base in dynamic mode); of our telemetry and acks: the
@@ -40,6 +42,7 @@ ToolNode<D>::ToolNode(const td::NodeConfig& opts, const core::Scenario& scenario
   need_readers(out_, scenario.base.mode == core::BaseMode::kDynamic ? 3 : 2);
   need_readers(*telemetry_writer_, 1);
   need_readers(*acks_, 1);
+  need_readers(*plan_writer_, 1);
   need_writers(*vehicle_reader_, 1);
   need_writers(*cable_reader_, 1);
   resend_while_waiting(out_);
@@ -63,6 +66,7 @@ ToolNode<D>::~ToolNode() {
   command_reader_.reset();
   cable_reader_.reset();
   vehicle_reader_.reset();
+  plan_writer_.reset();
   telemetry_writer_.reset();
   acks_.reset();
   out_.close();
@@ -92,13 +96,23 @@ std::string ToolNode<D>::step(std::int64_t k) {
       [](const TrajectoryCommand& c) {
         return c.hold ? std::string("hold") : std::to_string(c.waypoints.size()) + " waypoint(s)";
       },
-      [&](std::uint64_t id, const core::CommandResult& r) { acks_->send(id, k, shell_.t_of(k), r, log_); });
+      [&](std::uint64_t id, const core::CommandResult& r) {
+        acks_->send(id, k, shell_.t_of(k), r, log_);
+        if (r.accepted) publish_plan(k, id);  // the plan flown from this step on
+      });
   return step_.step(k, base, *cable, cable_in_.on_estimate());
 }
 
 template <class D>
 void ToolNode<D>::close_step(std::int64_t) {
   td::write_step(*telemetry_writer_, step_.telemetry(), telemetry_msg_, log_, Wire::kToolTelemetryType);
+}
+
+template <class D>
+void ToolNode<D>::publish_plan(std::int64_t k, std::uint64_t command_id) {
+  typename Wire::ToolPlanMsg::type m;
+  td::to_msg(core::plan_of(step_.logic().trajectory(), k, shell_.t_of(k), command_id), m);
+  if (!plan_writer_->write(m)) log_.warn("plan of command {} at step {} not written", command_id, k);
 }
 
 template <class D>

@@ -2,7 +2,8 @@
 /// @file tool_node.hpp
 /// tandem-tool-uav, once for both dimensions: ToolStep<D> (tool_step.hpp) with its DDS ports in a SteppingShell
 /// (tandem/dds/stepping_shell.hpp). Reads D's CableState, the base's vehicle state (Wire<D>'s topics) and D's
-/// TrajectoryCommand; writes its vehicle state, D's ToolTelemetry and CommandAck. The controller sees the base only
+/// TrajectoryCommand; writes its vehicle state, D's ToolTelemetry and CommandAck, and D's ToolPlan: the plan it flies,
+/// once before the run (the scenario's) and at each step it applies an accepted trajectory command. The controller sees the base only
 /// through the base's state; the plant sees the cable only through the cable's state (in real time, while that
 /// stream has stopped, through the catenary estimate).
 #include <cstdint>
@@ -12,6 +13,7 @@
 #include <spdlog/logger.h>
 
 #include "tandem/dds/dds_link.hpp"
+#include "tandem/dds/plan_wire.hpp"
 #include "tandem/dds/reader_checks.hpp"
 #include "tandem/dds/step_ports.hpp"
 #include "tandem/dds/stepping_shell.hpp"
@@ -39,6 +41,9 @@ class ToolNode final : public dds::StepNode {
   std::string step(std::int64_t k) override;
   void close_step(std::int64_t k) override;
   void log_end(spdlog::logger& log, const dds::NodeStats& stats) override;
+  /// Writes the plan the logic flies from step k on, set by command `command_id` (0: the scenario's). Publishing
+  /// reads the plan only: the physics does not see it.
+  void publish_plan(std::int64_t k, std::uint64_t command_id);
 
   ToolStep<D> step_;
   dds::Input<CableSample>& cable_in_;
@@ -52,6 +57,7 @@ class ToolNode final : public dds::StepNode {
 
   std::unique_ptr<dds::CommandAcks> acks_;
   std::unique_ptr<dds::Writer<typename Wire::ToolTelemetryMsg>> telemetry_writer_;
+  std::unique_ptr<dds::Writer<typename Wire::ToolPlanMsg>> plan_writer_;
   std::unique_ptr<dds::Reader<typename Wire::VehicleMsg>> vehicle_reader_;
   std::unique_ptr<dds::Reader<typename Wire::CableMsg>> cable_reader_;
   std::unique_ptr<dds::Reader<typename Wire::TrajectoryCommandMsg>> command_reader_;

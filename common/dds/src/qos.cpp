@@ -173,4 +173,10 @@ fdds::DataWriterQos run_control_writer_qos() { return reliable_writer(fdds::TRAN
 
 fdds::DataReaderQos run_control_reader_qos() { return reliable_reader(fdds::TRANSIENT_LOCAL_DURABILITY_QOS, 8); }
 
+fdds::DataWriterQos plan_writer_qos() {
+  return reliable_writer(fdds::TRANSIENT_LOCAL_DURABILITY_QOS, kPlanHistory, 0.05);
+}
+
+fdds::DataReaderQos plan_reader_qos() { return reliable_reader(fdds::TRANSIENT_LOCAL_DURABILITY_QOS, kPlanHistory); }
+
 }  // namespace tandem::dds

@@ -81,5 +81,10 @@ fdds::DataReaderQos command_reader_qos();
 /// see it).
 fdds::DataWriterQos run_control_writer_qos();
 fdds::DataReaderQos run_control_reader_qos();
+/// ToolPlan(3), the plan the tool flies: reliable, transient local, keep last kPlanHistory (a late joiner gets the
+/// newest plans in order, the last one the plan flown now).
+inline constexpr int kPlanHistory = 16;
+fdds::DataWriterQos plan_writer_qos();
+fdds::DataReaderQos plan_reader_qos();
 
 }  // namespace tandem::dds

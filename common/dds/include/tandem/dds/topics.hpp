@@ -26,8 +26,9 @@ inline constexpr std::size_t kRoleCount = 4;
 inline constexpr const char* kRoleNames[kRoleCount] = {"base_uav", "tool_uav", "cable_sim", "ground_station"};
 
 /// Which QoS family a topic's writers and readers use (qos.hpp): the lockstep step streams (reliable, keep all),
-/// the operator's commands and their acknowledgements, the run-control session.
-enum class TopicQos { kStep, kCommand, kRunControl };
+/// the operator's commands and their acknowledgements, the run-control session, the tool's plan (reliable,
+/// transient local: plan_writer_qos).
+enum class TopicQos { kStep, kCommand, kRunControl, kPlan };
 
 /// One row of the manifest.
 struct TopicSpec {
@@ -56,6 +57,8 @@ enum class TopicId : std::size_t {
   kTrajectoryCommand3,
   kDisturbanceCommand,
   kCommandAck,
+  kToolPlan,
+  kToolPlan3,
   kRunControlGroundStation,
   kRunControlBaseUav,
   kRunControlToolUav,
@@ -97,6 +100,11 @@ inline constexpr TopicSpec kTopics[] = {
    TopicQos::kCommand, "", "", ""},
   {"tandem/command_ack",             "CommandAck",        kRoleBaseUav | kRoleToolUav, kRoleGroundStation,
    TopicQos::kCommand, "", "", ""},
+  // ---- the plan the tool flies (the scenario's, then each accepted trajectory command's), one per dimension ----
+  {"tandem/tool_plan",               "ToolPlan",          kRoleToolUav, kRoleGroundStation,
+   TopicQos::kPlan, "", "", ""},
+  {"tandem/tool_plan3",              "ToolPlan3",         kRoleToolUav, kRoleGroundStation,
+   TopicQos::kPlan, "", "", ""},
   // ---- run control: START/STOP by the ground station; every role reports its own state ----
   {"tandem/run_control/ground_station", "RunControl",     kRoleGroundStation, kRoleBaseUav | kRoleToolUav | kRoleCableSim,
    TopicQos::kRunControl, "", "", ""},

@@ -6,6 +6,7 @@
 #include "tandem/core/dimension.hpp"
 #include "tandem/core/samples.hpp"
 #include "tandem/dds/participant.hpp"
+#include "tandem/dds/topics.hpp"
 #include "tandemPubSubTypes.h"
 
 namespace tandem::dds {
@@ -27,6 +28,9 @@ struct Wire<core::Planar> {
   /// The tool's trajectory commands (core::TrajectoryCommand), written by the ground station.
   using TrajectoryCommandMsg = msg::TrajectoryCommandPubSubType;
   static constexpr const char* kTrajectoryCommand = kTrajectoryCommandTopic;
+  /// The plan the tool flies (core::ToolPlan), written by the tool, read by the ground station (plan_wire.hpp).
+  using ToolPlanMsg = msg::ToolPlanPubSubType;
+  static constexpr const char* kToolPlan = topic_name(TopicId::kToolPlan);
   /// The VehicleState topic `vehicle` writes (one topic per writer: security grants are per topic).
   static constexpr const char* vehicle_topic(core::VehicleId vehicle) {
     return vehicle == core::VehicleId::kBase ? kVehicleStateBaseTopic : kVehicleStateToolTopic;
@@ -49,6 +53,8 @@ struct Wire<core::Spatial> {
   static constexpr const char* kBaseTelemetry = kBaseTelemetry3Topic;
   using TrajectoryCommandMsg = msg::TrajectoryCommand3PubSubType;
   static constexpr const char* kTrajectoryCommand = kTrajectoryCommand3Topic;
+  using ToolPlanMsg = msg::ToolPlan3PubSubType;
+  static constexpr const char* kToolPlan = topic_name(TopicId::kToolPlan3);
   static constexpr const char* vehicle_topic(core::VehicleId vehicle) {
     return vehicle == core::VehicleId::kBase ? kVehicleState3BaseTopic : kVehicleState3ToolTopic;
   }
