@@ -3,7 +3,8 @@
 // page fetches nothing else); its 3-D view has a WebGL context, draws (pixels other than the background) and
 // holds the tool, base, cable, desired point and path objects; dragging on it turns the view; the x, y, z,
 // error, tension and σ plots fill (σ on three axes); a waypoint typed into its form goes out as
-// "waypoint X Y Z DURATION" and the station's answer is shown in the page's log; a screenshot is written; the
+// "waypoint X Y Z DURATION" and the station's answer is shown in the page's log; the disturbance toggle on z shows
+// the scenario's disturbance and, unchecked, sends "disturb z off", acknowledged by the base; a screenshot is written; the
 // stop button stops the run. What the view held at one moment (its objects' poses and the time stamp of the
 // scene drawn) is written to STATE.json, for the test to compare with the run's CSV files once they are complete.
 //
@@ -96,6 +97,21 @@ try {
     /s  (error: .+|command \d+ sent to tandem-tool-uav: .*waypoint.*)$/.test(t)), 20000);
   const answer = await page.evaluate(() => window.tandemLive.log().find((t) => /s  (error: |command \d+ sent)/.test(t)));
   say(`sent 'waypoint 6 1 1.5 2'; answered: ${answer.replace(/^\S+ s  /, "")}`);
+  // The disturbance toggle on z, a 3-D run's axis: it starts from the scenario's (paper3d.yaml: 0.1 sin t on z);
+  // unchecked, it sends "disturb z off", which the base acknowledges; the page then waits (on the run's time) until
+  // the base has flown 1.5 s past that step, for the test to find z off in base.csv.
+  await page.select("#dist-axis", "z");
+  const toggle = await page.evaluate(() => ({ on: document.getElementById("dist-on").checked,
+    text: document.getElementById("dist-state").textContent }));
+  if (!toggle.on || toggle.text !== "z: 0.1 m sinusoid at 1 rad/s (the scenario's)")
+    throw new Error(`the z disturbance toggle does not show the scenario's disturbance: ${JSON.stringify(toggle)}`);
+  await page.click("#dist-on");
+  await until("'disturb z off' sent and acknowledged by the base", () => window.tandemLive.log().some((t) => /s  > disturb z off$/.test(t)) &&
+    window.tandemLive.log().some((t) => /ack \d+: accepted by tandem-base-uav at step \d+/.test(t)), 20000);
+  const baseAck = await page.evaluate(() => window.tandemLive.log().find((t) => /ack \d+: accepted by tandem-base-uav/.test(t)));
+  const ackStep = Number(/at step (\d+)/.exec(baseAck)[1]);
+  await until("the run 1.5 s past the base's step", (k) => window.tandemLive.simTime() >= k * 1e-3 + 1.5, 60000, ackStep);
+  say(`z disturbance toggle: '${toggle.text}', unchecked: ${baseAck.replace(/^\S+ s  /, "")}`);
   await page.screenshot({ path: shot });
   say(`screenshot ${shot}`);
   // Nothing but the ground station's own files (no network).

@@ -3,7 +3,9 @@
 # with --live-port; paper3d.yaml made 600 s long, lockstep, so that the run outlasts the browser's start on a
 # loaded machine): the page says dimension 3 and draws the run in 3-D with three.js served by the ground station
 # (tests/live/page_check3d.mjs: WebGL, the scene's objects, a drag turns the view, every plot fills, a 3-D
-# waypoint goes out as "waypoint X Y Z DURATION" and its answer is shown, the stop button ends the run). Once
+# waypoint goes out as "waypoint X Y Z DURATION" and its answer is shown, the disturbance toggle sends "disturb z
+# off" and the base acknowledges it, the stop button ends the run); base.csv's z is the scenario's 0.1 sin t up
+# to the step the base applied it and exactly the hover point's from 1 s (the blend) after it. Once
 # the run is over, what the 3-D view held (the tool's and the base's positions and attitudes, the cable's nodes,
 # the desired point, at the time stamp of the scene it drew) equals the tool.csv, base.csv and cable.csv rows of
 # that step (the cable's nodes as the float32 the view's line holds). Screenshot: WORK/live-page3d.png.
@@ -32,7 +34,22 @@ work = sys.argv[1]
 s = json.load(open(f"{work}/run/summary.json"))
 assert s["stopped_by_operator"] is True, "not stopped by the operator"
 live = s["live"]
-assert live["clients_connected"] >= 1 and live["commands_received"] >= 2, live  # the waypoint and the stop
+assert live["clients_connected"] >= 1 and live["commands_received"] >= 3, live  # the waypoint, disturb z off, the stop
+import math
+off = [c for c in s["commands"] if c["command"].startswith("disturb z off")]
+assert len(off) == 1 and off[0]["ack"]["accepted"] and off[0]["ack"]["by"] == "tandem-base-uav", s["commands"]
+k_off = off[0]["ack"]["step"]
+after = 0
+with open(f"{work}/run/base.csv") as f:
+    for r in csv.DictReader(f):
+        k, t, z = int(r["step"]), float(r["t_s"]), float(r["z_m"])
+        if k <= k_off:
+            assert abs(z - 0.1 * math.sin(t)) < 1e-12, ("z before the command", k, z)
+        elif t >= k_off * 1e-3 + 1.0 + 1e-9:
+            assert z == 0.0 and float(r["vz_mps"]) == 0.0, ("z after the blend", k, z, r["vz_mps"])
+            after += 1
+assert after >= 400, f"only {after} rows past the blend"  # the page waited 1.5 s of the run's time
+print(f"disturb z off applied at step {k_off}: z the scenario's before, exactly 0 for the {after} rows past the blend")
 v = json.load(open(f"{work}/view3d.json"))
 t_ns = int(v["t_ns"])
 def row(name):  # the row of the step the view drew, by its time stamp round(t_s * 1e9)

@@ -296,8 +296,8 @@
     const z = space ? ` ${$("wp-z").value}` : "";  // a 3-D run's waypoint: x y z duration
     command(`waypoint ${$("wp-x").value} ${$("wp-y").value}${z} ${$("wp-d").value}`);
   });
-  // The disturbance toggle shows what acts on the chosen axis: the scenario's disturbance (serverInfo metadata
-  // disturbance_x / disturbance_y, "off" or "sin A W PHI T0" / "step A T0") until the page switches it. The base
+  // The disturbance toggle shows what acts on the chosen axis (a 3-D run's: x, y or z): the scenario's disturbance
+  // (serverInfo metadata disturbance_x / _y / _z, "off" or "sin A W PHI T0" / "step A T0") until the page switches it. The base
   // goes over to a switched disturbance smoothly (a kinematic base in 1 s, docs/MODEL.md), so switching it on at
   // phase 0 or off never jolts the cable.
   const disturbance = { x: "off", y: "off" };  // per axis: "off" or the line after "disturb AXIS"
