@@ -94,23 +94,11 @@ std::string write_rows(io::SpaceRunRecorder& recorder, std::vector<PartialRecord
   std::string error;
   try {
     for (PartialRecord3& r : rows) {
-      const io::SpaceRunRecorder::Parts parts{r.tool.has_value(), r.base.has_value(), r.cable.has_value(),
-                                              r.telemetry.has_value(), r.base_telemetry.has_value()};
-      if (!(parts.tool && parts.base && parts.cable && parts.telemetry && parts.base_telemetry)) {
+      if (!(r.tool && r.base && r.cable && r.telemetry && r.base_telemetry)) {
         // Real time: what arrived of the step, the missing parts' columns empty.
-        const std::int64_t step = r.step();
-        core::StepRecord3 rec;
-        rec.step = step;
-        rec.t_s = r.tool ? r.tool->t_s : r.base ? r.base->t_s : r.cable ? r.cable->t_s : r.telemetry ? r.telemetry->t_s
-                                                                                                 : r.base_telemetry->t_s;
-        if (r.tool) rec.tool = *r.tool;
-        if (r.base) rec.base = *r.base;
-        if (r.telemetry) rec.telemetry = *r.telemetry;
-        if (r.base_telemetry && dynamic_base) rec.base_telemetry = *r.base_telemetry;
-        if (r.cable) rec.cable = std::move(*r.cable);
-        recorder.record(rec, parts);
-        if (parts.cable && rec.cable.status != core::CableStatus::kOk)
-          return std::string("cable: ") + core::to_string(rec.cable.status) + " at step " + std::to_string(step);
+        recorder.record(r);
+        if (r.cable && r.cable->status != core::CableStatus::kOk)
+          return std::string("cable: ") + core::to_string(r.cable->status) + " at step " + std::to_string(r.step());
         continue;
       }
       const core::StepRecord3 rec = record_of(std::move(r), dynamic_base);

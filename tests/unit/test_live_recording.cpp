@@ -1,4 +1,5 @@
-// run.mcap beside the CSV files: written by every RunRecorder with the live channels of each step and the events,
+// run.mcap beside the CSV files: written by the recorder of either dimension with the live channels of each step and
+// the events (and the desired path it is given),
 // a resumed folder going on in run.<N>.mcap without touching the earlier segments, errors naming the file.
 #include <gtest/gtest.h>
 
@@ -7,6 +8,7 @@
 #include <iterator>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "tandem/io/live_channels.hpp"
 #include "tandem/io/live_recording.hpp"
@@ -109,6 +111,51 @@ TEST(LiveRecording, ASpaceRunRecorderWritesRunMcapOnThe3dChannels) {
   EXPECT_EQ(f.find(live::channels()[live::kToolState - 1].schema), std::string::npos);
 }
 
+TEST(LiveRecording, ASpaceRunRecorderRecordsTheEventsAndTheDesiredPathItIsGiven) {
+  TempDir tmp;
+  core::Scenario s = scenario();
+  s.dimension = 3;
+  const auto step3 = [](std::int64_t k) {
+    core::StepRecord3 r;
+    r.step = r.tool.step = r.telemetry.step = k;
+    r.t_s = r.tool.t_s = r.telemetry.t_s = 0.001 * static_cast<double>(k);
+    r.telemetry.p_desired_m = {1.0, 2.0, 3.0};
+    r.cable.nodes_m = {{0.0, 0.0, 0.0}, {2.5, 0.5, -1.0}, {5.0, 1.0, 0.0}};
+    return r;
+  };
+  const live::Event command{1, 0.001, "command", "waypoint 7 2 5 3", 4}, ack{1, 0.001, "ack", "accepted", 4};
+  const live::Path3 steered = {{0.0, 0.0, 0.0}, {7.0, 2.0, 5.0}};
+  {
+    io::SpaceRunRecorder rec(tmp.path(), s);
+    rec.record(step3(0));
+    rec.record_event(command);
+    rec.record_event(ack);
+    EXPECT_THROW(rec.record_event({1, 0.001, "whatever", "", 0}), std::invalid_argument);
+    rec.set_desired_path(steered);
+    rec.record(step3(1));
+    rec.close();
+  }
+  const auto counts = message_counts(tmp.path() / "run.mcap");
+  EXPECT_EQ(counts.at(live::kEvents), 2u);
+  EXPECT_EQ(counts.at(live::kScene), 2u);
+  // Each message is in the file as encode_event / encode_step write it: step 0's scene with the scenario's planned
+  // path, step 1's with the path set before it.
+  const std::string f = slurp(tmp.path() / "run.mcap");
+  EXPECT_NE(f.find(live::encode_event(command).json), std::string::npos);
+  EXPECT_NE(f.find(live::encode_event(ack).json), std::string::npos);
+  std::vector<live::Message> first, second;
+  const live::Path3 planned = live::planned_path3(s);
+  live::encode_step(step3(0), first, &planned);
+  live::encode_step(step3(1), second, &steered);
+  ASSERT_EQ(first[live::kScene - 1].channel, live::kScene);
+  EXPECT_NE(f.find(first[live::kScene - 1].json), std::string::npos);
+  EXPECT_NE(f.find(second[live::kScene - 1].json), std::string::npos);
+  std::vector<live::Message> unsteered;
+  live::encode_step(step3(1), unsteered, &planned);
+  EXPECT_NE(unsteered[live::kScene - 1].json, second[live::kScene - 1].json);  // the path is in the scene
+  EXPECT_EQ(f.find(unsteered[live::kScene - 1].json), std::string::npos);
+}
+
 TEST(LiveRecording, ResumedFolderGoesOnInANewSegmentAndLeavesTheEarlierOnes) {
   TempDir tmp;
   {
@@ -159,7 +206,7 @@ TEST(LiveRecording, AnMcapThatCannotBeCreatedIsAnErrorNamingIt) {
 TEST(LiveRecording, SceneDrawsThePathGivenLast) {
   TempDir tmp;
   live::McapRecording rec(tmp.path() / "s.mcap", live::Path{{5.0, 0.0}, {7.0, 2.0}});
-  rec.set_desired_path({{5.0, 0.0}, {7.0, 2.0}, {6.0, 3.0}});
+  rec.set_desired_path(live::Path{{5.0, 0.0}, {7.0, 2.0}, {6.0, 3.0}});
   rec.record(step(0));
   rec.close();
   // The scene message is in the file as written by encode_step with that path.

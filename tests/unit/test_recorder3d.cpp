@@ -1,5 +1,5 @@
 // The 3-D run-folder recorder in real time: a step whose cable or base sample did not arrive, and resuming the
-// folder a killed ground station left (SpaceRunRecorder::record(r, parts), SpaceRunRecorder::resume).
+// folder a killed ground station left (SpaceRunRecorder::record(PartialRecord3), SpaceRunRecorder::resume).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -50,7 +50,22 @@ core::StepRecord3 record3(std::int64_t k) {
   return r;
 }
 
-constexpr io::SpaceRunRecorder::Parts kNoCable{true, true, false, true, true};
+/// Which parts of a step arrived.
+struct Have {
+  bool tool, base, cable, telemetry, base_telemetry;
+};
+constexpr Have kNoCable{true, true, false, true, true};
+
+/// The parts of step r that arrived, as the ground station's assembly releases them.
+io::PartialRecord3 parts_of(const core::StepRecord3& r, const Have& have) {
+  io::PartialRecord3 p;
+  if (have.tool) p.tool = r.tool;
+  if (have.base) p.base = r.base;
+  if (have.cable) p.cable = r.cable;
+  if (have.telemetry) p.telemetry = r.telemetry;
+  if (have.base_telemetry) p.base_telemetry = r.base_telemetry;
+  return p;
+}
 
 std::string slurp(const fs::path& p) {
   std::ifstream f(p, std::ios::binary);
@@ -87,7 +102,7 @@ TEST(SpaceRecorderPartial, MissingCableLeavesItsColumnsEmptyAndCountsAGap) {
   {
     io::SpaceRunRecorder rec(tmp.path(), scenario3());
     rec.record(record3(0));
-    rec.record(record3(1), kNoCable);
+    rec.record(parts_of(record3(1), kNoCable));
     EXPECT_EQ(rec.gaps().cable, 1);
     EXPECT_EQ(rec.gaps().tool, 0);
     EXPECT_EQ(rec.gaps().base, 0);
@@ -116,8 +131,8 @@ TEST(SpaceRecorderPartial, MissingCableLeavesItsColumnsEmptyAndCountsAGap) {
 TEST(SpaceRecorderPartial, MissingToolOrBaseTelemetryOfADynamicBaseSkipsTheirRows) {
   TempDir tmp;
   io::SpaceRunRecorder rec(tmp.path(), scenario3(core::BaseMode::kDynamic));
-  rec.record(record3(0), {false, true, true, true, true});
-  rec.record(record3(1), {true, true, true, true, false});
+  rec.record(parts_of(record3(0), {false, true, true, true, true}));
+  rec.record(parts_of(record3(1), {true, true, true, true, false}));
   rec.close();
   EXPECT_EQ(rec.gaps().tool, 1);
   EXPECT_EQ(rec.gaps().base, 1);
@@ -132,7 +147,7 @@ TEST(SpaceRecorderResume, CutsTheHalfLineRebuildsMetricsAndSaturationAndAppends)
   const core::Scenario s = scenario3(core::BaseMode::kDynamic);
   const fs::path run = tmp.path() / "run", ref = tmp.path() / "reference";
   auto record_steps = [](io::SpaceRunRecorder& rec, int from, int to) {
-    for (int k = from; k < to; ++k) k == 2 ? rec.record(record3(k), kNoCable) : rec.record(record3(k));
+    for (int k = from; k < to; ++k) k == 2 ? rec.record(parts_of(record3(k), kNoCable)) : rec.record(record3(k));
   };
   io::TrackingMetrics uninterrupted;
   io::SaturationCounts sat, base_sat;

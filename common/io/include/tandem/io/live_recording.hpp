@@ -1,8 +1,8 @@
 #pragma once
 /// @file live_recording.hpp
 /// run.mcap: every live channel (live_channels.hpp) at the full step rate, and the events, in an indexed MCAP
-/// file (mcap_writer.hpp) that Foxglove opens and seeks in. RunRecorder keeps one beside the CSV files, and
-/// SpaceRunRecorder one for a dimension: 3 run.
+/// file (mcap_writer.hpp) that Foxglove opens and seeks in. The recorder (recorder.hpp) keeps one beside the CSV
+/// files, in either dimension.
 #include <filesystem>
 #include <vector>
 
@@ -27,6 +27,8 @@ class McapRecording {
   void record(const Event& e);
   /// The scene draws this path from the next step on (a waypoint command extended the plan).
   void set_desired_path(Path p) { path_ = std::move(p); }
+  /// The same for a dimension: 3 run (its plan extended or replaced by a 3-D waypoint command).
+  void set_desired_path(Path3 p) { path3_ = std::move(p); }
   /// Writes what is buffered, ending the current chunk; throws like record().
   void flush() { writer_.flush(); }
   /// Writes the index and the summary and closes the file, checked; idempotent. The destructor does it unchecked.
