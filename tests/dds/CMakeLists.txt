@@ -214,7 +214,9 @@ tandem_dds_script_tests(180
 # 3-D disturbance commands from a commands file (domain 230): 'disturb z sin ...' and 'disturb x off ...'
 # acknowledged by the base and flown from max(their start, the step it applied them) (the blend, the new sinusoid,
 # off), a z step beyond the cable's length refused by the station; the run is tandem-sim's up to the first switch.
-tandem_dds_script_tests(180 disturb3d 230)
+# The dynamic 3-D base (231): 'disturb z step 5 3' acknowledged and flown as the scenario key would be (the force
+# switches at once): the records are tandem-sim's with that key in the file, byte for byte; a push beyond M g refused.
+tandem_dds_script_tests(180 disturb3d 230 disturb3d_dynamic 231)
 
 # The plan the tool flies, from its plan topic (domains 216-217): the station's summary.json "plans" and run.mcap's
 # desired path are the tool's plans from the steps it applied the commands (a waypoint; in 3-D a hold after it).
