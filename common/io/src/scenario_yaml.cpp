@@ -6,17 +6,19 @@
 #include <cstdint>
 #include <fstream>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <set>
 #include <sstream>
 #include <stdexcept>
 #include <system_error>
+#include <type_traits>
 #include <vector>
 
 #include <yaml-cpp/yaml.h>
 
-#include "tandem/core/controller_kind.hpp"
 #include "tandem/core/limits.hpp"
+#include "tandem/core/scenario_keys.hpp"
 
 namespace tandem::io {
 
@@ -74,14 +76,28 @@ class Section {
                                     line_of(kv.first));
     }
   }
+  // A moved-from section checks nothing (the walk keeps its open sections on a stack).
+  Section(Section&& o) noexcept
+      : node_(o.node_), path_(std::move(o.path_)), defaults_(o.defaults_), present_(o.present_), used_(std::move(o.used_)) {
+    o.present_ = false;
+  }
+  Section(const Section&) = delete;
+  Section& operator=(const Section&) = delete;
+  Section& operator=(Section&&) = delete;
   ~Section() noexcept(false) {
-    if (std::uncaught_exceptions() > 0 || !present_) return;
+    if (std::uncaught_exceptions() == 0) close();
+  }
+  /// Refuses the keys nothing read (unknown keys); then checks nothing more.
+  void close() {
+    if (!present_) return;
+    present_ = false;
     for (const auto& kv : node_) {
       const std::string key = kv.first.Scalar();
       if (!used_.count(key))
         throw std::invalid_argument(path_ + "." + bounded(key) + ": unknown key");
     }
   }
+  bool present() const { return present_; }
   bool has(const std::string& key) const { return present_ && static_cast<bool>(node_[key]); }
   YAML::Node get(const std::string& key) {
     used_.insert(key);
@@ -132,10 +148,10 @@ class Section {
     for (int i = 0; i < 3; ++i) out[i] = as_number(n[static_cast<std::size_t>(i)], path(key) + "[" + std::to_string(i) + "]");
   }
   /// A key of the other dimension's scenario only: refused, naming the key and the dimension it belongs to.
-  void refuse_if_present(const std::string& key, int its_dimension) {
+  void refuse_if_present(const std::string& key, core::Dims its_dims) {
     if (!has(key)) return;
     bad(path(key), get(key),
-        its_dimension == 3 ? "only in a 3-D scenario (dimension: 3)" : "planar only: not valid with dimension: 3");
+        its_dims == core::Dims::kSpatial ? "only in a 3-D scenario (dimension: 3)" : "planar only: not valid with dimension: 3");
   }
 
   static double as_number(const YAML::Node& n, const std::string& path) {
@@ -169,41 +185,7 @@ class Section {
   std::set<std::string> used_;
 };
 
-void parse_gains(Section& sec, const std::string& key, core::TrackingGains& g, bool matters = true) {
-  Section s = sec.child(key);
-  s.number("k1_per_s2", g.k1, matters);
-  s.number("k2_per_s", g.k2, matters);
-  s.number("k3_per_s2", g.k3, matters);
-  s.number("k4_per_s", g.k4, matters);
-}
-
-// scenario.tool.controller_model: what the controller believes. Each key it omits is the plant's value; a file
-// without the section has no model error, which is no default of its own (not listed in defaults_used). The
-// inertia in its dimension's form: a number (planar) or the principal moments [Ixx, Iyy, Izz] (3-D).
-void parse_controller_model(Section& tool, core::Scenario& sc) {
-  core::ControllerModelScenario& m = sc.tool.controller_model;
-  const bool present = tool.has("controller_model");
-  Section s = tool.child("controller_model");
-  const auto believed = [&](const char* key, std::optional<double>& out) {
-    if (!s.has(key)) return s.defaulted(key, present);
-    double v = 0.0;
-    s.number(key, v);
-    out = v;
-  };
-  believed("mass_kg", m.mass_kg);
-  if (sc.dimension == 2) {
-    believed("inertia_kgm2", m.inertia_kgm2);
-  } else if (!s.has("inertia_kgm2")) {
-    s.defaulted("inertia_kgm2", present);
-  } else {
-    core::Vec3 j = core::Vec3::Zero();
-    s.point3("inertia_kgm2", j);
-    sc.space.tool_believed_inertia_kgm2 = j;
-  }
-  believed("cable_lambda_kgpm", m.cable_lambda_kgpm);
-  believed("cable_length_m", m.cable_length_m);
-}
-
+// The structured keys, each with its own reader.
 void parse_disturbance(Section& sec, const std::string& key, core::BaseMode mode, core::AxisDisturbance& d) {
   if (!sec.has(key)) {
     sec.child(key);
@@ -230,142 +212,154 @@ void parse_disturbance(Section& sec, const std::string& key, core::BaseMode mode
   s.number("start_s", d.start_s, on);
 }
 
+// A waypoint's position_m in its form: [x, y] or [x, y, z].
+void read_position(Section& w, core::Vec2& p) { w.point("position_m", p); }
+void read_position(Section& w, core::Vec3& p) { w.point3("position_m", p); }
+core::Vec2& position_of(core::Waypoint& wp) { return wp.p_m; }
+core::Vec3& position_of(core::YawWaypoint3& wp) { return wp.waypoint.p_m; }
+double& duration_of(core::Waypoint& wp) { return wp.duration_s; }
+double& duration_of(core::YawWaypoint3& wp) { return wp.waypoint.duration_s; }
+
+// tool.waypoints: a list of {position_m, duration_s} (3-D: and yaw_rad, each waypoint's defaulting to the previous
+// one's, the first's to tool.initial_yaw_rad). A waypoint's key of the other dimension is refused.
+template <class W>
+void parse_waypoints(Section& t, std::vector<W>& out, const core::Scenario& sc) {
+  if (!t.has("waypoints")) {
+    t.child("waypoints");
+    return t.defaulted("waypoints");  // none: the tool holds its initial position
+  }
+  const YAML::Node list = t.get("waypoints");
+  if (!list.IsSequence()) bad("scenario.tool.waypoints", list, "must be a list");
+  if (list.size() > core::limits::kMaxWaypoints)
+    throw std::invalid_argument("scenario.tool.waypoints: " + std::to_string(list.size()) + " waypoints, at most " +
+                                std::to_string(core::limits::kMaxWaypoints));
+  double yaw = sc.space.tool_initial_yaw_rad;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    Section w(list[i], "scenario.tool.waypoints[" + std::to_string(i) + "]", nullptr);
+    for (const core::PartKey& k : core::waypoint_keys())
+      if (!core::has_dimension(k.dims, sc.dimension)) w.refuse_if_present(std::string(k.key), k.dims);
+    W wp;
+    if (!w.has("position_m")) throw std::invalid_argument(w.path("position_m") + ": missing");
+    read_position(w, position_of(wp));
+    if (!w.has("duration_s")) throw std::invalid_argument(w.path("duration_s") + ": missing");
+    w.number("duration_s", duration_of(wp));
+    if constexpr (std::is_same_v<W, core::YawWaypoint3>) {
+      w.number("yaw_rad", yaw);
+      wp.yaw_rad = yaw;
+    }
+    out.push_back(wp);
+  }
+}
+
+// One of a row's names ("scenario.tool.controller = 'x': must be sf or ehgo").
+void parse_choice(Section& sec, const std::string& key, const core::Choice& c, core::Scenario& sc) {
+  if (!sec.has(key)) return sec.defaulted(key);
+  std::string name;
+  sec.text(key, name);
+  for (std::size_t i = 0; i < c.names.size(); ++i)
+    if (c.names[i] == name) return c.set(sc, static_cast<int>(i));
+  std::string names;
+  for (std::size_t i = 0; i < c.names.size(); ++i)
+    names += (i == 0 ? "" : i + 1 == c.names.size() ? " or " : ", ") + std::string(c.names[i]);
+  throw std::invalid_argument(sec.path(key) + " = " + quote_value(name) + ": must be " + names);
+}
+
+// Reads row r's key from its section, by the key's form; records its default when it matters.
+void read_row(const core::KeyRow& r, Section& sec, const std::string& key, core::Scenario& sc) {
+  bool matters = true;
+  if (r.matters == core::Matters::kDynamicBase) matters = sc.base.mode == core::BaseMode::kDynamic;
+  if (r.matters == core::Matters::kSectionGiven) matters = sec.present();
+  std::visit(
+      [&](const auto& f) {
+        using F = std::decay_t<decltype(f)>;
+        if constexpr (std::is_same_v<F, core::Number>) sec.number(key, f.f.ref(sc), matters);
+        else if constexpr (std::is_same_v<F, core::Integer>) sec.integer(key, f.f.ref(sc));
+        else if constexpr (std::is_same_v<F, core::Text>) sec.text(key, f.f.ref(sc), matters);
+        else if constexpr (std::is_same_v<F, core::Point2>) sec.point(key, f.f.ref(sc));
+        else if constexpr (std::is_same_v<F, core::Point3>) sec.point3(key, f.f.ref(sc), matters);
+        else if constexpr (std::is_same_v<F, core::Believed>) {
+          if (!sec.has(key)) return sec.defaulted(key, matters);
+          double v = 0.0;
+          sec.number(key, v);
+          f.f.ref(sc) = v;
+        } else if constexpr (std::is_same_v<F, core::Believed3>) {
+          if (!sec.has(key)) return sec.defaulted(key, matters);
+          Vec3 v = Vec3::Zero();
+          sec.point3(key, v);
+          f.f.ref(sc) = v;
+        } else if constexpr (std::is_same_v<F, core::Choice>) parse_choice(sec, key, f, sc);
+        else if constexpr (std::is_same_v<F, core::Interval>) {
+          Vec2 window(f.start.ref(sc), f.end.ref(sc));
+          sec.point(key, window);
+          f.start.ref(sc) = window.x();
+          f.end.ref(sc) = window.y();
+        } else if constexpr (std::is_same_v<F, core::Axis>) parse_disturbance(sec, key, sc.base.mode, f.f.ref(sc));
+        else parse_waypoints(sec, f.f.ref(sc), sc);
+      },
+      r.field);
+}
+
+// The sections open on the way to a key: a walk of the table's rows opens each row's sections and closes those
+// the next row leaves (a closed section refuses its unknown keys), so each mapping is checked as soon as it is read.
+class OpenSections {
+ public:
+  explicit OpenSections(Section& top) : top_(top) {}
+  /// The section holding `path`'s last key, and that key.
+  Section& parent_of(std::string_view path, std::string* key) {
+    std::vector<std::string> parts;
+    for (auto dot = path.find('.'); dot != std::string_view::npos; dot = path.find('.')) {
+      parts.emplace_back(path.substr(0, dot));
+      path.remove_prefix(dot + 1);
+    }
+    *key = std::string(path);
+    std::size_t common = 0;
+    while (common < parts.size() && common < names_.size() && parts[common] == names_[common]) ++common;
+    close_to(common);
+    for (std::size_t i = common; i < parts.size(); ++i) {
+      Section& parent = open_.empty() ? top_ : *open_.back();
+      open_.push_back(std::make_unique<Section>(parent.child(parts[i])));
+      names_.push_back(parts[i]);
+    }
+    return open_.empty() ? top_ : *open_.back();
+  }
+  /// Closes every open section, innermost first.
+  void close_to(std::size_t depth) {
+    while (open_.size() > depth) {
+      open_.back()->close();  // before the pop: a unique_ptr's destructor may not throw
+      open_.pop_back();
+      names_.pop_back();
+    }
+  }
+
+ private:
+  Section& top_;
+  std::vector<std::unique_ptr<Section>> open_;
+  std::vector<std::string> names_;
+};
+
 core::Scenario parse_root(const YAML::Node& root) {
   core::Scenario sc;
   std::vector<std::string> defaults;
   {
     Section top(root, "scenario", &defaults);
-    top.text("name", sc.name);
+    // The dimension first: it chooses the rows (a key of the other dimension is refused).
     if (top.has("dimension")) {
       const YAML::Node n = top.get("dimension");
       const double v = Section::as_number(n, "scenario.dimension");
       if (v != 2.0 && v != 3.0) bad("scenario.dimension", n, "must be 2 (planar) or 3");
       sc.dimension = static_cast<int>(v);
     }
-    const bool space = sc.dimension == 3;
-    top.number("duration_s", sc.duration_s);
-    top.number("control_period_s", sc.control_period_s);
-    top.number("g_mps2", sc.gravity_mps2);
-    {
-      Section c = top.child("cable");
-      c.number("length_m", sc.cable.length_m);
-      c.number("lambda_kgpm", sc.cable.lambda_kgpm);
-      c.integer("segments", sc.cable.segments);
-      c.number("axial_stiffness_n", sc.cable.axial_stiffness_n);
-      c.number("damping_ratio", sc.cable.damping_ratio);
-    }
-    {
-      Section g = top.child("guard");
-      g.number("max_distance_m", sc.guard.max_distance_m);
-      g.number("tilt_margin_rad", sc.guard.tilt_margin_rad);
-    }
-    {
-      Section t = top.child("tool");
-      t.number("mass_kg", sc.tool.body.mass_kg);
-      if (space) {
-        t.point3("inertia_kgm2", sc.space.tool_inertia_kgm2);
-        t.point3("initial_position_m", sc.space.tool_initial_position_m);
-        t.number("initial_yaw_rad", sc.space.tool_initial_yaw_rad);
-        t.number("max_thrust_n", sc.space.tool_max_thrust_n);
-        t.number("max_torque_nm", sc.space.tool_max_torque_nm);
-      } else {
-        for (const char* key : {"initial_yaw_rad", "max_thrust_n", "max_torque_nm"}) t.refuse_if_present(key, 3);
-        t.number("inertia_kgm2", sc.tool.body.inertia_kgm2);
-      }
-      parse_controller_model(t, sc);
-      if (!space) t.point("initial_position_m", sc.tool.initial_position_m);
-      std::string ctl = "ehgo";
-      t.text("controller", ctl);
-      const auto kind = core::parse_controller_kind(ctl);
-      if (!kind)
-        throw std::invalid_argument("scenario.tool.controller = " + quote_value(ctl) + ": must be " + core::controller_names());
-      sc.tool.controller = *kind;
-      parse_gains(t, "gains", sc.tool.gains);
-      {
-        // The observer's parameters matter to the EHGO controller only (tandem-tool-uav --controller can
-        // still choose it, so they are listed whatever the scenario's controller).
-        Section e = t.child("ehgo");
-        e.number("epsilon_s", sc.tool.ehgo.epsilon_s);
-        e.number("rho1", sc.tool.ehgo.rho1);
-        e.number("rho2", sc.tool.ehgo.rho2);
-        e.number("rho3", sc.tool.ehgo.rho3);
-        e.number("max_velocity_error_mps", sc.tool.ehgo.max_velocity_error_mps);
-        e.number("max_sigma_mps2", sc.tool.ehgo.max_sigma_mps2);
-        e.number("max_beta_rate_error_radps", sc.tool.ehgo.max_beta_rate_error_radps);
-        e.number("max_sigma_beta_radps2", sc.tool.ehgo.max_sigma_beta_radps2);
-      }
-      if (t.has("waypoints")) {
-        const YAML::Node list = t.get("waypoints");
-        if (!list.IsSequence()) bad("scenario.tool.waypoints", list, "must be a list");
-        if (list.size() > core::limits::kMaxWaypoints)
-          throw std::invalid_argument("scenario.tool.waypoints: " + std::to_string(list.size()) +
-                                      " waypoints, at most " + std::to_string(core::limits::kMaxWaypoints));
-        double yaw = sc.space.tool_initial_yaw_rad;  // each waypoint's yaw defaults to the previous one
-        for (std::size_t i = 0; i < list.size(); ++i) {
-          Section w(list[i], "scenario.tool.waypoints[" + std::to_string(i) + "]", nullptr);
-          if (space) {
-            core::YawWaypoint3 wp;
-            if (!w.has("position_m")) throw std::invalid_argument(w.path("position_m") + ": missing");
-            w.point3("position_m", wp.waypoint.p_m);
-            if (!w.has("duration_s")) throw std::invalid_argument(w.path("duration_s") + ": missing");
-            w.number("duration_s", wp.waypoint.duration_s);
-            w.number("yaw_rad", yaw);
-            wp.yaw_rad = yaw;
-            sc.space.waypoints.push_back(wp);
-            continue;
-          }
-          w.refuse_if_present("yaw_rad", 3);
-          core::Waypoint wp;
-          if (!w.has("position_m")) throw std::invalid_argument(w.path("position_m") + ": missing");
-          w.point("position_m", wp.p_m);
-          if (!w.has("duration_s")) throw std::invalid_argument(w.path("duration_s") + ": missing");
-          w.number("duration_s", wp.duration_s);
-          sc.tool.waypoints.push_back(wp);
-        }
-      } else {
-        t.child("waypoints");
-        t.defaulted("waypoints");  // none: the tool holds its initial position
+    OpenSections open(top);
+    for (const core::KeyRow& r : core::scenario_keys()) {
+      if (r.matters == core::Matters::kNever) continue;  // the dimension, read above
+      std::string key;
+      if (core::has_dimension(r.dims, sc.dimension)) {
+        read_row(r, open.parent_of(r.path, &key), key, sc);
+      } else if (!core::find_key(r.path, sc.dimension)) {
+        open.parent_of(r.path, &key).refuse_if_present(key, r.dims);
       }
     }
-    {
-      Section b = top.child("base");
-      std::string mode = "kinematic";
-      b.text("mode", mode);
-      if (mode == "kinematic") sc.base.mode = core::BaseMode::kKinematic;
-      else if (mode == "dynamic") sc.base.mode = core::BaseMode::kDynamic;
-      else throw std::invalid_argument("scenario.base.mode = " + quote_value(mode) + ": must be kinematic or dynamic");
-      const bool dynamic = sc.base.mode == core::BaseMode::kDynamic;
-      // The dynamic base's keys, read (and listed as defaults) as the planar ones: they matter in dynamic mode.
-      if (space) {
-        b.point3("hover_position_m", sc.space.base_hover_position_m);
-        b.number("hover_yaw_rad", sc.space.base_hover_yaw_rad, dynamic);
-        b.number("mass_kg", sc.base.body.mass_kg, dynamic);
-        b.point3("inertia_kgm2", sc.space.base_inertia_kgm2, dynamic);
-        b.number("max_thrust_n", sc.space.base_max_thrust_n, dynamic);
-        b.number("max_torque_nm", sc.space.base_max_torque_nm, dynamic);
-        parse_gains(b, "gains", sc.base.gains, dynamic);
-        Section d = b.child("disturbance");
-        for (std::size_t i = 0; i < 3; ++i)
-          parse_disturbance(d, std::string(1, "xyz"[i]), sc.base.mode, sc.space.base_disturbance.axis[i]);
-      } else {
-        for (const char* key : {"max_thrust_n", "max_torque_nm", "hover_yaw_rad"}) b.refuse_if_present(key, 3);
-        b.point("hover_position_m", sc.base.hover_position_m);
-        b.number("mass_kg", sc.base.body.mass_kg, dynamic);
-        b.number("inertia_kgm2", sc.base.body.inertia_kgm2, dynamic);
-        parse_gains(b, "gains", sc.base.gains, dynamic);
-        Section d = b.child("disturbance");
-        parse_disturbance(d, "x", sc.base.mode, sc.base.disturbance.axis[0]);
-        parse_disturbance(d, "y", sc.base.mode, sc.base.disturbance.axis[1]);
-        d.refuse_if_present("z", 3);
-      }
-    }
-    {
-      Section m = top.child("metrics");
-      Vec2 window(sc.metrics.window_start_s, sc.metrics.window_end_s);
-      m.point("window_s", window);
-      sc.metrics.window_start_s = window.x();
-      sc.metrics.window_end_s = window.y();
-    }
+    open.close_to(0);
   }
   core::validate(sc);
   sc.defaults_used = std::move(defaults);
