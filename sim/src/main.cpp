@@ -49,15 +49,15 @@ int usage_error(const std::string& msg) {
 using tandem::core::Planar;
 using tandem::core::Spatial;
 
-/// What tandem-sim writes of a run of dimension D beside the CSV files: its recorder, what summary.json adds of
-/// it, and the figure (planar: x, y and the errors; 3-D: x, y, z, the error norm, the path with the cable at five
-/// instants of the last controller's run).
+/// What tandem-sim writes of a run of dimension D beside the run folder of io::BasicRunRecorder<D>: what summary.json
+/// adds of it (a 3-D run's saturation counts), and the figure (planar: x, y and the errors; 3-D: x, y, z, the error
+/// norm, the path with the cable at five instants of the last controller's run).
 template <class D>
 struct Outputs;
 
 template <>
 struct Outputs<Planar> {
-  using Recorder = tandem::io::RunRecorder;
+  using Recorder = tandem::io::BasicRunRecorder<Planar>;
   void begin() {}
   void record(const tandem::core::StepRecord&, long long) {}
   static void summarise(const Recorder&, const tandem::core::Scenario&, nlohmann::json&) {}
@@ -69,7 +69,7 @@ struct Outputs<Planar> {
 
 template <>
 struct Outputs<Spatial> {
-  using Recorder = tandem::io::SpaceRunRecorder;
+  using Recorder = tandem::io::BasicRunRecorder<Spatial>;
   std::vector<std::vector<tandem::core::Vec3>> cable_snapshots;  // the figure's cable
   void begin() { cable_snapshots.clear(); }  // the last controller's run, at five instants
   void record(const tandem::core::StepRecord3& s, long long steps) {
@@ -162,7 +162,7 @@ int main(int argc, char** argv) {
       for (const core::ControllerKind kind : kinds) {
         const std::string name = core::to_string(kind);
         const std::filesystem::path dir = kinds.size() > 1 ? out / name : out;
-        typename Outputs<D>::Recorder rec(dir, scenario);
+        io::BasicRunRecorder<D> rec(dir, scenario);
         outputs.begin();
         // The run, timed, then its rows closed (checked: a row that did not reach the disk fails the run).
         const auto t0 = std::chrono::steady_clock::now();

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string>
+#include <type_traits>
 
 #include "tandem/core/uav.hpp"
 #include "tandem/io/live_channels.hpp"
@@ -215,6 +216,33 @@ TEST(LiveChannels, PlannedPathIsStartThenWaypoints) {
   s.tool.initial_position_m = {5.0, 0.0};
   s.tool.waypoints = {{{7.0, 2.0}, 5.0}, {{6.0, 3.0}, 2.0}};
   EXPECT_EQ(live::planned_path(s), (live::Path{{5.0, 0.0}, {7.0, 2.0}, {6.0, 3.0}}));
+}
+
+}  // namespace
+
+namespace {
+
+TEST(LiveChannels, TheChannelTableOfEachDimensionIsItsChannelsAndPlannedPath) {
+  using Plane = io::live::ChannelTable<core::Planar>;
+  using Space = io::live::ChannelTable<core::Spatial>;
+  EXPECT_EQ(&Plane::channels(), &io::live::channels());
+  EXPECT_EQ(&Space::channels(), &io::live::space_channels());
+  ASSERT_EQ(Plane::channels().size(), Space::channels().size());
+  for (std::size_t i = 0; i < Plane::channels().size(); ++i) {  // the same ids and topics: one page, one set of ids
+    EXPECT_EQ(Plane::channels()[i].id, Space::channels()[i].id);
+    EXPECT_EQ(Plane::channels()[i].topic, Space::channels()[i].topic);
+  }
+  core::Scenario s;
+  s.tool.initial_position_m = {5.0, 1.0};
+  s.tool.waypoints = {core::Waypoint{{7.0, 2.0}, 3.0}};
+  s.space.tool_initial_position_m = {5.0, 0.5, 1.0};
+  core::YawWaypoint3 w;
+  w.waypoint.p_m = {7.0, 2.0, 4.0};
+  s.space.waypoints = {w};
+  EXPECT_EQ(Plane::planned_path(s), (io::live::Path{{5.0, 1.0}, {7.0, 2.0}}));
+  EXPECT_EQ(Space::planned_path(s), (io::live::Path3{{5.0, 0.5, 1.0}, {7.0, 2.0, 4.0}}));
+  static_assert(std::is_same_v<Plane::Record, io::PartialRecord>);  // a planar step as far as it arrived
+  static_assert(std::is_same_v<Space::Record, core::StepRecord3>);   // a 3-D run's complete steps
 }
 
 }  // namespace

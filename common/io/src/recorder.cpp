@@ -42,7 +42,7 @@ BasicRunRecorder<D>::BasicRunRecorder(const std::filesystem::path& dir, const co
       metrics_(scenario.metrics.window_start_s, scenario.metrics.window_end_s) {
   live::remove_mcap_segments(dir_);  // a folder written over: no segment of the earlier run stays beside run.mcap
   mcap_ = std::make_unique<live::McapRecording>(live::mcap_segment_path(dir_, false),
-                                                rows::Rows<D>::planned_path(scenario));
+                                                live::ChannelTable<D>::planned_path(scenario));
   buf_.reserve(2048);
 }
 

@@ -1,8 +1,8 @@
 #pragma once
 // The recorder's row table: what BasicRunRecorder<D> (recorder.hpp) asks of the run's dimension, the rest of the
 // recorder (files, flushing, gaps, resume's checks, run.mcap) being written once. Rows<core::Planar> and
-// Rows<core::Spatial> hold the headers and rows of csv_rows.hpp, the metrics' and saturation counts' inputs, the
-// planned path of the scene and, for resuming (resume.cpp), what the rows of tool.csv and base.csv rebuild.
+// Rows<core::Spatial> hold the headers and rows of csv_rows.hpp, the metrics' and saturation counts' inputs and, for
+// resuming (resume.cpp), what the rows of tool.csv and base.csv rebuild.
 #include <cstdint>
 #include <string>
 
@@ -34,7 +34,6 @@ struct Rows<core::Planar> {
   static std::string tool_header() { return csv::tool_header(); }
   static std::string base_header(bool /*dynamic*/) { return csv::base_header(); }
   static std::string cable_header(int segments) { return csv::cable_header(segments); }
-  static live::Path planned_path(const core::Scenario& s) { return live::planned_path(s); }
 
   static void tool_row(std::string& b, const Record& r) { csv::tool_row(b, r.tool, r.telemetry, &r.cable.force_on_tool_n); }
   static void base_row(std::string& b, const Record& r, bool) { csv::base_row(b, r.base, &r.cable.force_on_base_n); }
@@ -77,7 +76,6 @@ struct Rows<core::Spatial> {
   static std::string tool_header() { return csv::tool_header3(); }
   static std::string base_header(bool dynamic) { return csv::base_header3(dynamic); }
   static std::string cable_header(int segments) { return csv::cable_header3(segments); }
-  static live::Path3 planned_path(const core::Scenario& s) { return live::planned_path3(s); }
 
   static void tool_row(std::string& b, const Record& r) { csv::tool_row3(b, r); }
   static void base_row(std::string& b, const Record& r, bool dynamic) { csv::base_row3(b, r, dynamic); }

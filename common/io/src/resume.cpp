@@ -30,7 +30,7 @@ BasicRunRecorder<D>::BasicRunRecorder(Resumed, const std::filesystem::path& dir,
       cable_(open_for_append(dir / "cable.csv")),
       // A new segment: an earlier one may end without its summary (its process was killed) and stays as it is.
       mcap_(std::make_unique<live::McapRecording>(live::mcap_segment_path(dir, true),
-                                                  rows::Rows<D>::planned_path(scenario))),
+                                                  live::ChannelTable<D>::planned_path(scenario))),
       metrics_(scenario.metrics.window_start_s, scenario.metrics.window_end_s) {
   buf_.reserve(2048);
 }

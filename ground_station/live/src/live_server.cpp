@@ -6,7 +6,9 @@
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
+#include <memory>
 #include <thread>
+#include <tuple>
 #include <unistd.h>
 
 #include <boost/asio/io_context.hpp>
@@ -15,6 +17,7 @@
 #include <boost/asio/steady_timer.hpp>
 
 #include "http_session.hpp"
+#include "tandem/core/dimension.hpp"
 #include "tandem/live/rate.hpp"
 #include "step_feed.hpp"
 #include "ws_session.hpp"
@@ -49,14 +52,23 @@ void check(const LiveServerOptions& o) {
     throw std::invalid_argument("live server: dimension = " + std::to_string(o.dimension) + ": must be 2 or 3");
 }
 
+/// The feed of the run's dimension (the one place the server turns it into a type), drawing the options' desired
+/// path of that dimension until set_desired_path().
+std::unique_ptr<detail::Feed> make_feed(const LiveServerOptions& o) {
+  return core::with_dimension(o.dimension, [&](auto d) -> std::unique_ptr<detail::Feed> {
+    using Path = typename io::live::ChannelTable<decltype(d)>::Path;
+    return std::make_unique<detail::FeedOf<decltype(d)>>(kHandoffSteps,
+                                                         std::get<const Path&>(std::tie(o.desired_path, o.desired_path3)));
+  });
+}
+
 }  // namespace
 
 struct LiveServer::Impl {
   Impl(LiveServerOptions o, Submit s, spdlog::logger& l)
       : hub(std::move(o), std::move(s), l),
         files(hub.opts.web_dir),
-        plane(kHandoffSteps, hub.opts.desired_path),
-        space(kHandoffSteps, hub.opts.desired_path3),
+        feed(make_feed(hub.opts)),
         stride(offer_stride(hub.opts.rate_hz, hub.opts.control_period_s)),
         // Two ticks per message period (a step offered at the rate finds a tick before the next one comes), and
         // at least one every 10 ms: a command's answer waits for a tick, and must not wait for a slow rate.
@@ -64,7 +76,7 @@ struct LiveServer::Impl {
             std::clamp<long long>(std::llround(0.5e6 / hub.opts.rate_hz), 1000, kMaxTickUs))),
         acceptor(io),
         tick(io) {
-    for (std::size_t i = 0; i <= io::live::channels().size(); ++i) buckets.emplace_back(hub.opts.rate_hz, 2.0);
+    for (std::size_t i = 0; i <= feed->channels().size(); ++i) buckets.emplace_back(hub.opts.rate_hz, 2.0);
   }
 
   void start_accept() {
@@ -116,14 +128,7 @@ struct LiveServer::Impl {
   void deliver_outbox() {
     hub.outbox->drain(items);
     for (auto& item : items) {
-      if (auto* u = std::get_if<detail::PathUpdate>(&item)) {
-        plane.paths.push_back(std::move(*u));
-        continue;
-      }
-      if (auto* u = std::get_if<detail::PathUpdate3>(&item)) {
-        space.paths.push_back(std::move(*u));
-        continue;
-      }
+      if (feed->take_path(item)) continue;
       if (const auto* n = std::get_if<detail::Note>(&item)) {
         for_each_session([&](detail::WsSession& s) {
           if (n->client == 0 || s.id() == n->client) s.send_status(n->level, n->text);
@@ -145,13 +150,12 @@ struct LiveServer::Impl {
     items.clear();
   }
 
-  /// Streams the newest step of `feed` handed over since the last tick (the older ones are decimated).
-  template <class Feed>
-  void stream(Feed& feed, double now) {
-    const bool got = feed.take_newest(hub.counters);
+  /// Streams the newest step of the feed handed over since the last tick (the older ones are decimated).
+  void stream(double now) {
+    const bool got = feed->take_newest(hub.counters);
     if (got && !hub.sessions.empty()) {
       msgs.clear();
-      feed.encode(msgs);
+      feed->encode(msgs);
       ++hub.counters.steps_streamed;
       for (const io::live::Message& m : msgs) {
         if (m.channel < buckets.size() && buckets[m.channel].take(now)) broadcast(m);
@@ -166,8 +170,7 @@ struct LiveServer::Impl {
     hub.open_sessions();  // forget the closed ones
     deliver_outbox();
     const double now = detail::now_s();
-    if (hub.opts.dimension == 3) stream(space, now);
-    else stream(plane, now);
+    stream(now);
     if (have_time.load(std::memory_order_acquire)) {
       const std::uint64_t t = newest_t_ns.load(std::memory_order_relaxed);
       if (t != last_time_sent) {
@@ -198,22 +201,24 @@ struct LiveServer::Impl {
     tick.async_wait([this](boost::system::error_code) { wait_closed(); });
   }
 
-  /// The recorder thread's side of a step's hand-off (stride, the newest time, the ring of the run's dimension).
-  template <class Feed, class Record>
-  void offer(Feed& feed, const Record& r) {
+  /// The recorder thread's side of a step's hand-off (stride, the newest time, the ring). A step of the other
+  /// dimension than the run's has no feed here: ignored.
+  template <class D>
+  void offer(const typename io::live::ChannelTable<D>::Record& r) {
+    auto* f = dynamic_cast<detail::FeedOf<D>*>(feed.get());
+    if (!f) return;
     const std::int64_t step = detail::step_of(r);
     if (step < 0) return;
     newest_t_ns.store(io::live::t_ns_of(detail::time_of(r)), std::memory_order_relaxed);
     have_time.store(true, std::memory_order_release);
     if (step % stride != 0) return;
     ++hub.counters.steps_offered;
-    if (!feed.ring.try_push(r)) ++hub.counters.steps_dropped_handoff;
+    if (!f->ring.try_push(r)) ++hub.counters.steps_dropped_handoff;
   }
 
   detail::Hub hub;
   detail::WebFiles files;
-  detail::StepFeed<io::PartialRecord, io::live::Path> plane;      // a planar run's steps
-  detail::StepFeed<core::StepRecord3, io::live::Path3> space;     // a dimension: 3 run's
+  std::unique_ptr<detail::Feed> feed;  // the steps of the run's dimension
   const std::int64_t stride;
   const std::chrono::microseconds tick_period;
   int port{0};
@@ -253,7 +258,7 @@ LiveServer::LiveServer(LiveServerOptions opts, Submit submit, spdlog::logger& lo
   info.session_id = std::to_string(std::chrono::system_clock::now().time_since_epoch().count()) + "-" +
                     std::to_string(::getpid());
   m.hub.server_info = server_info_json(info);
-  m.hub.advertise = advertise_json(m.hub.opts.dimension == 3 ? io::live::space_channels() : io::live::channels());
+  m.hub.advertise = advertise_json(m.feed->channels());
   if (!m.files.missing().empty()) log.warn("live server: {}", m.files.missing());
   m.start_accept();
   m.arm_tick();
@@ -276,13 +281,9 @@ LiveServer::~LiveServer() {
 
 int LiveServer::port() const { return impl_->port; }
 
-void LiveServer::offer(const io::PartialRecord& r) {
-  if (impl_->hub.opts.dimension == 2) impl_->offer(impl_->plane, r);
-}
+void LiveServer::offer(const io::PartialRecord& r) { impl_->offer<core::Planar>(r); }
 
-void LiveServer::offer(const core::StepRecord3& r) {
-  if (impl_->hub.opts.dimension == 3) impl_->offer(impl_->space, r);
-}
+void LiveServer::offer(const core::StepRecord3& r) { impl_->offer<core::Spatial>(r); }
 
 void LiveServer::event(const io::live::Event& e) { impl_->hub.outbox->push(e); }
 

@@ -18,6 +18,7 @@
 #include <string_view>
 #include <vector>
 
+#include "tandem/core/dimension.hpp"
 #include "tandem/core/samples3d.hpp"
 #include "tandem/core/scenario.hpp"
 #include "tandem/core/types.hpp"
@@ -85,6 +86,28 @@ void encode_step(const core::StepRecord& r, std::vector<Message>& out, const Pat
 /// The same for a step of a dimension: 3 run, on space_channels(): every step stream, in id order. The vehicles'
 /// attitude is core::quaternion_of(r_wb) (w >= 0), tool.csv's qw..qz; the scene and the frames use it as it is.
 void encode_step(const core::StepRecord3& r, std::vector<Message>& out, const Path3* desired_path = nullptr);
+
+/// The live channels of a run of dimension D, for the code above them written once over D (the live server, the
+/// recorder): the channels, the desired path's type and the scenario's planned path, and the step record the live
+/// view takes (a planar step as far as it arrived; a 3-D run's complete steps).
+template <class D>
+struct ChannelTable;
+
+template <>
+struct ChannelTable<core::Planar> {
+  using Record = PartialRecord;
+  using Path = live::Path;
+  static const std::vector<Channel>& channels() { return live::channels(); }
+  static Path planned_path(const core::Scenario& s) { return live::planned_path(s); }
+};
+
+template <>
+struct ChannelTable<core::Spatial> {
+  using Record = core::StepRecord3;
+  using Path = Path3;
+  static const std::vector<Channel>& channels() { return space_channels(); }
+  static Path planned_path(const core::Scenario& s) { return planned_path3(s); }
+};
 
 /// An event of the run that is not a step: an alarm raised or cleared, a command and its acknowledgement.
 struct Event {
