@@ -28,7 +28,7 @@ concept WithBaseTelemetry = requires { typename W::BaseTelemetryMsg; };
 /// The base's telemetry stream of a wire that has one: its writer and the stepping thread's message.
 template <class W>
 struct BaseTelemetryOut {
-  std::unique_ptr<dds::Writer<typename W::BaseTelemetryMsg>> writer;
+  dds::Writer<typename W::BaseTelemetryMsg>* writer{nullptr};
   typename W::BaseTelemetryMsg::type msg;
 };
 struct NoBaseTelemetry {};
@@ -54,7 +54,7 @@ class BaseNode final : public dds::StepNode {
   using VehicleSample = typename D::VehicleSample;
   using CableSample = typename D::CableSample;
 
-  /// Creates the participant and endpoints. Throws std::runtime_error / std::invalid_argument (a scenario the
+  /// Creates the participant and endpoints (kept by StepNode until the destructor). Throws std::runtime_error / std::invalid_argument (a scenario the
   /// logic refuses).
   BaseNode(const dds::NodeConfig& opts, const core::Scenario& scenario, dds::NodeSync& sync, spdlog::logger& log);
   ~BaseNode() override;
@@ -74,14 +74,10 @@ class BaseNode final : public dds::StepNode {
   /// not subscribe to it, which takes one delivery per step off the lockstep exchange.
   dds::Input<VehicleSample>* tool_in_{nullptr};
   dds::StepWriter<typename Wire::VehicleMsg, VehicleSample> out_;
-  dds::CommandQueue<core::DisturbanceCommand> commands_;
+  dds::CommandPort<msg::DisturbanceCommandPubSubType, core::DisturbanceCommand> commands_;
   dds::FirstRefusal cable_refusal_, tool_refusal_;
 
-  std::unique_ptr<dds::CommandAcks> acks_;
   std::conditional_t<kTelemetry, BaseTelemetryOut<Wire>, NoBaseTelemetry> telemetry_;
-  std::unique_ptr<dds::Reader<typename Wire::VehicleMsg>> tool_reader_;
-  std::unique_ptr<dds::Reader<typename Wire::CableMsg>> cable_reader_;
-  std::unique_ptr<dds::Reader<msg::DisturbanceCommandPubSubType>> command_reader_;
 };
 
 extern template class BaseNode<core::Planar>;

@@ -20,23 +20,15 @@ CableNode<D>::CableNode(const td::NodeConfig& opts, const core::Scenario& scenar
       base_refusal_(std::string(td::Wire<D>::kVehicleType) + " of the base"),
       tool_refusal_(std::string(td::Wire<D>::kVehicleType) + " of the tool") {
   td::Participant& p = open_link(opts, sync);
-  out_.open(p, td::Wire<D>::kCableTopic);
-  // One topic per vehicle (security grants are per topic); a sample whose id disagrees with its topic is dropped.
-  base_reader_ = td::vehicle_reader<D>(p, core::VehicleId::kBase, limits_, shell_, base_in_, base_refusal_, log_);
-  tool_reader_ = td::vehicle_reader<D>(p, core::VehicleId::kTool, limits_, shell_, tool_in_, tool_refusal_, log_);
   // Readers of the cable's state: tool, base, ground station.
-  need_readers(out_, 3);
-  need_writers(*base_reader_, 1);
-  need_writers(*tool_reader_, 1);
-  resend_while_waiting(out_);
+  open_step_stream(out_, p, td::Wire<D>::kCableTopic, 3);
+  // One topic per vehicle (security grants are per topic); a sample whose id disagrees with its topic is dropped.
+  keep_reader(td::vehicle_reader<D>(p, core::VehicleId::kBase, limits_, shell_, base_in_, base_refusal_, log_), 1);
+  keep_reader(td::vehicle_reader<D>(p, core::VehicleId::kTool, limits_, shell_, tool_in_, tool_refusal_, log_), 1);
 }
 
 template <class D>
 CableNode<D>::~CableNode() {
-  // Readers first: their callbacks use this object.
-  tool_reader_.reset();
-  base_reader_.reset();
-  out_.close();
   close_link();
 }
 

@@ -49,9 +49,6 @@ class CableNode final : public dds::StepNode {
   dds::Input<VehicleSample>& tool_in_;
   dds::StepWriter<typename dds::Wire<D>::CableMsg, CableSample, 4> out_;
   dds::FirstRefusal base_refusal_, tool_refusal_;
-
-  std::unique_ptr<dds::Reader<typename dds::Wire<D>::VehicleMsg>> base_reader_;  // D's vehicle state of the base
-  std::unique_ptr<dds::Reader<typename dds::Wire<D>::VehicleMsg>> tool_reader_;  // and of the tool
 };
 
 extern template class CableNode<core::Planar>;

@@ -26,58 +26,31 @@ ToolNode<D>::ToolNode(const td::NodeConfig& opts, const core::Scenario& scenario
       base_in_(shell_.template add_input<VehicleSample>({input_name(Wire::kVehicleType, td::Role::kBase),
                                                          td::Role::kBase, td::OnStale::kKeepLast,
                                                          ": the controller keeps the last base position", "", false})),
-      out_(shell_, Wire::kVehicleType, td::kVehicleResends), commands_(shell_.mutex()),
+      out_(shell_, Wire::kVehicleType, td::kVehicleResends), commands_(shell_),
       cable_refusal_(Wire::kCableType), base_refusal_(std::string(Wire::kVehicleType) + " of the base") {
   td::Participant& p = open_link(opts, sync, core::to_string(step_.logic().kind()));
-  out_.open(p, Wire::vehicle_topic(core::VehicleId::kTool));
-  acks_ = std::make_unique<td::CommandAcks>(p, td::Role::kTool);
-  telemetry_writer_ = std::make_unique<td::Writer<typename Wire::ToolTelemetryMsg>>(p, Wire::kToolTelemetry,
-                                                                                   td::step_writer_qos());
-  plan_writer_ = std::make_unique<td::Writer<typename Wire::ToolPlanMsg>>(p, Wire::kToolPlan, td::plan_writer_qos());
+  // Readers of our state: cable, ground station (+ the base in dynamic mode); of our telemetry, plan and acks:
+  // the ground station.
+  open_step_stream(out_, p, Wire::vehicle_topic(core::VehicleId::kTool),
+                   scenario.base.mode == core::BaseMode::kDynamic ? 3 : 2);
+  telemetry_writer_ = &keep_writer(
+      std::make_unique<td::Writer<typename Wire::ToolTelemetryMsg>>(p, Wire::kToolTelemetry, td::step_writer_qos()), 1);
+  plan_writer_ = &keep_writer(
+      std::make_unique<td::Writer<typename Wire::ToolPlanMsg>>(p, Wire::kToolPlan, td::plan_writer_qos()), 1);
   publish_plan(0, 0);  // the scenario's plan; transient local: the ground station gets it whenever it matches
-  vehicle_reader_ = td::vehicle_reader<D>(p, core::VehicleId::kBase, limits_, shell_, base_in_, base_refusal_, log_);
-  cable_reader_ = td::cable_reader<D>(p, limits_, shell_, cable_in_, cable_refusal_, log_);
-  // Readers of our state: cable, ground station (+ the base in dynamic mode); of our telemetry and acks: the
-  // ground station.
-  need_readers(out_, scenario.base.mode == core::BaseMode::kDynamic ? 3 : 2);
-  need_readers(*telemetry_writer_, 1);
-  need_readers(*acks_, 1);
-  need_readers(*plan_writer_, 1);
-  need_writers(*vehicle_reader_, 1);
-  need_writers(*cable_reader_, 1);
-  resend_while_waiting(out_);
-  command_reader_ = std::make_unique<td::Reader<typename Wire::TrajectoryCommandMsg>>(
-      p, Wire::kTrajectoryCommand, td::command_reader_qos(),
-      [this](const typename Wire::TrajectoryCommandMsg::type& m) {
-        td::PendingCommand<TrajectoryCommand> c{m.command_id(), td::from_msg(m), ""};
-        if (std::string why = td::check(*c.cmd, limits_); !why.empty()) {
-          c.reason = why;
-          c.cmd.reset();
-        }
-        commands_.push(std::move(c));
-      },
-      td::Samples::kAll);
-  need_writers(*command_reader_, 1);
+  keep_reader(td::vehicle_reader<D>(p, core::VehicleId::kBase, limits_, shell_, base_in_, base_refusal_, log_), 1);
+  keep_reader(td::cable_reader<D>(p, limits_, shell_, cable_in_, cable_refusal_, log_), 1);
+  open_commands(commands_, p, Wire::kTrajectoryCommand);
 }
 
 template <class D>
 ToolNode<D>::~ToolNode() {
-  // Readers first: their callbacks use this object.
-  command_reader_.reset();
-  cable_reader_.reset();
-  vehicle_reader_.reset();
-  plan_writer_.reset();
-  telemetry_writer_.reset();
-  acks_.reset();
-  out_.close();
   close_link();
 }
 
 template <class D>
 void ToolNode<D>::open_step(std::int64_t) {
-  const VehicleSample s = step_.open();
-  out_.keep(s);
-  out_.publish(s, log_);
+  out_.keep_and_publish(step_.open(), log_);
 }
 
 template <class D>
@@ -97,7 +70,6 @@ std::string ToolNode<D>::step(std::int64_t k) {
         return c.hold ? std::string("hold") : std::to_string(c.waypoints.size()) + " waypoint(s)";
       },
       [&](std::uint64_t id, const core::CommandResult& r) {
-        acks_->send(id, k, shell_.t_of(k), r, log_);
         if (r.accepted) publish_plan(k, id);  // the plan flown from this step on
       });
   return step_.step(k, base, *cable, cable_in_.on_estimate());

@@ -49,18 +49,15 @@ class ToolNode final : public dds::StepNode {
   dds::Input<CableSample>& cable_in_;
   dds::Input<VehicleSample>& base_in_;
   dds::StepWriter<typename Wire::VehicleMsg, VehicleSample> out_;
-  dds::CommandQueue<TrajectoryCommand> commands_;
+  dds::CommandPort<typename Wire::TrajectoryCommandMsg, TrajectoryCommand> commands_;
   dds::FirstRefusal cable_refusal_, base_refusal_;
   // The stepping thread's (one at a time):
   std::int64_t estimated_steps_{0};
   typename Wire::ToolTelemetryMsg::type telemetry_msg_;
 
-  std::unique_ptr<dds::CommandAcks> acks_;
-  std::unique_ptr<dds::Writer<typename Wire::ToolTelemetryMsg>> telemetry_writer_;
-  std::unique_ptr<dds::Writer<typename Wire::ToolPlanMsg>> plan_writer_;
-  std::unique_ptr<dds::Reader<typename Wire::VehicleMsg>> vehicle_reader_;
-  std::unique_ptr<dds::Reader<typename Wire::CableMsg>> cable_reader_;
-  std::unique_ptr<dds::Reader<typename Wire::TrajectoryCommandMsg>> command_reader_;
+  // Kept by StepNode until the destructor:
+  dds::Writer<typename Wire::ToolTelemetryMsg>* telemetry_writer_{nullptr};
+  dds::Writer<typename Wire::ToolPlanMsg>* plan_writer_{nullptr};
 };
 
 extern template class ToolNode<core::Planar>;

@@ -6,6 +6,13 @@
 
 namespace tandem::dds {
 
+void StepNode::close_link() {
+  while (!readers_.empty()) readers_.pop_back();
+  for (const auto& close : step_streams_) close();
+  while (!writers_.empty()) writers_.pop_back();
+  link_.reset();
+}
+
 std::string StepNode::unmatched_endpoints() const {
   std::string out;
   for (const Need& need : needs_) {
