@@ -1,9 +1,11 @@
 #include "tandem/ground_station/station_folder.hpp"
 
 #include <fstream>
+#include <tuple>
 
 #include <nlohmann/json.hpp>
 
+#include "tandem/core/dimension.hpp"
 #include "tandem/io/out_file.hpp"
 
 namespace tandem::ground_station {
@@ -13,6 +15,17 @@ namespace fs = std::filesystem;
 namespace {
 std::string holds_a_run(const fs::path& dir, const std::string& found) {
   return "run folder '" + dir.string() + "' already holds a run (" + found + "); use --overwrite or another --out";
+}
+
+/// The recorder of the scenario's dimension in `out` (the other stays null): resumed from the rows in dir when
+/// `resume` (*last_step: the last step on disk), or a new run folder.
+void open_recorder(OpenedFolder& out, const fs::path& dir, const core::Scenario& scenario, bool resume,
+                   std::int64_t* last_step) {
+  core::with_dimension(scenario.dimension, [&](auto d) {
+    using Recorder = io::BasicRunRecorder<decltype(d)>;
+    auto& slot = std::get<std::unique_ptr<Recorder>&>(std::tie(out.recorder, out.space_recorder));
+    slot = resume ? Recorder::resume(dir, scenario, last_step) : std::make_unique<Recorder>(dir, scenario);
+  });
 }
 }  // namespace
 
@@ -46,8 +59,7 @@ OpenedFolder open_station_folder(const fs::path& dir, const core::Scenario& scen
         return out;
       }
       std::int64_t last = -1;
-      if (scenario.dimension == 3) out.space_recorder = io::SpaceRunRecorder::resume(dir, scenario, &last);
-      else out.recorder = io::RunRecorder::resume(dir, scenario, &last);
+      open_recorder(out, dir, scenario, true, &last);
       out.rows_on_disk = last + 1;
       return out;
     }
@@ -56,8 +68,7 @@ OpenedFolder open_station_folder(const fs::path& dir, const core::Scenario& scen
       out.refused = true;
       return out;
     }
-    if (scenario.dimension == 3) out.space_recorder = std::make_unique<io::SpaceRunRecorder>(dir, scenario);
-    else out.recorder = std::make_unique<io::RunRecorder>(dir, scenario);
+    open_recorder(out, dir, scenario, false, nullptr);
     const nlohmann::json j = {{"run_id", info.run_id}, {"scenario", info.scenario}, {"scenario_hash", info.scenario_hash},
                               {"mode", info.mode}, {"start_time_ns", info.start_time_ns}};
     io::write_file_atomically(run_json, j.dump(2) + "\n");
