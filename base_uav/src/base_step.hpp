@@ -9,6 +9,7 @@
 
 #include "tandem/base_uav/base_logic.hpp"
 #include "tandem/core/catenary.hpp"
+#include "tandem/core/step_end.hpp"
 
 namespace tandem::base_uav {
 
@@ -46,10 +47,7 @@ class BaseStep {
     } else {
       logic_.advance(cable_k, tool);
     }
-    const VehicleSample next = logic_.sample();
-    if (k + 1 < steps_ && (!next.p_m.allFinite() || !next.v_mps.allFinite()))
-      return "non-finite base state at step " + std::to_string(k + 1);
-    return "";
+    return core::non_finite_successor(logic_.sample(), k, steps_, "base");
   }
 
   /// The catenary estimate the last stale step used (real time).

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <string>
 
+#include "tandem/core/step_end.hpp"
 #include "tandem/tool_uav/tool_logic.hpp"
 
 namespace tandem::tool_uav {
@@ -35,10 +36,7 @@ class ToolStep {
                    bool cable_estimated = false) {
     telemetry_ = logic_.advance(base_k, cable_k);
     if constexpr (requires { telemetry_.cable_estimated; }) telemetry_.cable_estimated = cable_estimated;
-    const auto& next = logic_.state();
-    if (k + 1 < steps_ && (!next.p_m.allFinite() || !next.v_mps.allFinite()))
-      return "non-finite tool state at step " + std::to_string(k + 1);
-    return "";
+    return core::non_finite_successor(logic_.state(), k, steps_, "tool");
   }
 
   /// What the last step's controller computed (the tool's telemetry of that step).
