@@ -52,6 +52,7 @@ SweepPlan::SweepPlan(SweepSpec spec) : spec_(std::move(spec)) {
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(file + ": scenario: " + e.what());
   }
+  check_scenario_keys(spec_, base_dimension_);  // before any tree: the key table
   base_tree_ = YAML::Load(read_text(spec_.scenario_path));
   const auto apply = [&](YAML::Node tree, const std::string& entry, const std::vector<PathStep>& path, const Value& v) {
     try {

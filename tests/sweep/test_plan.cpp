@@ -96,11 +96,17 @@ TEST(SweepPlan, AnAxisWithKeysSetsEachOfThem) {
   EXPECT_EQ(s->base.disturbance.axis[0].amplitude, 0.3);
   EXPECT_EQ(s->base.disturbance.axis[1].amplitude, 0.3);
   EXPECT_EQ(p.values(1)[0].text, "0.1");
-  // One of its keys not valid in this (planar) scenario: the loader names it, and the refusal names the axis.
+  // One of its keys not valid in this (planar) scenario: refused from the key table before any value is loaded,
+  // naming the axis and the key as the sweep writes it.
   EXPECT_EQ(plan_refusal(d, "grid:\n  d:\n    keys: [base.disturbance.x.amplitude_m, base.disturbance.z.amplitude_m]\n"
                             "    values: [0.1]\n"),
             (d.path() / "s.yaml").string() +
-                ": grid axis 'd': value '0.1': scenario.base.disturbance.z = <map>: only in a 3-D scenario (dimension: 3)");
+                ": grid axis 'd': scenario.base.disturbance.z.amplitude_m: not a key of a dimension: 2 scenario (a sweep "
+                "is over one dimension, its base scenario's)");
+  EXPECT_EQ(plan_refusal(d, "set: {tool.max_thrust_n: 60}\ngrid:\n  cable.length_m: [10]\n"),
+            (d.path() / "s.yaml").string() +
+                ": set 'tool.max_thrust_n': scenario.tool.max_thrust_n: not a key of a dimension: 2 scenario (a sweep "
+                "is over one dimension, its base scenario's)");
 }
 
 TEST(SweepPlan, TheControllerColumnIsTheBaseScenarioOneWhenNotSwept) {
@@ -114,14 +120,30 @@ TEST(SweepPlan, TheControllerColumnIsTheBaseScenarioOneWhenNotSwept) {
 TEST(SweepPlan, AKeyTheLoaderDoesNotKnowIsRefusedNamingTheAxis) {
   SweepDir d;
   EXPECT_EQ(plan_refusal(d, "grid:\n  tool.mas_kg: [1.5, 1.6]\n"),
-            (d.path() / "s.yaml").string() + ": grid axis 'tool.mas_kg': value '1.5': scenario.tool.mas_kg: unknown key");
+            (d.path() / "s.yaml").string() + ": grid axis 'tool.mas_kg': scenario.tool.mas_kg: unknown key");
   EXPECT_EQ(plan_refusal(d, "monte_carlo: {runs: 3, seed: 1, vary: {cable.lenght_m: {uniform: [9, 11]}}}\n"),
             (d.path() / "s.yaml").string() +
-                ": monte_carlo.vary 'cable.lenght_m': lower bound '9': scenario.cable.lenght_m: unknown key");
+                ": monte_carlo.vary 'cable.lenght_m': scenario.cable.lenght_m: unknown key");
   EXPECT_EQ(plan_refusal(d, "controllers: [sf, pid]\n"),
             (d.path() / "s.yaml").string() + ": controllers: value 'pid': scenario.tool.controller = 'pid': must be sf or ehgo");
   EXPECT_EQ(plan_refusal(d, "set: {tool.inertia: 1}\ngrid:\n  cable.length_m: [10]\n"),
-            (d.path() / "s.yaml").string() + ": set: scenario.tool.inertia: unknown key");
+            (d.path() / "s.yaml").string() + ": set 'tool.inertia': scenario.tool.inertia: unknown key");
+  // From the key table alone: with no base scenario file, before any tree is built.
+  const SweepSpec spec = parse_sweep("scenario: none.yaml\ngrid:\n  tool.waypoints[0].speed_mps: [1]\n", "dir/s.yaml");
+  try {
+    check_scenario_keys(spec, 3);
+    ADD_FAILURE() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(),
+                 "dir/s.yaml: grid axis 'tool.waypoints[0].speed_mps': scenario.tool.waypoints[0].speed_mps: unknown key");
+  }
+  // Sections, list and point elements of the dimension's keys pass; a 3-D key passes a 3-D base only.
+  const SweepSpec fine = parse_sweep(
+      "scenario: none.yaml\nset: {tool.ehgo: {epsilon_s: 0.02}, base.hover_yaw_rad: 0.1}\n"
+      "grid:\n  tool.waypoints[0].position_m[1]: [1, 2]\n  base.disturbance.z.amplitude_m: [0.1]\n",
+      "dir/s.yaml");
+  EXPECT_NO_THROW(check_scenario_keys(fine, 3));
+  EXPECT_THROW(check_scenario_keys(fine, 2), std::invalid_argument);
 }
 
 TEST(SweepPlan, AValueTheLoaderRefusesStopsTheSweepNamingIt) {

@@ -20,7 +20,7 @@ want: tandem-sweep: $f: $want"
   [ -e "$out" ] && fail "refused sweep created its folder: $body"
   n=$((n + 1))
 }
-refused 'grid: {tool.mas_kg: [1.5, 1.6]}' "grid axis 'tool.mas_kg': value '1.5': scenario.tool.mas_kg: unknown key"
+refused 'grid: {tool.mas_kg: [1.5, 1.6]}' "grid axis 'tool.mas_kg': scenario.tool.mas_kg: unknown key"
 refused 'grid: {cable.length_m: []}' "grid axis 'cable.length_m': empty axis: the list has no values"
 refused 'monte_carlo: {runs: 5, seed: 1, vary: {tool.mass_kg: {uniform: [1.8, 1.2]}}}' \
   "monte_carlo.vary 'tool.mass_kg': inverted range: uniform [1.8, 1.2] (lo > hi)"

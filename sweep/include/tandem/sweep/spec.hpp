@@ -125,11 +125,19 @@ struct SweepSpec {
 /// Reads and parses a sweep file. Throws std::invalid_argument naming the file and the entry (syntax, unknown or
 /// duplicate key, empty axis, inverted or empty range, a normal without min and max, more than kMaxRuns runs
 /// (refused at the axis that crosses the limit, before its values are made), aliases expanding past
-/// kMaxSweepNodes, two entries setting one key, a `dimension` key: a sweep is over one dimension, its base scenario's; a scale factor that can be <= 0), std::runtime_error when it cannot be read. Scenario keys are checked later,
-/// against the base scenario (SweepPlan).
+/// kMaxSweepNodes, two entries setting one key, a `dimension` key: a sweep is over one dimension, its base scenario's; a scale factor that can be <= 0), std::runtime_error when it cannot be read. The scenario keys are checked
+/// with the base scenario's dimension (check_scenario_keys) and their values by its loader (SweepPlan).
 SweepSpec load_sweep(const std::filesystem::path& path);
 /// The same from text; `file` names it in messages and anchors the relative scenario path.
 SweepSpec parse_sweep(const std::string& text, const std::filesystem::path& file);
+
+/// Checks every key path of the sweep (set, grid, monte_carlo.vary) against the scenario's key table
+/// (core::scenario_keys) for a base scenario of `dimension`, before any run's tree is built: a path that no scenario
+/// has ("<file>: grid axis 'tool.mas_kg': scenario.tool.mas_kg: unknown key") and a key that only the other
+/// dimension's scenarios have ("... scenario.base.disturbance.z.amplitude_m: not a key of a dimension: 2 scenario
+/// (a sweep is over one dimension, its base scenario's)") are refused naming the entry and the path. SweepPlan
+/// calls it with its base scenario's dimension; loading each value stays the final check.
+void check_scenario_keys(const SweepSpec& s, int dimension);
 
 /// Canonical JSON of the sweep (as sweep.json records it; its hash identifies the sweep).
 nlohmann::json to_json(const SweepSpec& s);
