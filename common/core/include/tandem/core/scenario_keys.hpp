@@ -42,8 +42,9 @@ struct Integer { Ref<int> f; };
 struct Text { Ref<std::string> f; };
 struct Point2 { Ref<Vec2> f; };
 struct Point3 { Ref<Vec3> f; };
-struct Believed { Ref<std::optional<double>> f; const double& (*plant)(const Scenario&); };
-struct Believed3 { Ref<std::optional<Vec3>> f; const Vec3& (*plant)(const Scenario&); };
+/// (`plant_key` names the plant's key, for the docs: "tool.mass_kg".)
+struct Believed { Ref<std::optional<double>> f; const double& (*plant)(const Scenario&); std::string_view plant_key; };
+struct Believed3 { Ref<std::optional<Vec3>> f; const Vec3& (*plant)(const Scenario&); std::string_view plant_key; };
 /// One of a list of names (tool.controller, base.mode): the value's index in the list.
 struct Choice {
   std::span<const std::string_view> names;
