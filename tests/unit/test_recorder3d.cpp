@@ -125,7 +125,9 @@ TEST(SpaceRecorderPartial, MissingCableLeavesItsColumnsEmptyAndCountsAGap) {
   const auto names = fields(tool[0]);
   ASSERT_EQ(w.size(), p.size());
   for (std::size_t i = 0; i < w.size(); ++i)
-    if (names[i].rfind("cable_f", 0) != 0) EXPECT_EQ(p[i], w[i]) << names[i];
+    if (names[i].rfind("cable_f", 0) != 0) {
+      EXPECT_EQ(p[i], w[i]) << names[i];
+    }
 }
 
 TEST(SpaceRecorderPartial, MissingToolOrBaseTelemetryOfADynamicBaseSkipsTheirRows) {

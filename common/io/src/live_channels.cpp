@@ -1,5 +1,6 @@
-// The live channels: their list and schemas, and the JSON of a step's tandem.* messages and of an event. The
-// foxglove.* scene and frames are in live_scene.cpp.
+// The live channels: their list and schemas, the one encoding of a step in both dimensions (encode_parts<D>), the
+// JSON of a planar step's tandem.* messages and of an event. The 3-D tandem.* JSON is in live_channels3d.cpp, the
+// foxglove.* scene and frames in live_scene.cpp.
 #include "tandem/io/live_channels.hpp"
 
 #include <array>
@@ -18,44 +19,6 @@ Channel make_channel(ChannelId id, const char* topic, const char* schema_name) {
   const std::string_view text = detail::schema_text(schema_name);
   if (text.empty()) throw std::logic_error(std::string("no JSON schema compiled in for ") + schema_name);
   return Channel{id, topic, schema_name, std::string(text)};
-}
-
-std::string tool_state_json(const core::VehicleSample& t, const core::ToolTelemetry& tl) {
-  std::string out;
-  detail::Json j(out);
-  j.begin().field("step", t.step).field("t_s", t.t_s).field("p_m", t.p_m).field("v_mps", t.v_mps);
-  j.field("beta_rad", t.beta_rad).field("omega_radps", t.omega_radps).field("p_desired_m", tl.p_desired_m).end();
-  return out;
-}
-
-std::string tool_telemetry_json(const core::VehicleSample& t, const core::ToolTelemetry& tl) {
-  const core::Vec2 e = tl.p_desired_m - t.p_m;  // as tool.csv computes it: the same doubles
-  std::string out;
-  detail::Json j(out);
-  j.begin().field("step", t.step).field("t_s", t.t_s).field("error_m", e).field("error_norm_m", e.norm());
-  j.field("beta_c_rad", tl.beta_c_rad).field("thrust_n", tl.thrust_n).field("torque_nm", tl.torque_nm);
-  j.field("sigma_true_mps2", tl.sigma_true_mps2).field("sigma_hat_mps2", tl.sigma_hat_mps2);
-  j.field("sigma_beta_hat_radps2", tl.sigma_beta_hat_radps2).field("velocity_error_hat_mps", tl.velocity_error_hat_mps);
-  j.field("catenary_tension_n", tl.catenary_tension_n).field("catenary_status", core::to_string(tl.catenary_status));
-  j.field("base_position_used_m", tl.base_position_used_m).field("cable_estimated", tl.cable_estimated);
-  j.field("base_sample_step", tl.base_sample_step).end();
-  return out;
-}
-
-std::string base_state_json(const core::VehicleSample& b) {
-  std::string out;
-  detail::Json j(out);
-  j.begin().field("step", b.step).field("t_s", b.t_s).field("p_m", b.p_m).field("v_mps", b.v_mps);
-  j.field("beta_rad", b.beta_rad).field("omega_radps", b.omega_radps).end();
-  return out;
-}
-
-/// The time of the step: every part present belongs to it.
-double step_time(const detail::Parts& r) {
-  if (r.tool) return r.tool->t_s;
-  if (r.base) return r.base->t_s;
-  if (r.cable) return r.cable->t_s;
-  return r.telemetry ? r.telemetry->t_s : 0.0;
 }
 
 constexpr std::array<const char*, 5> kEventKinds = {"alarm", "alarm_cleared", "command", "ack", "refused"};
@@ -108,6 +71,48 @@ template std::string cable_json(std::int64_t, double, const core::Vec2&, const c
                                 const std::vector<core::Vec2>&);
 template std::string cable_json(std::int64_t, double, const core::Vec3&, const core::Vec3&, const char*,
                                 const std::vector<core::Vec3>&);
+
+// The planar tandem.* messages: each part's own step and time.
+
+std::string tool_state_json(const Parts<core::Planar>& r) {
+  const core::VehicleSample& t = *r.tool;
+  const core::ToolTelemetry& tl = *r.telemetry;
+  std::string out;
+  Json j(out);
+  j.begin().field("step", t.step).field("t_s", t.t_s).field("p_m", t.p_m).field("v_mps", t.v_mps);
+  j.field("beta_rad", t.beta_rad).field("omega_radps", t.omega_radps).field("p_desired_m", tl.p_desired_m).end();
+  return out;
+}
+
+std::string tool_telemetry_json(const Parts<core::Planar>& r) {
+  const core::VehicleSample& t = *r.tool;
+  const core::ToolTelemetry& tl = *r.telemetry;
+  const core::Vec2 e = tl.p_desired_m - t.p_m;  // as tool.csv computes it: the same doubles
+  std::string out;
+  Json j(out);
+  j.begin().field("step", t.step).field("t_s", t.t_s).field("error_m", e).field("error_norm_m", e.norm());
+  j.field("beta_c_rad", tl.beta_c_rad).field("thrust_n", tl.thrust_n).field("torque_nm", tl.torque_nm);
+  j.field("sigma_true_mps2", tl.sigma_true_mps2).field("sigma_hat_mps2", tl.sigma_hat_mps2);
+  j.field("sigma_beta_hat_radps2", tl.sigma_beta_hat_radps2).field("velocity_error_hat_mps", tl.velocity_error_hat_mps);
+  j.field("catenary_tension_n", tl.catenary_tension_n).field("catenary_status", core::to_string(tl.catenary_status));
+  j.field("base_position_used_m", tl.base_position_used_m).field("cable_estimated", tl.cable_estimated);
+  j.field("base_sample_step", tl.base_sample_step).end();
+  return out;
+}
+
+std::string base_state_json(const Parts<core::Planar>& r) {
+  const core::VehicleSample& b = *r.base;
+  std::string out;
+  Json j(out);
+  j.begin().field("step", b.step).field("t_s", b.t_s).field("p_m", b.p_m).field("v_mps", b.v_mps);
+  j.field("beta_rad", b.beta_rad).field("omega_radps", b.omega_radps).end();
+  return out;
+}
+
+std::string cable_state_json(const Parts<core::Planar>& r) {
+  const core::CableSample& c = *r.cable;
+  return cable_json(c.step, c.t_s, c.force_on_base_n, c.force_on_tool_n, core::to_string(c.status), c.nodes_m);
+}
 
 void Json::string_raw(std::string_view v) {
   static constexpr char kHex[] = "0123456789abcdef";
@@ -188,19 +193,18 @@ std::uint64_t t_ns_of(double t_s) {
 
 namespace {
 
-void encode_parts(const detail::Parts& r, std::vector<Message>& out, const Path* desired_path) {
-  const std::uint64_t t_ns = t_ns_of(step_time(r));
+/// The one encoding of a step, in both dimensions: one message per step stream whose parts are present, in channel
+/// id order (ChannelId), stamped with the step's time.
+template <class D>
+void encode_parts(const detail::Parts<D>& r, std::vector<Message>& out,
+                  const std::vector<typename D::Vec>* desired_path) {
+  const std::uint64_t t_ns = t_ns_of(r.t_s);
   if (r.tool && r.telemetry) {
-    out.push_back({kToolState, t_ns, tool_state_json(*r.tool, *r.telemetry)});
-    out.push_back({kToolTelemetry, t_ns, tool_telemetry_json(*r.tool, *r.telemetry)});
+    out.push_back({kToolState, t_ns, detail::tool_state_json(r)});
+    out.push_back({kToolTelemetry, t_ns, detail::tool_telemetry_json(r)});
   }
-  if (r.base) out.push_back({kBaseState, t_ns, base_state_json(*r.base)});
-  if (r.cable) {
-    const core::CableSample& c = *r.cable;
-    out.push_back({kCable, t_ns,
-                   detail::cable_json(c.step, c.t_s, c.force_on_base_n, c.force_on_tool_n, core::to_string(c.status),
-                                      c.nodes_m)});
-  }
+  if (r.base) out.push_back({kBaseState, t_ns, detail::base_state_json(r)});
+  if (r.cable) out.push_back({kCable, t_ns, detail::cable_state_json(r)});
   if (r.tool || r.base || r.cable) out.push_back({kScene, t_ns, detail::scene_json(r, desired_path, t_ns)});
   if (r.base) out.push_back({kBaseFrame, t_ns, detail::frame_json(*r.base, "base", t_ns)});
   if (r.tool) out.push_back({kToolFrame, t_ns, detail::frame_json(*r.tool, "tool", t_ns)});
@@ -211,14 +215,27 @@ const T* ptr(const std::optional<T>& o) {
   return o ? &*o : nullptr;
 }
 
+/// A planar step's time: that of its first part present (every part present belongs to it).
+double step_time(const PartialRecord& r) {
+  if (r.tool) return r.tool->t_s;
+  if (r.base) return r.base->t_s;
+  if (r.cable) return r.cable->t_s;
+  return r.telemetry ? r.telemetry->t_s : 0.0;
+}
+
 }  // namespace
 
 void encode_step(const PartialRecord& r, std::vector<Message>& out, const Path* desired_path) {
-  encode_parts({ptr(r.tool), ptr(r.base), ptr(r.cable), ptr(r.telemetry)}, out, desired_path);
+  encode_parts<core::Planar>({ptr(r.tool), ptr(r.base), ptr(r.cable), ptr(r.telemetry), r.step(), step_time(r)}, out,
+                             desired_path);
 }
 
 void encode_step(const core::StepRecord& r, std::vector<Message>& out, const Path* desired_path) {
-  encode_parts({&r.tool, &r.base, &r.cable, &r.telemetry}, out, desired_path);
+  encode_parts<core::Planar>({&r.tool, &r.base, &r.cable, &r.telemetry, r.tool.step, r.tool.t_s}, out, desired_path);
+}
+
+void encode_step(const core::StepRecord3& r, std::vector<Message>& out, const Path3* desired_path) {
+  encode_parts<core::Spatial>({&r.tool, &r.base, &r.cable, &r.telemetry, r.step, r.t_s}, out, desired_path);
 }
 
 Message encode_event(const Event& e) {

@@ -1,5 +1,6 @@
-// The live channels of a dimension: 3 run: the JSON of a step's tandem.*3 messages (space_channels()), its scene
-// and frames (live_scene.cpp), and the desired path.
+// The live channels of a dimension: 3 run: the JSON of a step's tandem.*3 messages (space_channels(); the one
+// encoding of a step, encode_parts<D>, is in live_channels.cpp, the scene and frames in live_scene.cpp), and the
+// desired path.
 #include "live_json.hpp"
 #include "live_scene.hpp"
 
@@ -13,27 +14,33 @@ void attitude(detail::Json& j, const Eigen::Quaterniond& q) {
 }
 
 /// step, t_s and the state of a body: the members ToolState3 and BaseState3 share, in their order.
-void body_state(detail::Json& j, const core::StepRecord3& r, const core::VehicleSample3& b) {
+void body_state(detail::Json& j, const detail::Parts<core::Spatial>& r, const core::VehicleSample3& b) {
   j.field("step", r.step).field("t_s", r.t_s).field("p_m", b.p_m).field("v_mps", b.v_mps);
   attitude(j, b.q_wb);
   j.field("omega_radps", b.omega_radps);
 }
 
-std::string tool_state_json(const core::StepRecord3& r) {
+}  // namespace
+
+namespace detail {
+
+// The 3-D tandem.* messages: the step's step and time (the record's, the tool's).
+
+std::string tool_state_json(const Parts<core::Spatial>& r) {
   std::string out;
-  detail::Json j(out);
+  Json j(out);
   j.begin();
-  body_state(j, r, r.tool);
-  j.field("p_desired_m", r.telemetry.p_desired_m).field("yaw_reference_rad", r.telemetry.yaw_reference_rad).end();
+  body_state(j, r, *r.tool);
+  j.field("p_desired_m", r.telemetry->p_desired_m).field("yaw_reference_rad", r.telemetry->yaw_reference_rad).end();
   return out;
 }
 
-std::string tool_telemetry_json(const core::StepRecord3& r) {
-  const core::ToolTelemetry3& tl = r.telemetry;
+std::string tool_telemetry_json(const Parts<core::Spatial>& r) {
+  const core::ToolTelemetry3& tl = *r.telemetry;
   const core::Actuation3& u = tl.actuation;
-  const core::Vec3 e = tl.p_desired_m - r.tool.p_m;  // as tool.csv computes it: the same doubles
+  const core::Vec3 e = tl.p_desired_m - r.tool->p_m;  // as tool.csv computes it: the same doubles
   std::string out;
-  detail::Json j(out);
+  Json j(out);
   j.begin().field("step", r.step).field("t_s", r.t_s).field("error_m", e).field("error_norm_m", e.norm());
   j.field("thrust_n", u.thrust_n).field("torque_nm", u.torque_nm);
   j.field("sigma_true_mps2", tl.sigma_true_mps2).field("sigma_hat_mps2", tl.sigma_hat_mps2);
@@ -43,34 +50,26 @@ std::string tool_telemetry_json(const core::StepRecord3& r) {
   return out;
 }
 
-std::string base_state_json(const core::StepRecord3& r) {
+std::string base_state_json(const Parts<core::Spatial>& r) {
   std::string out;
-  detail::Json j(out);
+  Json j(out);
   j.begin();
-  body_state(j, r, r.base);
+  body_state(j, r, *r.base);
   j.end();
   return out;
 }
 
-}  // namespace
+std::string cable_state_json(const Parts<core::Spatial>& r) {
+  const core::CableSample3& c = *r.cable;
+  return cable_json(r.step, r.t_s, c.force_on_base_n, c.force_on_tool_n, core::to_string(c.status), c.nodes_m);
+}
+
+}  // namespace detail
 
 Path3 planned_path3(const core::Scenario& scenario) {
   Path3 p{scenario.space.tool_initial_position_m};
   for (const core::YawWaypoint3& w : scenario.space.waypoints) p.push_back(w.waypoint.p_m);
   return p;
-}
-
-void encode_step(const core::StepRecord3& r, std::vector<Message>& out, const Path3* desired_path) {
-  const std::uint64_t t_ns = t_ns_of(r.t_s);
-  out.push_back({kToolState, t_ns, tool_state_json(r)});
-  out.push_back({kToolTelemetry, t_ns, tool_telemetry_json(r)});
-  out.push_back({kBaseState, t_ns, base_state_json(r)});
-  out.push_back({kCable, t_ns,
-                  detail::cable_json(r.step, r.t_s, r.cable.force_on_base_n, r.cable.force_on_tool_n,
-                                     core::to_string(r.cable.status), r.cable.nodes_m)});
-  out.push_back({kScene, t_ns, detail::scene_json(r, desired_path, t_ns)});
-  out.push_back({kBaseFrame, t_ns, detail::frame_json(r.base, "base", t_ns)});
-  out.push_back({kToolFrame, t_ns, detail::frame_json(r.tool, "tool", t_ns)});
 }
 
 }  // namespace tandem::io::live

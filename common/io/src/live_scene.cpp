@@ -193,20 +193,19 @@ std::string frame(const Pose& at, const char* child, std::uint64_t t_ns) {
 
 }  // namespace
 
-std::string scene_json(const Parts& r, const Path* desired_path, std::uint64_t t_ns) {
+template <class D>
+std::string scene_json(const Parts<D>& r, const std::vector<typename D::Vec>* desired_path, std::uint64_t t_ns) {
   const Pose base = r.base ? pose_of(*r.base) : Pose{}, tool = r.tool ? pose_of(*r.tool) : Pose{};
-  return scene<core::Vec2>({r.base ? &base : nullptr, r.tool ? &tool : nullptr, r.cable ? &r.cable->nodes_m : nullptr,
-                            r.telemetry ? &r.telemetry->p_desired_m : nullptr, desired_path},
-                           t_ns);
+  return scene<typename D::Vec>({r.base ? &base : nullptr, r.tool ? &tool : nullptr,
+                                 r.cable ? &r.cable->nodes_m : nullptr,
+                                 r.telemetry ? &r.telemetry->p_desired_m : nullptr, desired_path},
+                                t_ns);
 }
+template std::string scene_json(const Parts<core::Planar>&, const Path*, std::uint64_t);
+template std::string scene_json(const Parts<core::Spatial>&, const Path3*, std::uint64_t);
 
 std::string frame_json(const core::VehicleSample& v, const char* child, std::uint64_t t_ns) {
   return frame(pose_of(v), child, t_ns);
-}
-
-std::string scene_json(const core::StepRecord3& r, const Path3* desired_path, std::uint64_t t_ns) {
-  const Pose base = pose_of(r.base), tool = pose_of(r.tool);
-  return scene<core::Vec3>({&base, &tool, &r.cable.nodes_m, &r.telemetry.p_desired_m, desired_path}, t_ns);
 }
 
 std::string frame_json(const core::VehicleSample3& v, const char* child, std::uint64_t t_ns) {
