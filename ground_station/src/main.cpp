@@ -96,7 +96,20 @@ std::string disturbance_line(const tandem::core::AxisDisturbance& d) {
   return "off";
 }
 
-/// The live server, or nullptr when it cannot listen (a port already taken): reported, and the run goes on.
+/// The scene's path until the tool's first plan: the scenario's planned path, in the run's dimension.
+void set_planned_path(tandem::live::LiveServerOptions& lo, tandem::io::live::Path p) { lo.desired_path = std::move(p); }
+void set_planned_path(tandem::live::LiveServerOptions& lo, tandem::io::live::Path3 p) { lo.desired_path3 = std::move(p); }
+/// The base's disturbance per axis as the scenario sets it (planar: x, y; a 3-D run's: x, y, z).
+const tandem::core::PlanarDisturbance& base_disturbance(const tandem::core::Scenario& s, tandem::core::Planar) {
+  return s.base.disturbance;
+}
+const tandem::core::SpatialDisturbance& base_disturbance(const tandem::core::Scenario& s, tandem::core::Spatial) {
+  return s.space.base_disturbance;
+}
+
+/// The live server of a run of dimension D, or nullptr when it cannot listen (a port already taken): reported, and
+/// the run goes on.
+template <class D>
 std::unique_ptr<tandem::live::LiveServer> start_live_server(const tandem::ground_station::LiveOptions& o,
                                                             const tandem::core::Scenario& scenario,
                                                             const tandem::app::NodeOptions& node,
@@ -109,14 +122,8 @@ std::unique_ptr<tandem::live::LiveServer> start_live_server(const tandem::ground
   lo.control_period_s = scenario.control_period_s;
   lo.token = o.token;
   lo.allowed_origins = o.allowed_origins;
-  const bool space = scenario.dimension == 3;  // the run's own channels, path and disturbance
-  lo.dimension = scenario.dimension;
-  if (space) lo.desired_path3 = tandem::io::live::planned_path3(scenario);
-  else lo.desired_path = tandem::io::live::planned_path(scenario);
-  // The base's disturbance of axis i, as the scenario sets it (a 3-D run's: x, y, z).
-  auto axis = [&](int i) {
-    return space ? scenario.space.base_disturbance.axis[i] : scenario.base.disturbance.axis[i];
-  };
+  lo.dimension = D::kDimension;  // the run's own channels, path and disturbance
+  set_planned_path(lo, tandem::io::live::ChannelTable<D>::planned_path(scenario));
   lo.web_dir = o.web_dir.empty() ? tandem::ground_station::default_web_dir() : std::filesystem::path(o.web_dir);
   lo.metadata = {{"scenario", scenario.name},
                  {"steps", std::to_string(scenario.steps())},
@@ -124,10 +131,10 @@ std::unique_ptr<tandem::live::LiveServer> start_live_server(const tandem::ground
                  {"duration_s", std::to_string(scenario.duration_s)},
                  {"mode", tandem::dds::to_string(node.mode)},
                  {"domain", std::to_string(node.domain)},
-                 {"base_mode", tandem::core::to_string(scenario.base.mode)},
-                 {"disturbance_x", disturbance_line(axis(0))},
-                 {"disturbance_y", disturbance_line(axis(1))}};
-  if (space) lo.metadata["disturbance_z"] = disturbance_line(axis(2));
+                 {"base_mode", tandem::core::to_string(scenario.base.mode)}};
+  const auto& disturbance = base_disturbance(scenario, D{});
+  for (int i = 0; i < D::kDimension; ++i)
+    lo.metadata[std::string("disturbance_") + "xyz"[i]] = disturbance_line(disturbance.axis[i]);
   try {
     auto live = std::make_unique<tandem::live::LiveServer>(lo, submit, log);
     const std::string host = o.bind.find(':') != std::string::npos ? "[" + o.bind + "]" : o.bind;
@@ -197,36 +204,39 @@ int main(int argc, char** argv) {
     sync.cv.notify_all();
   });
   try {
-    // Declared before the station, so that it outlives the station's DDS teardown (tandem/app/process.hpp).
-    std::optional<ta::TeardownGuard> teardown;
-    gs::StationNode station(*opts, scenario, sync, *log, overwrite);
-    auto submit = [&station](const std::string& line, const std::function<void(const std::string&)>& reply) {
-      station.submit(line, reply);
-    };
-    std::unique_ptr<gs::CommandPort> port;
-    if (opts->command_port > 0) {
-      try {
-        port = std::make_unique<gs::CommandPort>(opts->command_port, submit,
-                                                 [&log](const std::string& why) { log->warn("{}", why); });
-      } catch (const std::exception& e) {
-        log->error("command port 127.0.0.1:{}: {}", opts->command_port, e.what());
-        return 2;
+    // The run's dimension as a type, once (tandem/core/dimension.hpp): the station and its live server are D's.
+    return tandem::core::with_dimension(scenario.dimension, [&]<class D>(D) -> int {
+      // Declared before the station, so that it outlives the station's DDS teardown (tandem/app/process.hpp).
+      std::optional<ta::TeardownGuard> teardown;
+      gs::StationNode<D> station(*opts, scenario, sync, *log, overwrite);
+      auto submit = [&station](const std::string& line, const std::function<void(const std::string&)>& reply) {
+        station.submit(line, reply);
+      };
+      std::unique_ptr<gs::CommandPort> port;
+      if (opts->command_port > 0) {
+        try {
+          port = std::make_unique<gs::CommandPort>(opts->command_port, submit,
+                                                   [&log](const std::string& why) { log->warn("{}", why); });
+        } catch (const std::exception& e) {
+          log->error("command port 127.0.0.1:{}: {}", opts->command_port, e.what());
+          return 2;
+        }
+        log->info("command port listening on 127.0.0.1:{}", port->port());
       }
-      log->info("command port listening on 127.0.0.1:{}", port->port());
-    }
-    std::unique_ptr<tandem::live::LiveServer> live;
-    if (live_opts.port > 0) live = start_live_server(live_opts, scenario, *opts, submit, *log);
-    // The station forgets the live server before it goes (its DDS callbacks may still report acknowledgements).
-    struct Detach {
-      gs::StationNode& s;
-      ~Detach() { s.set_live(nullptr); }
-    } detach{station};
-    station.set_live(live.get());
-    std::unique_ptr<gs::StdinReader> terminal;
-    if (opts->read_stdin) terminal = std::make_unique<gs::StdinReader>(submit);
-    const int status = station.run();  // every output is closed and checked by now
-    teardown.emplace(status, *log);
-    return status;
+      std::unique_ptr<tandem::live::LiveServer> live;
+      if (live_opts.port > 0) live = start_live_server<D>(live_opts, scenario, *opts, submit, *log);
+      // The station forgets the live server before it goes (its DDS callbacks may still report acknowledgements).
+      struct Detach {
+        gs::StationNode<D>& s;
+        ~Detach() { s.set_live(nullptr); }
+      } detach{station};
+      station.set_live(live.get());
+      std::unique_ptr<gs::StdinReader> terminal;
+      if (opts->read_stdin) terminal = std::make_unique<gs::StdinReader>(submit);
+      const int status = station.run();  // every output is closed and checked by now
+      teardown.emplace(status, *log);
+      return status;
+    });
   } catch (const std::exception& e) {
     log->error("{}", e.what());
     return 1;

@@ -1,6 +1,6 @@
-// StationNode's recording loop, on the run thread: release what the step assembly holds, write it (the planar
-// rows with their plan changes, or the 3-D records) and hand it to the live view, report progress for the
-// vehicles' flow control, raise and clear the stream alarms, and decide when the recording is over.
+// StationNode<D>'s recording loop, on the run thread: release what D's step assembly holds, write it with the
+// plan changes that came with it (the planar rows, or the 3-D records) and hand it to the live view, report
+// progress for the vehicles' flow control, raise and clear the stream alarms, and decide when the recording is over.
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -22,7 +22,8 @@ static_assert(int{kBaseState3} == int{kBaseState} && int{kToolState3} == int{kTo
 const td::Role kStreamRole[kStreams] = {td::Role::kBase, td::Role::kTool, td::Role::kCable, td::Role::kTool};
 }  // namespace
 
-void StationNode::update_alarms_locked(std::int64_t now_step) {
+template <class D>
+void StationNode<D>::update_alarms_locked(std::int64_t now_step) {
   std::array<StreamLoss, kStreams> loss;
   for (int st = 0; st < kStreams; ++st) {
     const auto& peer = session_->peer(kStreamRole[st]);
@@ -30,8 +31,7 @@ void StationNode::update_alarms_locked(std::int64_t now_step) {
   }
   // The streams of the alarms, in their order (a 3-D run's base telemetry, the fifth, raises none of its own).
   std::array<std::int64_t, kStreams> last{};
-  if (space_) std::copy_n(assembly3_.last_steps().begin(), kStreams, last.begin());
-  else last = assembly_.last_steps();
+  std::copy_n(assembly_.last_steps().begin(), kStreams, last.begin());
   for (const AlarmChange& c : alarms_.update(now_step, last, loss)) {
     note_event_locked({c.step, scenario_.clock().t_of(c.step), c.raised ? "alarm" : "alarm_cleared", c.text, 0});
     if (c.raised) {
@@ -44,9 +44,9 @@ void StationNode::update_alarms_locked(std::int64_t now_step) {
   }
 }
 
-template <class Assembler, class Write>
-std::string StationNode::record(std::unique_lock<std::mutex>& lk, Assembler& assembly, const Write& write,
-                                bool* operator_stop) {
+template <class D>
+std::string StationNode<D>::record(std::unique_lock<std::mutex>& lk, bool* operator_stop) {
+  Assembler& assembly = assembly_;
   const std::int64_t n = scenario_.steps();
   const bool realtime = opts_.mode == td::Mode::kRealtime;
   auto last_progress = Clock::now();
@@ -71,7 +71,7 @@ std::string StationNode::record(std::unique_lock<std::mutex>& lk, Assembler& ass
       std::vector<PlanChange> changes;
       changes.swap(plan_changes_);
       lk.unlock();
-      std::string error = write(std::move(ready), std::move(changes));
+      std::string error = write_batch(std::move(ready), std::move(changes));
       if (const std::string e = write_events(std::move(events)); error.empty()) error = e;
       if (next / td::kRecorderProgressEvery != reported_ / td::kRecorderProgressEvery) {
         // Progress for the vehicles' flow control.
@@ -107,36 +107,37 @@ std::string StationNode::record(std::unique_lock<std::mutex>& lk, Assembler& ass
   return "";
 }
 
-std::string StationNode::record(std::unique_lock<std::mutex>& lk, bool* operator_stop) {
-  if (space_) {
-    // Each complete step the record tandem-sim makes of the same samples; real time also the incomplete ones
-    // (their missing parts' columns empty). The plan changes go unused: run.mcap's 3-D scene draws the
-    // scenario's planned path.
-    const bool dynamic_base = scenario_.base.mode == core::BaseMode::kDynamic;
-    return record(
-        lk, assembly3_,
-        [&](std::vector<PartialRecord3>&& rows, std::vector<PlanChange>&&) {
-          // The figure's cable at five instants, as tandem-sim draws it.
-          const std::int64_t every = std::max<std::int64_t>(1, scenario_.steps() / 4);
-          for (const PartialRecord3& r : rows)
-            if (r.cable && (r.cable->step % every == 0 || r.cable->step + 1 == scenario_.steps()))
-              cable_snapshots_.push_back(r.cable->nodes_m);
-          if (!live_) return write_rows(*space_recorder_, std::move(rows), dynamic_base);
-          // Each record once written, as the planar rows: never blocks (a full hand-off drops the step, counted).
-          return write_rows(*space_recorder_, std::move(rows), dynamic_base,
-                            [this](const core::StepRecord3& r) { live_->offer(r); });
-        },
-        operator_stop);
-  }
-  return record(
-      lk, assembly_,
-      [&](std::vector<io::PartialRecord>&& rows, std::vector<PlanChange>&& changes) {
-        std::string error = write_rows_planned(rows, std::move(changes));
-        if (live_)  // never blocks: a full hand-off drops the step (counted)
-          for (const io::PartialRecord& r : rows) live_->offer(r);
-        return error;
-      },
-      operator_stop);
+template <>
+std::string StationNode<core::Planar>::write_batch(std::vector<io::PartialRecord>&& rows,
+                                                   std::vector<PlanChange>&& changes) {
+  return write_rows_planned(std::move(rows), std::move(changes), [&](std::vector<io::PartialRecord>&& b) {
+    std::string error = write_rows(*recorder_, b);
+    if (live_)  // never blocks: a full hand-off drops the step (counted)
+      for (const io::PartialRecord& r : b) live_->offer(r);
+    return error;
+  });
 }
+
+template <>
+std::string StationNode<core::Spatial>::write_batch(std::vector<io::PartialRecord3>&& rows,
+                                                    std::vector<PlanChange>&& changes) {
+  // Each complete step the record tandem-sim makes of the same samples; real time also the incomplete ones
+  // (their missing parts' columns empty). The figure's cable at five instants, as tandem-sim draws it.
+  const std::int64_t every = std::max<std::int64_t>(1, scenario_.steps() / 4);
+  for (const io::PartialRecord3& r : rows)
+    if (r.cable && (r.cable->step % every == 0 || r.cable->step + 1 == scenario_.steps()))
+      cable_snapshots_.push_back(r.cable->nodes_m);
+  const bool dynamic_base = scenario_.base.mode == core::BaseMode::kDynamic;
+  return write_rows_planned(std::move(rows), std::move(changes), [&](std::vector<io::PartialRecord3>&& b) {
+    if (!live_) return write_rows(*recorder_, std::move(b), dynamic_base);
+    // Each record once written, as the planar rows: never blocks (a full hand-off drops the step, counted).
+    return write_rows(*recorder_, std::move(b), dynamic_base, [this](const core::StepRecord3& r) { live_->offer(r); });
+  });
+}
+
+template void StationNode<core::Planar>::update_alarms_locked(std::int64_t);
+template void StationNode<core::Spatial>::update_alarms_locked(std::int64_t);
+template std::string StationNode<core::Planar>::record(std::unique_lock<std::mutex>&, bool*);
+template std::string StationNode<core::Spatial>::record(std::unique_lock<std::mutex>&, bool*);
 
 }  // namespace tandem::ground_station

@@ -1,4 +1,4 @@
-// StationNode's run, on the run thread: wait for the peers, open the run folder, start (or rejoin), record what
+// StationNode<D>'s run, on the run thread (once for both dimensions; what differs is at the end): wait for the peers, open the run folder, start (or rejoin), record what
 // the step assembly releases, stop, gather the reports and write the summary.
 #include <chrono>
 #include <cstdio>
@@ -41,7 +41,8 @@ PeerCounters counters_of(const msg::RunControl& m) {
 
 }  // namespace
 
-Peers StationNode::peers_locked() const {
+template <class D>
+Peers StationNode<D>::peers_locked() const {
   Peers out;
   for (int i = 0; i < kPeerCount; ++i) {
     const td::PeerState& p = session_->peer(kPeers[i]);
@@ -62,7 +63,8 @@ Peers StationNode::peers_locked() const {
   return out;
 }
 
-std::string StationNode::wait_for_peers(std::unique_lock<std::mutex>& lk) {
+template <class D>
+std::string StationNode<D>::wait_for_peers(std::unique_lock<std::mutex>& lk) {
   const auto began = Clock::now();
   log_.info("waiting for tandem-base-uav, tandem-tool-uav, tandem-cable-sim on domain {} (scenario {} {})",
             opts_.domain, scenario_.name, hash_);
@@ -73,8 +75,8 @@ std::string StationNode::wait_for_peers(std::unique_lock<std::mutex>& lk) {
     obs.interrupted = sync_.interrupted.load();
     obs.role_holder = session_->role_holder();
     obs.peers = peers_locked();
-    obs.vehicle_streams_matched = vehicle_streams_matched();
-    obs.cable_stream_matched = cable_stream_matched();
+    obs.vehicle_streams_matched = streams_->vehicle_streams_matched();
+    obs.cable_stream_matched = streams_->cable_stream_matched();
     obs.endpoints_matched = endpoints_matched();
     obs.elapsed_s = std::chrono::duration<double>(Clock::now() - began).count();
     const WaitDecision d = wait.look(obs);
@@ -95,31 +97,36 @@ std::string StationNode::wait_for_peers(std::unique_lock<std::mutex>& lk) {
   }
 }
 
-void StationNode::close_recorder() {
-  if (space_recorder_) space_recorder_->close();
-  else recorder_->close();
+template <class D>
+void StationNode<D>::close_recorder() {
+  recorder_->close();
 }
 
-std::string StationNode::write_rows_planned(const std::vector<io::PartialRecord>& rows, std::vector<PlanChange> changes) {
+template <class D>
+std::string StationNode<D>::write_rows_planned(std::vector<Record>&& rows, std::vector<PlanChange>&& changes,
+                                               const std::function<std::string(std::vector<Record>&&)>& write) {
   // A plan applied at step k is drawn from row k on; the rows before k are written with the plan before it.
-  // A change for a step already written (the acknowledgement came after its row) applies from the next row.
+  // A change for a step already written (the plan came after its row) applies from the next row.
+  auto batch = [&](std::size_t from, std::size_t to) {
+    return write({std::make_move_iterator(rows.begin() + from), std::make_move_iterator(rows.begin() + to)});
+  };
   std::size_t done = 0;
   for (PlanChange& c : changes) {
     std::size_t end = done;
     while (end < rows.size() && rows[end].step() < c.from_step) ++end;
     if (end > done) {
-      if (std::string e = write_rows(*recorder_, {rows.begin() + done, rows.begin() + end}); !e.empty()) return e;
+      if (std::string e = batch(done, end); !e.empty()) return e;
       done = end;
     }
     recorder_->set_desired_path(std::move(c.path));
   }
-  if (done == 0) return write_rows(*recorder_, rows);
-  return done < rows.size() ? write_rows(*recorder_, {rows.begin() + done, rows.end()}) : "";
+  if (done == 0) return write(std::move(rows));
+  return done < rows.size() ? batch(done, rows.size()) : "";
 }
 
-std::string StationNode::write_events(std::vector<io::live::Event> events) {
-  // A 3-D run's run.mcap has no "/events": its alarms and commands are in summary.json (and the log).
-  if (events.empty() || !recorder_) return "";
+template <class D>
+std::string StationNode<D>::write_events(std::vector<io::live::Event> events) {
+  if (events.empty()) return "";
   try {
     for (const io::live::Event& e : events) recorder_->record_event(e);
   } catch (const std::exception& e) {
@@ -128,13 +135,15 @@ std::string StationNode::write_events(std::vector<io::live::Event> events) {
   return "";
 }
 
-void StationNode::gather_reports(std::unique_lock<std::mutex>& lk) {
+template <class D>
+void StationNode<D>::gather_reports(std::unique_lock<std::mutex>& lk) {
   const auto give_up = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                           std::chrono::duration<double>(opts_.peer_timeout_s + 1.0));
   while (!reports_in(peers_locked()) && Clock::now() < give_up) sync_.cv.wait_for(lk, std::chrono::milliseconds(20));
 }
 
-ReportInputs StationNode::report_inputs_locked(bool ok, const std::string& error, bool operator_stop) const {
+template <class D>
+ReportInputs StationNode<D>::report_inputs_locked(bool ok, const std::string& error, bool operator_stop) const {
   ReportInputs in;
   in.mode = td::to_string(opts_.mode);
   in.run_id = run_id_;
@@ -144,7 +153,7 @@ ReportInputs StationNode::report_inputs_locked(bool ok, const std::string& error
   in.error = error;
   in.operator_stop = operator_stop;
   in.steps = scenario_.steps();
-  in.steps_recorded = progress_->next();
+  in.steps_recorded = assembly_.next();
   in.wall_time_s = wall_time_s_;
   in.control_period_s = scenario_.control_period_s;
   in.drops = {drops_.dropped(), drops_.duplicate, drops_.non_finite, drops_.out_of_range, drops_.bad_time, drops_.bad_id};
@@ -155,15 +164,16 @@ ReportInputs StationNode::report_inputs_locked(bool ok, const std::string& error
     if (p.lost) rep.lost = p.lost_detail;
     in.peers.push_back(rep);
   }
-  in.steps_missing = progress_->steps_missing();
-  in.row_gaps = recorder_ ? recorder_->gaps() : space_recorder_ ? space_recorder_->gaps() : io::RowGaps{};
-  in.estimated_steps = progress_->estimated_steps();
+  in.steps_missing = assembly_.steps_missing();
+  in.row_gaps = recorder_ ? recorder_->gaps() : io::RowGaps{};
+  in.estimated_steps = assembly_.estimated_steps();
   if (rejoin_) in.rejoined_at_step = joined_at_step_;
   in.rows_on_disk_before = resumed_rows_;
   return in;
 }
 
-std::string StationNode::open_recorder() {
+template <class D>
+std::string StationNode<D>::open_recorder() {
   if (dir_.empty()) {
     try {
       dir_ = io::make_unique_run_folder("runs", "");
@@ -175,13 +185,13 @@ std::string StationNode::open_recorder() {
   const RunInfo info{run_id_, scenario_.name, hash_, td::to_string(opts_.mode), start_ns_};
   OpenedFolder f = open_station_folder(dir_, scenario_, info, rejoin_.has_value(), overwrite_, &folder_lock_);
   folder_refused_ = f.refused;
-  recorder_ = std::move(f.recorder);
-  space_recorder_ = std::move(f.space_recorder);
+  recorder_ = Dim::recorder(f);
   resumed_rows_ = f.rows_on_disk;
   return f.error;
 }
 
-bool StationNode::submit_commands_file() {
+template <class D>
+bool StationNode<D>::submit_commands_file() {
   std::ifstream f(opts_.commands_file);
   if (!f) return false;
   int lineno = 0;
@@ -212,7 +222,8 @@ std::string check_commands_file(const std::string& path) {
 }
 }  // namespace
 
-int StationNode::run() {
+template <class D>
+int StationNode<D>::run() {
   if (!opts_.commands_file.empty()) {
     if (const std::string why = check_commands_file(opts_.commands_file); !why.empty()) {
       log_.error("{}", why);
@@ -274,7 +285,7 @@ int StationNode::run() {
   session_->set_run_id(run_id_);
   lk.lock();
   phase_ = Phase::kRunning;
-  progress_->continue_from(resumed_rows_);  // continue after the rows on disk
+  assembly_.continue_from(resumed_rows_);  // continue after the rows on disk
   lk.unlock();
   if (rejoin_) {
     log_.info("rejoining run {} (real time) at step {} into {}; {} steps already on disk", run_id_, joined_at_step_,
@@ -309,25 +320,16 @@ int StationNode::run() {
     if (error.empty()) error = e.what();
   }
   const bool ok = error.empty();
-  session_->set_progress(progress_->next(), progress_->latest_t_s());
+  session_->set_progress(assembly_.next(), assembly_.latest_t_s());
   session_->publish(msg::RUN_STOP, ok ? (operator_stop ? "stopped by the operator" : "run complete") : error, ok);
   if (!ok) log_.error("run failed: {}", error);
   lk.lock();
   gather_reports(lk);
-  nlohmann::json extra = report_extras(report_inputs_locked(ok, error, operator_stop), alarms_, command_log_);
+  nlohmann::json extra = report_extras(report_inputs_locked(ok, error, operator_stop), alarms_, desk_->log());
   // The plans the tool flew, as it published them (from which step, set by which command, the path drawn).
   extra["plans"] = plans_;
   if (plans_refused_ > 0) extra["plans_refused"] = plans_refused_;
-  if (space_recorder_) {  // as tandem-sim's 3-D summary: the steps at which a bound acted
-    const auto counts = [](const io::SaturationCounts& sat) {
-      return nlohmann::json{{"thrust_steps", sat.thrust_steps},
-                            {"torque_steps", sat.torque_steps},
-                            {"tilt_clamped_steps", sat.tilt_clamped_steps}};
-    };
-    nlohmann::json& run = extra["runs"][controller_.empty() ? "unknown" : controller_];
-    run["saturation"] = counts(space_recorder_->saturation());
-    if (scenario_.base.mode == core::BaseMode::kDynamic) run["base_saturation"] = counts(space_recorder_->base_saturation());
-  }
+  add_dimension_extras(extra["runs"][controller_.empty() ? "unknown" : controller_]);
   if (live_) {
     extra["live"] = live_->stats();
     live_->notice(ok ? 0 : 2, ok ? (operator_stop ? "run stopped by the operator" : "run complete") : "RUN FAILED: " + error);
@@ -336,16 +338,15 @@ int StationNode::run() {
   return finish(ok, error, extra);
 }
 
-int StationNode::finish(bool ok, const std::string& error, const nlohmann::json& extra) {
-  const io::TrackingMetrics m = space_recorder_ ? space_recorder_->metrics() : recorder_->metrics();
+template <class D>
+int StationNode<D>::finish(bool ok, const std::string& error, const nlohmann::json& extra) {
+  const io::TrackingMetrics m = recorder_->metrics();
   const std::string name = controller_.empty() ? "unknown" : controller_;
   std::string output_error;  // summary.json or tracking.gp not written: the run failed too
   try {
     io::write_summary(dir_, scenario_, {{name, m}}, extra);
     std::string why;
-    const bool drawn = space_ ? io::write_tracking_plot3(dir_ / "tracking.png", {{name, dir_}}, cable_snapshots_, &why)
-                              : io::write_tracking_plot(dir_ / "tracking.png", {{name, dir_}}, &why);
-    if (!drawn) log_.warn("no tracking.png: {}", why);
+    if (!draw_tracking(name, &why)) log_.warn("no tracking.png: {}", why);
   } catch (const std::exception& e) {
     output_error = e.what();
     log_.error("{}", output_error);
@@ -358,5 +359,48 @@ int StationNode::finish(bool ok, const std::string& error, const nlohmann::json&
   if (!failure.empty()) std::fprintf(stderr, "tandem-ground-station: %s\n", failure.c_str());
   return failure.empty() ? 0 : 1;
 }
+
+template <>
+void StationNode<core::Planar>::add_dimension_extras(nlohmann::json&) const {}
+
+template <>
+void StationNode<core::Spatial>::add_dimension_extras(nlohmann::json& run) const {
+  // As tandem-sim's 3-D summary: the steps at which a bound acted.
+  const auto counts = [](const io::SaturationCounts& sat) {
+    return nlohmann::json{{"thrust_steps", sat.thrust_steps},
+                          {"torque_steps", sat.torque_steps},
+                          {"tilt_clamped_steps", sat.tilt_clamped_steps}};
+  };
+  run["saturation"] = counts(recorder_->saturation());
+  if (scenario_.base.mode == core::BaseMode::kDynamic) run["base_saturation"] = counts(recorder_->base_saturation());
+}
+
+template <>
+bool StationNode<core::Planar>::draw_tracking(const std::string& name, std::string* why) const {
+  return io::write_tracking_plot(dir_ / "tracking.png", {{name, dir_}}, why);
+}
+
+template <>
+bool StationNode<core::Spatial>::draw_tracking(const std::string& name, std::string* why) const {
+  return io::write_tracking_plot3(dir_ / "tracking.png", {{name, dir_}}, cable_snapshots_, why);
+}
+
+// The members of this file, once per dimension (station_node.cpp instantiates its own).
+#define TANDEM_STATION_RUN(D)                                                                                 \
+  template Peers StationNode<D>::peers_locked() const;                                                        \
+  template std::string StationNode<D>::wait_for_peers(std::unique_lock<std::mutex>&);                        \
+  template void StationNode<D>::close_recorder();                                                             \
+  template std::string StationNode<D>::write_rows_planned(std::vector<Record>&&, std::vector<PlanChange>&&,   \
+                                                          const std::function<std::string(std::vector<Record>&&)>&); \
+  template std::string StationNode<D>::write_events(std::vector<io::live::Event>);                            \
+  template void StationNode<D>::gather_reports(std::unique_lock<std::mutex>&);                                \
+  template ReportInputs StationNode<D>::report_inputs_locked(bool, const std::string&, bool) const;           \
+  template std::string StationNode<D>::open_recorder();                                                       \
+  template bool StationNode<D>::submit_commands_file();                                                       \
+  template int StationNode<D>::run();                                                                         \
+  template int StationNode<D>::finish(bool, const std::string&, const nlohmann::json&);
+TANDEM_STATION_RUN(core::Planar)
+TANDEM_STATION_RUN(core::Spatial)
+#undef TANDEM_STATION_RUN
 
 }  // namespace tandem::ground_station

@@ -11,8 +11,8 @@
 #include <functional>
 #include <memory>
 #include <string>
-#include <type_traits>
 
+#include "station_dimension.hpp"
 #include "tandem/core/tool_plan.hpp"
 #include "tandem/dds/convert.hpp"
 #include "tandem/dds/participant.hpp"
@@ -24,10 +24,6 @@
 #include "tandem/ground_station/step_assembly.hpp"
 
 namespace tandem::ground_station {
-
-/// D's step assembly (the planar four streams, the 3-D five).
-template <class D>
-using AssemblerOf = std::conditional_t<std::is_same_v<D, core::Planar>, StepAssembler, StepAssembler3>;
 
 /// The reader of the base's telemetry where D's wire has that stream (std::nullptr_t where it has none).
 template <class W>
@@ -48,7 +44,7 @@ template <class D>
 class StationStreams {
  public:
   using Wire = dds::Wire<D>;
-  using Assembler = AssemblerOf<D>;
+  using Assembler = typename StationDimension<D>::Assembler;
   using Plan = PlanOf<D>;
   /// Takes a sample's verdict and, when it is kOk, files it with `file` (under the station's lock).
   using Take = std::function<void(dds::Verdict, const std::function<Filed()>& file)>;

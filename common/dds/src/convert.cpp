@@ -1,4 +1,5 @@
 #include "tandem/dds/convert.hpp"
+#include "tandem/dds/plan_wire.hpp"
 
 #include <algorithm>
 
@@ -321,5 +322,51 @@ core::TrajectoryCommand3 from_msg(const msg::TrajectoryCommand3& in) {
   }
   return c;
 }
+
+// ---- the tool's plan (plan_wire.hpp): one form for both dimensions, the 3-D message adds the yaw ----
+
+namespace {
+
+template <class SegMsg, class Plan, class Msg>
+void plan_to_msg(const Plan& in, Msg& out) {
+  out.step(in.step);
+  out.t_s(in.t_s);
+  out.command_id(in.command_id);
+  out.start_m(v(in.start_m));
+  if constexpr (requires { out.start_yaw_rad(0.0); }) out.start_yaw_rad(in.start_yaw_rad);
+  auto& segs = out.segments();
+  segs.clear();
+  for (std::size_t i = 0; i < in.segments.size() && i < core::wire::kMaxPlanSegments; ++i) {
+    SegMsg m;
+    m.to_m(v(in.segments[i].to_m));
+    m.t0_s(in.segments[i].t0_s);
+    m.duration_s(in.segments[i].duration_s);
+    if constexpr (requires { m.yaw_rad(0.0); }) m.yaw_rad(in.segments[i].yaw_rad);
+    segs.push_back(m);
+  }
+}
+
+template <class Plan, class Msg>
+Plan plan_from_msg(const Msg& in) {
+  Plan p;
+  p.step = in.step();
+  p.t_s = in.t_s();
+  p.command_id = in.command_id();
+  p.start_m = v(in.start_m());
+  if constexpr (requires { in.start_yaw_rad(); }) p.start_yaw_rad = in.start_yaw_rad();
+  for (const auto& m : in.segments()) {
+    typename Plan::Segment s{v(m.to_m()), m.t0_s(), m.duration_s(), 0.0};
+    if constexpr (requires { m.yaw_rad(); }) s.yaw_rad = m.yaw_rad();
+    p.segments.push_back(s);
+  }
+  return p;
+}
+
+}  // namespace
+
+void to_msg(const core::ToolPlan& in, msg::ToolPlan& out) { plan_to_msg<msg::PlanSegment>(in, out); }
+core::ToolPlan from_msg(const msg::ToolPlan& in) { return plan_from_msg<core::ToolPlan>(in); }
+void to_msg(const core::ToolPlan3& in, msg::ToolPlan3& out) { plan_to_msg<msg::PlanSegment3>(in, out); }
+core::ToolPlan3 from_msg(const msg::ToolPlan3& in) { return plan_from_msg<core::ToolPlan3>(in); }
 
 }  // namespace tandem::dds

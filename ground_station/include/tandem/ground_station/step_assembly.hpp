@@ -1,10 +1,11 @@
 #pragma once
 /// @file step_assembly.hpp
 /// The ground station's step assembly: the samples of the step streams are filed by step, and each step is
-/// released, in step order, as one record for the run folder. A planar run has four streams (base state, tool
-/// state, cable state, tool telemetry: StepAssembler, io::PartialRecord); a dimension: 3 run five (the 3-D
-/// states, cable state, tool telemetry and base telemetry: StepAssembler3, PartialRecord3). Lockstep: a step is
-/// released once complete. Real time (planar; docs/ARCHITECTURE.md, "Faults in real time"): also with what
+/// released, in step order, as one record for the run folder: one assembly over the dimension D, StepAssemblerT<D>
+/// of io::BasicPartialRecord<D>, with one streams table (StreamTable<D>, RecordStreams). A planar run has four
+/// streams (base state, tool state, cable state, tool telemetry: StepAssembler); a dimension: 3 run five (the 3-D
+/// ones and the base's telemetry: StepAssembler3). Lockstep: a step is released once complete. Real time (both
+/// dimensions; docs/ARCHITECTURE.md, "Faults in real time"): also with what
 /// arrived once every stream is the settle margin (2 x stale-after) past it, the missing part's columns then
 /// empty (io::RowGaps); a step of which nothing arrived is skipped and counted in steps_missing(). Pure: no DDS,
 /// no threads, no clock; the caller serialises the calls.
@@ -59,32 +60,40 @@ using io::PartialRecord3;
 /// Precondition: every part present.
 core::StepRecord3 record_of(PartialRecord3&& r, bool dynamic_base);
 
-/// What the assembly knows of the step records it files: their streams, which parts are held, and what a released
-/// record tells (the tool's time, whether the tool flew on its catenary estimate).
-template <class Record>
-struct RecordStreams;
+/// The step streams of dimension D, one table for both (Stream's order; D's base telemetry, where D's wire has that
+/// stream, the fifth): how many, their IDL types' names, their writers. A planar run has no base telemetry topic yet.
+template <class D>
+struct StreamTable;
 
 template <>
-struct RecordStreams<io::PartialRecord> {
+struct StreamTable<core::Planar> {
   static constexpr int kCount = kStreams;
-  static std::array<bool, kCount> have(const io::PartialRecord& r) {
-    return {r.base.has_value(), r.tool.has_value(), r.cable.has_value(), r.telemetry.has_value()};
-  }
   static const char* name(int s) { return stream_name(static_cast<Stream>(s)); }
-  static bool estimated(const io::PartialRecord& r) { return r.telemetry && r.telemetry->cable_estimated; }
-  static const std::optional<core::VehicleSample>& tool(const io::PartialRecord& r) { return r.tool; }
 };
 
 template <>
-struct RecordStreams<PartialRecord3> {
+struct StreamTable<core::Spatial> {
   static constexpr int kCount = kStreams3;
-  static std::array<bool, kCount> have(const PartialRecord3& r) {
-    return {r.base.has_value(), r.tool.has_value(), r.cable.has_value(), r.telemetry.has_value(),
-            r.base_telemetry.has_value()};
-  }
   static const char* name(int s) { return stream_name(static_cast<Stream3>(s)); }
-  static bool estimated(const PartialRecord3& r) { return r.telemetry && r.telemetry->cable_estimated; }
-  static const std::optional<core::VehicleSample3>& tool(const PartialRecord3& r) { return r.tool; }
+};
+
+/// What the assembly knows of the step records it files: their streams, which parts are held, and what a released
+/// record tells (the tool's time, whether the tool flew on its catenary estimate). One over D.
+template <class Record>
+struct RecordStreams;
+
+template <class D>
+struct RecordStreams<io::BasicPartialRecord<D>> {
+  using Record = io::BasicPartialRecord<D>;
+  static constexpr int kCount = StreamTable<D>::kCount;
+  static std::array<bool, kCount> have(const Record& r) {
+    std::array<bool, kCount> h{r.base.has_value(), r.tool.has_value(), r.cable.has_value(), r.telemetry.has_value()};
+    if constexpr (kCount > kStreams) h[kStreams] = r.base_telemetry.has_value();
+    return h;
+  }
+  static const char* name(int s) { return StreamTable<D>::name(s); }
+  static bool estimated(const Record& r) { return r.telemetry && r.telemetry->cable_estimated; }
+  static const std::optional<typename D::VehicleSample>& tool(const Record& r) { return r.tool; }
 };
 
 /// What the run thread reads of either assembly (the step to release next and the counts of the summary).
@@ -148,32 +157,30 @@ class BasicStepAssembler : public StepProgress {
   std::array<std::int64_t, kCount> last_{};
 };
 
-/// The planar run's assembly (four streams).
-class StepAssembler : public BasicStepAssembler<io::PartialRecord> {
+/// The assembly of a run of dimension D: its streams filed by part (StreamTable<D>'s order).
+template <class D>
+class StepAssemblerT : public BasicStepAssembler<io::BasicPartialRecord<D>> {
  public:
-  using BasicStepAssembler::BasicStepAssembler;
-  Filed file_base(const core::VehicleSample& s) { return file(kBaseState, s.step, &io::PartialRecord::base, s); }
-  Filed file_tool(const core::VehicleSample& s) { return file(kToolState, s.step, &io::PartialRecord::tool, s); }
-  Filed file_cable(const core::CableSample& s) { return file(kCableState, s.step, &io::PartialRecord::cable, s); }
-  Filed file_telemetry(const core::ToolTelemetry& t) {
-    return file(kTelemetry, t.step, &io::PartialRecord::telemetry, t);
+  using Record = io::BasicPartialRecord<D>;
+  using BasicStepAssembler<Record>::BasicStepAssembler;
+  Filed file_base(const typename D::VehicleSample& s) { return this->file(kBaseState, s.step, &Record::base, s); }
+  Filed file_tool(const typename D::VehicleSample& s) { return this->file(kToolState, s.step, &Record::tool, s); }
+  Filed file_cable(const typename D::CableSample& s) { return this->file(kCableState, s.step, &Record::cable, s); }
+  Filed file_telemetry(const typename D::ToolTelemetry& t) {
+    return this->file(kTelemetry, t.step, &Record::telemetry, t);
+  }
+  /// Where D has the base's telemetry stream (3-D).
+  Filed file_base_telemetry(const typename D::BaseTelemetry& t)
+    requires(StreamTable<D>::kCount > kStreams)
+  {
+    return this->file(kStreams, t.step, &Record::base_telemetry, t);
   }
 };
 
-/// A dimension: 3 run's assembly (five streams; lockstep).
-class StepAssembler3 : public BasicStepAssembler<PartialRecord3> {
- public:
-  using BasicStepAssembler::BasicStepAssembler;
-  Filed file_base(const core::VehicleSample3& s) { return file(kBaseState3, s.step, &PartialRecord3::base, s); }
-  Filed file_tool(const core::VehicleSample3& s) { return file(kToolState3, s.step, &PartialRecord3::tool, s); }
-  Filed file_cable(const core::CableSample3& s) { return file(kCableState3, s.step, &PartialRecord3::cable, s); }
-  Filed file_telemetry(const core::ToolTelemetry3& t) {
-    return file(kToolTelemetry3, t.step, &PartialRecord3::telemetry, t);
-  }
-  Filed file_base_telemetry(const core::BaseTelemetry3& t) {
-    return file(kBaseTelemetry3, t.step, &PartialRecord3::base_telemetry, t);
-  }
-};
+/// The planar run's assembly (four streams).
+using StepAssembler = StepAssemblerT<core::Planar>;
+/// A dimension: 3 run's assembly (five streams).
+using StepAssembler3 = StepAssemblerT<core::Spatial>;
 
 template <class Record>
 template <class T>

@@ -43,7 +43,11 @@ class StreamAlarms {
   /// stale_steps: a stream this many steps behind the newest (margin_steps(stale_after_s, T)) has stopped.
   /// spatial: a dimension: 3 run, whose streams are named by their 3-D types ("CableState3 from ..."; the first
   /// four of Stream3, in the order of Stream: its base telemetry raises no alarm of its own).
-  explicit StreamAlarms(std::int64_t stale_steps, bool spatial = false) : stale_steps_(stale_steps), spatial_(spatial) {}
+  explicit StreamAlarms(std::int64_t stale_steps, bool spatial = false)
+      : stale_steps_(stale_steps), name_(spatial ? &name3 : &name2) {}
+  /// The alarms of D's streams, named as StreamTable<D> names them (the first kStreams, in Stream's order).
+  StreamAlarms(std::int64_t stale_steps, const char* (*stream_name_of)(int))
+      : stale_steps_(stale_steps), name_(stream_name_of) {}
 
   /// A rejoining ground station: a stream that has not arrived since counts from this step, not from -1.
   void joined_at(std::int64_t step) { joined_at_ = step; }
@@ -63,10 +67,12 @@ class StreamAlarms {
   std::string completion_error() const;
 
  private:
-  const char* name(Stream s) const { return spatial_ ? stream_name(static_cast<Stream3>(s)) : stream_name(s); }
+  static const char* name2(int s) { return stream_name(static_cast<Stream>(s)); }
+  static const char* name3(int s) { return stream_name(static_cast<Stream3>(s)); }
+  const char* name(Stream s) const { return name_(s); }
 
   std::int64_t stale_steps_;
-  bool spatial_{false};
+  const char* (*name_)(int);
   std::int64_t joined_at_{0};
   std::vector<Alarm> alarms_;
 };
