@@ -34,15 +34,21 @@ inline VehicleSample sample_of(std::int64_t step, double t_s, VehicleId vehicle,
   return VehicleSample{step, t_s, vehicle, x.p_m, x.v_mps, x.beta_rad, x.omega_radps};
 }
 
-/// The cable's forces at step k (held by the vehicles over [t_k, t_k+1)) and its node positions.
-struct CableSample {
+/// The cable's forces at step k (held by the vehicles over [t_k, t_k+1)) and its node positions, once for both
+/// dimensions (V = Vec2, Vec3; the same fields, as the cable itself is one LumpedMassCableT<V>).
+template <class V>
+struct CableSampleT {
   std::int64_t step{0};
   double t_s{0.0};
-  Vec2 force_on_base_n{Vec2::Zero()};
-  Vec2 force_on_tool_n{Vec2::Zero()};
+  V force_on_base_n{V::Zero()};
+  V force_on_tool_n{V::Zero()};
   CableStatus status{CableStatus::kOk};
-  std::vector<Vec2> nodes_m;  ///< N+1 nodes, base first
+  /// N+1 nodes, base first: planar at t_k, before the step; 3-D after the step (what the 3-D recorder writes for
+  /// k; cable_sim::CableDimension<D>::kNodesBeforeStep).
+  std::vector<V> nodes_m;
 };
+/// The planar cable's sample (msg::CableState).
+using CableSample = CableSampleT<Vec2>;
 
 /// What the tool's controller computed at step k.
 struct ToolTelemetry {

@@ -33,15 +33,8 @@ inline VehicleSample3 sample_of(std::int64_t step, double t_s, VehicleId vehicle
   return VehicleSample3{step, t_s, vehicle, x.p_m, x.v_mps, quaternion_of(x.r_wb), x.omega_radps};
 }
 
-/// The cable's forces at step k (held by the vehicles over [t_k, t_k+1)) and its nodes (msg::CableState3).
-struct CableSample3 {
-  std::int64_t step{0};
-  double t_s{0.0};
-  Vec3 force_on_base_n{Vec3::Zero()};
-  Vec3 force_on_tool_n{Vec3::Zero()};
-  CableStatus status{CableStatus::kOk};
-  std::vector<Vec3> nodes_m;  ///< N+1 nodes, base first, after the step (what the 3-D recorder writes for k)
-};
+/// The 3-D cable's sample (msg::CableState3): its forces at step k and its nodes after the step.
+using CableSample3 = CableSampleT<Vec3>;
 
 /// What a 3-D vehicle's law commanded at step k and the bounds that acted over the period (the tool's, or the
 /// dynamic base's hover law; msg::ToolTelemetry3, msg::BaseTelemetry3).
