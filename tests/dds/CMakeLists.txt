@@ -88,6 +88,15 @@ foreach(i RANGE 0 2 2)
             ${CMAKE_CURRENT_BINARY_DIR}/work/realtime3d_kill_${victim} ${victim} paper3d.yaml)
   set_tests_properties(dds.realtime3d_kill_${victim} PROPERTIES LABELS "dds;timing" TIMEOUT 120 RESOURCE_LOCK tandem_dds_cpu)
 endforeach()
+# A participant stalled 40 ms every half second in a real-time run (test_realtime_stalls.sh): the tool in the plane
+# (domain 209) and the cable simulator in 3-D (domain 210), the two that lost the tool before the real-time
+# inputs were time-aligned and carried on.
+add_test(NAME dds.realtime_stalls COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_realtime_stalls.sh ${TANDEM_DDS_TEST_BIN}
+         ${PROJECT_SOURCE_DIR} 209 ${CMAKE_CURRENT_BINARY_DIR}/work/realtime_stalls tool-uav paper.yaml)
+add_test(NAME dds.realtime3d_stalls COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_realtime_stalls.sh ${TANDEM_DDS_TEST_BIN}
+         ${PROJECT_SOURCE_DIR} 210 ${CMAKE_CURRENT_BINARY_DIR}/work/realtime3d_stalls cable-sim paper3d.yaml)
+set_tests_properties(dds.realtime_stalls dds.realtime3d_stalls PROPERTIES LABELS "dds;timing" TIMEOUT 120
+                     RESOURCE_LOCK tandem_dds_cpu)
 
 # Run folders and outputs: a full disk under a distributed run (domain 80, needs root: else skipped), two launches
 # on one folder (domains 81 and 82).

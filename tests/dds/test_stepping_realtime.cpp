@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <deque>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -194,6 +195,45 @@ void expect_flies_on_the_catenary_estimate(D) {
 TEST(SteppingRealtime, TheDynamicBaseHoldsTheCatenaryEstimateWhenTheCableStopsInBothDimensions) {
   expect_flies_on_the_catenary_estimate(tc::Planar{});
   expect_flies_on_the_catenary_estimate(tc::Spatial{});
+}
+
+// Real time, the sample a step uses (td::realtime_sample): a reader catching up after a stall steps with its peers'
+// samples of its own steps, not with later ones; a live vehicle stream late by a few periods is carried on at its
+// velocity (a first-order hold), a stopped one stays where it was last seen, and a cable's sample is used as it came.
+template <class D>
+void expect_time_aligned_samples(D) {
+  using V = typename D::VehicleSample;
+  std::deque<V> recent;
+  for (std::int64_t s = 5; s <= 10; ++s) {
+    V v = at_rest<D>(tc::VehicleId::kTool, D::Vec::Constant(static_cast<double>(s)));
+    v.step = s;
+    v.v_mps = D::Vec::Constant(2.0);
+    recent.push_back(v);
+  }
+  const double T = 0.001;
+  // Behind its peer (it holds steps 5..10 and runs step 7): step 7's sample, exactly.
+  EXPECT_EQ(td::realtime_sample(recent, 7, true, T).step, 7);
+  EXPECT_EQ(td::realtime_sample(recent, 7, true, T).p_m, D::Vec::Constant(7.0));
+  // Further behind than it holds: the oldest, not carried back.
+  EXPECT_EQ(td::realtime_sample(recent, 2, true, T).p_m, D::Vec::Constant(5.0));
+  // Ahead of its peer by 3 steps: step 10's position carried on 3 ms at 2 m/s; its step and velocity stay.
+  const V ahead = td::realtime_sample(recent, 13, true, T);
+  EXPECT_EQ(ahead.step, 10);
+  EXPECT_EQ(ahead.v_mps, D::Vec::Constant(2.0));
+  for (int i = 0; i < ahead.p_m.size(); ++i) EXPECT_NEAR(ahead.p_m[i], 10.0 + 2.0 * 0.003, 1e-12);
+  // A stopped stream: where it was last seen.
+  EXPECT_EQ(td::realtime_sample(recent, 13, false, T).p_m, D::Vec::Constant(10.0));
+  // A cable's sample is not extrapolated.
+  typename D::CableSample c{};
+  c.step = 4;
+  c.force_on_tool_n = D::Vec::Constant(3.0);
+  const std::deque<typename D::CableSample> cables{c};
+  EXPECT_EQ(td::realtime_sample(cables, 9, true, T).force_on_tool_n, D::Vec::Constant(3.0));
+}
+
+TEST(SteppingShellRealtime, AStepUsesItsOwnStepsSampleOrCarriesALateVehicleOnAtItsVelocity) {
+  expect_time_aligned_samples(tc::Planar{});
+  expect_time_aligned_samples(tc::Spatial{});
 }
 
 }  // namespace

@@ -145,7 +145,7 @@ void SteppingShell::step_locked(std::unique_lock<std::mutex>& lk) {
     longest_wait_s_ = w;
     longest_wait_step_ = k;
   }
-  for (const auto& in : inputs_) in->take(k, true);
+  for (const auto& in : inputs_) in->take(k, true, false, 0.0);
   lk.unlock();
   std::string error = run_step(k);
   lk.lock();
@@ -204,7 +204,7 @@ std::string SteppingShell::run_realtime(std::unique_lock<std::mutex>& lk, Clock:
       InputPort& in = *inputs_[i];
       const bool stopped = watches[i].update(k, in.latest_step(), log_, [&] { return link_->lost_peer({in.spec().from}); });
       in.on_estimate_ = stopped && in.spec().on_stale == OnStale::kEstimate;
-      in.take(k, false);
+      in.take(k, false, !stopped, cfg_.period_s);
       if (!in.on_estimate_) count_age(k, in.latest_step());
     }
     lk.unlock();

@@ -122,6 +122,29 @@ inline std::string use_error(const core::CableSample3& s) {
   return s.status == core::CableStatus::kOk ? std::string() : std::string("cable: ") + core::to_string(s.status);
 }
 
+/// Real time: a live stream's sample of an earlier step s, used by step k > s, carried over dt_s = (k - s) T: a
+/// vehicle's position goes on at its velocity (a first-order hold; its step, velocity and attitude stay the
+/// sample's), so that a writer late by a few periods does not leave its end of a stiff cable standing still and
+/// then jumping. A cable's sample is used as it came (its forces are not extrapolated). A stopped stream (past
+/// the stale margin) is not carried on: its end stays where it was last seen.
+inline void carry_over(core::VehicleSample& s, double dt_s) { s.p_m += s.v_mps * dt_s; }
+inline void carry_over(core::VehicleSample3& s, double dt_s) { s.p_m += s.v_mps * dt_s; }
+inline void carry_over(core::CableSample&, double) {}
+inline void carry_over(core::CableSample3&, double) {}
+
+/// Real time: the sample step k uses of `recent` (a stream's latest samples, in increasing step order, not
+/// empty): the newest of a step <= k (a reader catching up after a stall steps with its peers' samples of its
+/// own steps, not with later ones), else the oldest; one of an earlier step is carried over to step k
+/// (carry_over, period_s a step) when the stream is `live` (not stopped).
+template <class T>
+T realtime_sample(const std::deque<T>& recent, std::int64_t k, bool live, double period_s) {
+  auto it = recent.rbegin();
+  while (it != recent.rend() && it->step > k) ++it;
+  T s = it != recent.rend() ? *it : recent.front();
+  if (live && s.step < k) carry_over(s, static_cast<double>(k - s.step) * period_s);
+  return s;
+}
+
 class SteppingShell;
 
 /// The shell's view of an input, whatever its sample type (guarded by the shell's mutex).
@@ -141,8 +164,8 @@ class InputPort {
   virtual void set_floor(std::int64_t k) = 0;
   virtual bool has_latest() const = 0;
   virtual std::int64_t latest_step() const = 0;
-  /// The sample step k uses into the step's copy: lockstep the ring's of step k, real time the latest.
-  virtual void take(std::int64_t k, bool lockstep) = 0;
+  /// The sample step k uses into the step's copy: lockstep the ring's of step k; real time realtime_sample()'s.
+  virtual void take(std::int64_t k, bool lockstep, bool live, double period_s) = 0;
   /// use_error() of the step's copy.
   virtual std::string taken_error() const = 0;
 
@@ -150,7 +173,8 @@ class InputPort {
   bool on_estimate_{false};
 };
 
-/// An input stream of samples of type T (a `step` field): a ring of N steps in lockstep, the latest in real time.
+/// An input stream of samples of type T (a `step` field): a ring of N steps in lockstep; in real time the latest
+/// and the kRecent before it.
 template <class T, std::size_t N = 16>
 class Input final : public InputPort {
  public:
@@ -165,11 +189,21 @@ class Input final : public InputPort {
   void set_floor(std::int64_t k) override { ring_.set_floor(k); }
   bool has_latest() const override { return latest_.has_value(); }
   std::int64_t latest_step() const override { return latest_ ? latest_->step : -1; }
-  void take(std::int64_t k, bool lockstep) override { taken_ = lockstep ? *ring_.find(k) : *latest_; }
+  void take(std::int64_t k, bool lockstep, bool live, double period_s) override {
+    if (lockstep) {
+      taken_ = *ring_.find(k);
+      return;
+    }
+    taken_ = realtime_sample(recent_, k, live, period_s);
+  }
   std::string taken_error() const override { return use_error(taken_); }
+
+  /// Real time: the samples a reader that fell behind may still step with (a quarter of a second at 1 kHz).
+  static constexpr std::size_t kRecent = 256;
 
   StepRing<T, N> ring_;
   std::optional<T> latest_;
+  std::deque<T> recent_;  // real time: the latest samples, in increasing step order, at most kRecent
   T taken_{};
 };
 
@@ -340,6 +374,8 @@ class SteppingShell {
         }
       } else if (cfg_.mode == Mode::kRealtime) {
         if (!in.latest_ || s.step > in.latest_->step) {
+          if (in.recent_.size() == in.kRecent) in.recent_.pop_front();
+          in.recent_.push_back(s);
           in.latest_ = std::move(s);
           wake = in.spec().wakes;
         } else if (s.step == in.latest_->step) {
