@@ -109,8 +109,7 @@ class StationNode {
                                  const std::function<std::string(std::vector<Record>&&)>& write);
   void gather_reports(std::unique_lock<std::mutex>& lk);
   ReportInputs report_inputs_locked(bool ok, const std::string& error, bool operator_stop) const;
-  /// What summary.json's run adds in D (3-D: the steps at which a bound acted); tracking.png in D.
-  void add_dimension_extras(nlohmann::json& run) const;
+  /// tracking.png in D.
   bool draw_tracking(const std::string& name, std::string* why) const;
   /// Summary, figure and console report after the run; returns the exit status.
   int finish(bool ok, const std::string& error, const nlohmann::json& extra);
@@ -171,10 +170,6 @@ std::string StationNode<core::Planar>::write_batch(std::vector<io::PartialRecord
 template <>
 std::string StationNode<core::Spatial>::write_batch(std::vector<io::PartialRecord3>&& rows,
                                                     std::vector<PlanChange>&& changes);
-template <>
-void StationNode<core::Planar>::add_dimension_extras(nlohmann::json& run) const;
-template <>
-void StationNode<core::Spatial>::add_dimension_extras(nlohmann::json& run) const;
 template <>
 bool StationNode<core::Planar>::draw_tracking(const std::string& name, std::string* why) const;
 template <>

@@ -329,7 +329,8 @@ int StationNode<D>::run() {
   // The plans the tool flew, as it published them (from which step, set by which command, the path drawn).
   extra["plans"] = plans_;
   if (plans_refused_ > 0) extra["plans_refused"] = plans_refused_;
-  add_dimension_extras(extra["runs"][controller_.empty() ? "unknown" : controller_]);
+  // As tandem-sim's summary: what the recorder adds in D (3-D: the steps at which a bound acted).
+  extra["runs"][controller_.empty() ? "unknown" : controller_].update(io::recorder_summary(*recorder_, scenario_));
   if (live_) {
     extra["live"] = live_->stats();
     live_->notice(ok ? 0 : 2, ok ? (operator_stop ? "run stopped by the operator" : "run complete") : "RUN FAILED: " + error);
@@ -358,21 +359,6 @@ int StationNode<D>::finish(bool ok, const std::string& error, const nlohmann::js
   std::fflush(stdout);
   if (!failure.empty()) std::fprintf(stderr, "tandem-ground-station: %s\n", failure.c_str());
   return failure.empty() ? 0 : 1;
-}
-
-template <>
-void StationNode<core::Planar>::add_dimension_extras(nlohmann::json&) const {}
-
-template <>
-void StationNode<core::Spatial>::add_dimension_extras(nlohmann::json& run) const {
-  // As tandem-sim's 3-D summary: the steps at which a bound acted.
-  const auto counts = [](const io::SaturationCounts& sat) {
-    return nlohmann::json{{"thrust_steps", sat.thrust_steps},
-                          {"torque_steps", sat.torque_steps},
-                          {"tilt_clamped_steps", sat.tilt_clamped_steps}};
-  };
-  run["saturation"] = counts(recorder_->saturation());
-  if (scenario_.base.mode == core::BaseMode::kDynamic) run["base_saturation"] = counts(recorder_->base_saturation());
 }
 
 template <>

@@ -49,18 +49,16 @@ int usage_error(const std::string& msg) {
 using tandem::core::Planar;
 using tandem::core::Spatial;
 
-/// What tandem-sim writes of a run of dimension D beside the run folder of io::BasicRunRecorder<D>: what summary.json
-/// adds of it (a 3-D run's saturation counts), and the figure (planar: x, y and the errors; 3-D: x, y, z, the error
+/// What tandem-sim writes of a run of dimension D beside the run folder of io::BasicRunRecorder<D> (and what
+/// summary.json adds of it, io::recorder_summary): the figure (planar: x, y and the errors; 3-D: x, y, z, the error
 /// norm, the path with the cable at five instants of the last controller's run).
 template <class D>
 struct Outputs;
 
 template <>
 struct Outputs<Planar> {
-  using Recorder = tandem::io::BasicRunRecorder<Planar>;
   void begin() {}
   void record(const tandem::core::StepRecord&, long long) {}
-  static void summarise(const Recorder&, const tandem::core::Scenario&, nlohmann::json&) {}
   bool plot(const std::filesystem::path& png, const std::map<std::string, std::filesystem::path>& runs,
             std::string* why) const {
     return tandem::io::write_tracking_plot(png, runs, why);
@@ -69,21 +67,11 @@ struct Outputs<Planar> {
 
 template <>
 struct Outputs<Spatial> {
-  using Recorder = tandem::io::BasicRunRecorder<Spatial>;
   std::vector<std::vector<tandem::core::Vec3>> cable_snapshots;  // the figure's cable
   void begin() { cable_snapshots.clear(); }  // the last controller's run, at five instants
   void record(const tandem::core::StepRecord3& s, long long steps) {
     const long long every = std::max(1LL, steps / 4);
     if (s.step % every == 0 || s.step + 1 == steps) cable_snapshots.push_back(s.cable.nodes_m);
-  }
-  static void summarise(const Recorder& rec, const tandem::core::Scenario& scenario, nlohmann::json& run) {
-    const auto counts = [](const tandem::io::SaturationCounts& sat) {
-      return nlohmann::json{{"thrust_steps", sat.thrust_steps},
-                            {"torque_steps", sat.torque_steps},
-                            {"tilt_clamped_steps", sat.tilt_clamped_steps}};
-    };
-    run["saturation"] = counts(rec.saturation());
-    if (scenario.base.mode == tandem::core::BaseMode::kDynamic) run["base_saturation"] = counts(rec.base_saturation());
   }
   bool plot(const std::filesystem::path& png, const std::map<std::string, std::filesystem::path>& runs,
             std::string* why) const {
@@ -175,7 +163,7 @@ int main(int argc, char** argv) {
         metrics[name] = rec.metrics();
         run_dirs[name] = dir;
         extra["runs"][name] = {{"steps", r.steps}, {"ok", r.ok}, {"error", r.error}, {"wall_time_s", wall}};
-        Outputs<D>::summarise(rec, scenario, extra["runs"][name]);
+        extra["runs"][name].update(io::recorder_summary(rec, scenario));
         if (!r.ok) {
           std::cerr << "tandem-sim: " << name << " run stopped: " << r.error << "\n";
           status = 1;

@@ -66,26 +66,6 @@ class Progress {
   std::int64_t last_shown_{-1};
 };
 
-// The recorder of a kept run of dimension D (tandem-sim's), and what its summary.json adds of it (tandem-sim's
-// 3-D additions: the steps the tool's actuators and tilt were at their bounds).
-template <class D>
-struct Kept;
-template <>
-struct Kept<core::Planar> {
-  using Recorder = io::RunRecorder;
-  static void summarise(const Recorder&, nlohmann::json&) {}
-};
-template <>
-struct Kept<core::Spatial> {
-  using Recorder = io::SpaceRunRecorder;
-  static void summarise(const Recorder& rec, nlohmann::json& extra) {
-    const io::SaturationCounts sat = rec.saturation();
-    extra["saturation"] = {{"thrust_steps", sat.thrust_steps},
-                           {"torque_steps", sat.torque_steps},
-                           {"tilt_clamped_steps", sat.tilt_clamped_steps}};
-  }
-};
-
 RunOutcome run_one(const PreparedRun& run, const ExecOptions& o, const std::atomic<bool>* halt) {
   if (!run.scenario) {
     RunOutcome r;
@@ -99,13 +79,13 @@ RunOutcome run_one(const PreparedRun& run, const ExecOptions& o, const std::atom
     if (!o.keep_runs_dir) return execute_run_of<D>(*run.scenario, o.limits, halt, {});
     // --keep-runs: the run's rows and summary, as tandem-sim writes them.
     const std::filesystem::path dir = *o.keep_runs_dir / std::to_string(run.id);
-    typename Kept<D>::Recorder rec(dir, *run.scenario);
+    io::BasicRunRecorder<D> rec(dir, *run.scenario);
     const RunOutcome r =
         execute_run_of<D>(*run.scenario, o.limits, halt, [&](const typename D::StepRecord& s) { rec.record(s); });
     rec.close();
     const std::string name = core::to_string(run.scenario->tool.controller);
     nlohmann::json extra = {{"runner", "tandem-sweep"}, {"run", run.id}, {"status", to_string(r.status)}, {"reason", r.reason}};
-    Kept<D>::summarise(rec, extra);
+    extra.update(io::recorder_summary(rec, *run.scenario));
     io::write_summary(dir, *run.scenario, {{name, rec.metrics()}}, extra);
     return r;
   });

@@ -152,4 +152,21 @@ core::StepRecord3 rows::Rows<core::Spatial>::filled(const PartialRecord3& p, boo
 template class BasicRunRecorder<core::Planar>;
 template class BasicRunRecorder<core::Spatial>;
 
+template <>
+nlohmann::json recorder_summary(const BasicRunRecorder<core::Planar>&, const core::Scenario&) {
+  return nlohmann::json::object();
+}
+
+template <>
+nlohmann::json recorder_summary(const BasicRunRecorder<core::Spatial>& rec, const core::Scenario& scenario) {
+  const auto counts = [](const SaturationCounts& sat) {
+    return nlohmann::json{{"thrust_steps", sat.thrust_steps},
+                          {"torque_steps", sat.torque_steps},
+                          {"tilt_clamped_steps", sat.tilt_clamped_steps}};
+  };
+  nlohmann::json out = {{"saturation", counts(rec.saturation())}};
+  if (scenario.base.mode == core::BaseMode::kDynamic) out["base_saturation"] = counts(rec.base_saturation());
+  return out;
+}
+
 }  // namespace tandem::io

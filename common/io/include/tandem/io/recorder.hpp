@@ -120,6 +120,12 @@ class BasicRunRecorder {
 extern template class BasicRunRecorder<core::Planar>;
 extern template class BasicRunRecorder<core::Spatial>;
 
+/// What a run's summary.json adds of its recorder, the same in tandem-sim, tandem-sweep's kept runs and the ground
+/// station: a 3-D run's "saturation" (the steps the tool's thrust, torque and tilt were at their bounds) and, for a
+/// dynamic base, "base_saturation"; nothing for a planar run.
+template <class D>
+nlohmann::json recorder_summary(const BasicRunRecorder<D>& rec, const core::Scenario& scenario);
+
 /// The recorder of a planar run.
 using RunRecorder = BasicRunRecorder<core::Planar>;
 /// The recorder of a dimension: 3 run.
