@@ -68,6 +68,45 @@ core::CatenaryStatus catenary_status(msg::CatenaryStatusCode c) {
                                                                                   : core::CatenaryStatus::kInvalidInput;
 }
 
+// Each message has one form for both dimensions, as the sample has (VehicleState and VehicleState3, ...): one
+// template copies the fields both share and `if constexpr` the fields of one dimension only. The order in which
+// the fields are set does not reach the wire (the IDL's order does): the bytes are those of the two copies before.
+
+// The attitude differs: beta and a scalar rate in the plane, the quaternion and a vector rate in 3-D.
+template <class Sample, class Msg>
+void vehicle_to_msg(const Sample& in, Msg& out) {
+  out.vehicle_id(static_cast<std::uint8_t>(in.vehicle));
+  out.step(in.step);
+  out.t_s(in.t_s);
+  out.p_m(v(in.p_m));
+  out.v_mps(v(in.v_mps));
+  if constexpr (requires { in.q_wb; }) {
+    out.q_wb(q(in.q_wb));
+    out.omega_radps(v(in.omega_radps));
+  } else {
+    out.beta_rad(in.beta_rad);
+    out.omega_radps(in.omega_radps);
+  }
+}
+
+template <class Sample, class Msg>
+Sample vehicle_from_msg(const Msg& in) {
+  Sample s;
+  s.vehicle = vehicle_id(in.vehicle_id());
+  s.step = in.step();
+  s.t_s = in.t_s();
+  s.p_m = v(in.p_m());
+  s.v_mps = v(in.v_mps());
+  if constexpr (requires { s.q_wb; }) {
+    s.q_wb = q(in.q_wb());
+    s.omega_radps = v(in.omega_radps());
+  } else {
+    s.beta_rad = in.beta_rad();
+    s.omega_radps = in.omega_radps();
+  }
+  return s;
+}
+
 // CableState and CableState3 (CableSample, CableSample3) differ in their vectors only.
 template <class Sample, class Msg>
 void cable_to_msg(const Sample& in, Msg& out) {
@@ -93,95 +132,139 @@ void cable_from_msg(const Msg& in, Sample& out) {
   for (std::size_t i = 0; i < in.nodes_m().size(); ++i) out.nodes_m[i] = v(in.nodes_m()[i]);
 }
 
-}  // namespace
-
-void to_msg(const core::VehicleSample& in, msg::VehicleState& out) {
-  out.vehicle_id(static_cast<std::uint8_t>(in.vehicle));
-  out.step(in.step);
-  out.t_s(in.t_s);
-  out.p_m(v(in.p_m));
-  out.v_mps(v(in.v_mps));
-  out.beta_rad(in.beta_rad);
-  out.omega_radps(in.omega_radps);
-}
-
-core::VehicleSample from_msg(const msg::VehicleState& in) {
-  core::VehicleSample s;
-  s.vehicle = vehicle_id(in.vehicle_id());
-  s.step = in.step();
-  s.t_s = in.t_s();
-  s.p_m = v(in.p_m());
-  s.v_mps = v(in.v_mps());
-  s.beta_rad = in.beta_rad();
-  s.omega_radps = in.omega_radps();
-  return s;
-}
-
-void to_msg(const core::CableSample& in, msg::CableState& out) {
-  cable_to_msg(in, out);
-}
-
-void from_msg(const msg::CableState& in, core::CableSample& out) {
-  cable_from_msg(in, out);
-}
-
-void to_msg(const core::ToolTelemetry& in, msg::ToolTelemetry& out) {
+// Both tools send the desired point, the estimate and the catenary; the paper's law adds its commanded attitude,
+// thrust and torque, the attitude estimate and the base sample it used; the geometric law its yaw reference and
+// actuation.
+template <class Telemetry, class Msg>
+void telemetry_to_msg(const Telemetry& in, Msg& out) {
   out.step(in.step);
   out.t_s(in.t_s);
   out.p_desired_m(v(in.p_desired_m));
-  out.beta_c_rad(in.beta_c_rad);
-  out.thrust_n(in.thrust_n);
-  out.torque_nm(in.torque_nm);
   out.sigma_true_mps2(v(in.sigma_true_mps2));
   out.sigma_hat_mps2(v(in.sigma_hat_mps2));
-  out.sigma_beta_hat_radps2(in.sigma_beta_hat_radps2);
   out.velocity_error_hat_mps(v(in.velocity_error_hat_mps));
   out.catenary_tension_n(v(in.catenary_tension_n));
   out.catenary_status(static_cast<msg::CatenaryStatusCode>(in.catenary_status));
-  out.base_position_used_m(v(in.base_position_used_m));
   out.cable_estimated(in.cable_estimated);
-  out.base_sample_step(in.base_sample_step);
+  if constexpr (requires { in.actuation; }) {
+    out.yaw_reference_rad(in.yaw_reference_rad);
+    out.actuation(actuation(in.actuation));
+  } else {
+    out.beta_c_rad(in.beta_c_rad);
+    out.thrust_n(in.thrust_n);
+    out.torque_nm(in.torque_nm);
+    out.sigma_beta_hat_radps2(in.sigma_beta_hat_radps2);
+    out.base_position_used_m(v(in.base_position_used_m));
+    out.base_sample_step(in.base_sample_step);
+  }
 }
 
-core::ToolTelemetry from_msg(const msg::ToolTelemetry& in) {
-  core::ToolTelemetry t;
+template <class Telemetry, class Msg>
+Telemetry telemetry_from_msg(const Msg& in) {
+  Telemetry t;
   t.step = in.step();
   t.t_s = in.t_s();
   t.p_desired_m = v(in.p_desired_m());
-  t.beta_c_rad = in.beta_c_rad();
-  t.thrust_n = in.thrust_n();
-  t.torque_nm = in.torque_nm();
   t.sigma_true_mps2 = v(in.sigma_true_mps2());
   t.sigma_hat_mps2 = v(in.sigma_hat_mps2());
-  t.sigma_beta_hat_radps2 = in.sigma_beta_hat_radps2();
   t.velocity_error_hat_mps = v(in.velocity_error_hat_mps());
   t.catenary_tension_n = v(in.catenary_tension_n());
   t.catenary_status = catenary_status(in.catenary_status());
-  t.base_position_used_m = v(in.base_position_used_m());
   t.cable_estimated = in.cable_estimated();
-  t.base_sample_step = in.base_sample_step();
+  if constexpr (requires { t.actuation; }) {
+    t.yaw_reference_rad = in.yaw_reference_rad();
+    t.actuation = actuation(in.actuation());
+  } else {
+    t.beta_c_rad = in.beta_c_rad();
+    t.thrust_n = in.thrust_n();
+    t.torque_nm = in.torque_nm();
+    t.sigma_beta_hat_radps2 = in.sigma_beta_hat_radps2();
+    t.base_position_used_m = v(in.base_position_used_m());
+    t.base_sample_step = in.base_sample_step();
+  }
   return t;
 }
 
-void to_msg(const core::TrajectoryCommand& in, msg::TrajectoryCommand& out) {
+// A command's waypoint: a point and a duration; in 3-D an optional yaw (has_yaw false, yaw_rad 0 without one).
+msg::Waypoint waypoint_msg(const core::Waypoint& w) {
+  msg::Waypoint m;
+  m.p_m(v(w.p_m));
+  m.duration_s(w.duration_s);
+  return m;
+}
+msg::Waypoint3 waypoint_msg(const core::CommandWaypoint3& c) {
+  msg::Waypoint3 m;
+  m.p_m(v(c.waypoint.p_m));
+  m.duration_s(c.waypoint.duration_s);
+  m.has_yaw(c.yaw_rad.has_value());
+  m.yaw_rad(c.yaw_rad.value_or(0.0));
+  return m;
+}
+core::Waypoint waypoint_of(const msg::Waypoint& m) { return core::Waypoint{v(m.p_m()), m.duration_s()}; }
+core::CommandWaypoint3 waypoint_of(const msg::Waypoint3& m) {
+  core::CommandWaypoint3 w{core::Waypoint3{v(m.p_m()), m.duration_s()}, std::nullopt};
+  if (m.has_yaw()) w.yaw_rad = m.yaw_rad();
+  return w;
+}
+
+template <class Command, class Msg>
+void command_to_msg(const Command& in, Msg& out) {
   out.command_id(in.command_id);
   out.hold(in.hold);
   auto& w = out.waypoints();
   w.clear();
-  for (std::size_t i = 0; i < in.waypoints.size() && i < kMaxWaypoints; ++i) {
-    msg::Waypoint m;
-    m.p_m(v(in.waypoints[i].p_m));
-    m.duration_s(in.waypoints[i].duration_s);
-    w.push_back(m);
-  }
+  for (std::size_t i = 0; i < in.waypoints.size() && i < kMaxWaypoints; ++i) w.push_back(waypoint_msg(in.waypoints[i]));
 }
 
-core::TrajectoryCommand from_msg(const msg::TrajectoryCommand& in) {
-  core::TrajectoryCommand c;
+template <class Command, class Msg>
+Command command_from_msg(const Msg& in) {
+  Command c;
   c.command_id = in.command_id();
   c.hold = in.hold();
-  for (const auto& m : in.waypoints()) c.waypoints.push_back(core::Waypoint{v(m.p_m()), m.duration_s()});
+  for (const auto& m : in.waypoints()) c.waypoints.push_back(waypoint_of(m));
   return c;
+}
+
+}  // namespace
+
+void to_msg(const core::VehicleSample& in, msg::VehicleState& out) { vehicle_to_msg(in, out); }
+void to_msg(const core::VehicleSample3& in, msg::VehicleState3& out) { vehicle_to_msg(in, out); }
+core::VehicleSample from_msg(const msg::VehicleState& in) { return vehicle_from_msg<core::VehicleSample>(in); }
+core::VehicleSample3 from_msg(const msg::VehicleState3& in) { return vehicle_from_msg<core::VehicleSample3>(in); }
+
+void to_msg(const core::CableSample& in, msg::CableState& out) { cable_to_msg(in, out); }
+void to_msg(const core::CableSample3& in, msg::CableState3& out) { cable_to_msg(in, out); }
+void from_msg(const msg::CableState& in, core::CableSample& out) { cable_from_msg(in, out); }
+void from_msg(const msg::CableState3& in, core::CableSample3& out) { cable_from_msg(in, out); }
+
+void to_msg(const core::ToolTelemetry& in, msg::ToolTelemetry& out) { telemetry_to_msg(in, out); }
+void to_msg(const core::ToolTelemetry3& in, msg::ToolTelemetry3& out) { telemetry_to_msg(in, out); }
+core::ToolTelemetry from_msg(const msg::ToolTelemetry& in) { return telemetry_from_msg<core::ToolTelemetry>(in); }
+core::ToolTelemetry3 from_msg(const msg::ToolTelemetry3& in) { return telemetry_from_msg<core::ToolTelemetry3>(in); }
+
+void to_msg(const core::TrajectoryCommand& in, msg::TrajectoryCommand& out) { command_to_msg(in, out); }
+void to_msg(const core::TrajectoryCommand3& in, msg::TrajectoryCommand3& out) { command_to_msg(in, out); }
+core::TrajectoryCommand from_msg(const msg::TrajectoryCommand& in) {
+  return command_from_msg<core::TrajectoryCommand>(in);
+}
+core::TrajectoryCommand3 from_msg(const msg::TrajectoryCommand3& in) {
+  return command_from_msg<core::TrajectoryCommand3>(in);
+}
+
+// The base's telemetry (3-D only) and the disturbance command (one form for both dimensions).
+
+void to_msg(const core::BaseTelemetry3& in, msg::BaseTelemetry3& out) {
+  out.step(in.step);
+  out.t_s(in.t_s);
+  out.actuation(actuation(in.actuation));
+}
+
+core::BaseTelemetry3 from_msg(const msg::BaseTelemetry3& in) {
+  core::BaseTelemetry3 t;
+  t.step = in.step();
+  t.t_s = in.t_s();
+  t.actuation = actuation(in.actuation());
+  return t;
 }
 
 void to_msg(const core::DisturbanceCommand& in, msg::DisturbanceCommand& out) {
@@ -217,110 +300,6 @@ bool from_msg(const msg::DisturbanceCommand& in, core::DisturbanceCommand& c, st
   c.disturbance.phase_rad = in.phase_rad();
   c.disturbance.start_s = in.start_s();
   return true;
-}
-
-// ---- 3-D types ----
-
-void to_msg(const core::VehicleSample3& in, msg::VehicleState3& out) {
-  out.vehicle_id(static_cast<std::uint8_t>(in.vehicle));
-  out.step(in.step);
-  out.t_s(in.t_s);
-  out.p_m(v(in.p_m));
-  out.v_mps(v(in.v_mps));
-  out.q_wb(q(in.q_wb));
-  out.omega_radps(v(in.omega_radps));
-}
-
-core::VehicleSample3 from_msg(const msg::VehicleState3& in) {
-  core::VehicleSample3 s;
-  s.vehicle = vehicle_id(in.vehicle_id());
-  s.step = in.step();
-  s.t_s = in.t_s();
-  s.p_m = v(in.p_m());
-  s.v_mps = v(in.v_mps());
-  s.q_wb = q(in.q_wb());
-  s.omega_radps = v(in.omega_radps());
-  return s;
-}
-
-void to_msg(const core::CableSample3& in, msg::CableState3& out) {
-  cable_to_msg(in, out);
-}
-
-void from_msg(const msg::CableState3& in, core::CableSample3& out) {
-  cable_from_msg(in, out);
-}
-
-void to_msg(const core::ToolTelemetry3& in, msg::ToolTelemetry3& out) {
-  out.step(in.step);
-  out.t_s(in.t_s);
-  out.p_desired_m(v(in.p_desired_m));
-  out.yaw_reference_rad(in.yaw_reference_rad);
-  out.actuation(actuation(in.actuation));
-  out.sigma_true_mps2(v(in.sigma_true_mps2));
-  out.sigma_hat_mps2(v(in.sigma_hat_mps2));
-  out.velocity_error_hat_mps(v(in.velocity_error_hat_mps));
-  out.catenary_tension_n(v(in.catenary_tension_n));
-  out.catenary_status(static_cast<msg::CatenaryStatusCode>(in.catenary_status));
-  out.cable_estimated(in.cable_estimated);
-}
-
-core::ToolTelemetry3 from_msg(const msg::ToolTelemetry3& in) {
-  core::ToolTelemetry3 t;
-  t.step = in.step();
-  t.t_s = in.t_s();
-  t.p_desired_m = v(in.p_desired_m());
-  t.yaw_reference_rad = in.yaw_reference_rad();
-  t.actuation = actuation(in.actuation());
-  t.sigma_true_mps2 = v(in.sigma_true_mps2());
-  t.sigma_hat_mps2 = v(in.sigma_hat_mps2());
-  t.velocity_error_hat_mps = v(in.velocity_error_hat_mps());
-  t.catenary_tension_n = v(in.catenary_tension_n());
-  t.catenary_status = catenary_status(in.catenary_status());
-  t.cable_estimated = in.cable_estimated();
-  return t;
-}
-
-void to_msg(const core::BaseTelemetry3& in, msg::BaseTelemetry3& out) {
-  out.step(in.step);
-  out.t_s(in.t_s);
-  out.actuation(actuation(in.actuation));
-}
-
-core::BaseTelemetry3 from_msg(const msg::BaseTelemetry3& in) {
-  core::BaseTelemetry3 t;
-  t.step = in.step();
-  t.t_s = in.t_s();
-  t.actuation = actuation(in.actuation());
-  return t;
-}
-
-void to_msg(const core::TrajectoryCommand3& in, msg::TrajectoryCommand3& out) {
-  out.command_id(in.command_id);
-  out.hold(in.hold);
-  auto& w = out.waypoints();
-  w.clear();
-  for (std::size_t i = 0; i < in.waypoints.size() && i < kMaxWaypoints; ++i) {
-    const core::CommandWaypoint3& c = in.waypoints[i];
-    msg::Waypoint3 m;
-    m.p_m(v(c.waypoint.p_m));
-    m.duration_s(c.waypoint.duration_s);
-    m.has_yaw(c.yaw_rad.has_value());
-    m.yaw_rad(c.yaw_rad.value_or(0.0));
-    w.push_back(m);
-  }
-}
-
-core::TrajectoryCommand3 from_msg(const msg::TrajectoryCommand3& in) {
-  core::TrajectoryCommand3 c;
-  c.command_id = in.command_id();
-  c.hold = in.hold();
-  for (const auto& m : in.waypoints()) {
-    core::CommandWaypoint3 w{core::Waypoint3{v(m.p_m()), m.duration_s()}, std::nullopt};
-    if (m.has_yaw()) w.yaw_rad = m.yaw_rad();
-    c.waypoints.push_back(w);
-  }
-  return c;
 }
 
 // ---- the tool's plan (plan_wire.hpp): one form for both dimensions, the 3-D message adds the yaw ----
