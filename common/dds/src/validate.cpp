@@ -7,6 +7,7 @@
 
 #include "tandem/core/sim_clock.hpp"
 #include "tandem/dds/convert.hpp"
+#include "tandem/dds/wire.hpp"
 
 namespace tandem::dds {
 
@@ -82,36 +83,6 @@ Verdict check_state_and_time(const char* type, const core::StateCheck& c, Verdic
   return Verdict::kOk;
 }
 
-std::string time_reason(const char* type, std::int64_t step, double t_s, const SampleLimits& lim);
-
-}  // namespace
-
-Verdict check(const core::VehicleSample& s, core::VehicleId expected, const SampleLimits& lim, std::string* why) {
-  if (s.vehicle != expected)
-    return refuse(Verdict::kBadId, why,
-                  "VehicleState.vehicle_id = " + std::to_string(static_cast<int>(s.vehicle)) + ": this stream is " +
-                      std::to_string(static_cast<int>(expected)));
-  const Verdict t = check_time(s.step, s.t_s, lim);
-  return check_state_and_time("VehicleState", core::check_state(s, lim), t,
-                              t == Verdict::kOk ? "" : time_reason("VehicleState", s.step, s.t_s, lim), why);
-}
-
-Verdict check(const core::CableSample& s, const SampleLimits& lim, std::string* why) {
-  const Verdict t = check_time(s.step, s.t_s, lim);
-  return check_state_and_time("CableState", core::check_state(s, lim), t,
-                              t == Verdict::kOk ? "" : time_reason("CableState", s.step, s.t_s, lim), why);
-}
-
-Verdict check(const core::ToolTelemetry& s, const SampleLimits& lim) {
-  // Telemetry is recorded, not fed to physics: non-finite estimates are worth recording (and are counted by
-  // the metrics), so only the identity and the time stamp are checked.
-  return check_time(s.step, s.t_s, lim);
-}
-
-// ---- 3-D samples: the planar rules, each refusal naming its field ----
-
-namespace {
-
 // The shortest text that reads back as x.
 std::string num(double x) {
   char buf[32];
@@ -131,22 +102,46 @@ Verdict check_time3(const char* type, std::int64_t step, double t_s, const Sampl
   return t == Verdict::kOk ? t : refuse(t, why, time_reason(type, step, t_s, lim));
 }
 
-}  // namespace
+// A vehicle's or the cable's sample of either dimension, the IDL type (Wire<D>'s name) leading each refusal.
+template <class Sample>
+Verdict check_sample(const char* type, const Sample& s, const SampleLimits& lim, std::string* why) {
+  const Verdict t = check_time(s.step, s.t_s, lim);
+  return check_state_and_time(type, core::check_state(s, lim), t,
+                              t == Verdict::kOk ? "" : time_reason(type, s.step, s.t_s, lim), why);
+}
 
-Verdict check(const core::VehicleSample3& s, core::VehicleId expected, const SampleLimits& lim, std::string* why) {
+template <class Sample>
+Verdict check_vehicle(const char* type, const Sample& s, core::VehicleId expected, const SampleLimits& lim,
+                      std::string* why) {
   if (s.vehicle != expected)
     return refuse(Verdict::kBadId, why,
-                  "VehicleState3.vehicle_id = " + std::to_string(static_cast<int>(s.vehicle)) + ": this stream is " +
-                      std::to_string(static_cast<int>(expected)));
-  const Verdict t = check_time(s.step, s.t_s, lim);
-  return check_state_and_time("VehicleState3", core::check_state(s, lim), t,
-                              t == Verdict::kOk ? "" : time_reason("VehicleState3", s.step, s.t_s, lim), why);
+                  std::string(type) + ".vehicle_id = " + std::to_string(static_cast<int>(s.vehicle)) +
+                      ": this stream is " + std::to_string(static_cast<int>(expected)));
+  return check_sample(type, s, lim, why);
+}
+
+}  // namespace
+
+Verdict check(const core::VehicleSample& s, core::VehicleId expected, const SampleLimits& lim, std::string* why) {
+  return check_vehicle(Wire<core::Planar>::kVehicleType, s, expected, lim, why);
+}
+
+Verdict check(const core::VehicleSample3& s, core::VehicleId expected, const SampleLimits& lim, std::string* why) {
+  return check_vehicle(Wire<core::Spatial>::kVehicleType, s, expected, lim, why);
+}
+
+Verdict check(const core::CableSample& s, const SampleLimits& lim, std::string* why) {
+  return check_sample(Wire<core::Planar>::kCableType, s, lim, why);
 }
 
 Verdict check(const core::CableSample3& s, const SampleLimits& lim, std::string* why) {
-  const Verdict t = check_time(s.step, s.t_s, lim);
-  return check_state_and_time("CableState3", core::check_state(s, lim), t,
-                              t == Verdict::kOk ? "" : time_reason("CableState3", s.step, s.t_s, lim), why);
+  return check_sample(Wire<core::Spatial>::kCableType, s, lim, why);
+}
+
+Verdict check(const core::ToolTelemetry& s, const SampleLimits& lim) {
+  // Telemetry is recorded, not fed to physics: non-finite estimates are worth recording (and are counted by
+  // the metrics), so only the identity and the time stamp are checked.
+  return check_time(s.step, s.t_s, lim);
 }
 
 Verdict check(const core::ToolTelemetry3& s, const SampleLimits& lim, std::string* why) {
