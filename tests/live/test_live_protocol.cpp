@@ -79,6 +79,12 @@ TEST(LiveProtocol, MalformedMessagesNameWhatIsWrong) {
             "unsubscribe: subscriptionIds[0]: must be an integer in 0..4294967295");
   EXPECT_EQ(why(R"({"op":"advertise","channels":[{"id":1,"topic":"/command"}]})"),
             "advertise: channels[0].encoding: must be a string");
+  // Each op names itself, its field and the element (the four ops are read by one template).
+  EXPECT_EQ(why(R"({"op":"subscribe","subscriptions":[1]})"), "subscribe: subscriptions[0]: must be an object");
+  EXPECT_EQ(why(R"({"op":"advertise","channels":{}})"), "advertise: channels: must be an array");
+  EXPECT_EQ(why(R"({"op":"advertise","channels":[{"id":1,"topic":"/command","encoding":"json"},"x"]})"),
+            "advertise: channels[1]: must be an object");
+  EXPECT_EQ(why(R"({"op":"unadvertise"})"), "unadvertise: channelIds: must be an array");
   const auto op = std::get<tl::UnknownOp>(tl::parse_client_text(R"({"op":"getParameters"})"));
   EXPECT_EQ(op.op, "getParameters");
 }

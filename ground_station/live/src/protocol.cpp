@@ -2,6 +2,7 @@
 
 #include <cctype>
 #include <limits>
+#include <type_traits>
 
 #include <boost/asio/ip/address.hpp>
 #include <nlohmann/json.hpp>
@@ -86,6 +87,44 @@ void put_le(std::array<std::uint8_t, N>& a, std::size_t at, std::uint64_t v, int
   for (int i = 0; i < bytes; ++i) a[at + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(v >> (8 * i));
 }
 
+// A subscription and an advertised channel, read from their object; `where` names it in the reason.
+bool read_item(const json& e, const std::string& where, Subscription* sub, std::string* why) {
+  return u32_field(e, "id", where, &sub->id, why) && u32_field(e, "channelId", where, &sub->channel_id, why);
+}
+
+bool read_item(const json& e, const std::string& where, ClientChannel* c, std::string* why) {
+  if (!u32_field(e, "id", where, &c->id, why) || !string_field(e, "topic", where, &c->topic, why) ||
+      !string_field(e, "encoding", where, &c->encoding, why))
+    return false;
+  // schemaName is optional here: a JSON /command needs no schema.
+  if (const auto sn = e.find("schemaName"); sn != e.end() && sn->is_string()) c->schema_name = sn->get<std::string>();
+  return true;
+}
+
+/// A client's op (one of the four ClientOps) from its array field `key`: ids (u32_array), or objects each read by
+/// read_item, named "OP: KEY[i]" in the reason.
+template <class ClientOpT>
+ClientText read_op(const json& j, const char* op, const char* key) {
+  using Item = typename decltype(ClientOpT::items)::value_type;
+  ClientOpT out;
+  std::string why;
+  if constexpr (std::is_same_v<Item, std::uint32_t>) {
+    if (!u32_array(j, key, &out.items, &why)) return Malformed{std::string(op) + ": " + why};
+  } else {
+    const json* a = array_field(j, key, &why);
+    if (!a) return Malformed{std::string(op) + ": " + why};
+    for (std::size_t i = 0; i < a->size(); ++i) {
+      const json& e = (*a)[i];
+      const std::string where = std::string(op) + ": " + key + "[" + std::to_string(i) + "]";
+      if (!e.is_object()) return Malformed{where + ": must be an object"};
+      Item item{};
+      if (!read_item(e, where, &item, &why)) return Malformed{why};
+      out.items.push_back(std::move(item));
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 std::string server_info_json(const ServerInfo& info) {
@@ -137,50 +176,10 @@ ClientText parse_client_text(std::string_view text) {
   const auto op_it = j.find("op");
   if (op_it == j.end() || !op_it->is_string()) return Malformed{"no \"op\" string"};
   const std::string op = op_it->get<std::string>();
-  std::string why;
-  if (op == "subscribe") {
-    const json* a = array_field(j, "subscriptions", &why);
-    if (!a) return Malformed{"subscribe: " + why};
-    Subscribe s;
-    for (std::size_t i = 0; i < a->size(); ++i) {
-      const json& e = (*a)[i];
-      const std::string where = "subscribe: subscriptions[" + std::to_string(i) + "]";
-      if (!e.is_object()) return Malformed{where + ": must be an object"};
-      Subscription sub{};
-      if (!u32_field(e, "id", where, &sub.id, &why) || !u32_field(e, "channelId", where, &sub.channel_id, &why))
-        return Malformed{why};
-      s.items.push_back(sub);
-    }
-    return s;
-  }
-  if (op == "unsubscribe") {
-    Unsubscribe u;
-    if (!u32_array(j, "subscriptionIds", &u.items, &why)) return Malformed{"unsubscribe: " + why};
-    return u;
-  }
-  if (op == "advertise") {
-    const json* a = array_field(j, "channels", &why);
-    if (!a) return Malformed{"advertise: " + why};
-    ClientAdvertise adv;
-    for (std::size_t i = 0; i < a->size(); ++i) {
-      const json& e = (*a)[i];
-      const std::string where = "advertise: channels[" + std::to_string(i) + "]";
-      if (!e.is_object()) return Malformed{where + ": must be an object"};
-      ClientChannel c{};
-      if (!u32_field(e, "id", where, &c.id, &why) || !string_field(e, "topic", where, &c.topic, &why) ||
-          !string_field(e, "encoding", where, &c.encoding, &why))
-        return Malformed{why};
-      // schemaName is optional here: a JSON /command needs no schema.
-      if (const auto sn = e.find("schemaName"); sn != e.end() && sn->is_string()) c.schema_name = sn->get<std::string>();
-      adv.items.push_back(std::move(c));
-    }
-    return adv;
-  }
-  if (op == "unadvertise") {
-    ClientUnadvertise u;
-    if (!u32_array(j, "channelIds", &u.items, &why)) return Malformed{"unadvertise: " + why};
-    return u;
-  }
+  if (op == "subscribe") return read_op<Subscribe>(j, "subscribe", "subscriptions");
+  if (op == "unsubscribe") return read_op<Unsubscribe>(j, "unsubscribe", "subscriptionIds");
+  if (op == "advertise") return read_op<ClientAdvertise>(j, "advertise", "channels");
+  if (op == "unadvertise") return read_op<ClientUnadvertise>(j, "unadvertise", "channelIds");
   return UnknownOp{bounded(op)};
 }
 
