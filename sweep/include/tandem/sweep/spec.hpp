@@ -83,10 +83,15 @@ struct Distribution {
   std::vector<double> of;
 };
 
-struct Varied {
-  std::string entry;  ///< "monte_carlo.vary 'tool.mass_kg'"
+/// A key the sweep sets, a Fixed value or a Varied one: how messages name its entry ("set 'guard.max_distance_m'",
+/// "monte_carlo.vary 'tool.mass_kg'"), the key path as the file writes it and its steps.
+struct KeyEntry {
+  std::string entry;
   std::string key;
   std::vector<PathStep> path;
+};
+
+struct Varied : KeyEntry {
   Distribution dist;
 };
 
@@ -96,10 +101,7 @@ struct MonteCarlo {
   std::vector<Varied> vary;
 };
 
-struct Fixed {
-  std::string entry;  ///< "set 'guard.max_distance_m'"
-  std::string key;
-  std::vector<PathStep> path;
+struct Fixed : KeyEntry {
   Value value;
 };
 
