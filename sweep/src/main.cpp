@@ -223,10 +223,7 @@ int main(int argc, char** argv) {
                 << (dir / kResultsFile).string() << "; continue with --resume\n";
       return 128 + (g_signal.load() ? g_signal.load() : SIGINT);
     }
-    std::vector<std::string> figures;
-    for (const auto& n : write_figures(dir, sj.at("identity"), table, &figures)) std::cerr << "tandem-sweep: " << n << "\n";
-    add_written(sj, figures);
-    io::write_file_atomically(dir / kSweepJsonFile, sj.dump(2) + "\n");
+    write_figures_into(dir, sj, table, "tandem-sweep");
   } catch (const std::exception& e) {
     std::cerr << "tandem-sweep: " << e.what() << "\n";
     return 1;

@@ -190,6 +190,13 @@ std::vector<std::string> write_figures(const fs::path& dir, const nlohmann::json
   return notes;
 }
 
+void write_figures_into(const fs::path& dir, nlohmann::json& sweep_json, const ResultsTable& t, const char* who) {
+  std::vector<std::string> figures;
+  for (const auto& n : write_figures(dir, sweep_json.at("identity"), t, &figures)) std::cerr << who << ": " << n << "\n";
+  add_written(sweep_json, figures);
+  io::write_file_atomically(dir / kSweepJsonFile, sweep_json.dump(2) + "\n");
+}
+
 namespace {
 
 constexpr const char* kMergeUsage =
@@ -276,10 +283,7 @@ int merge_main(const std::vector<std::string>& args) {
     j["kept_runs"] = false;
     add_written(j, {kSweepJsonFile, kResultsFile});
     io::write_file_atomically(out / kSweepJsonFile, j.dump(2) + "\n");
-    std::vector<std::string> figures;
-    for (const auto& n : write_figures(out, j.at("identity"), merged, &figures)) std::cerr << "tandem-sweep merge: " << n << "\n";
-    add_written(j, figures);
-    io::write_file_atomically(out / kSweepJsonFile, j.dump(2) + "\n");
+    write_figures_into(out, j, merged, "tandem-sweep merge");
   } catch (const std::exception& e) {
     std::cerr << "tandem-sweep merge: " << e.what() << "\n";
     return 1;

@@ -48,6 +48,10 @@ nlohmann::json status_counts(const ResultsTable& t);
 /// names of the files written (or attempted) are added to *written.
 std::vector<std::string> write_figures(const std::filesystem::path& dir, const nlohmann::json& identity,
                                        const ResultsTable& t, std::vector<std::string>* written);
+/// The last of a sweep's or a merge's files: the figures (write_figures) into dir, each note on stderr after
+/// `who` ("tandem-sweep", "tandem-sweep merge"), their names added to sweep_json's "files", then dir/sweep.json.
+void write_figures_into(const std::filesystem::path& dir, nlohmann::json& sweep_json, const ResultsTable& t,
+                        const char* who);
 
 /// tandem-sweep merge DIR... --out OUT [--overwrite]: returns the exit status.
 int merge_main(const std::vector<std::string>& args);
