@@ -185,7 +185,7 @@ int main(int argc, char** argv) {
   }
   tandem::core::Scenario scenario;
   try {
-    scenario = ta::load_scenario(&*opts, *log, ta::Dimensions::kPlanarAnd3d);
+    scenario = ta::load_scenario(&*opts, *log);
   } catch (const std::exception& e) {
     log->error("{}", e.what());
     return 2;

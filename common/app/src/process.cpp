@@ -95,13 +95,8 @@ TeardownGuard::~TeardownGuard() {
   watchdog_.join();
 }
 
-core::Scenario load_scenario(NodeOptions* opts, spdlog::logger& log, Dimensions dims) {
+core::Scenario load_scenario(NodeOptions* opts, spdlog::logger& log) {
   core::Scenario scenario = io::load_scenario(opts->scenario_path);
-  // Refused before joining any run: this participant has no 3-D path (the ground station's recorder, for now).
-  if (scenario.dimension == 3 && dims == Dimensions::kPlanarOnly)
-    throw std::invalid_argument(opts->scenario_path +
-                                ": the scenario is 3-D (dimension: 3) and the distributed 3-D run is not available "
-                                "yet (tandem-sim runs it)");
   if (!scenario.defaults_used.empty()) log.info("defaults used for keys the scenario omits: {}", io::join_keys(scenario.defaults_used));
   // --controller is part of the run as run (parsed and checked by parse_node_options): the scenario every
   // participant works from, records and hashes is the one with it applied.

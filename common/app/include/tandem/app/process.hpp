@@ -67,14 +67,10 @@ class TeardownGuard {
   std::thread watchdog_;
 };
 
-/// The scenarios a participant runs: all four also run dimension: 3 scenarios, in lockstep and in real time.
-enum class Dimensions { kPlanarOnly, kPlanarAnd3d };
-
-/// Loads opts->scenario_path (io::load_scenario: throws, naming the key, on a bad scenario), logs the keys it
-/// left at their defaults, applies --controller (the scenario's tool.controller is then the run's), and sets
-/// opts->scenario_hash to run_hash(), the identity the transport announces. With kPlanarOnly a dimension: 3
-/// scenario is refused (std::invalid_argument).
-core::Scenario load_scenario(NodeOptions* opts, spdlog::logger& log, Dimensions dims = Dimensions::kPlanarOnly);
+/// Loads opts->scenario_path (io::load_scenario: throws, naming the key, on a bad scenario; either dimension),
+/// logs the keys it left at their defaults, applies --controller (the scenario's tool.controller is then the
+/// run's), and sets opts->scenario_hash to run_hash(), the identity the transport announces.
+core::Scenario load_scenario(NodeOptions* opts, spdlog::logger& log);
 
 /// What the four participants agree on at the start (RunControl.scenario_hash), 16 hex digits: FNV-1a 64 of every
 /// parameter of the run as run, the scenario's (io::scenario_to_json, --controller applied: summary.json's
@@ -102,7 +98,7 @@ int participant_main(int argc, char** argv, dds::Role role, const std::string& n
   }
   core::Scenario scenario;
   try {
-    scenario = load_scenario(&*opts, *log, Dimensions::kPlanarAnd3d);
+    scenario = load_scenario(&*opts, *log);
   } catch (const std::exception& e) {
     log->error("{}", e.what());
     return 2;
