@@ -2,7 +2,7 @@
 /// @file station_dimension.hpp
 /// What the ground station's parts written once over D (StationNode<D>, StationStreams<D>, CommandDesk<D>) take
 /// from the run's dimension: its step assembly (StepAssemblerT<D>), the record it releases and the recorder that
-/// writes it (io::BasicRunRecorder<D>), and which of the opened run folder's recorders is D's. The rest that
+/// writes it (io::BasicRunRecorder<D>). The rest that
 /// differs (how a released batch is written, what summary.json and tracking.png add in 3-D) is StationNode<D>'s
 /// specialised members.
 #include <memory>
@@ -14,18 +14,11 @@
 
 namespace tandem::ground_station {
 
-/// The opened folder's recorder of dimension D (taken out of it).
-inline std::unique_ptr<io::RunRecorder> take_recorder(OpenedFolder& f, core::Planar) { return std::move(f.recorder); }
-inline std::unique_ptr<io::SpaceRunRecorder> take_recorder(OpenedFolder& f, core::Spatial) {
-  return std::move(f.space_recorder);
-}
-
 template <class D>
 struct StationDimension {
   using Assembler = StepAssemblerT<D>;
   using Record = io::BasicPartialRecord<D>;
   using Recorder = io::BasicRunRecorder<D>;
-  static std::unique_ptr<Recorder> recorder(OpenedFolder& f) { return take_recorder(f, D{}); }
 };
 
 }  // namespace tandem::ground_station

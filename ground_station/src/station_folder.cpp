@@ -1,7 +1,6 @@
 #include "tandem/ground_station/station_folder.hpp"
 
 #include <fstream>
-#include <tuple>
 
 #include <nlohmann/json.hpp>
 
@@ -17,15 +16,13 @@ std::string holds_a_run(const fs::path& dir, const std::string& found) {
   return "run folder '" + dir.string() + "' already holds a run (" + found + "); use --overwrite or another --out";
 }
 
-/// The recorder of the scenario's dimension in `out` (the other stays null): resumed from the rows in dir when
-/// `resume` (*last_step: the last step on disk), or a new run folder.
-void open_recorder(OpenedFolder& out, const fs::path& dir, const core::Scenario& scenario, bool resume,
+/// The recorder of `out`: resumed from the rows in dir when `resume` (*last_step: the last step on disk), or a
+/// new run folder.
+template <class D>
+void open_recorder(BasicOpenedFolder<D>& out, const fs::path& dir, const core::Scenario& scenario, bool resume,
                    std::int64_t* last_step) {
-  core::with_dimension(scenario.dimension, [&](auto d) {
-    using Recorder = io::BasicRunRecorder<decltype(d)>;
-    auto& slot = std::get<std::unique_ptr<Recorder>&>(std::tie(out.recorder, out.space_recorder));
-    slot = resume ? Recorder::resume(dir, scenario, last_step) : std::make_unique<Recorder>(dir, scenario);
-  });
+  using Recorder = io::BasicRunRecorder<D>;
+  out.recorder = resume ? Recorder::resume(dir, scenario, last_step) : std::make_unique<Recorder>(dir, scenario);
 }
 }  // namespace
 
@@ -43,9 +40,10 @@ FolderResult claim_station_folder(const fs::path& out_dir, bool realtime, bool o
   return {};
 }
 
-OpenedFolder open_station_folder(const fs::path& dir, const core::Scenario& scenario, const RunInfo& info,
-                                 bool rejoining, bool overwrite, io::RunFolderLock* lock) {
-  OpenedFolder out;
+template <class D>
+BasicOpenedFolder<D> open_station_folder(const fs::path& dir, const core::Scenario& scenario, const RunInfo& info,
+                                         bool rejoining, bool overwrite, io::RunFolderLock* lock) {
+  BasicOpenedFolder<D> out;
   const fs::path run_json = dir / "run.json";
   try {
     if (!lock->held()) *lock = io::lock_run_folder(dir);
@@ -74,16 +72,21 @@ OpenedFolder open_station_folder(const fs::path& dir, const core::Scenario& scen
     io::write_file_atomically(run_json, j.dump(2) + "\n");
   } catch (const io::RunFolderRefused& e) {
     out.recorder.reset();
-    out.space_recorder.reset();
     out.error = e.what();
     out.refused = true;
   } catch (const std::exception& e) {
     out.recorder.reset();
-    out.space_recorder.reset();
     out.error = std::string("run folder ") + dir.string() + ": " + e.what();
   }
   return out;
 }
+
+template BasicOpenedFolder<core::Planar> open_station_folder<core::Planar>(const fs::path&, const core::Scenario&,
+                                                                           const RunInfo&, bool, bool,
+                                                                           io::RunFolderLock*);
+template BasicOpenedFolder<core::Spatial> open_station_folder<core::Spatial>(const fs::path&, const core::Scenario&,
+                                                                             const RunInfo&, bool, bool,
+                                                                             io::RunFolderLock*);
 
 std::string write_rows(io::RunRecorder& recorder, const std::vector<io::PartialRecord>& rows) {
   std::string error;

@@ -183,9 +183,9 @@ std::string StationNode<D>::open_recorder() {
     }
   }
   const RunInfo info{run_id_, scenario_.name, hash_, td::to_string(opts_.mode), start_ns_};
-  OpenedFolder f = open_station_folder(dir_, scenario_, info, rejoin_.has_value(), overwrite_, &folder_lock_);
+  BasicOpenedFolder<D> f = open_station_folder<D>(dir_, scenario_, info, rejoin_.has_value(), overwrite_, &folder_lock_);
   folder_refused_ = f.refused;
-  recorder_ = Dim::recorder(f);
+  recorder_ = std::move(f.recorder);
   resumed_rows_ = f.rows_on_disk;
   return f.error;
 }

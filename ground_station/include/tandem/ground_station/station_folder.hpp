@@ -36,18 +36,25 @@ struct RunInfo {
   std::int64_t start_time_ns{0};  ///< when step 0 runs, system clock [ns]
 };
 
-struct OpenedFolder : FolderResult {
-  std::unique_ptr<io::RunRecorder> recorder;  ///< a planar run's; null on error
-  std::unique_ptr<io::SpaceRunRecorder> space_recorder;  ///< a dimension: 3 run's (never rejoined); null on error
+/// The run folder of a run of dimension D (core::Planar, core::Spatial), opened.
+template <class D>
+struct BasicOpenedFolder : FolderResult {
+  std::unique_ptr<io::BasicRunRecorder<D>> recorder;  ///< null on error
   std::int64_t rows_on_disk{0};  ///< rejoined: steps already in tool.csv (its largest step + 1); the next to record
 };
+using OpenedFolder = BasicOpenedFolder<core::Planar>;
 
-/// Opens dir for the run, locking it into *lock unless it is held already. Rejoining and dir holds a run.json:
-/// it must name info.run_id (else refused) and the folder is continued; otherwise a new recorder (a folder that
-/// holds a run refused unless overwrite) and run.json are written: io::SpaceRunRecorder for a dimension: 3 scenario
-/// (a 3-D folder is never continued: rejoining is real time, which the 3-D path does not do).
-OpenedFolder open_station_folder(const std::filesystem::path& dir, const core::Scenario& scenario, const RunInfo& info,
-                                 bool rejoining, bool overwrite, io::RunFolderLock* lock);
+/// Opens dir for a run of dimension D (the scenario's), locking it into *lock unless it is held already. Rejoining
+/// and dir holds a run.json: it must name info.run_id (else refused) and the folder is continued
+/// (io::BasicRunRecorder<D>::resume); otherwise a new recorder (a folder that holds a run refused unless
+/// overwrite) and run.json are written.
+template <class D = core::Planar>
+BasicOpenedFolder<D> open_station_folder(const std::filesystem::path& dir, const core::Scenario& scenario,
+                                         const RunInfo& info, bool rejoining, bool overwrite, io::RunFolderLock* lock);
+extern template BasicOpenedFolder<core::Planar> open_station_folder<core::Planar>(
+    const std::filesystem::path&, const core::Scenario&, const RunInfo&, bool, bool, io::RunFolderLock*);
+extern template BasicOpenedFolder<core::Spatial> open_station_folder<core::Spatial>(
+    const std::filesystem::path&, const core::Scenario&, const RunInfo&, bool, bool, io::RunFolderLock*);
 
 /// Writes the released records, in order (whole ones exactly as the in-process run writes them). Returns what
 /// stops the run, "" if nothing: a failed write (the rows before it stay), or the first cable status other than
