@@ -9,27 +9,13 @@
 
 #include "tandem/core/base3d.hpp"
 #include "tandem/core/catenary.hpp"
+#include "axis_disturbances.hpp"
 
 namespace tandem::core {
 namespace {
 
-AxisDisturbance sinusoid(double a, double w, double phase = 0.0, double start = 0.0) {
-  AxisDisturbance d;
-  d.kind = DisturbanceKind::kSinusoid;
-  d.amplitude = a;
-  d.angular_frequency_radps = w;
-  d.phase_rad = phase;
-  d.start_s = start;
-  return d;
-}
-
-AxisDisturbance step(double a, double start) {
-  AxisDisturbance d;
-  d.kind = DisturbanceKind::kStep;
-  d.amplitude = a;
-  d.start_s = start;
-  return d;
-}
+using tandem_test::sinusoid;
+using tandem_test::step;
 
 TEST(Base3d, KinematicBaseIsTheHoverPointDisplacedPerAxis) {
   SpatialDisturbance d;

@@ -14,6 +14,7 @@
 #include "tandem/core/catenary.hpp"
 #include "tandem/core/limits.hpp"
 #include "tandem/io/scenario_yaml.hpp"
+#include "axis_disturbances.hpp"
 
 using namespace tandem;
 using core::AxisDisturbance;
@@ -22,23 +23,8 @@ using core::Vec3;
 
 namespace {
 
-AxisDisturbance sinusoid(double a, double w, double phase, double start) {
-  AxisDisturbance d;
-  d.kind = DisturbanceKind::kSinusoid;
-  d.amplitude = a;
-  d.angular_frequency_radps = w;
-  d.phase_rad = phase;
-  d.start_s = start;
-  return d;
-}
-
-AxisDisturbance step(double a, double start) {
-  AxisDisturbance d;
-  d.kind = DisturbanceKind::kStep;
-  d.amplitude = a;
-  d.start_s = start;
-  return d;
-}
+using tandem_test::sinusoid;
+using tandem_test::step;
 
 // The quintic q on [0, T] with q, q', q'' = (m0, m1, m2) at 0 and 0 at T (value and rate at tau), from its six
 // end conditions: a0..a2 directly, a3..a5 by Cramer's rule (independent of SwitchedAxis's Hermite basis).

@@ -12,6 +12,7 @@
 #include "tandem/core/limits.hpp"
 #include "tandem/core/scenario.hpp"
 #include "tandem/io/scenario_yaml.hpp"
+#include "axis_disturbances.hpp"
 
 using namespace tandem;
 using core::AxisDisturbance;
@@ -37,20 +38,8 @@ std::string validate_error(const core::Scenario& s) {
 
 bool has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 
-AxisDisturbance step(double a) {
-  AxisDisturbance d;
-  d.kind = DisturbanceKind::kStep;
-  d.amplitude = a;
-  return d;
-}
-AxisDisturbance sinusoid(double a, double w, double phase = 0.0) {
-  AxisDisturbance d;
-  d.kind = DisturbanceKind::kSinusoid;
-  d.amplitude = a;
-  d.angular_frequency_radps = w;
-  d.phase_rad = phase;
-  return d;
-}
+using tandem_test::sinusoid;
+using tandem_test::step;
 
 }  // namespace
 
