@@ -76,14 +76,14 @@ wait $first || fail "first launch failed: $(cat "$WORK/e1.out")"
 grep -q "launch.sh: run folder '$out2' is in use by another run; use another --out" "$WORK/e2.out" ||
   fail "refusal does not say the folder is in use: $(cat "$WORK/e2.out")"
 
-# --- the live server's port: 8765 by default, 0 by default for a dimension: 3 scenario, the given one if given
+# --- the live server's port: 8765 by default in either dimension, the given one if given
 : >"$WORK/started.txt"
 run_launch --out "$WORK/run3" >"$WORK/f1.out" 2>&1 || fail "planar launch failed: $(cat "$WORK/f1.out")"
 grep -q "^tandem-ground-station .*--live-port 8765" "$WORK/started.txt" || fail "planar: no --live-port 8765"
 : >"$WORK/started.txt"
 (cd "$WORK/cwd" && PATH="$WORK/fakepath:$PATH" TANDEM_BIN_DIR="$WORK/bin" "$launch" "$SRC/deploy/scenarios/paper3d.yaml" \
   --no-pin --out "$WORK/run4" </dev/null) >"$WORK/f2.out" 2>&1 || fail "3-D launch failed: $(cat "$WORK/f2.out")"
-grep -q "^tandem-ground-station .*--live-port 0" "$WORK/started.txt" || fail "3-D: the live server not off by default"
+grep -q "^tandem-ground-station .*--live-port 8765" "$WORK/started.txt" || fail "3-D: no --live-port 8765 by default"
 : >"$WORK/started.txt"
 (cd "$WORK/cwd" && PATH="$WORK/fakepath:$PATH" TANDEM_BIN_DIR="$WORK/bin" "$launch" "$SRC/deploy/scenarios/paper3d.yaml" \
   --no-pin --out "$WORK/run5" --live-port 9000 </dev/null) >"$WORK/f3.out" 2>&1 || fail "3-D launch failed: $(cat "$WORK/f3.out")"
