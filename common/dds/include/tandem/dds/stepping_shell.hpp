@@ -173,8 +173,8 @@ class InputPort {
   bool on_estimate_{false};
 };
 
-/// An input stream of samples of type T (a `step` field): a ring of N steps in lockstep; in real time the latest
-/// and the kRecent before it.
+/// An input stream of samples of type T (a `step` field): a ring of N steps in lockstep; in real time its last
+/// kRecent samples.
 template <class T, std::size_t N = 16>
 class Input final : public InputPort {
  public:
@@ -187,8 +187,8 @@ class Input final : public InputPort {
   friend class SteppingShell;
   bool has(std::int64_t k) const override { return ring_.has(k); }
   void set_floor(std::int64_t k) override { ring_.set_floor(k); }
-  bool has_latest() const override { return latest_.has_value(); }
-  std::int64_t latest_step() const override { return latest_ ? latest_->step : -1; }
+  bool has_latest() const override { return !recent_.empty(); }
+  std::int64_t latest_step() const override { return recent_.empty() ? -1 : recent_.back().step; }
   void take(std::int64_t k, bool lockstep, bool live, double period_s) override {
     if (lockstep) {
       taken_ = *ring_.find(k);
@@ -202,8 +202,7 @@ class Input final : public InputPort {
   static constexpr std::size_t kRecent = 256;
 
   StepRing<T, N> ring_;
-  std::optional<T> latest_;
-  std::deque<T> recent_;  // real time: the latest samples, in increasing step order, at most kRecent
+  std::deque<T> recent_;  // real time: the latest samples, in increasing step order (the latest last), at most kRecent
   T taken_{};
 };
 
@@ -373,12 +372,11 @@ class SteppingShell {
           wake = true;
         }
       } else if (cfg_.mode == Mode::kRealtime) {
-        if (!in.latest_ || s.step > in.latest_->step) {
+        if (in.recent_.empty() || s.step > in.recent_.back().step) {
           if (in.recent_.size() == in.kRecent) in.recent_.pop_front();
-          in.recent_.push_back(s);
-          in.latest_ = std::move(s);
+          in.recent_.push_back(std::move(s));
           wake = in.spec().wakes;
-        } else if (s.step == in.latest_->step) {
+        } else if (s.step == in.recent_.back().step) {
           ++drops_.duplicate;
         } else {
           ++drops_.out_of_order;
